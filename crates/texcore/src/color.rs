@@ -1,0 +1,128 @@
+//! Color spaces: linear RGB (texcore's working space), sRGB encoding, Oklab
+//! (perceptual, for splines and evolution) and HSV (for hue rotation).
+
+use glam::Vec3;
+
+/// sRGB transfer function: linear [0, 1] to encoded [0, 1].
+#[must_use]
+pub fn linear_to_srgb(c: f32) -> f32 {
+    if c <= 0.003_130_8 {
+        12.92 * c.max(0.0)
+    } else {
+        1.055 * c.min(1.0).powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// Inverse sRGB transfer function: encoded [0, 1] to linear [0, 1].
+#[must_use]
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.040_45 { c.max(0.0) / 12.92 } else { ((c.min(1.0) + 0.055) / 1.055).powf(2.4) }
+}
+
+/// Linear RGB to Oklab (L, a, b), after Björn Ottosson (2020).
+#[must_use]
+pub fn linear_to_oklab(rgb: Vec3) -> Vec3 {
+    let l = 0.412_221_46 * rgb.x + 0.536_332_55 * rgb.y + 0.051_445_995 * rgb.z;
+    let m = 0.211_903_5 * rgb.x + 0.680_699_5 * rgb.y + 0.107_396_96 * rgb.z;
+    let s = 0.088_302_46 * rgb.x + 0.281_718_85 * rgb.y + 0.629_978_7 * rgb.z;
+    let (l, m, s) = (l.cbrt(), m.cbrt(), s.cbrt());
+    Vec3::new(
+        0.210_454_26 * l + 0.793_617_8 * m - 0.004_072_047 * s,
+        1.977_998_5 * l - 2.428_592_2 * m + 0.450_593_7 * s,
+        0.025_904_037 * l + 0.782_771_77 * m - 0.808_675_77 * s,
+    )
+}
+
+/// Oklab (L, a, b) to linear RGB.
+#[must_use]
+pub fn oklab_to_linear(lab: Vec3) -> Vec3 {
+    let l = lab.x + 0.396_337_78 * lab.y + 0.215_803_76 * lab.z;
+    let m = lab.x - 0.105_561_346 * lab.y - 0.063_854_17 * lab.z;
+    let s = lab.x - 0.089_484_18 * lab.y - 1.291_485_5 * lab.z;
+    let (l, m, s) = (l * l * l, m * m * m, s * s * s);
+    Vec3::new(
+        4.076_741_7 * l - 3.307_711_6 * m + 0.230_969_94 * s,
+        -1.268_438 * l + 2.609_757_4 * m - 0.341_319_38 * s,
+        -0.004_196_086_3 * l - 0.703_418_6 * m + 1.707_614_7 * s,
+    )
+}
+
+/// RGB to HSV: hue in turns [0, 1), saturation and value in [0, 1] for
+/// colors in [0, 1].
+#[must_use]
+pub fn rgb_to_hsv(rgb: Vec3) -> Vec3 {
+    let max = rgb.max_element();
+    let min = rgb.min_element();
+    let delta = max - min;
+    let hue = if delta <= 0.0 {
+        0.0
+    } else if max == rgb.x {
+        ((rgb.y - rgb.z) / delta).rem_euclid(6.0) / 6.0
+    } else if max == rgb.y {
+        ((rgb.z - rgb.x) / delta + 2.0) / 6.0
+    } else {
+        ((rgb.x - rgb.y) / delta + 4.0) / 6.0
+    };
+    let saturation = if max > 0.0 { delta / max } else { 0.0 };
+    Vec3::new(hue.rem_euclid(1.0), saturation, max)
+}
+
+/// HSV (hue in turns) to RGB.
+#[must_use]
+pub fn hsv_to_rgb(hsv: Vec3) -> Vec3 {
+    let (h, s, v) = (hsv.x.rem_euclid(1.0) * 6.0, hsv.y, hsv.z);
+    let c = v * s;
+    let x = c * (1.0 - ((h % 2.0) - 1.0).abs());
+    let m = v - c;
+    let (r, g, b) = match h as u32 {
+        0 => (c, x, 0.0),
+        1 => (x, c, 0.0),
+        2 => (0.0, c, x),
+        3 => (0.0, x, c),
+        4 => (x, 0.0, c),
+        _ => (c, 0.0, x),
+    };
+    Vec3::new(r + m, g + m, b + m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn srgb_round_trip_and_knots() {
+        for i in 0..=100 {
+            let c = i as f32 / 100.0;
+            assert!((srgb_to_linear(linear_to_srgb(c)) - c).abs() < 1e-5);
+        }
+        assert_eq!(linear_to_srgb(0.0), 0.0);
+        assert!((linear_to_srgb(1.0) - 1.0).abs() < 1e-6);
+        assert!((srgb_to_linear(0.5) - 0.214_041).abs() < 1e-5);
+    }
+
+    #[test]
+    fn oklab_round_trip_and_reference_values() {
+        let mut rng = crate::SplitMix64::new(3);
+        for _ in 0..1000 {
+            let c = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+            let back = oklab_to_linear(linear_to_oklab(c));
+            assert!((back - c).abs().max_element() < 1e-4, "{c} -> {back}");
+        }
+        // White is L = 1, a = b = 0; Ottosson's reference for pure red.
+        let white = linear_to_oklab(Vec3::ONE);
+        assert!((white - Vec3::X).abs().max_element() < 1e-3, "{white}");
+        let red = linear_to_oklab(Vec3::X);
+        assert!((red - Vec3::new(0.628, 0.2249, 0.1258)).abs().max_element() < 2e-3, "{red}");
+    }
+
+    #[test]
+    fn hsv_round_trip() {
+        let mut rng = crate::SplitMix64::new(4);
+        for _ in 0..1000 {
+            let c = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+            let back = hsv_to_rgb(rgb_to_hsv(c));
+            assert!((back - c).abs().max_element() < 1e-5, "{c} -> {back}");
+        }
+        assert!((rgb_to_hsv(Vec3::new(0.0, 1.0, 0.0)).x - 1.0 / 3.0).abs() < 1e-6);
+    }
+}

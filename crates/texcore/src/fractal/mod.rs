@@ -1,0 +1,628 @@
+//! Fractal sums of any basis: fBm, turbulence and ridged multifractal, with
+//! the chapter's normalization, rotated octaves and footprint clamping.
+//!
+//! F(x) = Σ a^i N(R_i x / (L s^i) + o_i) / sqrt(Σ a^(2i)), with L the largest
+//! scale, s the size ratio, a the amplitude ratio, R_i a random rotation and
+//! o_i a random offset per octave. A fractional octave count n blends the
+//! last octave in by its fractional part, and the normalization counts it
+//! with that weight, so F changes continuously with n.
+
+use glam::{Vec3, Vec4};
+
+use crate::noise::lattice::Dual;
+use crate::noise::{Basis, Kernel, Sample3, Sample4, with_kernel};
+use crate::rotation::RotationTable;
+use crate::simd::multiversion;
+
+/// Most octaves a fractal sums.
+pub const MAX_OCTAVES: usize = 16;
+
+/// The chapter's size ratio: close to 1/2 but not a simple fraction, so
+/// successive octaves' lattices never register.
+pub const DEFAULT_SIZE_RATIO: f32 = 0.485_743;
+
+/// How octaves are combined.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FractalKind {
+    /// Fractional Brownian motion: the plain sum.
+    Fbm,
+    /// Sum of |N|: billowy, with creases where N crosses zero.
+    Turbulence,
+    /// Musgrave's ridged multifractal: (offset − |N|)² per octave, each
+    /// octave weighted by the previous one's signal times `gain` (clamped
+    /// to [0, 1]), so detail gathers on the ridges.
+    Ridged {
+        /// Lifts the ridges; 1 is the classic value.
+        offset: f32,
+        /// How strongly a ridge lets finer octaves through; 2 is classic.
+        gain: f32,
+    },
+}
+
+impl FractalKind {
+    /// The ridged multifractal with its classic offset 1 and gain 2.
+    pub const RIDGED: Self = Self::Ridged {
+        offset: 1.0,
+        gain: 2.0,
+    };
+}
+
+/// A fractal noise configuration: everything that fixes its pattern.
+///
+/// ```
+/// use texcore::{Fractal, glam::Vec3};
+/// let f = Fractal { octaves: 8.0, ..Fractal::default() }.prepare();
+/// let s = f.sample3(Vec3::new(0.1, 0.2, 0.3), 0.0);
+/// assert!(s.value.is_finite() && s.grad.is_finite());
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fractal {
+    /// The basis summed in every octave.
+    pub basis: Basis,
+    /// How octaves combine.
+    pub kind: FractalKind,
+    /// L: the size of the largest octave's features, in world units.
+    pub scale: f32,
+    /// s: each octave's size relative to the previous one.
+    pub size_ratio: f32,
+    /// a: each octave's amplitude relative to the previous one.
+    pub amplitude_ratio: f32,
+    /// n: octaves summed, 1 to [`MAX_OCTAVES`]; a fraction blends the last in.
+    pub octaves: f32,
+    /// Different seeds give unrelated patterns.
+    pub seed: u32,
+    /// Rotate each octave by its own random rotation (hides lattice artifacts).
+    pub rotate: bool,
+}
+
+impl Default for Fractal {
+    fn default() -> Self {
+        Self {
+            basis: Basis::Gradient,
+            kind: FractalKind::Fbm,
+            scale: 1.0,
+            size_ratio: DEFAULT_SIZE_RATIO,
+            amplitude_ratio: 0.5,
+            octaves: 6.0,
+            seed: 0,
+            rotate: true,
+        }
+    }
+}
+
+/// Where a batch's pixels are sized, for octave clamping.
+#[derive(Clone, Copy, Debug)]
+pub enum Footprint<'a> {
+    /// No clamping: every octave is summed.
+    None,
+    /// Every point has the same footprint (world size of one pixel).
+    Uniform(f32),
+    /// One footprint per point.
+    PerPoint(&'a [f32]),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Octave {
+    /// Row-major rotation divided by the wavelength: q = m p + offset.
+    m: [[f32; 3]; 3],
+    inv_wavelength: f32,
+    wavelength: f32,
+    offset: [f32; 4],
+    /// a^i, the fractional-octave weight and the normalization, together.
+    weight: f32,
+    seed: i32,
+}
+
+/// A [`Fractal`] with its per-octave rotations, offsets and weights worked
+/// out once; evaluate many points from it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PreparedFractal {
+    basis: Basis,
+    kind: FractalKind,
+    octaves: Vec<Octave>,
+}
+
+impl Fractal {
+    /// Works out rotations, offsets and weights for evaluation. Out-of-range
+    /// settings are clamped: octaves to [1, 16], scale and size ratio to
+    /// positive values, and a non-finite value falls back to the default.
+    #[must_use]
+    pub fn prepare(&self) -> PreparedFractal {
+        let d = Fractal::default();
+        let finite_or = |v: f32, fallback: f32| if v.is_finite() { v } else { fallback };
+        let n = finite_or(self.octaves, d.octaves).clamp(1.0, MAX_OCTAVES as f32);
+        let scale = finite_or(self.scale, d.scale).max(1e-6);
+        let s = finite_or(self.size_ratio, d.size_ratio).clamp(0.01, 0.99);
+        let a = finite_or(self.amplitude_ratio, d.amplitude_ratio).clamp(0.0, 4.0);
+        let count = n.ceil() as usize;
+        let partial = n - (count - 1) as f32;
+        let amplitudes: Vec<f32> = (0..count)
+            .map(|i| a.powi(i as i32) * if i + 1 == count { partial } else { 1.0 })
+            .collect();
+        let norm = amplitudes
+            .iter()
+            .map(|w| w * w)
+            .sum::<f32>()
+            .sqrt()
+            .max(1e-12);
+        let table = RotationTable::new(u64::from(self.seed), count);
+        let mut rng = crate::hash::SplitMix64::new(u64::from(self.seed).wrapping_add(0x000f_f5e7));
+        let octaves = (0..count)
+            .map(|i| {
+                let wavelength = scale * s.powi(i as i32);
+                let inv = 1.0 / wavelength;
+                let r = if self.rotate {
+                    table.rotations()[i]
+                } else {
+                    glam::Mat3::IDENTITY
+                };
+                // glam is column-major: row k of R is (x_axis[k], y_axis[k], z_axis[k]).
+                let m =
+                    [0, 1, 2].map(|k| [r.x_axis[k] * inv, r.y_axis[k] * inv, r.z_axis[k] * inv]);
+                Octave {
+                    m,
+                    inv_wavelength: inv,
+                    wavelength,
+                    // Small offsets: they only need to separate the octaves at the
+                    // origin, and f32 lattice coordinates lose precision far out.
+                    offset: [0; 4].map(|_| rng.range(-16.0, 16.0)),
+                    weight: amplitudes[i] / norm,
+                    seed: crate::hash::spread_seed(
+                        self.seed.wrapping_add((i as u32).wrapping_mul(0x3c6e_f372)),
+                    ),
+                }
+            })
+            .collect();
+        PreparedFractal {
+            basis: self.basis.clone(),
+            kind: self.kind,
+            octaves,
+        }
+    }
+}
+
+/// How much of an octave of `wavelength` survives at pixel size
+/// `footprint`: all of it down to two pixels per feature, fading to nothing
+/// at one. A zero footprint keeps every octave.
+#[inline(always)]
+fn footprint_fade(wavelength: f32, footprint: f32) -> f32 {
+    // footprint 0 gives +inf, which clamps to 1; NaN footprints count as 0.
+    (wavelength / footprint.max(0.0) - 1.0).clamp(0.0, 1.0)
+}
+
+/// Kernels evaluated in D dimensions (3 or 4), so one fractal loop serves both.
+pub(crate) trait EvalD<const D: usize>: Kernel {
+    fn eval_d<const G: bool>(&self, q: [f32; D]) -> Dual<D>;
+}
+
+impl<K: Kernel> EvalD<3> for K {
+    #[inline(always)]
+    fn eval_d<const G: bool>(&self, q: [f32; 3]) -> Dual<3> {
+        self.eval3::<G>(q)
+    }
+}
+
+impl<K: Kernel> EvalD<4> for K {
+    #[inline(always)]
+    fn eval_d<const G: bool>(&self, q: [f32; 4]) -> Dual<4> {
+        self.eval4::<G>(q)
+    }
+}
+
+impl Octave {
+    /// The octave's lattice coordinates of world point `p`.
+    #[inline(always)]
+    fn transform<const D: usize>(&self, p: [f32; D]) -> [f32; D] {
+        let m = &self.m;
+        let mut q = [0.0; D];
+        q[0] = m[0][0] * p[0] + m[0][1] * p[1] + m[0][2] * p[2] + self.offset[0];
+        q[1] = m[1][0] * p[0] + m[1][1] * p[1] + m[1][2] * p[2] + self.offset[1];
+        q[2] = m[2][0] * p[0] + m[2][1] * p[1] + m[2][2] * p[2] + self.offset[2];
+        if D == 4 {
+            q[3] = p[3] * self.inv_wavelength + self.offset[3];
+        }
+        q
+    }
+
+    /// A lattice-space gradient brought back to world space: through the
+    /// transpose of the rotation, and the chain rule of the scale.
+    #[inline(always)]
+    fn back<const D: usize>(&self, g: [f32; D]) -> [f32; D] {
+        let m = &self.m;
+        let mut out = [0.0; D];
+        out[0] = m[0][0] * g[0] + m[1][0] * g[1] + m[2][0] * g[2];
+        out[1] = m[0][1] * g[0] + m[1][1] * g[1] + m[2][1] * g[2];
+        out[2] = m[0][2] * g[0] + m[1][2] * g[1] + m[2][2] * g[2];
+        if D == 4 {
+            out[3] = g[3] * self.inv_wavelength;
+        }
+        out
+    }
+}
+
+/// Points of one chunk, coordinates per axis.
+struct Chunk<'a, const D: usize> {
+    p: [&'a [f32]; D],
+    footprint: Footprint<'a>,
+}
+
+impl<const D: usize> Chunk<'_, D> {
+    #[inline(always)]
+    fn footprint(&self, l: usize) -> f32 {
+        match self.footprint {
+            Footprint::None => 0.0,
+            Footprint::Uniform(f) => f,
+            Footprint::PerPoint(fp) => fp[l],
+        }
+    }
+}
+
+/// Point `l` of a chunk, gathered without a loop (a loop here would stop
+/// the lane loop from vectorizing).
+#[inline(always)]
+fn lane<const D: usize>(p: &[&[f32]; D], l: usize) -> [f32; D] {
+    let mut q = [0.0; D];
+    q[0] = p[0][l];
+    q[1] = p[1][l];
+    q[2] = p[2][l];
+    if D == 4 {
+        q[D - 1] = p[D - 1][l];
+    }
+    q
+}
+
+/// Sums the octaves for up to `C` points. The lane loop is innermost and
+/// branch-free, so it vectorizes; the octave loop stops at the last octave
+/// any point's footprint lets through. Every slice is cut to the chunk's
+/// length first so the lane loops carry no bounds checks.
+#[inline(always)]
+fn sum_chunk<K: EvalD<D>, const D: usize, const G: bool, const C: usize>(
+    k: &K,
+    f: &PreparedFractal,
+    chunk: &Chunk<'_, D>,
+    value: &mut [f32],
+    grad: &mut [&mut [f32]; D],
+) {
+    let m = value.len().min(C);
+    let p: [&[f32]; D] = chunk.p.map(|c| &c[..m]);
+    let mut footprints = [0.0f32; C];
+    for (l, slot) in footprints[..m].iter_mut().enumerate() {
+        *slot = chunk.footprint(l).max(0.0);
+    }
+    let fp = &footprints[..m];
+    let min_footprint = fp.iter().copied().fold(f32::INFINITY, f32::min);
+    let mut acc_store = [0.0f32; C];
+    let mut acc_g_store = [[0.0f32; C]; D];
+    // Ridged: the weight the previous octave passes to the next, and its gradient.
+    let mut weight_store = [1.0f32; C];
+    let mut weight_g_store = [[0.0f32; C]; D];
+    let acc = &mut acc_store[..m];
+    let acc_g = acc_g_store.each_mut().map(|c| &mut c[..m]);
+    let weight = &mut weight_store[..m];
+    let weight_g = weight_g_store.each_mut().map(|c| &mut c[..m]);
+    // Per octave, three simple loops rather than one fused one: LLVM
+    // vectorizes each fully (the fused loop defeated its cost model).
+    let mut q_store = [[0.0f32; C]; D];
+    let mut n_store = [0.0f32; C];
+    let mut ng_store = [[0.0f32; C]; D];
+    for &o in &f.octaves {
+        // `o` is a local copy: stores to the buffers cannot alias it, so its
+        // fields stay in registers across the lane loops.
+        if footprint_fade(o.wavelength, min_footprint) <= 0.0 {
+            break; // this and every finer octave is below the pixel size
+        }
+        let ko = k.reseed(o.seed);
+        {
+            let q = q_store.each_mut().map(|c| &mut c[..m]);
+            for l in 0..m {
+                let t = o.transform(lane(&p, l));
+                for a in 0..D {
+                    q[a][l] = t[a];
+                }
+            }
+        }
+        {
+            let q = q_store.each_ref().map(|c| &c[..m]);
+            let nv = &mut n_store[..m];
+            let ng = ng_store.each_mut().map(|c| &mut c[..m]);
+            for l in 0..m {
+                let d = ko.eval_d::<G>(lane(&q, l));
+                nv[l] = d.value;
+                if G {
+                    let g = o.back(d.grad);
+                    for a in 0..D {
+                        ng[a][l] = g[a];
+                    }
+                }
+            }
+        }
+        let nv = &n_store[..m];
+        let ng = ng_store.each_ref().map(|c| &c[..m]);
+        match f.kind {
+            FractalKind::Fbm => {
+                for l in 0..m {
+                    let w = o.weight * footprint_fade(o.wavelength, fp[l]);
+                    acc[l] += w * nv[l];
+                    if G {
+                        for a in 0..D {
+                            acc_g[a][l] += w * ng[a][l];
+                        }
+                    }
+                }
+            }
+            FractalKind::Turbulence => {
+                for l in 0..m {
+                    let w = o.weight * footprint_fade(o.wavelength, fp[l]);
+                    acc[l] += w * nv[l].abs();
+                    if G {
+                        let ws = w * nv[l].signum();
+                        for a in 0..D {
+                            acc_g[a][l] += ws * ng[a][l];
+                        }
+                    }
+                }
+            }
+            FractalKind::Ridged { offset, gain } => {
+                for l in 0..m {
+                    let w = o.weight * footprint_fade(o.wavelength, fp[l]);
+                    let ridge = offset - nv[l].abs();
+                    let raw = ridge * ridge;
+                    let signal = raw * weight[l];
+                    acc[l] += w * signal;
+                    let next = signal * gain;
+                    if G {
+                        let passes = next > 0.0 && next < 1.0;
+                        let k_raw = -2.0 * ridge * nv[l].signum();
+                        for a in 0..D {
+                            let signal_g = k_raw * ng[a][l] * weight[l] + raw * weight_g[a][l];
+                            acc_g[a][l] += w * signal_g;
+                            weight_g[a][l] = if passes { gain * signal_g } else { 0.0 };
+                        }
+                    }
+                    weight[l] = next.clamp(0.0, 1.0);
+                }
+            }
+        }
+    }
+    value[..m].copy_from_slice(acc);
+    if G {
+        for a in 0..D {
+            grad[a][..m].copy_from_slice(acc_g[a]);
+        }
+    }
+}
+
+/// Points per chunk in batch calls. Measured: 64 costs 11 ns per octave and
+/// point, 512 costs 4 (the vectorized loops' set-up is paid per chunk and
+/// octave), while the chunk's buffers (32 KiB) still fit in L1.
+const CHUNK: usize = 512;
+
+#[inline(always)]
+fn batch<K: EvalD<D>, const D: usize, const G: bool>(
+    k: &K,
+    f: &PreparedFractal,
+    p: [&[f32]; D],
+    footprint: Footprint<'_>,
+    value: &mut [f32],
+    grad: &mut [&mut [f32]; D],
+) {
+    let n = value.len();
+    let mut start = 0;
+    while start < n {
+        let end = (start + CHUNK).min(n);
+        let chunk = Chunk {
+            p: p.map(|c| &c[start..end]),
+            footprint: match footprint {
+                Footprint::PerPoint(fp) => Footprint::PerPoint(&fp[start..end]),
+                other => other,
+            },
+        };
+        if G {
+            let mut parts = grad.each_mut().map(|g| &mut g[start..end]);
+            sum_chunk::<K, D, G, CHUNK>(k, f, &chunk, &mut value[start..end], &mut parts);
+        } else {
+            let mut none: [&mut [f32]; D] = std::array::from_fn(|_| &mut [][..]);
+            sum_chunk::<K, D, G, CHUNK>(k, f, &chunk, &mut value[start..end], &mut none);
+        }
+        start = end;
+    }
+}
+
+multiversion! {
+    fn values3_kernel<K: EvalD<3>>(k: &K, f: &PreparedFractal, p: [&[f32]; 3], fp: Footprint<'_>, out: &mut [f32]) {
+        batch::<K, 3, false>(k, f, p, fp, out, &mut [&mut [], &mut [], &mut []]);
+    }
+}
+
+multiversion! {
+    fn samples3_kernel<K: EvalD<3>>(k: &K, f: &PreparedFractal, p: [&[f32]; 3], fp: Footprint<'_>, value: &mut [f32], grad: [&mut [f32]; 3]) {
+        let mut grad = grad;
+        batch::<K, 3, true>(k, f, p, fp, value, &mut grad);
+    }
+}
+
+multiversion! {
+    fn values4_kernel<K: EvalD<4>>(k: &K, f: &PreparedFractal, p: [&[f32]; 4], fp: Footprint<'_>, out: &mut [f32]) {
+        batch::<K, 4, false>(k, f, p, fp, out, &mut [&mut [], &mut [], &mut [], &mut []]);
+    }
+}
+
+multiversion! {
+    fn samples4_kernel<K: EvalD<4>>(k: &K, f: &PreparedFractal, p: [&[f32]; 4], fp: Footprint<'_>, value: &mut [f32], grad: [&mut [f32]; 4]) {
+        let mut grad = grad;
+        batch::<K, 4, true>(k, f, p, fp, value, &mut grad);
+    }
+}
+
+fn check_batch(inputs: &[usize], footprint: Footprint<'_>, outputs: &[usize]) {
+    let n = outputs[0];
+    let fp_ok = match footprint {
+        Footprint::PerPoint(fp) => fp.len() == n,
+        _ => true,
+    };
+    assert!(
+        fp_ok && inputs.iter().chain(outputs).all(|&len| len == n),
+        "batch slices must all have the same length (inputs {inputs:?}, outputs {outputs:?})"
+    );
+}
+
+impl PreparedFractal {
+    /// Octaves this fractal sums when nothing clamps them.
+    #[must_use]
+    pub fn octave_count(&self) -> usize {
+        self.octaves.len()
+    }
+
+    /// Octaves actually evaluated for a pixel of world size `footprint`.
+    #[must_use]
+    pub fn octaves_at(&self, footprint: f32) -> usize {
+        self.octaves
+            .iter()
+            .take_while(|o| footprint_fade(o.wavelength, footprint) > 0.0)
+            .count()
+    }
+
+    fn point3<const G: bool>(&self, p: Vec3, footprint: f32) -> Dual<3> {
+        with_kernel!(&self.basis, 0, |k| one_point::<_, 3, G>(
+            &k,
+            self,
+            p.to_array(),
+            footprint
+        ))
+    }
+
+    fn point4<const G: bool>(&self, p: Vec4, footprint: f32) -> Dual<4> {
+        with_kernel!(&self.basis, 0, |k| one_point::<_, 4, G>(
+            &k,
+            self,
+            p.to_array(),
+            footprint
+        ))
+    }
+
+    /// Value and gradient at a 3D point; `footprint` is the world size of
+    /// one pixel there (0 sums every octave).
+    #[must_use]
+    pub fn sample3(&self, p: Vec3, footprint: f32) -> Sample3 {
+        let d = self.point3::<true>(p, footprint);
+        Sample3 {
+            value: d.value,
+            grad: Vec3::from_array(d.grad),
+        }
+    }
+
+    /// Value alone at a 3D point.
+    #[must_use]
+    pub fn value3(&self, p: Vec3, footprint: f32) -> f32 {
+        self.point3::<false>(p, footprint).value
+    }
+
+    /// Value and gradient at a 4D point (x, y, z, time).
+    #[must_use]
+    pub fn sample4(&self, p: Vec4, footprint: f32) -> Sample4 {
+        let d = self.point4::<true>(p, footprint);
+        Sample4 {
+            value: d.value,
+            grad: Vec4::from_array(d.grad),
+        }
+    }
+
+    /// Value alone at a 4D point (x, y, z, time).
+    #[must_use]
+    pub fn value4(&self, p: Vec4, footprint: f32) -> f32 {
+        self.point4::<false>(p, footprint).value
+    }
+
+    /// Values at many 3D points (structure of arrays), vectorized; equal to
+    /// [`PreparedFractal::value3`] per point.
+    ///
+    /// # Panics
+    /// When the slices differ in length.
+    pub fn values3_batch(&self, p: [&[f32]; 3], footprint: Footprint<'_>, out: &mut [f32]) {
+        check_batch(&p.map(<[f32]>::len), footprint, &[out.len()]);
+        with_kernel!(&self.basis, 0, |k| values3_kernel(
+            &k, self, p, footprint, out
+        ));
+    }
+
+    /// Values and gradients at many 3D points (structure of arrays).
+    ///
+    /// # Panics
+    /// When the slices differ in length.
+    pub fn samples3_batch(
+        &self,
+        p: [&[f32]; 3],
+        footprint: Footprint<'_>,
+        value: &mut [f32],
+        grad: [&mut [f32]; 3],
+    ) {
+        let lens = grad.each_ref().map(|g| g.len());
+        check_batch(
+            &p.map(<[f32]>::len),
+            footprint,
+            &[value.len(), lens[0], lens[1], lens[2]],
+        );
+        with_kernel!(&self.basis, 0, |k| samples3_kernel(
+            &k, self, p, footprint, value, grad
+        ));
+    }
+
+    /// Values at many 4D points (structure of arrays).
+    ///
+    /// # Panics
+    /// When the slices differ in length.
+    pub fn values4_batch(&self, p: [&[f32]; 4], footprint: Footprint<'_>, out: &mut [f32]) {
+        check_batch(&p.map(<[f32]>::len), footprint, &[out.len()]);
+        with_kernel!(&self.basis, 0, |k| values4_kernel(
+            &k, self, p, footprint, out
+        ));
+    }
+
+    /// Values and gradients at many 4D points (structure of arrays).
+    ///
+    /// # Panics
+    /// When the slices differ in length.
+    pub fn samples4_batch(
+        &self,
+        p: [&[f32]; 4],
+        footprint: Footprint<'_>,
+        value: &mut [f32],
+        grad: [&mut [f32]; 4],
+    ) {
+        let lens = grad.each_ref().map(|g| g.len());
+        check_batch(
+            &p.map(<[f32]>::len),
+            footprint,
+            &[value.len(), lens[0], lens[1], lens[2], lens[3]],
+        );
+        with_kernel!(&self.basis, 0, |k| samples4_kernel(
+            &k, self, p, footprint, value, grad
+        ));
+    }
+}
+
+/// One point through the same octave loop as the batches, so results agree
+/// bit for bit.
+#[inline(always)]
+fn one_point<K: EvalD<D>, const D: usize, const G: bool>(
+    k: &K,
+    f: &PreparedFractal,
+    p: [f32; D],
+    footprint: f32,
+) -> Dual<D> {
+    let pts: [[f32; 1]; D] = p.map(|c| [c]);
+    let chunk = Chunk {
+        p: std::array::from_fn(|a| &pts[a][..]),
+        footprint: Footprint::Uniform(footprint),
+    };
+    let mut value = [0.0];
+    let mut g = [[0.0f32; 1]; D];
+    {
+        let mut grad: [&mut [f32]; D] = g.each_mut().map(|c| &mut c[..]);
+        sum_chunk::<K, D, G, 1>(k, f, &chunk, &mut value, &mut grad);
+    }
+    Dual::new(value[0], g.map(|c| c[0]))
+}
+
+#[cfg(test)]
+mod tests;

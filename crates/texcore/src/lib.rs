@@ -1,0 +1,71 @@
+//! # texcore
+//!
+//! The library behind Patina, a procedural-texture workbench after Steven
+//! Worley's chapter *Practical Methods for Texture Design*: noise bases with
+//! analytic gradients, normalized fractal sums with rotated octaves and
+//! footprint clamping, and (in later modules) mappings, equalization, bump
+//! and ridge profiles, textures, presets and a progressive renderer.
+//!
+//! ## Conventions
+//! - **Axes**: right-handed, **Z is up**. Object space is where textures are
+//!   evaluated; one world unit is one lattice cell of a basis at scale 1.
+//! - **Angles** are radians unless a name says degrees.
+//! - **Values**: noise bases return values in [-1, 1] (cellular noise
+//!   returns distances ≥ 0); fractal sums are normalized so their spread does
+//!   not change with octave count, amplitude ratio or size ratio (standard
+//!   deviation ≈ 0.26 for gradient-noise fBm), and their extremes stay
+//!   within about ±1.2.
+//! - **Gradients** come with values in one call ([`Sample3`], [`Sample4`]),
+//!   analytic, never by finite differences.
+//! - **Colors** are linear RGB inside texcore; sRGB only at the edges.
+//! - **Determinism**: the same parameters and seed give bit-identical results
+//!   on every x86-64 processor, whichever instruction set a batch runs on
+//!   (see [`simd_level`]).
+//! - **Footprint**: the world size of one pixel at a point; 0 means "no
+//!   antialiasing". Octaves finer than it fade out and are not evaluated.
+//!
+//! ## Example
+//! ```
+//! use texcore::{Basis, Footprint, Fractal, FractalKind, glam::Vec3};
+//!
+//! // Eight octaves of rotated gradient-noise fBm, features about 2 units across.
+//! let fbm = Fractal { scale: 2.0, octaves: 8.0, ..Fractal::default() }.prepare();
+//! let s = fbm.sample3(Vec3::new(0.5, -1.0, 2.0), 0.0);
+//! assert!(s.value.abs() < 1.5 && s.grad.is_finite());
+//!
+//! // The same field for many points at once (structure of arrays), vectorized.
+//! let (x, y, z) = (vec![0.5, 1.0], vec![-1.0, 0.0], vec![2.0, 3.0]);
+//! let mut out = vec![0.0; 2];
+//! fbm.values3_batch([&x, &y, &z], Footprint::None, &mut out);
+//! assert_eq!(out[0], s.value);
+//!
+//! // Ridged multifractal over cellular noise.
+//! let ridged = Fractal {
+//!     basis: Basis::Cellular(Default::default()),
+//!     kind: FractalKind::RIDGED,
+//!     ..Fractal::default()
+//! };
+//! assert!(ridged.prepare().value3(Vec3::ZERO, 0.0).is_finite());
+//! ```
+#![deny(missing_docs)]
+// Batch kernels index several same-length arrays by one lane counter, the
+// shape LLVM vectorizes; iterator chains over four or more arrays are not.
+#![allow(clippy::needless_range_loop)]
+
+mod fractal;
+mod hash;
+mod noise;
+mod rotation;
+mod simd;
+
+pub use fractal::{
+    DEFAULT_SIZE_RATIO, Footprint, Fractal, FractalKind, MAX_OCTAVES, PreparedFractal,
+};
+pub use glam;
+pub use hash::SplitMix64;
+pub use noise::{
+    Basis, CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, Noise, Sample3,
+    Sample4, WaveTable, cellular3, cellular4,
+};
+pub use rotation::{MIN_SEPARATION_DEGREES, RotationTable, lattice_separation_degrees};
+pub use simd::{SimdLevel, available_levels, simd_level};

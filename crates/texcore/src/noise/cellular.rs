@@ -1,0 +1,282 @@
+//! Cellular (Worley) noise: distances to the nearest feature points, one
+//! jittered point per lattice cell.
+//!
+//! Besides F1, F2 and F2 − F1 it reports the id of the nearest point's cell
+//! and the distance to the border of its Voronoi cell, which is what stones,
+//! paving and scales put their ridged gaps on.
+
+use glam::{Vec3, Vec4};
+
+use crate::hash::{PRIME_W, PRIME_X, PRIME_Y, PRIME_Z, bits_to_unit, floor_to_int, mix};
+
+/// How distance to a feature point is measured.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Metric {
+    /// Straight-line distance: round cells with planar borders.
+    #[default]
+    Euclidean,
+    /// |dx| + |dy| + |dz|: diamond-shaped cells.
+    Manhattan,
+    /// max(|dx|, |dy|, |dz|): boxy cells.
+    Chebyshev,
+}
+
+impl Metric {
+    /// An upper bound of F1, F2 and F2 − F1 in this metric at jitter ≤ 1
+    /// (measured maxima: Euclidean 1.27, Manhattan 2.01, Chebyshev 1.06).
+    #[must_use]
+    pub const fn max_distance(self) -> f32 {
+        match self {
+            Metric::Euclidean => 1.5,
+            Metric::Manhattan => 2.5,
+            Metric::Chebyshev => 1.25,
+        }
+    }
+}
+
+/// Which distance cellular noise returns as its value.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum CellularOutput {
+    /// Distance to the nearest point: bright spots darkening outward.
+    #[default]
+    F1,
+    /// Distance to the second nearest point.
+    F2,
+    /// F2 − F1: zero on cell borders, a network of cracks.
+    F2MinusF1,
+}
+
+/// Everything about cellular noise except the seed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellularConfig {
+    /// Distance measure.
+    pub metric: Metric,
+    /// The value returned by the basis in fractal sums.
+    pub output: CellularOutput,
+    /// How far points wander from their cell centres, 0 (a regular grid) to
+    /// 1 (anywhere in the cell).
+    pub jitter: f32,
+}
+
+impl Default for CellularConfig {
+    fn default() -> Self {
+        Self {
+            metric: Metric::Euclidean,
+            output: CellularOutput::F1,
+            jitter: 0.9,
+        }
+    }
+}
+
+/// Everything cellular noise knows at one point (3D).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellSample3 {
+    /// Distance to the nearest feature point.
+    pub f1: f32,
+    /// Distance to the second nearest feature point.
+    pub f2: f32,
+    /// Gradient of F1.
+    pub grad_f1: Vec3,
+    /// Gradient of F2.
+    pub grad_f2: Vec3,
+    /// The nearest feature point.
+    pub site: Vec3,
+    /// A random id of the nearest point's cell (stable per seed).
+    pub cell_id: u32,
+    /// Distance to the border of the nearest point's Voronoi cell: exact for
+    /// the Euclidean metric; for the others (F2 − F1) / 2, a lower bound in
+    /// that metric.
+    pub border: f32,
+}
+
+/// Everything cellular noise knows at one point (4D).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellSample4 {
+    /// Distance to the nearest feature point.
+    pub f1: f32,
+    /// Distance to the second nearest feature point.
+    pub f2: f32,
+    /// Gradient of F1.
+    pub grad_f1: Vec4,
+    /// Gradient of F2.
+    pub grad_f2: Vec4,
+    /// The nearest feature point.
+    pub site: Vec4,
+    /// A random id of the nearest point's cell.
+    pub cell_id: u32,
+    /// Distance to the border of the nearest point's cell (see [`CellSample3::border`]).
+    pub border: f32,
+}
+
+struct Raw<const N: usize> {
+    f1: f32,
+    f2: f32,
+    grad_f1: [f32; N],
+    grad_f2: [f32; N],
+    site: [f32; N],
+    cell_id: u32,
+    border: f32,
+}
+
+#[inline(always)]
+fn distance<const N: usize>(metric: Metric, d: [f32; N]) -> (f32, [f32; N]) {
+    // d = p - site; the gradient is with respect to p.
+    match metric {
+        Metric::Euclidean => {
+            let len = d.iter().map(|c| c * c).sum::<f32>().sqrt();
+            let inv = if len > 0.0 { 1.0 / len } else { 0.0 };
+            (len, d.map(|c| c * inv))
+        }
+        Metric::Manhattan => (d.iter().map(|c| c.abs()).sum(), d.map(|c| c.signum())),
+        Metric::Chebyshev => {
+            let mut axis = 0;
+            for k in 1..N {
+                if d[k].abs() > d[axis].abs() {
+                    axis = k;
+                }
+            }
+            let mut g = [0.0; N];
+            g[axis] = d[axis].signum();
+            (d[axis].abs(), g)
+        }
+    }
+}
+
+const PRIMES: [i32; 4] = [PRIME_X, PRIME_Y, PRIME_Z, PRIME_W];
+
+#[inline(always)]
+fn cellular<const N: usize, const CELLS: usize>(
+    seed: i32,
+    p: [f32; N],
+    cfg: &CellularConfig,
+) -> Raw<N> {
+    let base: [i32; N] = std::array::from_fn(|a| floor_to_int(p[a]));
+    let jitter = cfg.jitter.clamp(0.0, 1.0);
+    let mut sites = [[0.0f32; N]; CELLS];
+    let mut best = (f32::INFINITY, [0.0; N], 0usize, 0u32);
+    let mut second = (f32::INFINITY, [0.0; N]);
+    for (n, site_slot) in sites.iter_mut().enumerate() {
+        // Decompose n into offsets -1..=1 per axis.
+        let mut rest = n;
+        let mut hp = 0i32;
+        let mut cell = [0i32; N];
+        for a in 0..N {
+            cell[a] = base[a] + (rest % 3) as i32 - 1;
+            rest /= 3;
+            hp ^= cell[a].wrapping_mul(PRIMES[a]);
+        }
+        let h = mix(seed, hp);
+        let h2 = mix(h, PRIME_W);
+        let mut site = [0.0; N];
+        for a in 0..N {
+            let r = if a < 3 {
+                bits_to_unit(h, 10 * a as u32)
+            } else {
+                bits_to_unit(h2, 0)
+            };
+            site[a] = cell[a] as f32 + 0.5 + (r - 0.5) * jitter;
+        }
+        *site_slot = site;
+        let d: [f32; N] = std::array::from_fn(|a| p[a] - site[a]);
+        let (dist, grad) = distance(cfg.metric, d);
+        if dist < best.0 {
+            second = (best.0, best.1);
+            best = (dist, grad, n, h as u32);
+        } else if dist < second.0 {
+            second = (dist, grad);
+        }
+    }
+    let nearest = sites[best.2];
+    let border = if cfg.metric == Metric::Euclidean {
+        // Distance to the cell's boundary = distance to the nearest bisector
+        // plane with any other site (the cell is their intersection).
+        let d1: f32 = (0..N).map(|a| (p[a] - nearest[a]).powi(2)).sum();
+        let mut border = f32::INFINITY;
+        for (n, s) in sites.iter().enumerate() {
+            if n == best.2 {
+                continue;
+            }
+            let dj: f32 = (0..N).map(|a| (p[a] - s[a]).powi(2)).sum();
+            let sep: f32 = (0..N)
+                .map(|a| (s[a] - nearest[a]).powi(2))
+                .sum::<f32>()
+                .sqrt();
+            if sep > 0.0 {
+                border = border.min((dj - d1) / (2.0 * sep));
+            }
+        }
+        border
+    } else {
+        0.5 * (second.0 - best.0)
+    };
+    Raw {
+        f1: best.0,
+        f2: second.0,
+        grad_f1: best.1,
+        grad_f2: second.1,
+        site: nearest,
+        cell_id: best.3,
+        border,
+    }
+}
+
+/// Cellular noise at a 3D point.
+///
+/// ```
+/// use texcore::{CellularConfig, cellular3};
+/// use glam::Vec3;
+/// let s = cellular3(Vec3::new(0.3, 1.7, -2.2), 7, &CellularConfig::default());
+/// assert!(s.f1 <= s.f2 && s.border >= 0.0);
+/// ```
+#[must_use]
+pub fn cellular3(p: Vec3, seed: u32, cfg: &CellularConfig) -> CellSample3 {
+    let r = cellular::<3, 27>(crate::hash::spread_seed(seed), p.to_array(), cfg);
+    CellSample3 {
+        f1: r.f1,
+        f2: r.f2,
+        grad_f1: Vec3::from_array(r.grad_f1),
+        grad_f2: Vec3::from_array(r.grad_f2),
+        site: Vec3::from_array(r.site),
+        cell_id: r.cell_id,
+        border: r.border,
+    }
+}
+
+/// Cellular noise at a 4D point (for animated cells).
+#[must_use]
+pub fn cellular4(p: Vec4, seed: u32, cfg: &CellularConfig) -> CellSample4 {
+    let r = cellular::<4, 81>(crate::hash::spread_seed(seed), p.to_array(), cfg);
+    CellSample4 {
+        f1: r.f1,
+        f2: r.f2,
+        grad_f1: Vec4::from_array(r.grad_f1),
+        grad_f2: Vec4::from_array(r.grad_f2),
+        site: Vec4::from_array(r.site),
+        cell_id: r.cell_id,
+        border: r.border,
+    }
+}
+
+#[inline(always)]
+fn pick<const N: usize>(r: &Raw<N>, output: CellularOutput) -> (f32, [f32; N]) {
+    match output {
+        CellularOutput::F1 => (r.f1, r.grad_f1),
+        CellularOutput::F2 => (r.f2, r.grad_f2),
+        CellularOutput::F2MinusF1 => (
+            r.f2 - r.f1,
+            std::array::from_fn(|a| r.grad_f2[a] - r.grad_f1[a]),
+        ),
+    }
+}
+
+/// The value and gradient cellular noise gives as a fractal basis (3D).
+#[inline(always)]
+pub(crate) fn cellular_basis3(seed: i32, p: [f32; 3], cfg: &CellularConfig) -> (f32, [f32; 3]) {
+    pick(&cellular::<3, 27>(seed, p, cfg), cfg.output)
+}
+
+/// The value and gradient cellular noise gives as a fractal basis (4D).
+#[inline(always)]
+pub(crate) fn cellular_basis4(seed: i32, p: [f32; 4], cfg: &CellularConfig) -> (f32, [f32; 4]) {
+    pick(&cellular::<4, 81>(seed, p, cfg), cfg.output)
+}

@@ -1,0 +1,388 @@
+//! Noise bases: gradient, value, simplex, cellular and lattice-table (wave)
+//! noise, in 3D and 4D, each returning its analytic gradient with its value.
+//!
+//! | basis | value range | character |
+//! |---|---|---|
+//! | [`Basis::Gradient`] | [-1, 1], zero on lattice points | Perlin's improved noise |
+//! | [`Basis::Value`] | [-1, 1] | softer, blockier blobs |
+//! | [`Basis::Simplex`] | [-1, 1] | isotropic, no lattice alignment |
+//! | [`Basis::Cellular`] | F1 in [0, ≈1.2], F2 in [0, ≈1.5] | Worley cells |
+//! | [`Basis::Wave`] | within the table's range | ripples of a tabulated function |
+//!
+//! Lattice spacing is 1: features are about one unit across. Fractal sums
+//! ([`crate::Fractal`]) scale, rotate and add octaves of any basis.
+
+mod cellular;
+mod gradient;
+pub(crate) mod lattice;
+mod simplex;
+mod value;
+mod wave;
+
+pub use cellular::{
+    CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, cellular3, cellular4,
+};
+pub use wave::WaveTable;
+
+use glam::{Vec3, Vec4};
+use lattice::Dual;
+
+use crate::hash::spread_seed;
+use crate::simd::multiversion;
+
+/// A scalar field's value and gradient at a 3D point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sample3 {
+    /// The field's value.
+    pub value: f32,
+    /// Its gradient (∂/∂x, ∂/∂y, ∂/∂z).
+    pub grad: Vec3,
+}
+
+/// A scalar field's value and gradient at a 4D point (x, y, z, time).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sample4 {
+    /// The field's value.
+    pub value: f32,
+    /// Its gradient (∂/∂x, ∂/∂y, ∂/∂z, ∂/∂w).
+    pub grad: Vec4,
+}
+
+/// The basis function a [`Noise`] or [`crate::Fractal`] sums.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum Basis {
+    /// Improved Perlin gradient noise (the default).
+    #[default]
+    Gradient,
+    /// Value noise.
+    Value,
+    /// Simplex noise.
+    Simplex,
+    /// Cellular (Worley) noise.
+    Cellular(CellularConfig),
+    /// Lattice-table noise of a tabulated function (sine by default).
+    Wave(WaveTable),
+}
+
+impl Basis {
+    /// A short name for the basis kind (for UIs and cache keys).
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Basis::Gradient => "gradient",
+            Basis::Value => "value",
+            Basis::Simplex => "simplex",
+            Basis::Cellular(_) => "cellular",
+            Basis::Wave(_) => "wave",
+        }
+    }
+}
+
+/// One octave of a basis function at a given seed.
+///
+/// ```
+/// use texcore::{Basis, Noise};
+/// use glam::Vec3;
+/// let noise = Noise::new(Basis::Gradient, 42);
+/// let s = noise.sample3(Vec3::new(0.5, 1.25, -3.0));
+/// assert!(s.value.abs() <= 1.0);
+/// assert_eq!(noise.value3(Vec3::new(0.5, 1.25, -3.0)), s.value);
+/// ```
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Noise {
+    /// The basis function.
+    pub basis: Basis,
+    /// Different seeds give unrelated noises.
+    pub seed: u32,
+}
+
+/// A basis bound to a hashed seed, evaluated per point; the batch loops and
+/// fractal sums are generic over it so each basis gets its own vectorized loop.
+pub(crate) trait Kernel: Sync {
+    /// This kernel at another (hashed) seed.
+    fn reseed(&self, seed: i32) -> Self;
+    fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3>;
+    fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4>;
+}
+
+macro_rules! lattice_kernel {
+    ($name:ident, $module:ident, $f3:ident, $f4:ident) => {
+        #[derive(Clone, Copy)]
+        pub(crate) struct $name(pub i32);
+        impl Kernel for $name {
+            #[inline(always)]
+            fn reseed(&self, seed: i32) -> Self {
+                Self(seed)
+            }
+            #[inline(always)]
+            fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3> {
+                $module::$f3::<G>(self.0, p[0], p[1], p[2])
+            }
+            #[inline(always)]
+            fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4> {
+                $module::$f4::<G>(self.0, p[0], p[1], p[2], p[3])
+            }
+        }
+    };
+}
+
+lattice_kernel!(GradientKernel, gradient, gradient3, gradient4);
+lattice_kernel!(ValueKernel, value, value3, value4);
+lattice_kernel!(SimplexKernel, simplex, simplex3, simplex4);
+
+#[derive(Clone, Copy)]
+pub(crate) struct CellularKernel(pub i32, pub CellularConfig);
+
+impl Kernel for CellularKernel {
+    #[inline(always)]
+    fn reseed(&self, seed: i32) -> Self {
+        Self(seed, self.1)
+    }
+    #[inline(always)]
+    fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3> {
+        let (v, g) = cellular::cellular_basis3(self.0, p, &self.1);
+        Dual::new(v, g)
+    }
+    #[inline(always)]
+    fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4> {
+        let (v, g) = cellular::cellular_basis4(self.0, p, &self.1);
+        Dual::new(v, g)
+    }
+}
+
+#[derive(Clone, Copy)]
+pub(crate) struct WaveKernel<'a>(pub i32, pub &'a WaveTable);
+
+impl Kernel for WaveKernel<'_> {
+    #[inline(always)]
+    fn reseed(&self, seed: i32) -> Self {
+        Self(seed, self.1)
+    }
+    #[inline(always)]
+    fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3> {
+        wave::wave3::<G>(self.0, self.1, p[0], p[1], p[2])
+    }
+    #[inline(always)]
+    fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4> {
+        wave::wave4::<G>(self.0, self.1, p[0], p[1], p[2], p[3])
+    }
+}
+
+/// Runs `$body` with `$k` bound to the kernel of `$basis` at hashed seed
+/// `$seed`; the match happens once, outside any loop in the body.
+macro_rules! with_kernel {
+    ($basis:expr, $seed:expr, |$k:ident| $body:expr) => {
+        match $basis {
+            $crate::noise::Basis::Gradient => {
+                let $k = $crate::noise::GradientKernel($seed);
+                $body
+            }
+            $crate::noise::Basis::Value => {
+                let $k = $crate::noise::ValueKernel($seed);
+                $body
+            }
+            $crate::noise::Basis::Simplex => {
+                let $k = $crate::noise::SimplexKernel($seed);
+                $body
+            }
+            $crate::noise::Basis::Cellular(cfg) => {
+                let $k = $crate::noise::CellularKernel($seed, *cfg);
+                $body
+            }
+            $crate::noise::Basis::Wave(table) => {
+                let $k = $crate::noise::WaveKernel($seed, table);
+                $body
+            }
+        }
+    };
+}
+pub(crate) use with_kernel;
+
+/// Checks that every slice of a batch call has the output's length.
+fn check_lengths(inputs: &[usize], outputs: &[usize]) {
+    let n = outputs[0];
+    assert!(
+        inputs.iter().chain(outputs).all(|&len| len == n),
+        "batch slices must all have the same length (inputs {inputs:?}, outputs {outputs:?})"
+    );
+}
+
+impl Noise {
+    /// A noise of `basis` at `seed`.
+    #[must_use]
+    pub const fn new(basis: Basis, seed: u32) -> Self {
+        Self { basis, seed }
+    }
+
+    fn hashed_seed(&self) -> i32 {
+        spread_seed(self.seed)
+    }
+
+    /// Value and analytic gradient at a 3D point.
+    #[must_use]
+    pub fn sample3(&self, p: Vec3) -> Sample3 {
+        let d = with_kernel!(&self.basis, self.hashed_seed(), |k| k
+            .eval3::<true>(p.to_array()));
+        Sample3 {
+            value: d.value,
+            grad: Vec3::from_array(d.grad),
+        }
+    }
+
+    /// Value alone at a 3D point (cheaper than [`Noise::sample3`]).
+    #[must_use]
+    pub fn value3(&self, p: Vec3) -> f32 {
+        with_kernel!(&self.basis, self.hashed_seed(), |k| k
+            .eval3::<false>(p.to_array())
+            .value)
+    }
+
+    /// Value and analytic gradient at a 4D point.
+    #[must_use]
+    pub fn sample4(&self, p: Vec4) -> Sample4 {
+        let d = with_kernel!(&self.basis, self.hashed_seed(), |k| k
+            .eval4::<true>(p.to_array()));
+        Sample4 {
+            value: d.value,
+            grad: Vec4::from_array(d.grad),
+        }
+    }
+
+    /// Value alone at a 4D point.
+    #[must_use]
+    pub fn value4(&self, p: Vec4) -> f32 {
+        with_kernel!(&self.basis, self.hashed_seed(), |k| k
+            .eval4::<false>(p.to_array())
+            .value)
+    }
+
+    /// Values at many 3D points given as separate coordinate slices
+    /// (structure of arrays), vectorized for the processor at hand. Results
+    /// equal [`Noise::value3`] at each point, bit for bit.
+    ///
+    /// # Panics
+    /// When the slices differ in length.
+    pub fn values3_batch(&self, x: &[f32], y: &[f32], z: &[f32], out: &mut [f32]) {
+        check_lengths(&[x.len(), y.len(), z.len()], &[out.len()]);
+        with_kernel!(&self.basis, self.hashed_seed(), |k| values3_kernel(
+            &k,
+            [x, y, z],
+            out
+        ))
+    }
+
+    /// Values and gradients at many 3D points (structure of arrays); `grad`
+    /// receives ∂/∂x, ∂/∂y and ∂/∂z. Equals [`Noise::sample3`] per point.
+    ///
+    /// # Panics
+    /// When the slices differ in length.
+    pub fn samples3_batch(
+        &self,
+        x: &[f32],
+        y: &[f32],
+        z: &[f32],
+        value: &mut [f32],
+        grad: [&mut [f32]; 3],
+    ) {
+        let lens = grad.each_ref().map(|g| g.len());
+        check_lengths(
+            &[x.len(), y.len(), z.len()],
+            &[value.len(), lens[0], lens[1], lens[2]],
+        );
+        with_kernel!(&self.basis, self.hashed_seed(), |k| samples3_kernel(
+            &k,
+            [x, y, z],
+            value,
+            grad
+        ))
+    }
+
+    /// Values at many 4D points (structure of arrays). Equals
+    /// [`Noise::value4`] per point.
+    ///
+    /// # Panics
+    /// When the slices differ in length.
+    pub fn values4_batch(&self, x: &[f32], y: &[f32], z: &[f32], w: &[f32], out: &mut [f32]) {
+        check_lengths(&[x.len(), y.len(), z.len(), w.len()], &[out.len()]);
+        with_kernel!(&self.basis, self.hashed_seed(), |k| values4_kernel(
+            &k,
+            [x, y, z, w],
+            out
+        ))
+    }
+
+    /// Values and gradients at many 4D points (structure of arrays).
+    ///
+    /// # Panics
+    /// When the slices differ in length.
+    pub fn samples4_batch(&self, p: [&[f32]; 4], value: &mut [f32], grad: [&mut [f32]; 4]) {
+        let lens = grad.each_ref().map(|g| g.len());
+        check_lengths(
+            &p.map(<[f32]>::len),
+            &[value.len(), lens[0], lens[1], lens[2], lens[3]],
+        );
+        with_kernel!(&self.basis, self.hashed_seed(), |k| samples4_kernel(
+            &k, p, value, grad
+        ))
+    }
+}
+
+multiversion! {
+    fn values3_kernel<K: Kernel>(k: &K, p: [&[f32]; 3], out: &mut [f32]) {
+        let n = out.len();
+        let [x, y, z] = p.map(|c| &c[..n]);
+        for i in 0..n {
+            out[i] = k.eval3::<false>([x[i], y[i], z[i]]).value;
+        }
+    }
+}
+
+multiversion! {
+    fn samples3_kernel<K: Kernel>(k: &K, p: [&[f32]; 3], value: &mut [f32], grad: [&mut [f32]; 3]) {
+        let n = value.len();
+        let [x, y, z] = p.map(|c| &c[..n]);
+        let [gx, gy, gz] = grad.map(|g| &mut g[..n]);
+        for i in 0..n {
+            let d = k.eval3::<true>([x[i], y[i], z[i]]);
+            value[i] = d.value;
+            gx[i] = d.grad[0];
+            gy[i] = d.grad[1];
+            gz[i] = d.grad[2];
+        }
+    }
+}
+
+multiversion! {
+    fn values4_kernel<K: Kernel>(k: &K, p: [&[f32]; 4], out: &mut [f32]) {
+        let n = out.len();
+        let [x, y, z, w] = p.map(|c| &c[..n]);
+        for i in 0..n {
+            out[i] = k.eval4::<false>([x[i], y[i], z[i], w[i]]).value;
+        }
+    }
+}
+
+multiversion! {
+    fn samples4_kernel<K: Kernel>(k: &K, p: [&[f32]; 4], value: &mut [f32], grad: [&mut [f32]; 4]) {
+        let n = value.len();
+        let [x, y, z, w] = p.map(|c| &c[..n]);
+        let [gx, gy, gz, gw] = grad.map(|g| &mut g[..n]);
+        for i in 0..n {
+            let d = k.eval4::<true>([x[i], y[i], z[i], w[i]]);
+            value[i] = d.value;
+            gx[i] = d.grad[0];
+            gy[i] = d.grad[1];
+            gz[i] = d.grad[2];
+            gw[i] = d.grad[3];
+        }
+    }
+}
+
+/// Runs `job` with batch calls pinned to `level` (tests compare the paths).
+#[cfg(test)]
+pub(crate) fn batch_at<R>(level: crate::SimdLevel, job: impl FnOnce() -> R) -> R {
+    crate::simd::with_forced_level(level, job)
+}
+
+#[cfg(test)]
+mod tests;
