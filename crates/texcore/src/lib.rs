@@ -52,17 +52,31 @@
 // shape LLVM vectorizes; iterator chains over four or more arrays are not.
 #![allow(clippy::needless_range_loop)]
 
+pub mod bump;
+pub mod color;
+mod equalize;
 mod fractal;
 mod hash;
+mod mapping;
 mod noise;
+pub mod pattern;
 mod rotation;
 mod simd;
 
+pub use bump::{BumpMethod, FieldRidge, RidgeProfile, bump_normal};
+pub use equalize::{
+    DEFAULT_SAMPLES, DistributionKey, EqualizationCache, Equalizer, Gaussian, TABLE_INTERVALS, erf,
+    erf_inv,
+};
 pub use fractal::{
     DEFAULT_SIZE_RATIO, Footprint, Fractal, FractalKind, MAX_OCTAVES, PreparedFractal,
 };
 pub use glam;
 pub use hash::SplitMix64;
+pub use mapping::{
+    ColorSpace, ColorSpline, Interpolation, Knot, PreparedColorSpline, Ramp, Remap, Spline,
+    Transition,
+};
 pub use noise::{
     Basis, CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, Noise, Sample3,
     Sample4, WaveTable, cellular3, cellular4,

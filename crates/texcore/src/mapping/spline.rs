@@ -43,9 +43,15 @@ impl<const N: usize> Spline<N> {
     /// A spline through `knots` (sorted here; non-finite positions are dropped).
     #[must_use]
     pub fn new(knots: Vec<Knot<N>>, interpolation: Interpolation) -> Self {
-        let mut knots: Vec<Knot<N>> = knots.into_iter().filter(|k| k.position.is_finite()).collect();
+        let mut knots: Vec<Knot<N>> = knots
+            .into_iter()
+            .filter(|k| k.position.is_finite())
+            .collect();
         knots.sort_by(|a, b| a.position.total_cmp(&b.position));
-        Self { knots, interpolation }
+        Self {
+            knots,
+            interpolation,
+        }
     }
 
     /// The knots, sorted by position.
@@ -98,21 +104,27 @@ impl<const N: usize> Spline<N> {
             1 => return k[0].value,
             _ => {}
         }
-        if !(x > k[0].position) {
+        if x.is_nan() || x <= k[0].position {
             return k[0].value; // also NaN
         }
         let last = k.len() - 1;
         if x >= k[last].position {
             return k[last].value;
         }
-        // k[i].position < x <= k[i + 1].position
-        let i = k.partition_point(|kn| kn.position < x) - 1;
+        // k[i].position <= x < k[i + 1].position
+        let i = k.partition_point(|kn| kn.position <= x) - 1;
         let (a, b) = (&k[i], &k[i + 1]);
         let span = b.position - a.position;
-        let t = if span > 0.0 { (x - a.position) / span } else { 1.0 };
+        let t = if span > 0.0 {
+            (x - a.position) / span
+        } else {
+            1.0
+        };
         match self.interpolation {
             Interpolation::Constant => a.value,
-            Interpolation::Linear => std::array::from_fn(|c| a.value[c] + t * (b.value[c] - a.value[c])),
+            Interpolation::Linear => {
+                std::array::from_fn(|c| a.value[c] + t * (b.value[c] - a.value[c]))
+            }
             Interpolation::MonotoneCubic | Interpolation::CatmullRom => {
                 let (ma, mb) = (self.tangent(i), self.tangent(i + 1));
                 let (t2, t3) = (t * t, t * t * t);
@@ -131,7 +143,13 @@ impl<const N: usize> Spline<N> {
     fn secant(&self, i: usize) -> [f32; N] {
         let (a, b) = (&self.knots[i], &self.knots[i + 1]);
         let span = b.position - a.position;
-        std::array::from_fn(|c| if span > 0.0 { (b.value[c] - a.value[c]) / span } else { 0.0 })
+        std::array::from_fn(|c| {
+            if span > 0.0 {
+                (b.value[c] - a.value[c]) / span
+            } else {
+                0.0
+            }
+        })
     }
 
     /// Tangent (dvalue/dposition) at knot `i` for the cubic interpolations.
@@ -144,13 +162,21 @@ impl<const N: usize> Spline<N> {
                 Interpolation::MonotoneCubic => std::array::from_fn(|c| {
                     // Harmonic mean of the secants, zero at extrema: never
                     // more than twice the smaller secant, so no overshoot.
-                    if d0[c] * d1[c] > 0.0 { 2.0 * d0[c] * d1[c] / (d0[c] + d1[c]) } else { 0.0 }
+                    if d0[c] * d1[c] > 0.0 {
+                        2.0 * d0[c] * d1[c] / (d0[c] + d1[c])
+                    } else {
+                        0.0
+                    }
                 }),
                 _ => {
                     let (p, n) = (&self.knots[i - 1], &self.knots[i + 1]);
                     let span = n.position - p.position;
                     std::array::from_fn(|c| {
-                        if span > 0.0 { (n.value[c] - p.value[c]) / span } else { 0.0 }
+                        if span > 0.0 {
+                            (n.value[c] - p.value[c]) / span
+                        } else {
+                            0.0
+                        }
                     })
                 }
             },
@@ -184,8 +210,17 @@ impl ColorSpline {
     /// A color spline through `(position, linear RGB)` pairs.
     #[must_use]
     pub fn new(knots: &[(f32, Vec3)], interpolation: Interpolation, space: ColorSpace) -> Self {
-        let knots = knots.iter().map(|&(position, c)| Knot { position, value: c.to_array() }).collect();
-        Self { spline: Spline::new(knots, interpolation), space }
+        let knots = knots
+            .iter()
+            .map(|&(position, c)| Knot {
+                position,
+                value: c.to_array(),
+            })
+            .collect();
+        Self {
+            spline: Spline::new(knots, interpolation),
+            space,
+        }
     }
 
     /// The spline converted once into its blending space, for evaluation.
@@ -197,7 +232,10 @@ impl ColorSpline {
                 k.value = linear_to_oklab(Vec3::from_array(k.value)).to_array();
             }
         }
-        PreparedColorSpline { spline, space: self.space }
+        PreparedColorSpline {
+            spline,
+            space: self.space,
+        }
     }
 }
 
@@ -225,13 +263,21 @@ mod tests {
     use super::*;
     use crate::SplitMix64;
 
-    fn random_spline(rng: &mut SplitMix64, n: usize, interpolation: Interpolation, monotone: bool) -> Spline<2> {
+    fn random_spline(
+        rng: &mut SplitMix64,
+        n: usize,
+        interpolation: Interpolation,
+        monotone: bool,
+    ) -> Spline<2> {
         let mut value = [0.0f32; 2];
         let knots = (0..n)
             .map(|_| {
                 let position = rng.range(-1.0, 2.0);
                 if monotone {
-                    value = [value[0] + rng.range(0.0, 1.0), value[1] - rng.range(0.0, 1.0)];
+                    value = [
+                        value[0] + rng.range(0.0, 1.0),
+                        value[1] - rng.range(0.0, 1.0),
+                    ];
                 } else {
                     value = [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)];
                 }
@@ -262,7 +308,10 @@ mod tests {
             let s = random_spline(&mut rng, 7, interpolation, false);
             for k in s.knots() {
                 let v = s.eval(k.position);
-                assert!((v[0] - k.value[0]).abs() < 1e-5 && (v[1] - k.value[1]).abs() < 1e-5, "{interpolation:?}");
+                assert!(
+                    (v[0] - k.value[0]).abs() < 1e-5 && (v[1] - k.value[1]).abs() < 1e-5,
+                    "{interpolation:?}"
+                );
             }
         }
     }
@@ -285,15 +334,31 @@ mod tests {
         let step = |interp| {
             Spline::new(
                 vec![
-                    Knot { position: 0.0, value: [0.0] },
-                    Knot { position: 1.0, value: [0.0] },
-                    Knot { position: 2.0, value: [1.0] },
-                    Knot { position: 3.0, value: [1.0] },
+                    Knot {
+                        position: 0.0,
+                        value: [0.0],
+                    },
+                    Knot {
+                        position: 1.0,
+                        value: [0.0],
+                    },
+                    Knot {
+                        position: 2.0,
+                        value: [1.0],
+                    },
+                    Knot {
+                        position: 3.0,
+                        value: [1.0],
+                    },
                 ],
                 interp,
             )
         };
-        let max = |s: &Spline<1>| (0..300).map(|i| s.eval(i as f32 / 100.0)[0]).fold(f32::MIN, f32::max);
+        let max = |s: &Spline<1>| {
+            (0..300)
+                .map(|i| s.eval(i as f32 / 100.0)[0])
+                .fold(f32::MIN, f32::max)
+        };
         assert!(max(&step(Interpolation::CatmullRom)) > 1.0);
         assert!(max(&step(Interpolation::MonotoneCubic)) <= 1.0);
     }
@@ -305,7 +370,10 @@ mod tests {
         for _ in 0..50 {
             match rng.next_u64() % 3 {
                 0 => {
-                    s.insert(Knot { position: rng.range(0.0, 1.0), value: [rng.next_f32()] });
+                    s.insert(Knot {
+                        position: rng.range(0.0, 1.0),
+                        value: [rng.next_f32()],
+                    });
                 }
                 1 if !s.knots().is_empty() => {
                     let i = (rng.next_u64() as usize) % s.knots().len();
@@ -327,24 +395,47 @@ mod tests {
     #[test]
     fn ends_clamp_and_empty_spline_is_zero() {
         let s = Spline::new(
-            vec![Knot { position: 0.2, value: [1.0] }, Knot { position: 0.8, value: [3.0] }],
+            vec![
+                Knot {
+                    position: 0.2,
+                    value: [1.0],
+                },
+                Knot {
+                    position: 0.8,
+                    value: [3.0],
+                },
+            ],
             Interpolation::CatmullRom,
         );
         assert_eq!(s.eval(-5.0), [1.0]);
         assert_eq!(s.eval(5.0), [3.0]);
         assert_eq!(s.eval(f32::NAN), [1.0]);
-        assert_eq!(Spline::<2>::new(vec![], Interpolation::Linear).eval(0.5), [0.0, 0.0]);
+        assert_eq!(
+            Spline::<2>::new(vec![], Interpolation::Linear).eval(0.5),
+            [0.0, 0.0]
+        );
     }
 
     #[test]
     fn oklab_color_spline_hits_knots_and_blends_perceptually() {
-        let knots = [(0.0, Vec3::new(1.0, 0.0, 0.0)), (1.0, Vec3::new(0.0, 0.0, 1.0))];
+        let knots = [
+            (0.0, Vec3::new(1.0, 0.0, 0.0)),
+            (1.0, Vec3::new(0.0, 0.0, 1.0)),
+        ];
         let lab = ColorSpline::new(&knots, Interpolation::Linear, ColorSpace::Oklab).prepare();
         let rgb = ColorSpline::new(&knots, Interpolation::Linear, ColorSpace::LinearRgb).prepare();
         assert!((lab.eval(0.0) - knots[0].1).abs().max_element() < 1e-4);
         assert!((lab.eval(1.0) - knots[1].1).abs().max_element() < 1e-4);
-        // Linear RGB's midpoint of red and blue is dark; Oklab's keeps lightness.
+        // Blending in Oklab moves perceived lightness evenly from one knot to
+        // the other; blending in linear RGB does not.
         let lightness = |c: Vec3| linear_to_oklab(c).x;
-        assert!(lightness(lab.eval(0.5)) > lightness(rgb.eval(0.5)));
+        let (l0, l1) = (lightness(knots[0].1), lightness(knots[1].1));
+        let mut rgb_deviation = 0.0f32;
+        for t in [0.25, 0.5, 0.75] {
+            let even = l0 + t * (l1 - l0);
+            assert!((lightness(lab.eval(t)) - even).abs() < 1e-3, "Oklab at {t}");
+            rgb_deviation = rgb_deviation.max((lightness(rgb.eval(t)) - even).abs());
+        }
+        assert!(rgb_deviation > 0.01);
     }
 }

@@ -1,0 +1,233 @@
+//! Ridge profiles: the chapter's four-parameter bevel (ridge width, plateau
+//! width, bottom and top slope) as a height and slope at a distance from an
+//! edge, exactly as DESIGN.md corrects it.
+//!
+//! Heights run from 0 (the seam floor) to 1 (the tile top). The seam is
+//! centred on the edge: its `ridge_width` is the whole seam, so each side
+//! gets half; the plateau is a flat band of `plateau_width` at the seam
+//! centre. With d the distance from the edge and t = (d − p/2)/(w/2 − p/2)
+//! running from the low side (0) to the high side (1) of the bevel,
+//! h(t) = P4(t) + s_b R1(t) + s_t R4(t): h(0) = 0, h(1) = 1, h'(0) = s_b,
+//! h'(1) = s_t.
+//!
+//! Two slips of the printed text are corrected: it writes P1 for P4, and
+//! its t = 1 − (d − plateau)/(ridge − plateau) runs from the high side, which
+//! with P1 gives the right heights but attaches s_b to the top and flips the
+//! sign of both slopes.
+
+use super::hermite::{dp4, dr1, dr4, p4, r1, r4};
+
+/// A bevel shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RidgeProfile {
+    /// Width of the whole seam, both sides of the edge (world units).
+    pub ridge_width: f32,
+    /// Width of the flat floor at the seam centre; must be narrower than the
+    /// ridge (it is clamped to 99% of it).
+    pub plateau_width: f32,
+    /// Slope of the height curve where it leaves the floor (in units of
+    /// rise over the bevel's run).
+    pub bottom_slope: f32,
+    /// Slope where it meets the tile top.
+    pub top_slope: f32,
+}
+
+impl Default for RidgeProfile {
+    fn default() -> Self {
+        Self::BEVEL
+    }
+}
+
+impl RidgeProfile {
+    /// Fig. 6.4's straight bevel: slopes 1 and 1, a straight line.
+    pub const BEVEL: Self = Self {
+        ridge_width: 0.1,
+        plateau_width: 0.0,
+        bottom_slope: 1.0,
+        top_slope: 1.0,
+    };
+    /// A smooth S step: slopes 0 and 0, blending into floor and top.
+    pub const SMOOTH: Self = Self {
+        ridge_width: 0.1,
+        plateau_width: 0.0,
+        bottom_slope: 0.0,
+        top_slope: 0.0,
+    };
+    /// A mortared joint: a concave rounded depression with a flat bottom
+    /// (slope 0 at the floor, 2 at the top: h = t², a parabola).
+    pub const MORTAR: Self = Self {
+        ridge_width: 0.12,
+        plateau_width: 0.03,
+        bottom_slope: 0.0,
+        top_slope: 2.0,
+    };
+    /// A convex caulk bead: steep at the floor, flat on top (h = 2t − t²).
+    pub const BEAD: Self = Self {
+        ridge_width: 0.12,
+        plateau_width: 0.0,
+        bottom_slope: 2.0,
+        top_slope: 0.0,
+    };
+    /// A boxy groove: a wide flat floor between steep straight walls.
+    pub const GROOVE: Self = Self {
+        ridge_width: 0.1,
+        plateau_width: 0.07,
+        bottom_slope: 1.0,
+        top_slope: 1.0,
+    };
+
+    /// The five named shapes of Fig. 6.4, with their names.
+    pub const PRESETS: [(&'static str, Self); 5] = [
+        ("bevel", Self::BEVEL),
+        ("smooth", Self::SMOOTH),
+        ("mortar", Self::MORTAR),
+        ("bead", Self::BEAD),
+        ("groove", Self::GROOVE),
+    ];
+
+    /// The curve alone: h(t) and h'(t) for t in [0, 1].
+    #[must_use]
+    pub fn curve(&self, t: f32) -> (f32, f32) {
+        let (sb, st) = (self.bottom_slope, self.top_slope);
+        (
+            p4(t) + sb * r1(t) + st * r4(t),
+            dp4(t) + sb * dr1(t) + st * dr4(t),
+        )
+    }
+
+    /// Half-widths of the seam and its plateau, sanitized.
+    fn half_widths(&self) -> (f32, f32) {
+        let w = if self.ridge_width.is_finite() {
+            self.ridge_width.max(0.0) * 0.5
+        } else {
+            0.0
+        };
+        let p = if self.plateau_width.is_finite() {
+            self.plateau_width.max(0.0) * 0.5
+        } else {
+            0.0
+        };
+        (w, p.min(w * 0.99))
+    }
+
+    /// Height (0 on the floor, 1 on the tile top) at distance `d` from the
+    /// edge, and its slope dh/dd. Flat (slope 0) on the plateau and on the
+    /// tile top.
+    ///
+    /// ```
+    /// use texcore::RidgeProfile;
+    /// let bevel = RidgeProfile { ridge_width: 0.2, ..RidgeProfile::BEVEL };
+    /// assert_eq!(bevel.height(0.0), (0.0, 0.0)); // on the edge: the floor
+    /// let (h, slope) = bevel.height(0.05); // half-way up the 0.1 bevel
+    /// assert!((h - 0.5).abs() < 1e-6 && (slope - 10.0).abs() < 1e-4);
+    /// assert_eq!(bevel.height(0.3), (1.0, 0.0)); // the tile top
+    /// ```
+    #[must_use]
+    pub fn height(&self, d: f32) -> (f32, f32) {
+        let (w, p) = self.half_widths();
+        let d = d.abs();
+        if d >= w {
+            return (1.0, 0.0);
+        }
+        if d <= p {
+            return (0.0, 0.0);
+        }
+        let run = w - p;
+        let (h, dh) = self.curve((d - p) / run);
+        (h, dh / run)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn straight_bevel_has_slope_exactly_one() {
+        let b = RidgeProfile::BEVEL;
+        for i in 0..=100 {
+            let t = i as f32 / 100.0;
+            let (h, dh) = b.curve(t);
+            assert!((h - t).abs() < 1e-6, "h({t}) = {h}");
+            assert!((dh - 1.0).abs() < 1e-5, "h'({t}) = {dh}");
+        }
+    }
+
+    #[test]
+    fn plateau_and_top_are_flat_and_the_ends_meet_them() {
+        for (name, shape) in RidgeProfile::PRESETS {
+            let (w, p) = (shape.ridge_width / 2.0, shape.plateau_width / 2.0);
+            for i in 0..=20 {
+                let d = p * i as f32 / 20.0;
+                assert_eq!(shape.height(d), (0.0, 0.0), "{name}: plateau at {d}");
+                let beyond = w + i as f32 * 0.01;
+                assert_eq!(shape.height(beyond), (1.0, 0.0), "{name}: top at {beyond}");
+            }
+            // Continuous at both ends of the bevel.
+            let eps = 1e-5;
+            assert!(
+                shape.height(p + eps).0 < 1e-3,
+                "{name} leaves the floor at 0"
+            );
+            assert!(
+                (shape.height(w - eps).0 - 1.0).abs() < 1e-3,
+                "{name} reaches the top at 1"
+            );
+        }
+    }
+
+    #[test]
+    fn the_five_shapes_have_their_stated_end_slopes() {
+        let expected = [(1.0, 1.0), (0.0, 0.0), (0.0, 2.0), (2.0, 0.0), (1.0, 1.0)];
+        for ((name, shape), (sb, st)) in RidgeProfile::PRESETS.into_iter().zip(expected) {
+            let (_, d0) = shape.curve(0.0);
+            let (_, d1) = shape.curve(1.0);
+            assert!(
+                (d0 - sb).abs() < 1e-6 && (d1 - st).abs() < 1e-6,
+                "{name}: {d0}, {d1}"
+            );
+            assert_eq!(shape.curve(0.0).0, 0.0);
+            assert!((shape.curve(1.0).0 - 1.0).abs() < 1e-6);
+        }
+        // Mortar is the parabola t², bead is 2t − t².
+        for i in 0..=10 {
+            let t = i as f32 / 10.0;
+            assert!((RidgeProfile::MORTAR.curve(t).0 - t * t).abs() < 1e-6);
+            assert!((RidgeProfile::BEAD.curve(t).0 - (2.0 * t - t * t)).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn slope_is_the_derivative_of_height_in_distance() {
+        for (name, shape) in RidgeProfile::PRESETS {
+            let (w, p) = (shape.ridge_width / 2.0, shape.plateau_width / 2.0);
+            for i in 1..50 {
+                let d = p + (w - p) * i as f32 / 50.0;
+                let h = 1e-5;
+                let fd = (shape.height(d + h).0 - shape.height(d - h).0) / (2.0 * h);
+                let (_, slope) = shape.height(d);
+                assert!(
+                    (fd - slope).abs() < 1e-2 * (1.0 + slope.abs()),
+                    "{name} at {d}: {fd} vs {slope}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_plateau_wider_than_the_ridge_is_clamped() {
+        let odd = RidgeProfile {
+            ridge_width: 0.1,
+            plateau_width: 0.5,
+            ..RidgeProfile::BEVEL
+        };
+        let (h, s) = odd.height(0.0499);
+        assert!(h.is_finite() && s.is_finite());
+        assert_eq!(odd.height(0.2), (1.0, 0.0));
+        let nan = RidgeProfile {
+            ridge_width: f32::NAN,
+            ..RidgeProfile::BEVEL
+        };
+        assert_eq!(nan.height(0.0), (1.0, 0.0));
+    }
+}

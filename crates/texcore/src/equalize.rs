@@ -1,0 +1,534 @@
+//! Color table equalization (the chapter's histogram equalization): users
+//! set levels as percentages of the surface, and a table measured from the
+//! noise itself turns them into noise values, whatever the octaves, ratios
+//! or basis.
+//!
+//! A table is built by evaluating the fractal at 250,000 random points in a
+//! large volume, sorting the values and keeping 4097 evenly spaced order
+//! statistics: entry k is the value below which k/4096 of the samples lie.
+//! Between entries the table interpolates linearly, both ways. The Gaussian
+//! model of the chapter's footnote 6 (mean and standard deviation through
+//! erf) is offered too, with its measured error.
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
+
+use crate::fractal::Fractal;
+use crate::noise::Basis;
+use crate::{Footprint, SplitMix64};
+
+/// Samples a table is measured from by default.
+pub const DEFAULT_SAMPLES: usize = 250_000;
+/// Intervals of a table (it keeps one more entry than this).
+pub const TABLE_INTERVALS: usize = 4096;
+/// Half the side of the sampling cube, in units of the largest octave:
+/// thousands of independent features per axis, while the finest octave's
+/// lattice coordinates stay well inside f32 precision.
+const VOLUME: f32 = 64.0;
+
+/// A measured distribution of a noise configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Equalizer {
+    /// `quantiles[k]` is the value below which k / TABLE_INTERVALS of the
+    /// surface lies.
+    quantiles: Vec<f32>,
+    mean: f32,
+    std_dev: f32,
+}
+
+impl Equalizer {
+    /// Measures `fractal`'s distribution from `samples` random points
+    /// (at least 2) drawn from `seed`. The fractal's scale does not matter:
+    /// the distribution is the same at every scale.
+    #[must_use]
+    pub fn build(fractal: &Fractal, samples: usize, seed: u64) -> Self {
+        let samples = samples.max(2);
+        let unit = Fractal {
+            scale: 1.0,
+            ..fractal.clone()
+        }
+        .prepare();
+        let mut rng = SplitMix64::new(seed ^ 0x6571_7561_6c69_7a65);
+        let mut axis = || {
+            (0..samples)
+                .map(|_| rng.range(-VOLUME, VOLUME))
+                .collect::<Vec<f32>>()
+        };
+        let (x, y, z) = (axis(), axis(), axis());
+        let mut values = vec![0.0f32; samples];
+        unit.values3_batch([&x, &y, &z], Footprint::None, &mut values);
+        let n = samples as f64;
+        let mean = values.iter().map(|&v| f64::from(v)).sum::<f64>() / n;
+        let var = values
+            .iter()
+            .map(|&v| (f64::from(v) - mean).powi(2))
+            .sum::<f64>()
+            / n;
+        values.sort_unstable_by(f32::total_cmp);
+        let quantiles = (0..=TABLE_INTERVALS)
+            .map(|k| {
+                // Position k/K of the sorted samples, interpolated.
+                let pos = k as f64 / TABLE_INTERVALS as f64 * (samples - 1) as f64;
+                let i = (pos as usize).min(samples - 2);
+                let t = (pos - i as f64) as f32;
+                values[i] + t * (values[i + 1] - values[i])
+            })
+            .collect();
+        Self {
+            quantiles,
+            mean: mean as f32,
+            std_dev: var.sqrt() as f32,
+        }
+    }
+
+    /// The noise value below which `fraction` (0 to 1) of the surface lies.
+    ///
+    /// ```
+    /// use texcore::{Equalizer, Fractal};
+    /// let eq = Equalizer::build(&Fractal::default(), 20_000, 1);
+    /// let level = eq.value_at(0.2); // 20% of the surface is below this
+    /// assert!((eq.fraction_below(level) - 0.2).abs() < 1e-4);
+    /// ```
+    #[must_use]
+    pub fn value_at(&self, fraction: f32) -> f32 {
+        let f = if fraction.is_finite() {
+            fraction.clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        let pos = f * TABLE_INTERVALS as f32;
+        let i = (pos as usize).min(TABLE_INTERVALS - 1);
+        let t = pos - i as f32;
+        self.quantiles[i] + t * (self.quantiles[i + 1] - self.quantiles[i])
+    }
+
+    /// The fraction of the surface below `value` (its percentile, 0 to 1).
+    #[must_use]
+    pub fn fraction_below(&self, value: f32) -> f32 {
+        let q = &self.quantiles;
+        if value.is_nan() || value <= q[0] {
+            return 0.0; // also NaN
+        }
+        if value >= q[TABLE_INTERVALS] {
+            return 1.0;
+        }
+        // q[i] < value <= q[i + 1]
+        let i = q.partition_point(|&v| v < value) - 1;
+        let span = q[i + 1] - q[i];
+        let t = if span > 0.0 {
+            (value - q[i]) / span
+        } else {
+            1.0
+        };
+        (i as f32 + t) / TABLE_INTERVALS as f32
+    }
+
+    /// The smallest and largest sampled values.
+    #[must_use]
+    pub fn range(&self) -> (f32, f32) {
+        (self.quantiles[0], self.quantiles[TABLE_INTERVALS])
+    }
+
+    /// The Gaussian with the samples' mean and standard deviation.
+    #[must_use]
+    pub fn gaussian(&self) -> Gaussian {
+        Gaussian {
+            mean: self.mean,
+            std_dev: self.std_dev,
+        }
+    }
+
+    /// Largest difference, in fraction of the surface, between the Gaussian
+    /// model's percentiles and the measured ones (over 1001 levels).
+    #[must_use]
+    pub fn gaussian_error(&self) -> f32 {
+        let g = self.gaussian();
+        (0..=1000)
+            .map(|i| {
+                let f = i as f32 / 1000.0;
+                (g.fraction_below(self.value_at(f)) - f).abs()
+            })
+            .fold(0.0, f32::max)
+    }
+
+    /// A histogram of `bins` bins over the sampled range (Fig. 6.6): each
+    /// bin's share of the surface.
+    #[must_use]
+    pub fn histogram(&self, bins: usize) -> Vec<f32> {
+        let bins = bins.max(1);
+        let (lo, hi) = self.range();
+        let width = (hi - lo) / bins as f32;
+        (0..bins)
+            .map(|b| {
+                let a = lo + width * b as f32;
+                self.fraction_below(a + width) - self.fraction_below(a)
+            })
+            .collect()
+    }
+}
+
+/// The chapter's footnote 6: fractal sums are nearly normal, so a Gaussian
+/// can stand in for the measured table.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gaussian {
+    /// Mean of the distribution.
+    pub mean: f32,
+    /// Standard deviation.
+    pub std_dev: f32,
+}
+
+impl Gaussian {
+    /// Fraction of the surface below `value`: ½(1 + erf((v − μ)/(σ√2))).
+    #[must_use]
+    pub fn fraction_below(&self, value: f32) -> f32 {
+        let z = f64::from(value - self.mean)
+            / (f64::from(self.std_dev.max(1e-12)) * std::f64::consts::SQRT_2);
+        (0.5 * (1.0 + erf(z))) as f32
+    }
+
+    /// The value below which `fraction` of the surface lies.
+    #[must_use]
+    pub fn value_at(&self, fraction: f32) -> f32 {
+        let f = f64::from(fraction.clamp(1e-7, 1.0 - 1e-7));
+        self.mean + self.std_dev * (std::f64::consts::SQRT_2 * erf_inv(2.0 * f - 1.0)) as f32
+    }
+}
+
+/// The error function in f64, to about 1e-13: its Taylor series below
+/// |x| = 2.5, the continued fraction of erfc above.
+#[must_use]
+pub fn erf(x: f64) -> f64 {
+    let z = x.abs();
+    let value = if z < 2.5 {
+        // 2/√π Σ (−1)^n x^(2n+1) / (n! (2n+1))
+        let (mut term, mut sum) = (z, z);
+        for n in 1..60 {
+            term *= -z * z / n as f64;
+            let add = term / (2 * n + 1) as f64;
+            sum += add;
+            if add.abs() < 1e-17 * sum.abs() {
+                break;
+            }
+        }
+        sum * 2.0 / std::f64::consts::PI.sqrt()
+    } else if z < 6.0 {
+        // erfc(z) = e^(−z²)/√π · 1/(z + (1/2)/(z + 1/(z + (3/2)/(z + …)))),
+        // evaluated from the tail.
+        let mut frac = z;
+        for k in (1..80).rev() {
+            frac = z + (k as f64 * 0.5) / frac;
+        }
+        1.0 - (-z * z).exp() / (std::f64::consts::PI.sqrt() * frac)
+    } else {
+        1.0
+    };
+    value.copysign(x)
+}
+
+/// The inverse error function on (−1, 1): a rational first guess refined by
+/// Newton steps on [`erf`].
+#[must_use]
+pub fn erf_inv(y: f64) -> f64 {
+    if y <= -1.0 {
+        return f64::NEG_INFINITY;
+    }
+    if y >= 1.0 {
+        return f64::INFINITY;
+    }
+    // Winitzki's approximation as the first guess.
+    let a = 0.147;
+    let ln = (1.0 - y * y).ln();
+    let b = 2.0 / (std::f64::consts::PI * a) + ln / 2.0;
+    let mut x = y.signum() * ((b * b - ln / a).sqrt() - b).sqrt();
+    for _ in 0..3 {
+        let err = erf(x) - y;
+        x -= err / (2.0 / std::f64::consts::PI.sqrt() * (-x * x).exp());
+    }
+    x
+}
+
+/// Everything about a fractal that shapes its value distribution, and
+/// nothing else: not its scale, and nothing about colors or levels.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct DistributionKey {
+    basis: Vec<u32>,
+    kind: [u32; 3],
+    octaves: u32,
+    amplitude_ratio: u32,
+    size_ratio: u32,
+    rotate: bool,
+    seed: u32,
+}
+
+impl DistributionKey {
+    /// The key of `fractal`.
+    #[must_use]
+    pub fn of(fractal: &Fractal) -> Self {
+        use crate::fractal::FractalKind;
+        let basis = match &fractal.basis {
+            Basis::Gradient => vec![0],
+            Basis::Value => vec![1],
+            Basis::Simplex => vec![2],
+            Basis::Cellular(c) => vec![3, c.metric as u32, c.output as u32, c.jitter.to_bits()],
+            Basis::Wave(t) => std::iter::once(4)
+                .chain(t.samples().iter().map(|s| s.to_bits()))
+                .collect(),
+        };
+        let kind = match fractal.kind {
+            FractalKind::Fbm => [0, 0, 0],
+            FractalKind::Turbulence => [1, 0, 0],
+            FractalKind::Ridged { offset, gain } => [2, offset.to_bits(), gain.to_bits()],
+        };
+        Self {
+            basis,
+            kind,
+            octaves: fractal.octaves.to_bits(),
+            amplitude_ratio: fractal.amplitude_ratio.to_bits(),
+            size_ratio: fractal.size_ratio.to_bits(),
+            rotate: fractal.rotate,
+            seed: fractal.seed,
+        }
+    }
+}
+
+/// A cache of equalization tables keyed by [`DistributionKey`], so a color
+/// or level change reuses the table and only a change to the noise itself
+/// measures a new one.
+#[derive(Debug, Default)]
+pub struct EqualizationCache {
+    tables: Mutex<HashMap<DistributionKey, Arc<Equalizer>>>,
+}
+
+/// Tables kept before the cache starts over (each is 16 KiB).
+const CACHE_CAPACITY: usize = 256;
+
+impl EqualizationCache {
+    /// An empty cache.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The process-wide cache the textures share.
+    pub fn global() -> &'static Self {
+        static GLOBAL: OnceLock<EqualizationCache> = OnceLock::new();
+        GLOBAL.get_or_init(Self::new)
+    }
+
+    /// The table for `fractal`, measured on first use.
+    pub fn get(&self, fractal: &Fractal) -> Arc<Equalizer> {
+        let key = DistributionKey::of(fractal);
+        if let Some(t) = self.lock().get(&key) {
+            return Arc::clone(t);
+        }
+        // Measured outside the lock so other configurations are not held up.
+        let table = Arc::new(Equalizer::build(
+            fractal,
+            DEFAULT_SAMPLES,
+            u64::from(fractal.seed),
+        ));
+        let mut tables = self.lock();
+        if tables.len() >= CACHE_CAPACITY {
+            tables.clear();
+        }
+        Arc::clone(tables.entry(key).or_insert(table))
+    }
+
+    /// Tables held.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.lock().len()
+    }
+
+    /// Whether no table is held.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<DistributionKey, Arc<Equalizer>>> {
+        // A panic while holding the lock cannot leave the map inconsistent.
+        self.tables
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{CellularConfig, FractalKind};
+    use glam::Vec3;
+
+    #[test]
+    fn erf_and_its_inverse() {
+        // Reference values of erf.
+        for (x, e) in [
+            (0.0, 0.0),
+            (0.5, 0.520_499_877_8),
+            (1.0, 0.842_700_792_9),
+            (2.0, 0.995_322_265_0),
+            (-1.5, -0.966_105_146_5),
+        ] {
+            assert!((erf(x) - e).abs() < 1e-9, "erf({x}) = {}", erf(x));
+        }
+        for i in -99..=99 {
+            let y = i as f64 / 100.0;
+            assert!((erf(erf_inv(y)) - y).abs() < 1e-12, "round trip at {y}");
+        }
+    }
+
+    fn configurations() -> Vec<Fractal> {
+        let mut out = vec![];
+        for octaves in [3.0, 10.0] {
+            for basis in [Basis::Gradient, Basis::Cellular(CellularConfig::default())] {
+                out.push(Fractal {
+                    basis,
+                    octaves,
+                    scale: 0.7,
+                    seed: 5,
+                    ..Fractal::default()
+                });
+            }
+        }
+        out.push(Fractal {
+            kind: FractalKind::RIDGED,
+            octaves: 6.0,
+            ..Fractal::default()
+        });
+        out
+    }
+
+    #[test]
+    fn coverage_on_independent_points_is_within_one_point() {
+        for fractal in configurations() {
+            let eq = Equalizer::build(&fractal, DEFAULT_SAMPLES, 1);
+            // Independent points: another generator, at the fractal's own scale.
+            let f = fractal.prepare();
+            let mut rng = SplitMix64::new(777);
+            let n = 40_000;
+            let values: Vec<f32> = (0..n)
+                .map(|_| {
+                    let s = 64.0 * fractal.scale;
+                    f.value3(
+                        Vec3::new(rng.range(-s, s), rng.range(-s, s), rng.range(-s, s)),
+                        0.0,
+                    )
+                })
+                .collect();
+            for p in [0.05, 0.10, 0.20, 0.50, 0.80, 0.95] {
+                let level = eq.value_at(p);
+                let below = values.iter().filter(|&&v| v < level).count() as f32 / n as f32;
+                assert!(
+                    (below - p).abs() < 0.01,
+                    "{:?} n={}: {:.1}% below the {:.0}% level",
+                    fractal.basis.name(),
+                    fractal.octaves,
+                    below * 100.0,
+                    p * 100.0
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn table_round_trips_and_is_monotone() {
+        let eq = Equalizer::build(&Fractal::default(), 50_000, 2);
+        assert!(eq.quantiles.windows(2).all(|w| w[0] <= w[1]));
+        for i in 1..100 {
+            let f = i as f32 / 100.0;
+            assert!((eq.fraction_below(eq.value_at(f)) - f).abs() < 1e-3);
+        }
+        assert_eq!(eq.fraction_below(-100.0), 0.0);
+        assert_eq!(eq.fraction_below(100.0), 1.0);
+        assert_eq!(eq.fraction_below(f32::NAN), 0.0);
+        let hist = eq.histogram(32);
+        assert!((hist.iter().sum::<f32>() - 1.0).abs() < 1e-4);
+    }
+
+    #[test]
+    fn gaussian_model_error_is_measured_and_small_for_fbm() {
+        let fbm = Equalizer::build(
+            &Fractal {
+                octaves: 8.0,
+                ..Fractal::default()
+            },
+            DEFAULT_SAMPLES,
+            3,
+        );
+        let err = fbm.gaussian_error();
+        // fBm of gradient noise is close to normal but its tails die faster.
+        assert!(
+            err < 0.03,
+            "Gaussian model off by {:.2}% for fBm",
+            err * 100.0
+        );
+        let cells = Equalizer::build(
+            &Fractal {
+                basis: Basis::Cellular(CellularConfig::default()),
+                octaves: 2.0,
+                ..Fractal::default()
+            },
+            DEFAULT_SAMPLES,
+            3,
+        );
+        // Skewed distributions are where the measured table earns its keep.
+        assert!(cells.gaussian_error() > err);
+        let g = fbm.gaussian();
+        assert!((g.fraction_below(g.value_at(0.3)) - 0.3).abs() < 1e-5);
+    }
+
+    #[test]
+    fn cache_keys_on_the_distribution_only() {
+        let cache = EqualizationCache::new();
+        let base = Fractal {
+            octaves: 4.0,
+            seed: 9,
+            ..Fractal::default()
+        };
+        let a = cache.get(&base);
+        // The scale (like colors and levels, which a fractal does not hold)
+        // leaves the distribution alone: the same table comes back.
+        let b = cache.get(&Fractal {
+            scale: 3.0,
+            ..base.clone()
+        });
+        assert!(Arc::ptr_eq(&a, &b));
+        assert_eq!(cache.len(), 1);
+        // An octave change measures a new table.
+        let c = cache.get(&Fractal {
+            octaves: 5.0,
+            ..base.clone()
+        });
+        assert!(!Arc::ptr_eq(&a, &c));
+        assert_eq!(cache.len(), 2);
+        for other in [
+            Fractal {
+                amplitude_ratio: 0.6,
+                ..base.clone()
+            },
+            Fractal {
+                size_ratio: 0.45,
+                ..base.clone()
+            },
+            Fractal {
+                seed: 10,
+                ..base.clone()
+            },
+            Fractal {
+                rotate: false,
+                ..base.clone()
+            },
+            Fractal {
+                kind: FractalKind::Turbulence,
+                ..base.clone()
+            },
+            Fractal {
+                basis: Basis::Simplex,
+                ..base.clone()
+            },
+        ] {
+            assert_ne!(DistributionKey::of(&other), DistributionKey::of(&base));
+        }
+    }
+}
