@@ -58,10 +58,14 @@ mod equalize;
 mod fractal;
 mod hash;
 mod mapping;
+mod material;
 mod noise;
+mod param;
 pub mod pattern;
 mod rotation;
+mod shading;
 mod simd;
+mod texture;
 
 pub use bump::{BumpMethod, FieldRidge, RidgeProfile, bump_normal};
 pub use equalize::{
@@ -77,9 +81,13 @@ pub use mapping::{
     ColorSpace, ColorSpline, Interpolation, Knot, PreparedColorSpline, Ramp, Remap, Spline,
     Transition,
 };
+pub use material::{Layer, Material, PreparedMaterial};
 pub use noise::{
     Basis, CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, Noise, Sample3,
     Sample4, WaveTable, cellular3, cellular4,
 };
+pub use param::{ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
 pub use rotation::{MIN_SEPARATION_DEGREES, RotationTable, lattice_separation_degrees};
+pub use shading::{ShadingContext, Surface};
 pub use simd::{SimdLevel, available_levels, simd_level};
+pub use texture::{Shader, Texture, find_texture, registry, segments_of_digit};

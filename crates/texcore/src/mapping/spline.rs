@@ -253,7 +253,8 @@ impl PreparedColorSpline {
         let v = Vec3::from_array(self.spline.eval(x));
         match self.space {
             ColorSpace::LinearRgb => v,
-            ColorSpace::Oklab => oklab_to_linear(v),
+            // Blends in Oklab can leave the RGB gamut slightly; no negative light.
+            ColorSpace::Oklab => oklab_to_linear(v).max(Vec3::ZERO),
         }
     }
 }

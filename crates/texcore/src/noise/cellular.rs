@@ -87,6 +87,9 @@ pub struct CellSample3 {
     /// the Euclidean metric; for the others (F2 − F1) / 2, a lower bound in
     /// that metric.
     pub border: f32,
+    /// Gradient of `border`: the unit normal of the nearest border, pointing
+    /// into the cell (for Manhattan and Chebyshev, (∇F2 − ∇F1) / 2).
+    pub border_grad: Vec3,
 }
 
 /// Everything cellular noise knows at one point (4D).
@@ -106,6 +109,8 @@ pub struct CellSample4 {
     pub cell_id: u32,
     /// Distance to the border of the nearest point's cell (see [`CellSample3::border`]).
     pub border: f32,
+    /// Gradient of `border` (see [`CellSample3::border_grad`]).
+    pub border_grad: Vec4,
 }
 
 struct Raw<const N: usize> {
@@ -116,6 +121,7 @@ struct Raw<const N: usize> {
     site: [f32; N],
     cell_id: u32,
     border: f32,
+    border_grad: [f32; N],
 }
 
 #[inline(always)]
@@ -187,11 +193,13 @@ fn cellular<const N: usize, const CELLS: usize>(
         }
     }
     let nearest = sites[best.2];
-    let border = if cfg.metric == Metric::Euclidean {
+    let (border, border_grad) = if cfg.metric == Metric::Euclidean {
         // Distance to the cell's boundary = distance to the nearest bisector
-        // plane with any other site (the cell is their intersection).
+        // plane with any other site (the cell is their intersection). Its
+        // gradient is that plane's unit normal, from the other site toward
+        // the nearest one.
         let d1: f32 = (0..N).map(|a| (p[a] - nearest[a]).powi(2)).sum();
-        let mut border = f32::INFINITY;
+        let (mut border, mut grad) = (f32::INFINITY, [0.0; N]);
         for (n, s) in sites.iter().enumerate() {
             if n == best.2 {
                 continue;
@@ -202,12 +210,19 @@ fn cellular<const N: usize, const CELLS: usize>(
                 .sum::<f32>()
                 .sqrt();
             if sep > 0.0 {
-                border = border.min((dj - d1) / (2.0 * sep));
+                let plane = (dj - d1) / (2.0 * sep);
+                if plane < border {
+                    border = plane;
+                    grad = std::array::from_fn(|a| (nearest[a] - s[a]) / sep);
+                }
             }
         }
-        border
+        (border, grad)
     } else {
-        0.5 * (second.0 - best.0)
+        (
+            0.5 * (second.0 - best.0),
+            std::array::from_fn(|a| 0.5 * (second.1[a] - best.1[a])),
+        )
     };
     Raw {
         f1: best.0,
@@ -217,6 +232,7 @@ fn cellular<const N: usize, const CELLS: usize>(
         site: nearest,
         cell_id: best.3,
         border,
+        border_grad,
     }
 }
 
@@ -239,6 +255,7 @@ pub fn cellular3(p: Vec3, seed: u32, cfg: &CellularConfig) -> CellSample3 {
         site: Vec3::from_array(r.site),
         cell_id: r.cell_id,
         border: r.border,
+        border_grad: Vec3::from_array(r.border_grad),
     }
 }
 
@@ -254,6 +271,7 @@ pub fn cellular4(p: Vec4, seed: u32, cfg: &CellularConfig) -> CellSample4 {
         site: Vec4::from_array(r.site),
         cell_id: r.cell_id,
         border: r.border,
+        border_grad: Vec4::from_array(r.border_grad),
     }
 }
 

@@ -1,0 +1,133 @@
+//! Materials: an ordered stack of texture layers. Each layer shades the
+//! surface the layers below produced, and its opacity blends its result
+//! over theirs; utility textures (weathering, gamma, fade, hue rotation)
+//! modify what arrives.
+
+use crate::param::ParamSet;
+use crate::shading::{ShadingContext, Surface};
+use crate::texture::{Shader, find_texture};
+
+/// One layer of a material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layer {
+    /// Id of the texture (see [`crate::registry`]).
+    pub texture: String,
+    /// Its parameter values.
+    pub params: ParamSet,
+    /// How much of the layer's result covers the layers below (0 to 1).
+    pub opacity: f32,
+    /// Disabled layers are skipped.
+    pub enabled: bool,
+}
+
+impl Layer {
+    /// A layer of texture `id` at its default parameters (None for an
+    /// unknown id).
+    #[must_use]
+    pub fn new(id: &str) -> Option<Self> {
+        let t = find_texture(id)?;
+        Some(Self {
+            texture: id.to_string(),
+            params: ParamSet::defaults(t.params()),
+            opacity: 1.0,
+            enabled: true,
+        })
+    }
+}
+
+/// A surface description: named, tagged, layered.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Material {
+    /// Display name.
+    pub name: String,
+    /// What it is for.
+    pub description: String,
+    /// Search tags.
+    pub tags: Vec<String>,
+    /// Layers, bottom first.
+    pub layers: Vec<Layer>,
+}
+
+/// A material with every layer prepared; shade many samples from it, from
+/// any number of threads.
+pub struct PreparedMaterial {
+    layers: Vec<(Box<dyn Shader>, f32)>,
+    animated: bool,
+}
+
+impl Material {
+    /// Prepares every enabled layer (unknown textures are skipped; presets
+    /// reject them when loading).
+    #[must_use]
+    pub fn prepare(&self) -> PreparedMaterial {
+        let mut animated = false;
+        let layers = self
+            .layers
+            .iter()
+            .filter(|l| l.enabled)
+            .filter_map(|l| {
+                let t = find_texture(&l.texture)?;
+                animated |= t.animated();
+                Some((t.prepare(&l.params), l.opacity.clamp(0.0, 1.0)))
+            })
+            .collect();
+        PreparedMaterial { layers, animated }
+    }
+
+    /// Whether any enabled layer changes with time.
+    #[must_use]
+    pub fn animated(&self) -> bool {
+        self.layers
+            .iter()
+            .any(|l| l.enabled && find_texture(&l.texture).is_some_and(|t| t.animated()))
+    }
+}
+
+impl PreparedMaterial {
+    /// The surface at `ctx`.
+    #[must_use]
+    pub fn shade(&self, ctx: &ShadingContext) -> Surface {
+        let mut surface = Surface::base(ctx);
+        for (shader, opacity) in &self.layers {
+            let mut layer = surface;
+            shader.shade(ctx, &mut layer);
+            surface = surface.mix(&layer, *opacity);
+        }
+        surface
+    }
+
+    /// Whether the material changes with time.
+    #[must_use]
+    pub fn animated(&self) -> bool {
+        self.animated
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn layers_apply_in_order_with_opacity() {
+        let mut red = Layer::new("solid_fade").unwrap();
+        red.params.set("color", crate::ParamValue::Color(Vec3::X));
+        let mut blue = Layer::new("solid_fade").unwrap();
+        blue.params.set("color", crate::ParamValue::Color(Vec3::Z));
+        blue.opacity = 0.25;
+        let m = Material {
+            layers: vec![red.clone(), blue.clone()],
+            ..Material::default()
+        };
+        let ctx = ShadingContext::at(Vec3::ZERO, Vec3::Z);
+        let c = m.prepare().shade(&ctx).color;
+        assert!((c - Vec3::new(0.75, 0.0, 0.25)).length() < 1e-6, "{c}");
+        blue.enabled = false;
+        let m = Material {
+            layers: vec![red, blue],
+            ..Material::default()
+        };
+        assert_eq!(m.prepare().shade(&ctx).color, Vec3::X);
+        assert!(Layer::new("no_such_texture").is_none());
+    }
+}

@@ -1,0 +1,642 @@
+//! Parameter metadata: one `ParamSpec` table per texture drives the sliders,
+//! presets, randomize, evolution, `bake --list-params` and `--set`.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use glam::Vec3;
+
+use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Remap};
+
+/// What kind of value a parameter holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParamKind {
+    /// A real number.
+    Float,
+    /// An integer (seeds, digit counts).
+    Int,
+    /// On or off.
+    Bool,
+    /// A linear RGB color.
+    Color,
+    /// One of a fixed list of names.
+    Choice(&'static [&'static str]),
+    /// A color spline.
+    ColorSpline,
+    /// Four transition levels (Fig. 6.2), as fractions 0 to 1.
+    Levels,
+}
+
+impl ParamKind {
+    /// The kind's name as `bake --list-params` prints it.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            ParamKind::Float => "float",
+            ParamKind::Int => "int",
+            ParamKind::Bool => "bool",
+            ParamKind::Color => "color",
+            ParamKind::Choice(_) => "choice",
+            ParamKind::ColorSpline => "color-spline",
+            ParamKind::Levels => "levels",
+        }
+    }
+}
+
+/// A parameter's value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamValue {
+    /// A real number.
+    Float(f32),
+    /// An integer.
+    Int(i64),
+    /// On or off.
+    Bool(bool),
+    /// A linear RGB color.
+    Color(Vec3),
+    /// The index of the chosen name.
+    Choice(usize),
+    /// A color spline.
+    Spline(ColorSpline),
+    /// Four ordered levels.
+    Levels([f32; 4]),
+}
+
+impl fmt::Display for ParamValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ParamValue::Float(v) => write!(f, "{v}"),
+            ParamValue::Int(v) => write!(f, "{v}"),
+            ParamValue::Bool(v) => write!(f, "{v}"),
+            ParamValue::Color(c) => write!(f, "[{}, {}, {}]", c.x, c.y, c.z),
+            ParamValue::Choice(i) => write!(f, "#{i}"),
+            ParamValue::Spline(s) => write!(f, "spline of {} knots", s.spline.knots().len()),
+            ParamValue::Levels(l) => write!(f, "[{}, {}, {}, {}]", l[0], l[1], l[2], l[3]),
+        }
+    }
+}
+
+/// One parameter of a texture, described as data.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamSpec {
+    /// The name in presets, `--set` and code (one word, snake_case).
+    pub id: &'static str,
+    /// The slider's label.
+    pub label: &'static str,
+    /// One line for tooltips and `--list-params`.
+    pub doc: &'static str,
+    /// The kind of value.
+    pub kind: ParamKind,
+    /// The value a new layer starts with.
+    pub default: ParamValue,
+    /// The suggested range: the slider's ends. Values outside it are
+    /// allowed and reported.
+    pub range: Option<(f32, f32)>,
+    /// An internal remap of the user's value, L + x(H − L).
+    pub remap: Option<Remap>,
+    /// The unit shown after the value ("world units", "°", "").
+    pub unit: &'static str,
+}
+
+impl ParamSpec {
+    /// A float parameter with a suggested range.
+    #[must_use]
+    pub fn float(
+        id: &'static str,
+        label: &'static str,
+        doc: &'static str,
+        default: f32,
+        range: (f32, f32),
+    ) -> Self {
+        Self {
+            id,
+            label,
+            doc,
+            kind: ParamKind::Float,
+            default: ParamValue::Float(default),
+            range: Some(range),
+            remap: None,
+            unit: "",
+        }
+    }
+
+    /// An integer parameter with a suggested range.
+    #[must_use]
+    pub fn int(
+        id: &'static str,
+        label: &'static str,
+        doc: &'static str,
+        default: i64,
+        range: (i64, i64),
+    ) -> Self {
+        Self {
+            id,
+            label,
+            doc,
+            kind: ParamKind::Int,
+            default: ParamValue::Int(default),
+            range: Some((range.0 as f32, range.1 as f32)),
+            remap: None,
+            unit: "",
+        }
+    }
+
+    /// An on/off parameter.
+    #[must_use]
+    pub fn bool(id: &'static str, label: &'static str, doc: &'static str, default: bool) -> Self {
+        Self {
+            id,
+            label,
+            doc,
+            kind: ParamKind::Bool,
+            default: ParamValue::Bool(default),
+            range: None,
+            remap: None,
+            unit: "",
+        }
+    }
+
+    /// A color parameter (linear RGB default).
+    #[must_use]
+    pub fn color(id: &'static str, label: &'static str, doc: &'static str, default: Vec3) -> Self {
+        Self {
+            id,
+            label,
+            doc,
+            kind: ParamKind::Color,
+            default: ParamValue::Color(default),
+            range: None,
+            remap: None,
+            unit: "",
+        }
+    }
+
+    /// A choice among `options`.
+    #[must_use]
+    pub fn choice(
+        id: &'static str,
+        label: &'static str,
+        doc: &'static str,
+        options: &'static [&'static str],
+        default: usize,
+    ) -> Self {
+        Self {
+            id,
+            label,
+            doc,
+            kind: ParamKind::Choice(options),
+            default: ParamValue::Choice(default),
+            range: None,
+            remap: None,
+            unit: "",
+        }
+    }
+
+    /// A color spline parameter.
+    #[must_use]
+    pub fn spline(
+        id: &'static str,
+        label: &'static str,
+        doc: &'static str,
+        default: ColorSpline,
+    ) -> Self {
+        Self {
+            id,
+            label,
+            doc,
+            kind: ParamKind::ColorSpline,
+            default: ParamValue::Spline(default),
+            range: None,
+            remap: None,
+            unit: "",
+        }
+    }
+
+    /// Four transition levels, as fractions of the surface.
+    #[must_use]
+    pub fn levels(
+        id: &'static str,
+        label: &'static str,
+        doc: &'static str,
+        default: [f32; 4],
+    ) -> Self {
+        Self {
+            id,
+            label,
+            doc,
+            kind: ParamKind::Levels,
+            default: ParamValue::Levels(default),
+            range: Some((0.0, 1.0)),
+            remap: None,
+            unit: "",
+        }
+    }
+
+    /// This spec with an internal remap.
+    #[must_use]
+    pub fn remapped(mut self, low: f32, high: f32) -> Self {
+        self.remap = Some(Remap::new(low, high));
+        self
+    }
+
+    /// This spec with a unit.
+    #[must_use]
+    pub fn with_unit(mut self, unit: &'static str) -> Self {
+        self.unit = unit;
+        self
+    }
+
+    /// Checks `value` against this spec: the kind must match and numbers
+    /// must be finite. Returns a note when a number lies outside the
+    /// suggested range (allowed, but the user should know).
+    ///
+    /// # Errors
+    /// A [`ParamError`] saying what is wrong and what is valid.
+    pub fn check(&self, value: &ParamValue) -> Result<Option<String>, ParamError> {
+        let wrong = || ParamError::WrongKind {
+            param: self.id.to_string(),
+            expected: self.kind.name(),
+        };
+        let not_finite = || ParamError::NotFinite {
+            param: self.id.to_string(),
+        };
+        let outside = |v: f32| {
+            self.range.and_then(|(lo, hi)| {
+                (v < lo || v > hi).then(|| {
+                    format!(
+                        "{} = {v} is outside the suggested range {lo} to {hi}",
+                        self.id
+                    )
+                })
+            })
+        };
+        match (&self.kind, value) {
+            (ParamKind::Float, ParamValue::Float(v)) => {
+                if !v.is_finite() {
+                    return Err(not_finite());
+                }
+                Ok(outside(*v))
+            }
+            (ParamKind::Int, ParamValue::Int(v)) => Ok(outside(*v as f32)),
+            (ParamKind::Bool, ParamValue::Bool(_)) => Ok(None),
+            (ParamKind::Color, ParamValue::Color(c)) => {
+                if !c.is_finite() {
+                    return Err(not_finite());
+                }
+                Ok(None)
+            }
+            (ParamKind::Choice(options), ParamValue::Choice(i)) => {
+                if *i >= options.len() {
+                    return Err(ParamError::UnknownChoice {
+                        param: self.id.to_string(),
+                        given: format!("#{i}"),
+                        valid: options.join(", "),
+                    });
+                }
+                Ok(None)
+            }
+            (ParamKind::ColorSpline, ParamValue::Spline(s)) => {
+                let ok = s
+                    .spline
+                    .knots()
+                    .iter()
+                    .all(|k| k.position.is_finite() && k.value.iter().all(|c| c.is_finite()));
+                if !ok {
+                    return Err(not_finite());
+                }
+                Ok(None)
+            }
+            (ParamKind::Levels, ParamValue::Levels(l)) => {
+                if !l.iter().all(|v| v.is_finite()) {
+                    return Err(not_finite());
+                }
+                Ok(l.iter().find_map(|&v| outside(v)))
+            }
+            _ => Err(wrong()),
+        }
+    }
+
+    /// The value's position in the suggested range, 0 to 1 (floats and
+    /// ints; others give None). The inverse is [`ParamSpec::from_unit`].
+    #[must_use]
+    pub fn to_unit(&self, value: &ParamValue) -> Option<f32> {
+        let (lo, hi) = self.range?;
+        let v = match value {
+            ParamValue::Float(v) => *v,
+            ParamValue::Int(v) => *v as f32,
+            _ => return None,
+        };
+        Some(if hi > lo { (v - lo) / (hi - lo) } else { 0.0 })
+    }
+
+    /// The value at position `u` (0 to 1, or beyond) of the suggested range.
+    #[must_use]
+    pub fn from_unit(&self, u: f32) -> Option<ParamValue> {
+        let (lo, hi) = self.range?;
+        let v = lo + u * (hi - lo);
+        match self.kind {
+            ParamKind::Float => Some(ParamValue::Float(v)),
+            ParamKind::Int => Some(ParamValue::Int(v.round() as i64)),
+            _ => None,
+        }
+    }
+}
+
+impl ParamSpec {
+    /// A random value for this parameter: numbers uniform over the suggested
+    /// range widened by `beyond` on each side (0 stays inside it), colors
+    /// uniform, choices and booleans equally likely, spline knots recolored,
+    /// levels four sorted fractions. The chapter's "vary wildly".
+    pub fn random(&self, rng: &mut crate::SplitMix64, beyond: f32) -> ParamValue {
+        let widen = |(lo, hi): (f32, f32)| {
+            let pad = (hi - lo) * beyond.max(0.0);
+            (lo - pad, hi + pad)
+        };
+        match (&self.kind, &self.default) {
+            (ParamKind::Float, _) => {
+                let (lo, hi) = widen(self.range.unwrap_or((0.0, 1.0)));
+                ParamValue::Float(rng.range(lo, hi))
+            }
+            (ParamKind::Int, _) => {
+                let (lo, hi) = widen(self.range.unwrap_or((0.0, 100.0)));
+                ParamValue::Int(rng.range(lo, hi + 1.0).floor().min(hi) as i64)
+            }
+            (ParamKind::Bool, _) => ParamValue::Bool(rng.next_u64() & 1 == 1),
+            (ParamKind::Color, _) => {
+                ParamValue::Color(Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()))
+            }
+            (ParamKind::Choice(options), _) => {
+                ParamValue::Choice((rng.next_u64() % options.len().max(1) as u64) as usize)
+            }
+            (ParamKind::ColorSpline, ParamValue::Spline(s)) => {
+                let mut s = s.clone();
+                for i in 0..s.spline.knots().len() {
+                    s.spline
+                        .set_value(i, [rng.next_f32(), rng.next_f32(), rng.next_f32()]);
+                }
+                ParamValue::Spline(s)
+            }
+            (ParamKind::Levels, _) => {
+                let mut l = [
+                    rng.next_f32(),
+                    rng.next_f32(),
+                    rng.next_f32(),
+                    rng.next_f32(),
+                ];
+                l.sort_by(f32::total_cmp);
+                ParamValue::Levels(l)
+            }
+            _ => self.default.clone(),
+        }
+    }
+}
+
+/// What is wrong with a parameter value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ParamError {
+    /// The value is of another kind than the parameter.
+    #[error("{param} takes a {expected}")]
+    WrongKind {
+        /// The parameter.
+        param: String,
+        /// The kind it takes.
+        expected: &'static str,
+    },
+    /// NaN or infinity.
+    #[error("{param} must be a finite number (NaN and infinity are not allowed)")]
+    NotFinite {
+        /// The parameter.
+        param: String,
+    },
+    /// A choice that is not among the options.
+    #[error("{param} has no option {given:?}; valid: {valid}")]
+    UnknownChoice {
+        /// The parameter.
+        param: String,
+        /// What was given.
+        given: String,
+        /// The options.
+        valid: String,
+    },
+    /// A parameter the texture does not have.
+    #[error("{texture} has no parameter {param:?}; valid: {valid}")]
+    UnknownParam {
+        /// The texture.
+        texture: String,
+        /// The unknown name.
+        param: String,
+        /// The texture's parameters.
+        valid: String,
+    },
+}
+
+/// The values of a texture's parameters, by id. Missing values read as the
+/// spec's default.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ParamSet {
+    values: BTreeMap<String, ParamValue>,
+}
+
+impl ParamSet {
+    /// Every parameter at its default.
+    #[must_use]
+    pub fn defaults(specs: &[ParamSpec]) -> Self {
+        Self {
+            values: specs
+                .iter()
+                .map(|s| (s.id.to_string(), s.default.clone()))
+                .collect(),
+        }
+    }
+
+    /// Sets `id` to `value` without checking (see [`ParamSpec::check`]).
+    pub fn set(&mut self, id: &str, value: ParamValue) {
+        self.values.insert(id.to_string(), value);
+    }
+
+    /// The value of `id`, if set.
+    #[must_use]
+    pub fn get(&self, id: &str) -> Option<&ParamValue> {
+        self.values.get(id)
+    }
+
+    /// Every (id, value) pair, sorted by id.
+    pub fn iter(&self) -> impl Iterator<Item = (&str, &ParamValue)> {
+        self.values.iter().map(|(k, v)| (k.as_str(), v))
+    }
+
+    /// Float `id`, after the spec's remap; the spec's default when unset or
+    /// of another kind.
+    #[must_use]
+    pub fn float(&self, specs: &[ParamSpec], id: &str) -> f32 {
+        let spec = find(specs, id);
+        let raw = match self.get(id).or(Some(&spec.default)) {
+            Some(ParamValue::Float(v)) => *v,
+            Some(ParamValue::Int(v)) => *v as f32,
+            _ => match spec.default {
+                ParamValue::Float(v) => v,
+                _ => 0.0,
+            },
+        };
+        spec.remap.map_or(raw, |r| r.apply(raw))
+    }
+
+    /// Integer `id`.
+    #[must_use]
+    pub fn int(&self, specs: &[ParamSpec], id: &str) -> i64 {
+        match self.get(id).unwrap_or(&find(specs, id).default) {
+            ParamValue::Int(v) => *v,
+            ParamValue::Float(v) => *v as i64,
+            _ => 0,
+        }
+    }
+
+    /// Boolean `id`.
+    #[must_use]
+    pub fn bool(&self, specs: &[ParamSpec], id: &str) -> bool {
+        match self.get(id).unwrap_or(&find(specs, id).default) {
+            ParamValue::Bool(v) => *v,
+            _ => false,
+        }
+    }
+
+    /// Color `id` (linear RGB).
+    #[must_use]
+    pub fn color(&self, specs: &[ParamSpec], id: &str) -> Vec3 {
+        match self.get(id).unwrap_or(&find(specs, id).default) {
+            ParamValue::Color(c) => *c,
+            _ => Vec3::splat(0.5),
+        }
+    }
+
+    /// Index of the chosen option of `id`.
+    #[must_use]
+    pub fn choice(&self, specs: &[ParamSpec], id: &str) -> usize {
+        let spec = find(specs, id);
+        let n = match spec.kind {
+            ParamKind::Choice(o) => o.len(),
+            _ => 1,
+        };
+        match self.get(id).unwrap_or(&spec.default) {
+            ParamValue::Choice(i) if *i < n => *i,
+            _ => match spec.default {
+                ParamValue::Choice(i) => i,
+                _ => 0,
+            },
+        }
+    }
+
+    /// Color spline `id`.
+    #[must_use]
+    pub fn spline(&self, specs: &[ParamSpec], id: &str) -> ColorSpline {
+        match self.get(id).unwrap_or(&find(specs, id).default) {
+            ParamValue::Spline(s) => s.clone(),
+            _ => ColorSpline::new(
+                &[(0.0, Vec3::ZERO), (1.0, Vec3::ONE)],
+                Interpolation::Linear,
+                ColorSpace::Oklab,
+            ),
+        }
+    }
+
+    /// Levels `id`, in order.
+    #[must_use]
+    pub fn levels(&self, specs: &[ParamSpec], id: &str) -> [f32; 4] {
+        match self.get(id).unwrap_or(&find(specs, id).default) {
+            ParamValue::Levels(l) => *l,
+            _ => [0.25, 0.5, 1.0, 1.0],
+        }
+    }
+}
+
+/// The spec `id` of a table. Asking for an id a texture does not declare is
+/// a programming error in that texture, caught by its table-walking test.
+fn find<'a>(specs: &'a [ParamSpec], id: &str) -> &'a ParamSpec {
+    specs
+        .iter()
+        .find(|s| s.id == id)
+        .unwrap_or_else(|| panic!("texture asks for undeclared parameter {id:?}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn specs() -> Vec<ParamSpec> {
+        vec![
+            ParamSpec::float(
+                "squigginess",
+                "Squigginess",
+                "How squiggly",
+                0.5,
+                (0.0, 1.0),
+            )
+            .remapped(55.0, 107.0),
+            ParamSpec::int("seed", "Seed", "Random seed", 3, (0, 1000)),
+            ParamSpec::choice("basis", "Basis", "Noise basis", &["gradient", "value"], 1),
+            ParamSpec::color("tint", "Tint", "Tint color", Vec3::ONE),
+            ParamSpec::levels(
+                "levels",
+                "Levels",
+                "Transition levels",
+                [0.1, 0.2, 0.8, 0.9],
+            ),
+        ]
+    }
+
+    #[test]
+    fn defaults_and_remap() {
+        let s = specs();
+        let set = ParamSet::defaults(&s);
+        assert_eq!(set.float(&s, "squigginess"), 81.0);
+        assert_eq!(set.int(&s, "seed"), 3);
+        assert_eq!(set.choice(&s, "basis"), 1);
+        assert_eq!(set.color(&s, "tint"), Vec3::ONE);
+        assert_eq!(
+            ParamSet::default().float(&s, "squigginess"),
+            81.0,
+            "unset reads the default"
+        );
+    }
+
+    #[test]
+    fn checks_reject_nan_and_wrong_kinds_and_report_out_of_range() {
+        let s = specs();
+        assert!(matches!(
+            s[0].check(&ParamValue::Float(f32::NAN)),
+            Err(ParamError::NotFinite { .. })
+        ));
+        assert!(matches!(
+            s[0].check(&ParamValue::Float(f32::INFINITY)),
+            Err(ParamError::NotFinite { .. })
+        ));
+        assert!(matches!(
+            s[0].check(&ParamValue::Bool(true)),
+            Err(ParamError::WrongKind { .. })
+        ));
+        assert_eq!(s[0].check(&ParamValue::Float(0.3)), Ok(None));
+        let note = s[0].check(&ParamValue::Float(1.1)).unwrap().unwrap();
+        assert!(note.contains("outside the suggested range"), "{note}");
+        assert!(
+            s[2].check(&ParamValue::Choice(7))
+                .unwrap_err()
+                .to_string()
+                .contains("gradient, value")
+        );
+        assert!(
+            s[3].check(&ParamValue::Color(Vec3::new(f32::NAN, 0.0, 0.0)))
+                .is_err()
+        );
+    }
+
+    #[test]
+    fn unit_positions_round_trip() {
+        let s = specs();
+        let v = ParamValue::Float(0.25);
+        assert_eq!(s[0].to_unit(&v), Some(0.25));
+        assert_eq!(s[0].from_unit(0.25), Some(v));
+        assert_eq!(s[1].from_unit(0.5), Some(ParamValue::Int(500)));
+        assert_eq!(s[2].to_unit(&ParamValue::Choice(0)), None);
+    }
+}

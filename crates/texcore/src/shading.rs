@@ -1,0 +1,115 @@
+//! What a texture is given at a sample and what it may change.
+
+use glam::{Vec2, Vec3};
+
+use crate::bump::BumpMethod;
+
+/// Everything a texture knows about one shading sample. Passed by value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadingContext {
+    /// Object-space point being shaded.
+    pub p: Vec3,
+    /// Unit geometric normal there.
+    pub n: Vec3,
+    /// Where the viewing ray starts (object space).
+    pub ray_origin: Vec3,
+    /// Unit direction of the viewing ray.
+    pub ray_dir: Vec3,
+    /// Surface parameterization, when the geometry has one.
+    pub uv: Vec2,
+    /// Animation time in seconds.
+    pub time: f32,
+    /// World size of one final pixel at `p` (0: no antialiasing).
+    pub footprint: f32,
+    /// Mean curvature (1/radius) where the geometry knows it.
+    pub curvature: Option<f32>,
+    /// How bump-mapping textures tilt the normal.
+    pub bump: BumpMethod,
+}
+
+impl ShadingContext {
+    /// A context at `p` with normal `n`, seen head-on from 4 units away,
+    /// at time 0, with no footprint.
+    #[must_use]
+    pub fn at(p: Vec3, n: Vec3) -> Self {
+        let n = n.try_normalize().unwrap_or(Vec3::Z);
+        Self {
+            p,
+            n,
+            ray_origin: p + n * 4.0,
+            ray_dir: -n,
+            uv: Vec2::ZERO,
+            time: 0.0,
+            footprint: 0.0,
+            curvature: None,
+            bump: BumpMethod::SurfaceGradient,
+        }
+    }
+}
+
+/// The attributes textures modify ("color" in the chapter means any of them).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Surface {
+    /// Diffuse color, linear RGB.
+    pub color: Vec3,
+    /// Shading normal (unit).
+    pub normal: Vec3,
+    /// Emitted light, linear RGB, added without shading.
+    pub emission: Vec3,
+    /// 1 opaque, 0 fully transparent.
+    pub opacity: f32,
+    /// The height field bump mapping used, in world units (a displacement
+    /// map baked from it matches the bump shading).
+    pub height: f32,
+    /// Specular roughness, 0 (mirror-like highlight) to 1 (matte).
+    pub roughness: f32,
+}
+
+impl Surface {
+    /// The surface before any layer: mid gray, the geometric normal, opaque.
+    #[must_use]
+    pub fn base(ctx: &ShadingContext) -> Self {
+        Self {
+            color: Vec3::splat(0.5),
+            normal: ctx.n,
+            emission: Vec3::ZERO,
+            opacity: 1.0,
+            height: 0.0,
+            roughness: 0.5,
+        }
+    }
+
+    /// This surface bumped by a height field: `height` and its 3D gradient
+    /// `grad`, scaled by `amplitude` (world units; 0 turns it off, negative
+    /// inverts).
+    pub fn bump(&mut self, ctx: &ShadingContext, height: f32, grad: Vec3, amplitude: f32) {
+        if amplitude == 0.0 {
+            return;
+        }
+        self.height += amplitude * height;
+        self.normal = crate::bump::bump_normal(self.normal, grad, amplitude, ctx.bump);
+    }
+
+    /// `self` blended toward `over` by `t` (0 keeps self, 1 takes over).
+    #[must_use]
+    pub fn mix(&self, over: &Surface, t: f32) -> Surface {
+        if t >= 1.0 {
+            return *over;
+        }
+        if t <= 0.0 {
+            return *self;
+        }
+        Surface {
+            color: self.color.lerp(over.color, t),
+            normal: self
+                .normal
+                .lerp(over.normal, t)
+                .try_normalize()
+                .unwrap_or(over.normal),
+            emission: self.emission.lerp(over.emission, t),
+            opacity: self.opacity + t * (over.opacity - self.opacity),
+            height: self.height + t * (over.height - self.height),
+            roughness: self.roughness + t * (over.roughness - self.roughness),
+        }
+    }
+}

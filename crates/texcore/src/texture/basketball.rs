@@ -1,0 +1,271 @@
+//! The basketball of Figs. 6.8 and 6.9: black stripes over an orange ball,
+//! and a couple of thousand raised pips found through a spatial index (a
+//! uniform grid over the sphere's bounding cube) instead of the chapter's
+//! scan of every pip per sample.
+
+use glam::Vec3;
+
+use super::{Shader, Texture, texture_info};
+use crate::SplitMix64;
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub(crate) struct Basketball {
+    specs: Vec<ParamSpec>,
+}
+
+impl Basketball {
+    pub(crate) fn new() -> Self {
+        Self {
+            specs: vec![
+                ParamSpec::color(
+                    "ball_color",
+                    "Leather",
+                    "Color of the ball",
+                    Vec3::new(0.75, 0.22, 0.04),
+                ),
+                ParamSpec::color(
+                    "stripe_color",
+                    "Stripes",
+                    "Color of the seams",
+                    Vec3::new(0.02, 0.015, 0.01),
+                ),
+                ParamSpec::float(
+                    "stripe_width",
+                    "Stripe width",
+                    "Width of the seams, as a fraction of the radius",
+                    0.035,
+                    (0.005, 0.1),
+                ),
+                ParamSpec::int(
+                    "pips",
+                    "Pips",
+                    "Number of pebbles on the leather",
+                    2500,
+                    (100, 20000),
+                ),
+                ParamSpec::float(
+                    "pip_size",
+                    "Pip size",
+                    "Pip radius relative to their spacing",
+                    0.4,
+                    (0.1, 0.6),
+                ),
+                ParamSpec::float(
+                    "bump",
+                    "Bump height",
+                    "Height of the pips and depth of the seams",
+                    0.004,
+                    (-0.02, 0.02),
+                )
+                .with_unit("world units"),
+                ParamSpec::int("seed", "Seed", "Placement of the pips", 0, (0, 1000)),
+            ],
+        }
+    }
+}
+
+/// Unit vectors in a uniform grid of cubic cells over [-1, 1]³, stored as
+/// one flat list ordered by cell with each cell's start offset (CSR).
+pub(crate) struct PointGrid {
+    cells_per_axis: usize,
+    starts: Vec<u32>,
+    points: Vec<Vec3>,
+}
+
+impl PointGrid {
+    /// A grid whose cells are at least `reach` wide, over `points`.
+    pub(crate) fn new(points: &[Vec3], reach: f32) -> Self {
+        let cells_per_axis = ((2.0 / reach.max(1e-3)).floor() as usize).clamp(1, 128);
+        let cell_of = |p: Vec3| {
+            let c = ((p + Vec3::ONE) * 0.5 * cells_per_axis as f32).floor();
+            let clamp = |v: f32| (v.max(0.0) as usize).min(cells_per_axis - 1);
+            (clamp(c.z) * cells_per_axis + clamp(c.y)) * cells_per_axis + clamp(c.x)
+        };
+        let n_cells = cells_per_axis.pow(3);
+        let mut counts = vec![0u32; n_cells + 1];
+        for &p in points {
+            counts[cell_of(p) + 1] += 1;
+        }
+        for i in 0..n_cells {
+            counts[i + 1] += counts[i];
+        }
+        let mut fill = counts.clone();
+        let mut sorted = vec![Vec3::ZERO; points.len()];
+        for &p in points {
+            let c = cell_of(p);
+            sorted[fill[c] as usize] = p;
+            fill[c] += 1;
+        }
+        Self {
+            cells_per_axis,
+            starts: counts,
+            points: sorted,
+        }
+    }
+
+    /// The nearest stored point to `q` within one cell's width, if any.
+    pub(crate) fn nearest(&self, q: Vec3) -> Option<(Vec3, f32)> {
+        let n = self.cells_per_axis as i32;
+        let c = ((q + Vec3::ONE) * 0.5 * n as f32).floor();
+        let (cx, cy, cz) = (c.x as i32, c.y as i32, c.z as i32);
+        let mut best: Option<(Vec3, f32)> = None;
+        for z in (cz - 1).max(0)..=(cz + 1).min(n - 1) {
+            for y in (cy - 1).max(0)..=(cy + 1).min(n - 1) {
+                for x in (cx - 1).max(0)..=(cx + 1).min(n - 1) {
+                    let cell = ((z * n + y) * n + x) as usize;
+                    let range = self.starts[cell] as usize..self.starts[cell + 1] as usize;
+                    for &p in &self.points[range] {
+                        let d = (p - q).length_squared();
+                        if best.is_none_or(|b| d < b.1) {
+                            best = Some((p, d));
+                        }
+                    }
+                }
+            }
+        }
+        best.map(|(p, d)| (p, d.sqrt()))
+    }
+}
+
+/// `count` points spread evenly over the unit sphere (a jittered Fibonacci
+/// spiral).
+fn spread_points(count: usize, seed: u64) -> Vec<Vec3> {
+    let mut rng = SplitMix64::new(seed);
+    let golden = std::f32::consts::PI * (3.0 - 5.0f32.sqrt());
+    (0..count)
+        .map(|i| {
+            let z = 1.0 - 2.0 * (i as f32 + rng.range(0.2, 0.8)) / count as f32;
+            let r = (1.0 - z * z).max(0.0).sqrt();
+            let a = golden * i as f32 + rng.range(-0.3, 0.3);
+            Vec3::new(r * a.cos(), r * a.sin(), z)
+        })
+        .collect()
+}
+
+struct Prepared {
+    ball: Vec3,
+    stripe: Vec3,
+    stripe_width: f32,
+    grid: PointGrid,
+    pip_radius: f32,
+    bump: f32,
+}
+
+impl Texture for Basketball {
+    texture_info!(
+        "basketball",
+        "Basketball",
+        "Stripes and a couple of thousand pips over a sphere, via a spatial index"
+    );
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
+        let count = params.int(s, "pips").clamp(1, 200_000) as usize;
+        let spacing = (4.0 * std::f32::consts::PI / count as f32).sqrt();
+        let pip_radius = spacing * params.float(s, "pip_size").clamp(0.01, 1.0);
+        let points = spread_points(count, params.int(s, "seed") as u64);
+        Box::new(Prepared {
+            ball: params.color(s, "ball_color"),
+            stripe: params.color(s, "stripe_color"),
+            stripe_width: params.float(s, "stripe_width").abs(),
+            // Cells one spacing wide: a pip touching q is in q's cell or a neighbour.
+            grid: PointGrid::new(&points, spacing.max(pip_radius)),
+            pip_radius,
+            bump: params.float(s, "bump"),
+        })
+    }
+}
+
+impl Prepared {
+    /// Distance (in radii) to the nearest seam and the gradient of that
+    /// distance on the unit sphere. Seams: the equator, one meridian and two
+    /// circles around ±Y, as on a ball.
+    fn seam(&self, n: Vec3) -> (f32, Vec3) {
+        let side = 0.64f32; // the side circles sit where |y| = 0.64
+        let candidates = [
+            (n.z.abs(), Vec3::Z * n.z.signum()),
+            (n.x.abs(), Vec3::X * n.x.signum()),
+            (
+                (n.y.abs() - side).abs(),
+                Vec3::Y * (n.y.signum() * (n.y.abs() - side).signum()),
+            ),
+        ];
+        candidates.into_iter().fold(
+            (f32::INFINITY, Vec3::ZERO),
+            |b, c| if c.0 < b.0 { c } else { b },
+        )
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let radius = ctx.p.length().max(1e-6);
+        let n = ctx.p / radius;
+        let (seam_d, seam_g) = self.seam(n);
+        let half = self.stripe_width * 0.5;
+        // A rounded groove across the seam, and a pip bump on the leather.
+        let groove = (seam_d / half).min(1.0);
+        let groove_h = groove * groove;
+        let groove_grad = if seam_d < half {
+            seam_g * (2.0 * groove / half) / radius
+        } else {
+            Vec3::ZERO
+        };
+        let (mut pip_h, mut pip_grad) = (0.0, Vec3::ZERO);
+        if let Some((pip, d)) = self.grid.nearest(n)
+            && d < self.pip_radius
+        {
+            let t = 1.0 - (d / self.pip_radius).powi(2);
+            pip_h = t * t;
+            // d(pip_h)/dq = 2t · (−2 (q − pip)/r²)
+            pip_grad = (n - pip) * (-4.0 * t / (self.pip_radius * self.pip_radius)) / radius;
+        }
+        let on_leather = if seam_d < half { 0.0 } else { 1.0 };
+        s.color = self
+            .stripe
+            .lerp(self.ball * (1.0 - 0.25 * pip_h), on_leather);
+        s.bump(
+            ctx,
+            groove_h + 0.5 * pip_h * on_leather - 1.0,
+            groove_grad + pip_grad * (0.5 * on_leather),
+            self.bump,
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_finds_the_same_nearest_pip_as_a_full_scan() {
+        let points = spread_points(2000, 3);
+        let spacing = (4.0 * std::f32::consts::PI / 2000.0).sqrt();
+        let grid = PointGrid::new(&points, spacing);
+        let mut rng = SplitMix64::new(4);
+        let mut found = 0;
+        for _ in 0..3000 {
+            let q = Vec3::new(
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+            )
+            .normalize();
+            let scan = points.iter().map(|&p| (p, (p - q).length())).fold(
+                (Vec3::ZERO, f32::INFINITY),
+                |b, c| if c.1 < b.1 { c } else { b },
+            );
+            // Within the grid's reach the index must agree with the scan.
+            if scan.1 < spacing {
+                let (p, d) = grid.nearest(q).expect("a pip within reach");
+                assert!((d - scan.1).abs() < 1e-6 && (p - scan.0).length() < 1e-6);
+                found += 1;
+            }
+        }
+        assert!(
+            found > 2900,
+            "points this dense are always near a pip ({found})"
+        );
+    }
+}

@@ -1,0 +1,145 @@
+//! Canyons: fractal noise cut into squiggly canyons. A ridge on the field
+//! F − level (folded, so canyons run along the level's contour) carves the
+//! floor; the rock shows strata by height.
+
+use glam::Vec3;
+
+use super::common::{fractal, noise_specs};
+use super::{Shader, Texture, texture_info};
+use crate::Sample3;
+use crate::bump::FieldRidge;
+use crate::fractal::PreparedFractal;
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub(crate) struct Canyons {
+    specs: Vec<ParamSpec>,
+}
+
+impl Canyons {
+    pub(crate) fn new() -> Self {
+        let mut specs = noise_specs(1.5, 5.0);
+        specs.extend([
+            ParamSpec::float(
+                "level",
+                "Canyon level",
+                "Noise value the canyons follow",
+                0.0,
+                (-0.5, 0.5),
+            ),
+            ParamSpec::float(
+                "floor_width",
+                "Floor width",
+                "Flat canyon floor, in noise units",
+                0.03,
+                (0.0, 0.3),
+            ),
+            ParamSpec::float(
+                "wall_width",
+                "Wall width",
+                "How far the walls climb, in noise units",
+                0.12,
+                (0.01, 0.5),
+            ),
+            ParamSpec::float(
+                "bottom_slope",
+                "Bottom slope",
+                "Wall slope at the floor",
+                0.5,
+                (0.0, 3.0),
+            ),
+            ParamSpec::float(
+                "top_slope",
+                "Top slope",
+                "Wall slope at the rim",
+                2.0,
+                (0.0, 3.0),
+            ),
+            ParamSpec::color(
+                "rock_color",
+                "Rock",
+                "Color of the plateau rock",
+                Vec3::new(0.55, 0.3, 0.18),
+            ),
+            ParamSpec::color(
+                "floor_color",
+                "Floor",
+                "Color of the canyon floor",
+                Vec3::new(0.25, 0.2, 0.12),
+            ),
+            ParamSpec::float(
+                "strata",
+                "Strata",
+                "Banding of the walls by height",
+                0.3,
+                (0.0, 1.0),
+            ),
+            ParamSpec::float(
+                "depth",
+                "Depth",
+                "Bump depth of the canyons; negative raises ridges",
+                0.04,
+                (-0.2, 0.2),
+            )
+            .with_unit("world units"),
+        ]);
+        Self { specs }
+    }
+}
+
+struct Prepared {
+    noise: PreparedFractal,
+    level: f32,
+    ridge: FieldRidge,
+    rock: Vec3,
+    floor: Vec3,
+    strata: f32,
+    depth: f32,
+}
+
+impl Texture for Canyons {
+    texture_info!(
+        "canyons",
+        "Canyons",
+        "Fractal noise cut into squiggly canyons by a ridge on the noise field"
+    );
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
+        let floor = params.float(s, "floor_width").max(0.0);
+        Box::new(Prepared {
+            noise: fractal(params, s).prepare(),
+            level: params.float(s, "level"),
+            ridge: FieldRidge {
+                low: floor,
+                high: floor + params.float(s, "wall_width").max(1e-3),
+                bottom_slope: params.float(s, "bottom_slope"),
+                top_slope: params.float(s, "top_slope"),
+                fold: true,
+            },
+            rock: params.color(s, "rock_color"),
+            floor: params.color(s, "floor_color"),
+            strata: params.float(s, "strata"),
+            depth: params.float(s, "depth"),
+        })
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let n = self.noise.sample3(ctx.p, ctx.footprint);
+        let (h, grad) = self.ridge.eval(Sample3 {
+            value: n.value - self.level,
+            grad: n.grad,
+        });
+        let bands = 1.0
+            - self.strata
+                * 0.5
+                * (1.0 + (h * 9.0 * std::f32::consts::PI).cos())
+                * h
+                * (1.0 - h)
+                * 4.0;
+        s.color = self.floor.lerp(self.rock, h) * bands;
+        s.bump(ctx, h, grad, self.depth);
+    }
+}

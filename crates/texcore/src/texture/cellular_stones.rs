@@ -1,0 +1,114 @@
+//! Cellular stones and paving: Worley cells, each stone its own color
+//! variation, with ridged gaps along the cell borders.
+
+use glam::Vec3;
+
+use super::common::{ridge, ridge_specs, vary};
+use super::{Shader, Texture, texture_info};
+use crate::bump::RidgeProfile;
+use crate::noise::{CellularConfig, cellular3};
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub(crate) struct CellularStones {
+    specs: Vec<ParamSpec>,
+}
+
+impl CellularStones {
+    pub(crate) fn new() -> Self {
+        let mut specs = vec![
+            ParamSpec::float(
+                "size",
+                "Stone size",
+                "Typical stone diameter",
+                0.4,
+                (0.05, 2.0),
+            )
+            .with_unit("world units"),
+            ParamSpec::float(
+                "jitter",
+                "Irregularity",
+                "0 a regular grid of stones, 1 fully random",
+                0.9,
+                (0.0, 1.0),
+            ),
+            ParamSpec::color(
+                "stone_color",
+                "Stone color",
+                "Base color of the stones",
+                Vec3::new(0.45, 0.43, 0.4),
+            ),
+            ParamSpec::color(
+                "gap_color",
+                "Gap color",
+                "Color in the gaps",
+                Vec3::new(0.12, 0.1, 0.08),
+            ),
+            ParamSpec::float(
+                "variation",
+                "Variation",
+                "Random variation of each stone's color",
+                0.4,
+                (0.0, 1.0),
+            ),
+            ParamSpec::int(
+                "seed",
+                "Seed",
+                "Different seeds give different stones",
+                0,
+                (0, 1000),
+            ),
+        ];
+        specs.extend(ridge_specs(0.06, 0.01, 4));
+        Self { specs }
+    }
+}
+
+struct Prepared {
+    size: f32,
+    seed: u32,
+    cells: CellularConfig,
+    profile: RidgeProfile,
+    stone: Vec3,
+    gap: Vec3,
+    variation: f32,
+    bump: f32,
+}
+
+impl Texture for CellularStones {
+    texture_info!(
+        "cellular_stones",
+        "Stones",
+        "Worley cells as stones or paving with per-stone color and ridged gaps"
+    );
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
+        Box::new(Prepared {
+            size: params.float(s, "size").abs().max(1e-4),
+            seed: params.int(s, "seed") as u32,
+            cells: CellularConfig {
+                jitter: params.float(s, "jitter"),
+                ..CellularConfig::default()
+            },
+            profile: ridge(params, s),
+            stone: params.color(s, "stone_color"),
+            gap: params.color(s, "gap_color"),
+            variation: params.float(s, "variation"),
+            bump: params.float(s, "bump"),
+        })
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let c = cellular3(ctx.p / self.size, self.seed, &self.cells);
+        // Border distance in world units; its gradient is the nearest
+        // border's normal (the cell scale cancels in the chain rule).
+        let (h, slope) = self.profile.height(c.border * self.size);
+        s.color = self
+            .gap
+            .lerp(vary(self.stone, c.cell_id, self.variation), h);
+        s.bump(ctx, h, c.border_grad * slope, self.bump);
+    }
+}

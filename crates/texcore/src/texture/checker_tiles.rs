@@ -1,0 +1,75 @@
+//! Checkerboard tiles with ridged joints: mortar, grout or bevels in any
+//! Fig. 6.4 shape.
+
+use glam::Vec3;
+
+use super::common::{ridge, ridge_specs, vary};
+use super::tiles::TileShader;
+use super::{Shader, Texture, texture_info};
+use crate::param::{ParamSet, ParamSpec};
+use crate::pattern::Checker;
+
+pub(crate) struct CheckerTiles {
+    specs: Vec<ParamSpec>,
+}
+
+impl CheckerTiles {
+    pub(crate) fn new() -> Self {
+        let mut specs = vec![
+            ParamSpec::float("size", "Tile size", "Side of one square", 0.5, (0.05, 2.0))
+                .with_unit("world units"),
+            ParamSpec::color(
+                "color_a",
+                "Tile color A",
+                "Color of the even squares",
+                Vec3::new(0.8, 0.78, 0.72),
+            ),
+            ParamSpec::color(
+                "color_b",
+                "Tile color B",
+                "Color of the odd squares",
+                Vec3::new(0.08, 0.08, 0.09),
+            ),
+            ParamSpec::color(
+                "joint_color",
+                "Joint color",
+                "Color of the mortar or grout",
+                Vec3::new(0.35, 0.33, 0.3),
+            ),
+            ParamSpec::float(
+                "variation",
+                "Variation",
+                "Random variation of each tile's color",
+                0.1,
+                (0.0, 1.0),
+            ),
+        ];
+        specs.extend(ridge_specs(0.04, 0.01, 3));
+        Self { specs }
+    }
+}
+
+impl Texture for CheckerTiles {
+    texture_info!(
+        "checker_tiles",
+        "Checker tiles",
+        "A checkerboard of tiles with ridged joints (mortar, grout, bevels)"
+    );
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
+        let (a, b) = (params.color(s, "color_a"), params.color(s, "color_b"));
+        let variation = params.float(s, "variation");
+        Box::new(TileShader {
+            figure: Checker {
+                size: params.float(s, "size"),
+            },
+            profile: ridge(params, s),
+            bump: params.float(s, "bump"),
+            joint_color: params.color(s, "joint_color"),
+            tile_color: Box::new(move |t| {
+                vary(if t.parity == 0 { a } else { b }, t.cell_id, variation)
+            }),
+        })
+    }
+}

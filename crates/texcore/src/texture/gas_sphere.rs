@@ -1,0 +1,191 @@
+//! A gas sphere: the chapter's volume trick. Knowing the ray and assuming
+//! the surface is a sphere, the texture integrates a 3D fractal density
+//! along the ray's chord through the sphere and returns the result as
+//! emission, a true volume seen from any angle.
+
+use glam::Vec3;
+
+use super::common::{fractal, noise_specs};
+use super::{Shader, Texture, texture_info};
+use crate::fractal::PreparedFractal;
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub(crate) struct GasSphere {
+    specs: Vec<ParamSpec>,
+}
+
+impl GasSphere {
+    pub(crate) fn new() -> Self {
+        let mut specs = noise_specs(0.6, 5.0);
+        specs.extend([
+            ParamSpec::float(
+                "radius",
+                "Sphere radius",
+                "Radius of the sphere the gas fills (centred on the origin)",
+                1.0,
+                (0.1, 4.0),
+            )
+            .with_unit("world units"),
+            ParamSpec::float(
+                "density",
+                "Density",
+                "Optical density per world unit",
+                1.5,
+                (0.0, 8.0),
+            ),
+            ParamSpec::float(
+                "contrast",
+                "Contrast",
+                "How much the noise varies the density",
+                1.5,
+                (0.0, 4.0),
+            ),
+            ParamSpec::float(
+                "bias",
+                "Bias",
+                "Density where the noise is 0",
+                0.4,
+                (-1.0, 1.0),
+            ),
+            ParamSpec::int("steps", "Steps", "Samples along each chord", 24, (4, 128)),
+            ParamSpec::color(
+                "gas_color",
+                "Gas color",
+                "Color of the glowing gas",
+                Vec3::new(1.0, 0.55, 0.2),
+            ),
+            ParamSpec::float(
+                "intensity",
+                "Intensity",
+                "Brightness of the gas",
+                1.5,
+                (0.0, 8.0),
+            ),
+            ParamSpec::bool(
+                "see_through",
+                "See-through",
+                "Thin gas lets the background through",
+                false,
+            ),
+        ]);
+        Self { specs }
+    }
+}
+
+struct Prepared {
+    noise: PreparedFractal,
+    radius: f32,
+    density: f32,
+    contrast: f32,
+    bias: f32,
+    steps: u32,
+    color: Vec3,
+    intensity: f32,
+    see_through: bool,
+}
+
+impl Texture for GasSphere {
+    texture_info!(
+        "gas_sphere",
+        "Gas sphere",
+        "Integrates a fractal density along the ray's chord through a sphere, as emission"
+    );
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
+        Box::new(Prepared {
+            noise: fractal(params, s).prepare(),
+            radius: params.float(s, "radius").abs().max(1e-4),
+            density: params.float(s, "density").max(0.0),
+            contrast: params.float(s, "contrast"),
+            bias: params.float(s, "bias"),
+            steps: params.int(s, "steps").clamp(1, 1024) as u32,
+            color: params.color(s, "gas_color"),
+            intensity: params.float(s, "intensity"),
+            see_through: params.bool(s, "see_through"),
+        })
+    }
+}
+
+impl Prepared {
+    /// The ray's entry and exit distances through the sphere, if it hits.
+    fn chord(&self, origin: Vec3, dir: Vec3) -> Option<(f32, f32)> {
+        let b = origin.dot(dir);
+        let c = origin.length_squared() - self.radius * self.radius;
+        let disc = b * b - c;
+        if disc <= 0.0 {
+            return None;
+        }
+        let root = disc.sqrt();
+        let (t0, t1) = ((-b - root).max(0.0), -b + root);
+        (t1 > t0).then_some((t0, t1))
+    }
+
+    /// Optical depth along the ray: ∫ density ds by the midpoint rule.
+    fn optical_depth(&self, ctx: &ShadingContext) -> f32 {
+        let dir = ctx.ray_dir.try_normalize().unwrap_or(-ctx.n);
+        let Some((t0, t1)) = self.chord(ctx.ray_origin, dir) else {
+            return 0.0;
+        };
+        let dt = (t1 - t0) / self.steps as f32;
+        (0..self.steps)
+            .map(|i| {
+                let p = ctx.ray_origin + dir * (t0 + (i as f32 + 0.5) * dt);
+                (self.bias + self.contrast * self.noise.value3(p, ctx.footprint)).max(0.0) * dt
+            })
+            .sum::<f32>()
+            * self.density
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let tau = self.optical_depth(ctx);
+        let absorbed = 1.0 - (-tau).exp();
+        s.color = Vec3::ZERO; // no shading: all the light is the gas's own
+        if self.see_through {
+            s.opacity = absorbed;
+            s.emission = self.color * self.intensity;
+        } else {
+            s.emission = self.color * (self.intensity * absorbed);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::param::ParamValue;
+
+    #[test]
+    fn emission_grows_with_chord_length_for_a_constant_density() {
+        let t = GasSphere::new();
+        let mut p = ParamSet::defaults(&t.specs);
+        p.set("contrast", ParamValue::Float(0.0));
+        p.set("bias", ParamValue::Float(1.0));
+        p.set("density", ParamValue::Float(0.5));
+        let shader = t.prepare(&p);
+        // Rays along -Y at increasing distance from the centre: shorter chords.
+        let mut last = f32::INFINITY;
+        for offset in [0.0, 0.3, 0.6, 0.9, 0.99] {
+            let origin = Vec3::new(offset, 5.0, 0.0);
+            let hit = Vec3::new(offset, (1.0f32 - offset * offset).sqrt(), 0.0);
+            let mut ctx = ShadingContext::at(hit, hit.normalize());
+            ctx.ray_origin = origin;
+            ctx.ray_dir = Vec3::NEG_Y;
+            let mut s = Surface::base(&ctx);
+            shader.shade(&ctx, &mut s);
+            let chord = 2.0 * (1.0f32 - offset * offset).sqrt();
+            // Constant density: optical depth = density · chord exactly.
+            let expected = 1.5 * (1.0 - (-0.5 * chord).exp());
+            assert!(
+                (s.emission.x - expected).abs() < 1e-4,
+                "offset {offset}: {} vs {expected}",
+                s.emission.x
+            );
+            assert!(s.emission.x < last);
+            last = s.emission.x;
+        }
+    }
+}

@@ -1,0 +1,292 @@
+//! An LED seven-segment display showing a decimal number, like a watch or a
+//! calculator, with a time-driven countdown: an animated countdown without
+//! hundreds of image maps. The display lies in the XY plane, centred on the
+//! origin, reading along +X.
+
+use glam::{Vec2, Vec3};
+
+use super::{Shader, Texture, texture_info};
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub(crate) struct LedDisplay {
+    specs: Vec<ParamSpec>,
+}
+
+/// Segment bits a..g (bit 0 = a, the top; then clockwise b, c, d, e, f; g
+/// the middle), the standard seven-segment encoding.
+const DIGITS: [u8; 10] = [0x3f, 0x06, 0x5b, 0x4f, 0x66, 0x6d, 0x7d, 0x07, 0x7f, 0x6f];
+/// The minus sign: the middle segment alone.
+const MINUS: u8 = 0x40;
+
+/// Which segments (bit 0 = a … bit 6 = g) are lit for digit `d` (0–9).
+#[must_use]
+pub fn segments_of_digit(d: u8) -> u8 {
+    DIGITS[usize::from(d.min(9))]
+}
+
+/// Digit cell: 0.6 wide, 1 tall, in units of the digit height.
+const CELL_WIDTH: f32 = 0.6;
+/// Distance from one digit's origin to the next.
+const PITCH: f32 = 0.8;
+/// Segment thickness.
+const THICKNESS: f32 = 0.1;
+
+/// Segment a..g as line pieces (start, end) in digit units.
+const SEGMENTS: [(Vec2, Vec2); 7] = [
+    (Vec2::new(0.1, 0.95), Vec2::new(0.5, 0.95)),  // a top
+    (Vec2::new(0.55, 0.55), Vec2::new(0.55, 0.9)), // b upper right
+    (Vec2::new(0.55, 0.1), Vec2::new(0.55, 0.45)), // c lower right
+    (Vec2::new(0.1, 0.05), Vec2::new(0.5, 0.05)),  // d bottom
+    (Vec2::new(0.05, 0.1), Vec2::new(0.05, 0.45)), // e lower left
+    (Vec2::new(0.05, 0.55), Vec2::new(0.05, 0.9)), // f upper left
+    (Vec2::new(0.1, 0.5), Vec2::new(0.5, 0.5)),    // g middle
+];
+
+/// Centre of segment `k` in digit units.
+#[cfg(test)]
+fn segment_centre(k: usize) -> Vec2 {
+    (SEGMENTS[k].0 + SEGMENTS[k].1) * 0.5
+}
+
+fn segment_distance(p: Vec2, (a, b): (Vec2, Vec2)) -> f32 {
+    let ab = b - a;
+    let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+    (a + ab * t - p).length()
+}
+
+impl LedDisplay {
+    pub(crate) fn new() -> Self {
+        Self {
+            specs: vec![
+                ParamSpec::float(
+                    "value",
+                    "Number",
+                    "The number shown (at time 0)",
+                    1234.0,
+                    (-999.0, 9999.0),
+                ),
+                ParamSpec::int("digits", "Digits", "How many digit positions", 4, (1, 8)),
+                ParamSpec::int(
+                    "decimals",
+                    "Decimals",
+                    "Digits after the decimal point",
+                    0,
+                    (0, 3),
+                ),
+                ParamSpec::float(
+                    "countdown",
+                    "Countdown rate",
+                    "Units the number falls per second (stops at 0)",
+                    0.0,
+                    (0.0, 10.0),
+                ),
+                ParamSpec::float(
+                    "digit_height",
+                    "Digit height",
+                    "Height of one digit",
+                    0.5,
+                    (0.05, 2.0),
+                )
+                .with_unit("world units"),
+                ParamSpec::color(
+                    "lit_color",
+                    "Lit",
+                    "Color of lit segments",
+                    Vec3::new(1.0, 0.15, 0.05),
+                ),
+                ParamSpec::color(
+                    "unlit_color",
+                    "Unlit",
+                    "Color of dark segments",
+                    Vec3::new(0.06, 0.02, 0.02),
+                ),
+                ParamSpec::color(
+                    "background",
+                    "Background",
+                    "Color of the display face",
+                    Vec3::new(0.01, 0.01, 0.01),
+                ),
+                ParamSpec::float("glow", "Glow", "Emission of lit segments", 2.0, (0.0, 8.0)),
+            ],
+        }
+    }
+}
+
+struct Prepared {
+    value: f32,
+    digits: usize,
+    decimals: usize,
+    countdown: f32,
+    height: f32,
+    lit: Vec3,
+    unlit: Vec3,
+    background: Vec3,
+    glow: f32,
+}
+
+impl Texture for LedDisplay {
+    texture_info!(
+        "led_display",
+        "LED display",
+        "A seven-segment display of a decimal number, with a countdown"
+    );
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
+        Box::new(Prepared {
+            value: params.float(s, "value"),
+            digits: params.int(s, "digits").clamp(1, 12) as usize,
+            decimals: params.int(s, "decimals").clamp(0, 6) as usize,
+            countdown: params.float(s, "countdown").max(0.0),
+            height: params.float(s, "digit_height").abs().max(1e-4),
+            lit: params.color(s, "lit_color"),
+            unlit: params.color(s, "unlit_color"),
+            background: params.color(s, "background"),
+            glow: params.float(s, "glow"),
+        })
+    }
+
+    fn animated(&self) -> bool {
+        true
+    }
+}
+
+impl Prepared {
+    /// The number at `time`: counting down toward 0 when a rate is set.
+    fn value_at(&self, time: f32) -> f32 {
+        if self.countdown > 0.0 {
+            let v = self.value - self.countdown * time.max(0.0);
+            if self.value >= 0.0 {
+                v.max(0.0)
+            } else {
+                v.min(0.0)
+            }
+        } else {
+            self.value
+        }
+    }
+
+    /// Segment masks per position (left to right) and the position carrying
+    /// the decimal point.
+    fn masks(&self, value: f32) -> (Vec<u8>, Option<usize>) {
+        let scaled = (f64::from(value.abs()) * 10f64.powi(self.decimals as i32)).round() as u64;
+        let mut masks = vec![0u8; self.digits];
+        let mut rest = scaled;
+        // Fill from the right; keep leading zeros up to the units digit.
+        for (i, slot) in masks.iter_mut().rev().enumerate() {
+            if rest == 0 && i > self.decimals {
+                break;
+            }
+            *slot = DIGITS[(rest % 10) as usize];
+            rest /= 10;
+        }
+        if value < 0.0
+            && let Some(first_blank) = masks.iter().rposition(|&m| m == 0)
+        {
+            masks[first_blank] = MINUS;
+        }
+        let point = (self.decimals > 0 && self.decimals < self.digits)
+            .then(|| self.digits - 1 - self.decimals);
+        (masks, point)
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let total = self.digits as f32 * PITCH;
+        // Display coordinates in digit units, origin at the lower left.
+        let q = Vec2::new(
+            ctx.p.x / self.height + total * 0.5,
+            ctx.p.y / self.height + 0.5,
+        );
+        s.color = self.background;
+        s.emission = Vec3::ZERO;
+        if q.y < -0.1 || q.y > 1.1 || q.x < 0.0 || q.x >= total {
+            return;
+        }
+        let index = (q.x / PITCH) as usize;
+        let local = Vec2::new(q.x - index as f32 * PITCH - 0.5 * (PITCH - CELL_WIDTH), q.y);
+        let (masks, point) = self.masks(self.value_at(ctx.time));
+        let mask = masks[index.min(self.digits - 1)];
+        // Soft edge one pixel wide (at least a hundredth of a digit).
+        let edge = (ctx.footprint / self.height).max(0.01);
+        let mut lit = 0.0f32;
+        let mut any = 0.0f32;
+        for (k, seg) in SEGMENTS.iter().enumerate() {
+            let d = segment_distance(local, *seg) - THICKNESS * 0.5;
+            let cover = (0.5 - d / edge).clamp(0.0, 1.0);
+            any = any.max(cover);
+            if mask >> k & 1 == 1 {
+                lit = lit.max(cover);
+            }
+        }
+        if point == Some(index) {
+            let d = (local - Vec2::new(CELL_WIDTH + 0.04, 0.05)).length() - THICKNESS * 0.6;
+            let cover = (0.5 - d / edge).clamp(0.0, 1.0);
+            any = any.max(cover);
+            lit = lit.max(cover);
+        }
+        let segment_color = self.unlit.lerp(self.lit, lit / any.max(1e-6));
+        s.color = self.background.lerp(segment_color, any);
+        s.emission = self.lit * (self.glow * lit);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::param::ParamValue;
+
+    /// Shades the centre of segment `k` of the rightmost digit.
+    fn lit(shader: &dyn Shader, digits: usize, k: usize, time: f32) -> bool {
+        let c = segment_centre(k);
+        let total = digits as f32 * PITCH;
+        let x = (digits - 1) as f32 * PITCH + 0.5 * (PITCH - CELL_WIDTH) + c.x - total * 0.5;
+        let mut ctx = ShadingContext::at(Vec3::new(x * 0.5, (c.y - 0.5) * 0.5, 0.0), Vec3::Z);
+        ctx.time = time;
+        let mut s = Surface::base(&ctx);
+        shader.shade(&ctx, &mut s);
+        s.emission.length() > 0.1
+    }
+
+    #[test]
+    fn each_digit_lights_its_segments() {
+        let t = LedDisplay::new();
+        for d in 0..10u8 {
+            let mut p = ParamSet::defaults(&t.specs);
+            p.set("value", ParamValue::Float(f32::from(d)));
+            p.set("digits", ParamValue::Int(1));
+            let shader = t.prepare(&p);
+            for k in 0..7 {
+                assert_eq!(
+                    lit(shader.as_ref(), 1, k, 0.0),
+                    segments_of_digit(d) >> k & 1 == 1,
+                    "digit {d} segment {k}"
+                );
+            }
+        }
+        // The classic patterns: 8 lights all seven, 1 only b and c.
+        assert_eq!(segments_of_digit(8), 0x7f);
+        assert_eq!(segments_of_digit(1), 0b0000110);
+    }
+
+    #[test]
+    fn countdown_counts_down_and_stops_at_zero() {
+        let t = LedDisplay::new();
+        let mut p = ParamSet::defaults(&t.specs);
+        p.set("value", ParamValue::Float(9.0));
+        p.set("digits", ParamValue::Int(1));
+        p.set("countdown", ParamValue::Float(1.0));
+        let shader = t.prepare(&p);
+        for (time, digit) in [(0.0, 9u8), (1.0, 8), (4.0, 5), (8.6, 0), (100.0, 0)] {
+            for k in 0..7 {
+                assert_eq!(
+                    lit(shader.as_ref(), 1, k, time),
+                    segments_of_digit(digit) >> k & 1 == 1,
+                    "t={time}"
+                );
+            }
+        }
+    }
+}

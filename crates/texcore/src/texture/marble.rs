@@ -1,0 +1,122 @@
+//! Marble: a sine of the position along an axis, perturbed by turbulence,
+//! through a color spline; the veins (where the sine crosses zero) are
+//! raised out of the stone by a ridge on that scalar field.
+
+use glam::Vec3;
+
+use super::common::{fractal, noise_specs};
+use super::{Shader, Texture, texture_info};
+use crate::Sample3;
+use crate::bump::FieldRidge;
+use crate::fractal::PreparedFractal;
+use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub(crate) struct Marble {
+    specs: Vec<ParamSpec>,
+}
+
+impl Marble {
+    pub(crate) fn new() -> Self {
+        let mut specs = noise_specs(0.8, 6.0);
+        specs.extend([
+            ParamSpec::float(
+                "vein_frequency",
+                "Vein frequency",
+                "Veins per world unit along the grain",
+                2.0,
+                (0.2, 8.0),
+            ),
+            ParamSpec::float(
+                "turbulence",
+                "Turbulence",
+                "How far the noise bends the veins",
+                1.5,
+                (0.0, 4.0),
+            ),
+            ParamSpec::float(
+                "vein_width",
+                "Vein width",
+                "Width of the raised veins, in the sine's units",
+                0.25,
+                (0.02, 1.0),
+            ),
+            ParamSpec::spline(
+                "colors",
+                "Stone colors",
+                "Color across the sine: 0 in the veins, 1 between them",
+                ColorSpline::new(
+                    &[
+                        (0.0, Vec3::new(0.12, 0.1, 0.1)),
+                        (0.25, Vec3::new(0.55, 0.5, 0.46)),
+                        (1.0, Vec3::new(0.92, 0.9, 0.86)),
+                    ],
+                    Interpolation::MonotoneCubic,
+                    ColorSpace::Oklab,
+                ),
+            ),
+            ParamSpec::float(
+                "bump",
+                "Vein height",
+                "How far the veins stand out; 0 off, negative carves them",
+                0.01,
+                (-0.05, 0.05),
+            )
+            .with_unit("world units"),
+        ]);
+        Self { specs }
+    }
+}
+
+struct Prepared {
+    noise: PreparedFractal,
+    frequency: f32,
+    turbulence: f32,
+    ridge: FieldRidge,
+    colors: PreparedColorSpline,
+    bump: f32,
+}
+
+impl Texture for Marble {
+    texture_info!(
+        "marble",
+        "Marble",
+        "Turbulence-perturbed sine veins through a color spline, with raised veins"
+    );
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
+        Box::new(Prepared {
+            noise: fractal(params, s).prepare(),
+            frequency: params.float(s, "vein_frequency"),
+            turbulence: params.float(s, "turbulence"),
+            ridge: FieldRidge {
+                low: 0.0,
+                high: params.float(s, "vein_width").max(1e-3),
+                fold: true,
+                ..FieldRidge::default()
+            },
+            colors: params.spline(s, "colors").prepare(),
+            bump: params.float(s, "bump"),
+        })
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let n = self.noise.sample3(ctx.p, ctx.footprint);
+        let tau = std::f32::consts::TAU;
+        let phase = tau * self.frequency * ctx.p.x + self.turbulence * tau * n.value;
+        let phase_grad = Vec3::X * (tau * self.frequency) + n.grad * (self.turbulence * tau);
+        let field = Sample3 {
+            value: phase.sin(),
+            grad: phase_grad * phase.cos(),
+        };
+        // 0 in the vein, 1 away from it.
+        let (h, grad) = self.ridge.eval(field);
+        s.color = self.colors.eval(h);
+        // Raised veins: the height is high where the ridge is low.
+        s.bump(ctx, 1.0 - h, -grad, self.bump);
+    }
+}

@@ -1,0 +1,115 @@
+//! The texture library: stateless texture kinds that declare their
+//! parameters as data and prepare a shader from a parameter set.
+//!
+//! Each texture lives in its own file; [`registry`] lists them all.
+
+mod basketball;
+mod brick_wall;
+mod canyons;
+mod cellular_stones;
+mod checker_tiles;
+mod common;
+mod dragon_scales;
+mod gamma;
+mod gas_sphere;
+mod hex_tiles;
+mod hue_rotate;
+mod led_display;
+mod mandelbrot;
+mod marble;
+mod noise_color;
+mod radar;
+mod solid_fade;
+mod tiles;
+mod time_noise;
+mod weathering;
+
+#[cfg(test)]
+mod tests;
+
+/// The identity half of a [`Texture`] impl: id, label, doc and the spec
+/// table kept in the texture's `specs` field.
+macro_rules! texture_info {
+    ($id:literal, $label:literal, $doc:literal) => {
+        fn id(&self) -> &'static str {
+            $id
+        }
+        fn label(&self) -> &'static str {
+            $label
+        }
+        fn doc(&self) -> &'static str {
+            $doc
+        }
+        fn params(&self) -> &[crate::param::ParamSpec] {
+            &self.specs
+        }
+    };
+}
+use texture_info;
+
+use std::sync::OnceLock;
+
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub use led_display::segments_of_digit;
+
+/// A kind of texture: its identity, its parameter table, and how to turn
+/// parameter values into a shader.
+pub trait Texture: Send + Sync {
+    /// Stable id used in presets and on the command line.
+    fn id(&self) -> &'static str;
+    /// Human name for menus.
+    fn label(&self) -> &'static str;
+    /// One line saying what it does.
+    fn doc(&self) -> &'static str;
+    /// The parameter table.
+    fn params(&self) -> &[ParamSpec];
+    /// Derives everything needed to shade (tables, rotations, spatial
+    /// indices) once from `params`.
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader>;
+    /// Whether the texture changes with time (the previewer offers play).
+    fn animated(&self) -> bool {
+        false
+    }
+}
+
+/// A prepared texture, shared by every thread that shades with it.
+pub trait Shader: Send + Sync {
+    /// Modifies `surface` at `ctx`.
+    fn shade(&self, ctx: &ShadingContext, surface: &mut Surface);
+}
+
+/// Every texture, in menu order.
+#[must_use]
+pub fn registry() -> &'static [Box<dyn Texture>] {
+    static REGISTRY: OnceLock<Vec<Box<dyn Texture>>> = OnceLock::new();
+    REGISTRY.get_or_init(|| {
+        vec![
+            Box::new(noise_color::NoiseColor::new()),
+            Box::new(marble::Marble::new()),
+            Box::new(canyons::Canyons::new()),
+            Box::new(checker_tiles::CheckerTiles::new()),
+            Box::new(hex_tiles::HexTiles::new()),
+            Box::new(brick_wall::BrickWall::new()),
+            Box::new(cellular_stones::CellularStones::new()),
+            Box::new(weathering::Weathering::new()),
+            Box::new(gamma::Gamma::new()),
+            Box::new(solid_fade::SolidFade::new()),
+            Box::new(hue_rotate::HueRotate::new()),
+            Box::new(led_display::LedDisplay::new()),
+            Box::new(radar::Radar::new()),
+            Box::new(mandelbrot::Mandelbrot::new()),
+            Box::new(gas_sphere::GasSphere::new()),
+            Box::new(basketball::Basketball::new()),
+            Box::new(time_noise::TimeNoise::new()),
+            Box::new(dragon_scales::DragonScales::new()),
+        ]
+    })
+}
+
+/// The texture with `id`.
+#[must_use]
+pub fn find_texture(id: &str) -> Option<&'static dyn Texture> {
+    registry().iter().find(|t| t.id() == id).map(AsRef::as_ref)
+}

@@ -1,0 +1,150 @@
+//! Noise color: the chapter's workhorse. A fractal noise, equalized so its
+//! levels are percentages of the surface, mapped through the four-level
+//! transition or a color spline and blended over the incoming color, with an
+//! optional bump from the same field.
+
+use std::sync::Arc;
+
+use glam::Vec3;
+
+use super::common::{fractal, noise_specs};
+use super::{Shader, Texture, texture_info};
+use crate::equalize::{EqualizationCache, Equalizer};
+use crate::fractal::PreparedFractal;
+use crate::mapping::{
+    ColorSpace, ColorSpline, Interpolation, PreparedColorSpline, Ramp, Transition,
+};
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub(crate) struct NoiseColor {
+    specs: Vec<ParamSpec>,
+}
+
+const MAPPINGS: &[&str] = &["levels", "spline"];
+const RAMPS: &[&str] = &["smooth", "linear"];
+
+impl NoiseColor {
+    pub(crate) fn new() -> Self {
+        let mut specs = noise_specs(1.0, 6.0);
+        specs.extend([
+            ParamSpec::choice(
+                "mapping",
+                "Mapping",
+                "levels: one color through the transition levels; spline: a color per percentile",
+                MAPPINGS,
+                0,
+            ),
+            ParamSpec::color(
+                "color",
+                "Color",
+                "The color the levels apply",
+                Vec3::new(0.9, 0.9, 0.92),
+            ),
+            ParamSpec::levels(
+                "levels",
+                "Levels",
+                "Percent of the surface where the color begins, is full, fades and ends",
+                [0.5, 0.7, 1.0, 1.0],
+            ),
+            ParamSpec::choice("ramp", "Ramp", "Shape of the transitions", RAMPS, 0),
+            ParamSpec::spline(
+                "colors",
+                "Color spline",
+                "Color by percentile of the surface (spline mapping)",
+                ColorSpline::new(
+                    &[
+                        (0.0, Vec3::new(0.05, 0.05, 0.06)),
+                        (0.5, Vec3::new(0.35, 0.3, 0.28)),
+                        (1.0, Vec3::new(0.9, 0.88, 0.85)),
+                    ],
+                    Interpolation::MonotoneCubic,
+                    ColorSpace::Oklab,
+                ),
+            ),
+            ParamSpec::float(
+                "blend",
+                "Blend",
+                "How much the result covers the incoming color",
+                1.0,
+                (0.0, 1.0),
+            ),
+            ParamSpec::float(
+                "bump",
+                "Bump height",
+                "Bump from the same field; 0 off, negative inverts",
+                0.0,
+                (-0.2, 0.2),
+            )
+            .with_unit("world units"),
+        ]);
+        Self { specs }
+    }
+}
+
+struct Prepared {
+    noise: PreparedFractal,
+    table: Arc<Equalizer>,
+    spline: Option<PreparedColorSpline>,
+    transition: Transition,
+    color: Vec3,
+    blend: f32,
+    bump: f32,
+}
+
+impl Texture for NoiseColor {
+    texture_info!(
+        "noise_color",
+        "Noise color",
+        "Fractal noise mapped to color by equalized percentage levels or a color spline"
+    );
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
+        let f = fractal(params, s);
+        let [a, b, c, d] = params.levels(s, "levels");
+        let ramp = if params.choice(s, "ramp") == 1 {
+            Ramp::Linear
+        } else {
+            Ramp::Smooth
+        };
+        Box::new(Prepared {
+            noise: f.prepare(),
+            table: EqualizationCache::global().get(&f),
+            spline: (params.choice(s, "mapping") == 1)
+                .then(|| params.spline(s, "colors").prepare()),
+            transition: Transition {
+                t1_begin: a,
+                t1_end: b,
+                t2_begin: c,
+                t2_end: d,
+                ramp,
+            },
+            color: params.color(s, "color"),
+            blend: params.float(s, "blend"),
+            bump: params.float(s, "bump"),
+        })
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let n = if self.bump != 0.0 {
+            self.noise.sample3(ctx.p, ctx.footprint)
+        } else {
+            crate::Sample3 {
+                value: self.noise.value3(ctx.p, ctx.footprint),
+                grad: Vec3::ZERO,
+            }
+        };
+        let percent = self.table.fraction_below(n.value);
+        let color = match &self.spline {
+            Some(spline) => s.color.lerp(spline.eval(percent), self.blend),
+            None => s
+                .color
+                .lerp(self.color, self.transition.eval(percent).0 * self.blend),
+        };
+        s.color = color;
+        s.bump(ctx, n.value, n.grad, self.bump);
+    }
+}

@@ -1,0 +1,215 @@
+//! A radar screen: a sweep line rotating with time, range rings, and blips
+//! that flare when the beam passes and fade until it comes round again.
+//! The screen lies in the XY plane, centred on the origin.
+
+use glam::{Vec2, Vec3};
+
+use super::{Shader, Texture, texture_info};
+use crate::SplitMix64;
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub(crate) struct Radar {
+    specs: Vec<ParamSpec>,
+}
+
+impl Radar {
+    pub(crate) fn new() -> Self {
+        Self {
+            specs: vec![
+                ParamSpec::float(
+                    "radius",
+                    "Screen radius",
+                    "Radius of the round screen",
+                    1.0,
+                    (0.1, 4.0),
+                )
+                .with_unit("world units"),
+                ParamSpec::float(
+                    "sweep_speed",
+                    "Sweep speed",
+                    "Turns of the beam per second",
+                    0.25,
+                    (0.0, 2.0),
+                ),
+                ParamSpec::float(
+                    "trail",
+                    "Trail",
+                    "How far behind the beam its afterglow reaches (turns)",
+                    0.12,
+                    (0.01, 1.0),
+                ),
+                ParamSpec::int(
+                    "blips",
+                    "Blips",
+                    "Number of targets on the screen",
+                    10,
+                    (0, 40),
+                ),
+                ParamSpec::float(
+                    "blip_size",
+                    "Blip size",
+                    "Radius of a blip, as a fraction of the screen",
+                    0.025,
+                    (0.005, 0.1),
+                ),
+                ParamSpec::float(
+                    "blip_fade",
+                    "Blip fade",
+                    "How long a blip glows after the sweep (turns)",
+                    0.7,
+                    (0.05, 1.0),
+                ),
+                ParamSpec::int("rings", "Range rings", "Circles marking range", 4, (0, 10)),
+                ParamSpec::int("seed", "Seed", "Where the blips are", 1, (0, 1000)),
+                ParamSpec::color(
+                    "phosphor",
+                    "Phosphor",
+                    "Color of the glow",
+                    Vec3::new(0.2, 1.0, 0.3),
+                ),
+                ParamSpec::color(
+                    "screen_color",
+                    "Screen",
+                    "Color of the dark screen",
+                    Vec3::new(0.01, 0.03, 0.015),
+                ),
+                ParamSpec::color(
+                    "bezel_color",
+                    "Bezel",
+                    "Color outside the screen",
+                    Vec3::new(0.05, 0.05, 0.05),
+                ),
+            ],
+        }
+    }
+}
+
+struct Prepared {
+    radius: f32,
+    speed: f32,
+    trail: f32,
+    blips: Vec<Vec2>,
+    blip_size: f32,
+    blip_fade: f32,
+    rings: u32,
+    phosphor: Vec3,
+    screen: Vec3,
+    bezel: Vec3,
+}
+
+impl Texture for Radar {
+    texture_info!("radar", "Radar", "A rotating radar sweep with fading blips");
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
+        let mut rng = SplitMix64::new(params.int(s, "seed") as u64);
+        let blips = (0..params.int(s, "blips").clamp(0, 1000))
+            .map(|_| {
+                let (r, a) = (rng.range(0.15, 0.92), rng.range(0.0, std::f32::consts::TAU));
+                Vec2::new(a.cos(), a.sin()) * r
+            })
+            .collect();
+        Box::new(Prepared {
+            radius: params.float(s, "radius").abs().max(1e-4),
+            speed: params.float(s, "sweep_speed"),
+            trail: params.float(s, "trail").max(1e-3),
+            blips,
+            blip_size: params.float(s, "blip_size").max(1e-4),
+            blip_fade: params.float(s, "blip_fade").max(1e-3),
+            rings: params.int(s, "rings").clamp(0, 100) as u32,
+            phosphor: params.color(s, "phosphor"),
+            screen: params.color(s, "screen_color"),
+            bezel: params.color(s, "bezel_color"),
+        })
+    }
+
+    fn animated(&self) -> bool {
+        true
+    }
+}
+
+impl Prepared {
+    /// How long ago (in turns, 0 to 1) the beam passed angle `theta`.
+    fn behind(&self, theta: f32, time: f32) -> f32 {
+        let beam = (self.speed * time).rem_euclid(1.0);
+        (beam - theta / std::f32::consts::TAU).rem_euclid(1.0)
+    }
+
+    /// Glow of the blips at `q` (screen units).
+    fn blip_glow(&self, q: Vec2, time: f32) -> f32 {
+        self.blips
+            .iter()
+            .map(|b| {
+                let d2 = (q - *b).length_squared() / (self.blip_size * self.blip_size);
+                if d2 > 9.0 {
+                    return 0.0;
+                }
+                let ago = self.behind(b.y.atan2(b.x), time);
+                (-d2).exp() * (-ago / self.blip_fade * 3.0).exp()
+            })
+            .sum()
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let q = ctx.p.truncate() / self.radius;
+        let r = q.length();
+        s.emission = Vec3::ZERO;
+        if r > 1.0 {
+            s.color = self.bezel;
+            return;
+        }
+        let theta = q.y.atan2(q.x);
+        let beam = (-self.behind(theta, ctx.time) / self.trail).exp();
+        let line_width = (ctx.footprint / self.radius).max(0.004);
+        let mut grid = 0.0f32;
+        if self.rings > 0 {
+            let ring = r * self.rings as f32;
+            grid = grid.max(
+                (1.0 - (ring - ring.round()).abs() / (line_width * self.rings as f32))
+                    .clamp(0.0, 1.0),
+            );
+        }
+        grid = grid
+            .max((1.0 - q.x.abs() / line_width).clamp(0.0, 1.0))
+            .max((1.0 - q.y.abs() / line_width).clamp(0.0, 1.0));
+        let glow = 0.5 * beam + self.blip_glow(q, ctx.time) + 0.15 * grid;
+        s.color = self.screen;
+        s.emission = self.phosphor * glow;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::param::ParamValue;
+
+    #[test]
+    fn blips_brighten_when_swept_and_fade_after() {
+        let t = Radar::new();
+        let mut p = ParamSet::defaults(&t.specs);
+        p.set("blips", ParamValue::Int(1));
+        let shader = t.prepare(&p);
+        let mut rng = SplitMix64::new(p.int(&t.specs, "seed") as u64);
+        let (r, a) = (rng.range(0.15, 0.92), rng.range(0.0, std::f32::consts::TAU));
+        let blip = Vec2::new(a.cos(), a.sin()) * r;
+        let glow_at = |time: f32| {
+            let mut ctx = ShadingContext::at(blip.extend(0.0), Vec3::Z);
+            ctx.time = time;
+            let mut s = Surface::base(&ctx);
+            shader.shade(&ctx, &mut s);
+            s.emission.y
+        };
+        // The beam reaches the blip's angle at a / (2π · speed) seconds.
+        let swept = a / std::f32::consts::TAU / 0.25;
+        let just_after = glow_at(swept + 0.05);
+        let later = glow_at(swept + 2.0);
+        let just_before = glow_at(swept - 0.05 + 4.0); // a full turn later, just before the next pass
+        assert!(
+            just_after > later && later > just_before,
+            "{just_after} {later} {just_before}"
+        );
+    }
+}

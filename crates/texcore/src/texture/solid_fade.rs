@@ -1,0 +1,109 @@
+//! Solid color with fade: covers what is below with one color; the fade
+//! sets how much (animate it to fade an image in, or use 10% to tint). A
+//! separate surface opacity makes the surface itself see-through.
+
+use glam::Vec3;
+
+use super::{Shader, Texture, texture_info};
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub(crate) struct SolidFade {
+    specs: Vec<ParamSpec>,
+}
+
+impl SolidFade {
+    pub(crate) fn new() -> Self {
+        Self {
+            specs: vec![
+                ParamSpec::color(
+                    "color",
+                    "Color",
+                    "The covering color",
+                    Vec3::new(0.8, 0.1, 0.1),
+                ),
+                ParamSpec::float(
+                    "fade",
+                    "Fade",
+                    "0 leaves the surface as it was, 1 covers it completely",
+                    1.0,
+                    (0.0, 1.0),
+                ),
+                ParamSpec::float(
+                    "fade_speed",
+                    "Fade speed",
+                    "Change of fade per second (animates a fade in or out)",
+                    0.0,
+                    (-1.0, 1.0),
+                ),
+                ParamSpec::float(
+                    "opacity",
+                    "Surface opacity",
+                    "1 opaque, 0 fully transparent",
+                    1.0,
+                    (0.0, 1.0),
+                ),
+            ],
+        }
+    }
+}
+
+struct Prepared {
+    color: Vec3,
+    fade: f32,
+    speed: f32,
+    opacity: f32,
+}
+
+impl Texture for SolidFade {
+    texture_info!(
+        "solid_fade",
+        "Solid color",
+        "Covers the surface with a color by a fade amount; sets its opacity"
+    );
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
+        Box::new(Prepared {
+            color: params.color(s, "color"),
+            fade: params.float(s, "fade"),
+            speed: params.float(s, "fade_speed"),
+            opacity: params.float(s, "opacity"),
+        })
+    }
+
+    fn animated(&self) -> bool {
+        true
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let fade = (self.fade + self.speed * ctx.time).clamp(0.0, 1.0);
+        s.color = s.color.lerp(self.color, fade);
+        s.opacity = self.opacity.clamp(0.0, 1.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::param::ParamValue;
+
+    #[test]
+    fn fade_zero_keeps_and_one_covers() {
+        let t = SolidFade::new();
+        let ctx = ShadingContext::at(Vec3::ZERO, Vec3::Z);
+        let under = Vec3::new(0.1, 0.5, 0.9);
+        for (fade, expected) in [(0.0, under), (1.0, Vec3::new(0.8, 0.1, 0.1))] {
+            let mut params = ParamSet::defaults(&t.specs);
+            params.set("fade", ParamValue::Float(fade));
+            let mut s = Surface {
+                color: under,
+                ..Surface::base(&ctx)
+            };
+            t.prepare(&params).shade(&ctx, &mut s);
+            assert!((s.color - expected).length() < 1e-6, "fade {fade}");
+        }
+    }
+}

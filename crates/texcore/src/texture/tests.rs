@@ -1,0 +1,127 @@
+//! Tests that walk every texture's parameter table.
+
+use glam::Vec3;
+
+use super::registry;
+use crate::SplitMix64;
+use crate::param::{ParamKind, ParamSet};
+use crate::shading::{ShadingContext, Surface};
+
+fn random_context(rng: &mut SplitMix64) -> ShadingContext {
+    let n = loop {
+        let v = Vec3::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+        );
+        if v.length_squared() > 0.01 {
+            break v.normalize();
+        }
+    };
+    let p = n * rng.range(0.5, 1.5)
+        + Vec3::new(
+            rng.range(-0.2, 0.2),
+            rng.range(-0.2, 0.2),
+            rng.range(-0.2, 0.2),
+        );
+    let mut ctx = ShadingContext::at(p, n);
+    ctx.ray_origin = p + Vec3::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), 4.0);
+    ctx.ray_dir = (p - ctx.ray_origin).normalize();
+    ctx.time = rng.range(0.0, 20.0);
+    ctx.footprint = if rng.next_u64().is_multiple_of(2) {
+        0.0
+    } else {
+        rng.range(0.0, 0.05)
+    };
+    ctx.curvature = (rng.next_u64().is_multiple_of(2)).then(|| rng.range(-20.0, 20.0));
+    ctx
+}
+
+#[test]
+fn ids_are_unique_and_specs_are_sane() {
+    let mut ids: Vec<&str> = registry().iter().map(|t| t.id()).collect();
+    assert_eq!(
+        ids.len(),
+        18,
+        "the chapter's texture library has 18 textures"
+    );
+    ids.sort_unstable();
+    ids.dedup();
+    assert_eq!(ids.len(), 18, "texture ids are unique");
+    for t in registry() {
+        let mut names: Vec<&str> = t.params().iter().map(|p| p.id).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(
+            names.len(),
+            t.params().len(),
+            "{}: parameter ids are unique",
+            t.id()
+        );
+        for spec in t.params() {
+            assert!(
+                !spec.label.is_empty() && !spec.doc.is_empty(),
+                "{}.{} needs a label and a doc",
+                t.id(),
+                spec.id
+            );
+            assert_eq!(
+                spec.check(&spec.default).map(|_| ()),
+                Ok(()),
+                "{}.{} default",
+                t.id(),
+                spec.id
+            );
+            if matches!(spec.kind, ParamKind::Float | ParamKind::Int) {
+                let (lo, hi) = spec.range.expect("numbers have a suggested range");
+                assert!(lo < hi, "{}.{} range", t.id(), spec.id);
+                assert!(
+                    spec.check(&spec.default).unwrap().is_none(),
+                    "{}.{} default is inside its range",
+                    t.id(),
+                    spec.id
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn every_texture_gives_finite_attributes_and_unit_normals() {
+    let mut rng = SplitMix64::new(42);
+    for t in registry() {
+        for round in 0..12 {
+            let mut params = ParamSet::defaults(t.params());
+            if round > 0 {
+                for spec in t.params() {
+                    params.set(spec.id, spec.random(&mut rng, 0.0));
+                }
+            }
+            let shader = t.prepare(&params);
+            for _ in 0..60 {
+                let ctx = random_context(&mut rng);
+                let mut s = Surface::base(&ctx);
+                shader.shade(&ctx, &mut s);
+                let what = format!("{} round {round} at {:?}", t.id(), ctx.p);
+                assert!(
+                    s.color.is_finite() && s.emission.is_finite(),
+                    "{what}: {s:?}"
+                );
+                assert!(
+                    s.opacity.is_finite() && s.height.is_finite() && s.roughness.is_finite(),
+                    "{what}: {s:?}"
+                );
+                assert!(
+                    (s.normal.length() - 1.0).abs() < 1e-4,
+                    "{what}: normal {}",
+                    s.normal
+                );
+                assert!(
+                    s.color.min_element() >= 0.0,
+                    "{what}: negative color {}",
+                    s.color
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,135 @@
+//! Animated noise with time as the fourth coordinate: boiling clouds,
+//! churning lava. The 4D fractal is mapped through a color spline, can glow
+//! (emission) and bump.
+
+use glam::Vec3;
+
+use super::common::{fractal, noise_specs};
+use super::{Shader, Texture, texture_info};
+use crate::fractal::PreparedFractal;
+use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub(crate) struct TimeNoise {
+    specs: Vec<ParamSpec>,
+}
+
+impl TimeNoise {
+    pub(crate) fn new() -> Self {
+        let mut specs = noise_specs(0.8, 6.0);
+        specs.extend([
+            ParamSpec::float(
+                "speed",
+                "Speed",
+                "How fast the pattern churns (time units per second)",
+                0.3,
+                (0.0, 3.0),
+            ),
+            ParamSpec::float(
+                "contrast",
+                "Contrast",
+                "Spread of the noise across the colors",
+                1.8,
+                (0.2, 5.0),
+            ),
+            ParamSpec::spline(
+                "colors",
+                "Colors",
+                "Color from the noise's low to high values",
+                ColorSpline::new(
+                    &[
+                        (0.0, Vec3::new(0.05, 0.0, 0.0)),
+                        (0.45, Vec3::new(0.6, 0.05, 0.0)),
+                        (0.7, Vec3::new(1.0, 0.45, 0.02)),
+                        (1.0, Vec3::new(1.0, 0.95, 0.5)),
+                    ],
+                    Interpolation::MonotoneCubic,
+                    ColorSpace::Oklab,
+                ),
+            ),
+            ParamSpec::float(
+                "glow",
+                "Glow",
+                "Emission strength of the color (lava glows, clouds do not)",
+                0.0,
+                (0.0, 4.0),
+            ),
+            ParamSpec::float(
+                "bump",
+                "Bump height",
+                "Bump from the noise; 0 off",
+                0.0,
+                (-0.1, 0.1),
+            )
+            .with_unit("world units"),
+        ]);
+        Self { specs }
+    }
+}
+
+struct Prepared {
+    noise: PreparedFractal,
+    speed: f32,
+    contrast: f32,
+    colors: PreparedColorSpline,
+    glow: f32,
+    bump: f32,
+}
+
+impl Texture for TimeNoise {
+    texture_info!(
+        "time_noise",
+        "4D animated noise",
+        "Fractal noise in space and time: lava, boiling clouds"
+    );
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
+        Box::new(Prepared {
+            noise: fractal(params, s).prepare(),
+            speed: params.float(s, "speed"),
+            contrast: params.float(s, "contrast"),
+            colors: params.spline(s, "colors").prepare(),
+            glow: params.float(s, "glow"),
+            bump: params.float(s, "bump"),
+        })
+    }
+
+    fn animated(&self) -> bool {
+        true
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let n = self
+            .noise
+            .sample4(ctx.p.extend(ctx.time * self.speed), ctx.footprint);
+        let t = (0.5 + 0.5 * self.contrast * n.value).clamp(0.0, 1.0);
+        let color = self.colors.eval(t);
+        s.color = color;
+        s.emission += color * self.glow;
+        s.bump(ctx, n.value, n.grad.truncate(), self.bump);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pattern_changes_with_time_and_repeats_for_equal_times() {
+        let t = TimeNoise::new();
+        let shader = t.prepare(&ParamSet::defaults(&t.specs));
+        let at = |time: f32| {
+            let mut ctx = ShadingContext::at(Vec3::new(0.3, 0.2, 0.1), Vec3::Z);
+            ctx.time = time;
+            let mut s = Surface::base(&ctx);
+            shader.shade(&ctx, &mut s);
+            s.color
+        };
+        assert_eq!(at(1.0), at(1.0));
+        assert_ne!(at(0.0), at(2.0));
+    }
+}

@@ -1,0 +1,93 @@
+//! Weathering: fractal noise F scales the incoming color by 1 + αF, so a
+//! perfect hue gets random variation (the chapter's ocean-liner hull).
+
+use glam::Vec3;
+
+use super::common::{fractal, noise_specs};
+use super::{Shader, Texture, texture_info};
+use crate::fractal::PreparedFractal;
+use crate::param::{ParamSet, ParamSpec};
+use crate::shading::{ShadingContext, Surface};
+
+pub(crate) struct Weathering {
+    specs: Vec<ParamSpec>,
+}
+
+impl Weathering {
+    pub(crate) fn new() -> Self {
+        let mut specs = noise_specs(0.5, 6.0);
+        specs.push(ParamSpec::float(
+            "alpha",
+            "Strength",
+            "α in 1 + αF: how strongly the noise varies the color",
+            0.4,
+            (-1.0, 1.0),
+        ));
+        Self { specs }
+    }
+}
+
+struct Prepared {
+    noise: PreparedFractal,
+    alpha: f32,
+}
+
+impl Texture for Weathering {
+    texture_info!(
+        "weathering",
+        "Weathering",
+        "Scales the incoming color by 1 + αF for a fractal noise F"
+    );
+
+    fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        Box::new(Prepared {
+            noise: fractal(params, &self.specs).prepare(),
+            alpha: params.float(&self.specs, "alpha"),
+        })
+    }
+}
+
+impl Prepared {
+    /// The factor 1 + αF at `ctx`.
+    fn factor(&self, ctx: &ShadingContext) -> f32 {
+        1.0 + self.alpha * self.noise.value3(ctx.p, ctx.footprint)
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        s.color = (s.color * self.factor(ctx)).max(Vec3::ZERO);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::param::ParamValue;
+
+    #[test]
+    fn scales_the_color_by_one_plus_alpha_f() {
+        let w = Weathering::new();
+        let mut params = ParamSet::defaults(&w.specs);
+        params.set("alpha", ParamValue::Float(0.3));
+        let shader = w.prepare(&params);
+        let noise = fractal(&params, &w.specs).prepare();
+        let mut rng = crate::SplitMix64::new(1);
+        for _ in 0..200 {
+            let p = Vec3::new(
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+            );
+            let ctx = ShadingContext::at(p, Vec3::Z);
+            let base = Vec3::new(0.2, 0.4, 0.6);
+            let mut s = Surface {
+                color: base,
+                ..Surface::base(&ctx)
+            };
+            shader.shade(&ctx, &mut s);
+            let f = noise.value3(p, 0.0);
+            assert!((s.color - base * (1.0 + 0.3 * f)).length() < 1e-5);
+        }
+    }
+}
