@@ -62,6 +62,8 @@ mod material;
 mod noise;
 mod param;
 pub mod pattern;
+mod preset;
+pub mod render;
 mod rotation;
 mod shading;
 mod simd;
@@ -87,6 +89,10 @@ pub use noise::{
     Sample4, WaveTable, cellular3, cellular4,
 };
 pub use param::{ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
+pub use preset::{
+    FORMAT_VERSION, Parsed, PresetError, load_preset, parse_preset, preset_to_toml, save_preset,
+    value_from_toml, value_to_toml,
+};
 pub use rotation::{MIN_SEPARATION_DEGREES, RotationTable, lattice_separation_degrees};
 pub use shading::{ShadingContext, Surface};
 pub use simd::{SimdLevel, available_levels, simd_level};

@@ -46,6 +46,9 @@ pub struct Material {
     pub tags: Vec<String>,
     /// Layers, bottom first.
     pub layers: Vec<Layer>,
+    /// The preview shape that shows this material best (flat displays want
+    /// the plane); None for the default sphere.
+    pub preview: Option<crate::render::Geometry>,
 }
 
 /// A material with every layer prepared; shade many samples from it, from
@@ -84,6 +87,16 @@ impl Material {
 }
 
 impl PreparedMaterial {
+    /// A material from shaders built by hand (custom textures outside the
+    /// registry), each with its layer opacity, bottom first.
+    #[must_use]
+    pub fn from_shaders(layers: Vec<(Box<dyn Shader>, f32)>) -> Self {
+        Self {
+            layers,
+            animated: false,
+        }
+    }
+
     /// The surface at `ctx`.
     #[must_use]
     pub fn shade(&self, ctx: &ShadingContext) -> Surface {

@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::common::{ridge, ridge_specs, vary};
-use super::tiles::TileShader;
+use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
 use crate::pattern::Brick;
@@ -52,6 +52,7 @@ impl BrickWall {
             ),
         ];
         specs.extend(ridge_specs(0.03, 0.01, 3));
+        specs.push(projection_spec());
         Self { specs }
     }
 }
@@ -68,6 +69,7 @@ impl Texture for BrickWall {
                 width: params.float(s, "brick_width"),
                 height: params.float(s, "brick_height"),
             },
+            projection: params.choice(s, "projection"),
             profile: ridge(params, s),
             bump: params.float(s, "bump"),
             joint_color: params.color(s, "joint_color"),

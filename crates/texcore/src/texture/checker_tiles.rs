@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use super::common::{ridge, ridge_specs, vary};
-use super::tiles::TileShader;
+use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
 use crate::pattern::Checker;
@@ -45,6 +45,7 @@ impl CheckerTiles {
             ),
         ];
         specs.extend(ridge_specs(0.04, 0.01, 3));
+        specs.push(projection_spec());
         Self { specs }
     }
 }
@@ -64,6 +65,7 @@ impl Texture for CheckerTiles {
             figure: Checker {
                 size: params.float(s, "size"),
             },
+            projection: params.choice(s, "projection"),
             profile: ridge(params, s),
             bump: params.float(s, "bump"),
             joint_color: params.color(s, "joint_color"),

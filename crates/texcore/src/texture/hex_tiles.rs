@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::common::{ridge, ridge_specs, vary};
-use super::tiles::TileShader;
+use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
 use crate::pattern::Hexagon;
@@ -56,6 +56,7 @@ impl HexTiles {
             ),
         ];
         specs.extend(ridge_specs(0.04, 0.0, 1));
+        specs.push(projection_spec());
         Self { specs }
     }
 }
@@ -79,6 +80,7 @@ impl Texture for HexTiles {
             figure: Hexagon {
                 size: params.float(s, "size"),
             },
+            projection: params.choice(s, "projection"),
             profile: ridge(params, s),
             bump: params.float(s, "bump"),
             joint_color: params.color(s, "joint_color"),

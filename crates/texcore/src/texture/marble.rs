@@ -45,7 +45,7 @@ impl Marble {
             ParamSpec::spline(
                 "colors",
                 "Stone colors",
-                "Color across the sine: 0 in the veins, 1 between them",
+                "Color by |sine|: 0 at a vein's heart, 1 midway between veins",
                 ColorSpline::new(
                     &[
                         (0.0, Vec3::new(0.12, 0.1, 0.1)),
@@ -113,9 +113,11 @@ impl Shader for Prepared {
             value: phase.sin(),
             grad: phase_grad * phase.cos(),
         };
-        // 0 in the vein, 1 away from it.
+        // |sin| runs from 0 in a vein to 1 between veins; the spline sets
+        // how wide and dark the veins look.
+        s.color = self.colors.eval(field.value.abs());
+        // The ridge lifts a band of vein_width around each vein.
         let (h, grad) = self.ridge.eval(field);
-        s.color = self.colors.eval(h);
         // Raised veins: the height is high where the ridge is low.
         s.bump(ctx, 1.0 - h, -grad, self.bump);
     }

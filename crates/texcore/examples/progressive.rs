@@ -1,0 +1,69 @@
+//! Renders a preset progressively and prints each pass: step, new samples,
+//! time since the start.
+//!
+//! cargo run --release -p texcore --example progressive -- presets/marble.toml [--size 512] [--png out.png]
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use texcore::render::{RenderSettings, Scene, render};
+
+fn main() -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    let (mut preset, mut size, mut png) = (None, 512usize, None);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--size" => size = args.next().and_then(|s| s.parse().ok()).unwrap_or(512),
+            "--png" => png = args.next().map(PathBuf::from),
+            _ => preset = Some(PathBuf::from(a)),
+        }
+    }
+    let Some(preset) = preset else {
+        eprintln!("usage: progressive PRESET.toml [--size N] [--png OUT.png]");
+        return ExitCode::from(2);
+    };
+    let parsed = match texcore::load_preset(&preset) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let prepare_start = std::time::Instant::now();
+    let material = parsed.material.prepare();
+    println!(
+        "{}: prepared in {:.1} ms",
+        parsed.material.name,
+        prepare_start.elapsed().as_secs_f64() * 1e3
+    );
+    let scene = Scene {
+        geometry: parsed.material.preview.unwrap_or_default(),
+        ..Scene::default()
+    };
+    let settings = RenderSettings {
+        width: size,
+        height: size,
+        ..RenderSettings::default()
+    };
+    println!("{:>4} {:>5} {:>10} {:>10}", "pass", "step", "samples", "ms");
+    let image = render(&material, &scene, &settings, None, &mut |r, _| {
+        println!(
+            "{:>4} {:>5} {:>10} {:>10.2}",
+            r.pass,
+            r.step,
+            r.new_samples,
+            r.elapsed.as_secs_f64() * 1e3
+        );
+    })
+    .expect("nothing cancels this render");
+    if let Some(path) = png {
+        let bytes = image.to_srgba8();
+        let buffer =
+            image::RgbaImage::from_raw(size as u32, size as u32, bytes).expect("sizes match");
+        if let Err(e) = buffer.save(&path) {
+            eprintln!("{}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,521 @@
+//! Presets: one surface per TOML file.
+//!
+//! ```toml
+//! format = 1
+//! name = "Sky, 20% clouds"
+//! description = "Fair-weather cumulus over blue"
+//! tags = ["sky"]
+//! preview = "sphere"     # optional: sphere, plane, cylinder or torus
+//!
+//! [[layers]]
+//! texture = "noise_color"
+//! opacity = 1.0          # optional, default 1
+//! enabled = true         # optional, default true
+//! [layers.params]
+//! scale = 2.0
+//! basis = "gradient"     # choices by name
+//! color = [1.0, 1.0, 1.0]  # linear RGB, or "#rrggbb" in sRGB
+//! levels = [0.8, 0.9, 1.0, 1.0]
+//! colors = { interpolation = "monotone-cubic", space = "oklab", knots = [[0.0, 0.1, 0.2, 0.3], [1.0, 1.0, 1.0, 1.0]] }
+//! ```
+//!
+//! Every mistake (broken TOML, an unknown texture or parameter, a value of
+//! the wrong kind, NaN) is an error naming the file, line and column, and
+//! what is valid there. Saving writes a temporary file and renames it, so a
+//! failed save never loses the previous file.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::io::Write;
+use std::ops::Range;
+use std::path::Path;
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+use toml::Spanned;
+
+use crate::color::srgb_to_linear;
+use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Knot, Spline};
+use crate::material::{Layer, Material};
+use crate::param::{ParamKind, ParamSet, ParamSpec, ParamValue};
+use crate::render::Geometry;
+use crate::texture::{find_texture, registry};
+
+/// The preset format this version reads and writes.
+pub const FORMAT_VERSION: i64 = 1;
+
+/// A preset that could not be read, with where and why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PresetError {
+    /// The file (or other origin) of the text.
+    pub origin: String,
+    /// 1-based line, when the problem has a place.
+    pub line: Option<usize>,
+    /// 1-based column (in characters).
+    pub column: Option<usize>,
+    /// What is wrong and what is valid.
+    pub message: String,
+}
+
+impl fmt::Display for PresetError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.line, self.column) {
+            (Some(l), Some(c)) => write!(f, "{}:{l}:{c}: {}", self.origin, self.message),
+            _ => write!(f, "{}: {}", self.origin, self.message),
+        }
+    }
+}
+
+impl std::error::Error for PresetError {}
+
+/// A parsed preset and the notes worth showing (values outside their
+/// suggested ranges, which are allowed).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parsed {
+    /// The material.
+    pub material: Material,
+    /// "file:line:col: note" lines.
+    pub notes: Vec<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PresetFile {
+    format: Spanned<i64>,
+    name: String,
+    #[serde(default)]
+    description: String,
+    #[serde(default)]
+    tags: Vec<String>,
+    #[serde(default)]
+    preview: Option<Spanned<String>>,
+    #[serde(default)]
+    layers: Vec<LayerFile>,
+}
+
+fn one() -> Spanned<f64> {
+    Spanned::new(0..0, 1.0)
+}
+
+fn yes() -> bool {
+    true
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LayerFile {
+    texture: Spanned<String>,
+    #[serde(default = "one")]
+    opacity: Spanned<f64>,
+    #[serde(default = "yes")]
+    enabled: bool,
+    #[serde(default)]
+    params: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+}
+
+/// Where in `text` a byte offset is: 1-based line and column.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+struct Context<'a> {
+    text: &'a str,
+    origin: &'a str,
+}
+
+impl Context<'_> {
+    fn error(&self, span: Option<Range<usize>>, message: impl Into<String>) -> PresetError {
+        let (line, column) = match span {
+            Some(s) => {
+                let (l, c) = line_col(self.text, s.start);
+                (Some(l), Some(c))
+            }
+            None => (None, None),
+        };
+        PresetError {
+            origin: self.origin.to_string(),
+            line,
+            column,
+            message: message.into(),
+        }
+    }
+
+    fn note(&self, span: Range<usize>, message: &str) -> String {
+        let (l, c) = line_col(self.text, span.start);
+        format!("{}:{l}:{c}: {message}", self.origin)
+    }
+}
+
+/// Reads a preset from `text`; `origin` names it in messages (a path).
+///
+/// # Errors
+/// A [`PresetError`] naming the line and column of the first problem.
+pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
+    let cx = Context { text, origin };
+    let file: PresetFile =
+        toml::from_str(text).map_err(|e| cx.error(e.span(), e.message().trim().to_string()))?;
+    if *file.format.get_ref() != FORMAT_VERSION {
+        return Err(cx.error(
+            Some(file.format.span()),
+            format!(
+                "unsupported preset format {}; this version reads format {FORMAT_VERSION}",
+                file.format.get_ref()
+            ),
+        ));
+    }
+    let preview = match &file.preview {
+        None => None,
+        Some(name) => Some(Geometry::from_name(name.get_ref()).ok_or_else(|| {
+            let valid: Vec<&str> = Geometry::ALL.iter().map(|g| g.name()).collect();
+            cx.error(
+                Some(name.span()),
+                format!(
+                    "unknown preview shape {:?}; valid: {}",
+                    name.get_ref(),
+                    valid.join(", ")
+                ),
+            )
+        })?),
+    };
+    let mut notes = Vec::new();
+    let mut layers = Vec::with_capacity(file.layers.len());
+    for layer in file.layers {
+        let id = layer.texture.get_ref();
+        let Some(texture) = find_texture(id) else {
+            let valid: Vec<&str> = registry().iter().map(|t| t.id()).collect();
+            return Err(cx.error(
+                Some(layer.texture.span()),
+                format!("unknown texture {id:?}; valid: {}", valid.join(", ")),
+            ));
+        };
+        let opacity = *layer.opacity.get_ref();
+        if !opacity.is_finite() || !(0.0..=1.0).contains(&opacity) {
+            return Err(cx.error(
+                Some(layer.opacity.span()),
+                "opacity must be a number from 0 to 1",
+            ));
+        }
+        let mut params = ParamSet::defaults(texture.params());
+        for (key, value) in &layer.params {
+            let Some(spec) = texture
+                .params()
+                .iter()
+                .find(|s| s.id == key.get_ref().as_str())
+            else {
+                let valid: Vec<&str> = texture.params().iter().map(|s| s.id).collect();
+                return Err(cx.error(
+                    Some(key.span()),
+                    format!(
+                        "{} has no parameter {:?}; valid: {}",
+                        texture.id(),
+                        key.get_ref(),
+                        valid.join(", ")
+                    ),
+                ));
+            };
+            let v = value_from_toml(spec, value.get_ref())
+                .map_err(|m| cx.error(Some(value.span()), m))?;
+            match spec.check(&v) {
+                Ok(Some(note)) => notes.push(cx.note(value.span(), &note)),
+                Ok(None) => {}
+                Err(e) => return Err(cx.error(Some(value.span()), e.to_string())),
+            }
+            params.set(spec.id, v);
+        }
+        layers.push(Layer {
+            texture: id.clone(),
+            params,
+            opacity: opacity as f32,
+            enabled: layer.enabled,
+        });
+    }
+    Ok(Parsed {
+        material: Material {
+            name: file.name,
+            description: file.description,
+            tags: file.tags,
+            layers,
+            preview,
+        },
+        notes,
+    })
+}
+
+/// Reads the preset file at `path`.
+///
+/// # Errors
+/// A [`PresetError`] when the file cannot be read or is not a valid preset.
+pub fn load_preset(path: &Path) -> Result<Parsed, PresetError> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| PresetError {
+        origin: origin.clone(),
+        line: None,
+        column: None,
+        message: format!("cannot read: {e}"),
+    })?;
+    parse_preset(&text, &origin)
+}
+
+const INTERPOLATIONS: [(&str, Interpolation); 4] = [
+    ("constant", Interpolation::Constant),
+    ("linear", Interpolation::Linear),
+    ("monotone-cubic", Interpolation::MonotoneCubic),
+    ("catmull-rom", Interpolation::CatmullRom),
+];
+const SPACES: [(&str, ColorSpace); 2] = [
+    ("linear-rgb", ColorSpace::LinearRgb),
+    ("oklab", ColorSpace::Oklab),
+];
+
+fn number(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    }
+}
+
+fn finite_f32(v: &toml::Value, what: &str) -> Result<f32, String> {
+    let n = number(v).ok_or_else(|| format!("{what} must be a number"))?;
+    if !n.is_finite() {
+        return Err(format!(
+            "{what} must be a finite number (NaN and infinity are not allowed)"
+        ));
+    }
+    Ok(n as f32)
+}
+
+fn numbers<const N: usize>(v: &toml::Value, what: &str) -> Result<[f32; N], String> {
+    let arr = v
+        .as_array()
+        .filter(|a| a.len() == N)
+        .ok_or_else(|| format!("{what} must be an array of {N} numbers"))?;
+    let mut out = [0.0; N];
+    for (o, x) in out.iter_mut().zip(arr) {
+        *o = finite_f32(x, what)?;
+    }
+    Ok(out)
+}
+
+fn parse_hex_color(s: &str) -> Option<Vec3> {
+    let hex = s.strip_prefix('#')?;
+    if hex.len() != 6 || !hex.chars().all(|c| c.is_ascii_hexdigit()) {
+        return None;
+    }
+    let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).ok();
+    Some(Vec3::new(
+        srgb_to_linear(f32::from(byte(0)?) / 255.0),
+        srgb_to_linear(f32::from(byte(2)?) / 255.0),
+        srgb_to_linear(f32::from(byte(4)?) / 255.0),
+    ))
+}
+
+/// Converts a TOML value to a value of `spec`'s kind.
+///
+/// # Errors
+/// A message saying what the parameter takes.
+pub fn value_from_toml(spec: &ParamSpec, v: &toml::Value) -> Result<ParamValue, String> {
+    let id = spec.id;
+    match spec.kind {
+        ParamKind::Float => finite_f32(v, id).map(ParamValue::Float),
+        ParamKind::Int => v
+            .as_integer()
+            .map(ParamValue::Int)
+            .ok_or_else(|| format!("{id} takes an integer")),
+        ParamKind::Bool => v
+            .as_bool()
+            .map(ParamValue::Bool)
+            .ok_or_else(|| format!("{id} takes true or false")),
+        ParamKind::Color => match v {
+            toml::Value::String(s) => parse_hex_color(s).map(ParamValue::Color).ok_or_else(|| {
+                format!(
+                    "{id}: {s:?} is not a color; write \"#rrggbb\" (sRGB) or [r, g, b] (linear)"
+                )
+            }),
+            _ => numbers::<3>(v, id).map(|c| ParamValue::Color(Vec3::from_array(c))),
+        },
+        ParamKind::Choice(options) => {
+            let s = v
+                .as_str()
+                .ok_or_else(|| format!("{id} takes one of: {}", options.join(", ")))?;
+            options
+                .iter()
+                .position(|o| *o == s)
+                .map(ParamValue::Choice)
+                .ok_or_else(|| format!("{id} has no option {s:?}; valid: {}", options.join(", ")))
+        }
+        ParamKind::Levels => numbers::<4>(v, id).map(ParamValue::Levels),
+        ParamKind::ColorSpline => {
+            let t = v
+                .as_table()
+                .ok_or_else(|| format!("{id} takes a table {{ interpolation, space, knots }}"))?;
+            for key in t.keys() {
+                if !["interpolation", "space", "knots"].contains(&key.as_str()) {
+                    return Err(format!(
+                        "{id} has no field {key:?}; valid: interpolation, space, knots"
+                    ));
+                }
+            }
+            let pick = |field: &str, names: &[&str]| -> Result<Option<usize>, String> {
+                t.get(field)
+                    .map(|x| {
+                        x.as_str()
+                            .and_then(|s| names.iter().position(|n| *n == s))
+                            .ok_or_else(|| {
+                                format!("{id}.{field} must be one of: {}", names.join(", "))
+                            })
+                    })
+                    .transpose()
+            };
+            let interp = pick("interpolation", &INTERPOLATIONS.map(|e| e.0))?;
+            let space = pick("space", &SPACES.map(|e| e.0))?;
+            let knots_v = t
+                .get("knots")
+                .and_then(|k| k.as_array())
+                .ok_or_else(|| format!("{id}.knots must be an array of [position, r, g, b]"))?;
+            let mut knots = Vec::with_capacity(knots_v.len());
+            for k in knots_v {
+                let [position, r, g, b] = numbers::<4>(k, &format!("{id}.knots entry"))?;
+                knots.push(Knot {
+                    position,
+                    value: [r, g, b],
+                });
+            }
+            Ok(ParamValue::Spline(ColorSpline {
+                spline: Spline::new(
+                    knots,
+                    interp.map_or(Interpolation::MonotoneCubic, |i| INTERPOLATIONS[i].1),
+                ),
+                space: space.map_or(ColorSpace::Oklab, |i| SPACES[i].1),
+            }))
+        }
+    }
+}
+
+/// A float as TOML writes it: the shortest decimal that reads back as the
+/// same f32.
+fn float_value(x: f32) -> toml::Value {
+    toml::Value::Float(format!("{x}").parse::<f64>().unwrap_or(f64::from(x)))
+}
+
+/// The TOML form of a parameter value.
+#[must_use]
+pub fn value_to_toml(spec: &ParamSpec, v: &ParamValue) -> toml::Value {
+    use toml::Value as V;
+    let floats = |xs: &[f32]| V::Array(xs.iter().map(|&x| float_value(x)).collect());
+    match v {
+        ParamValue::Float(x) => float_value(*x),
+        ParamValue::Int(i) => V::Integer(*i),
+        ParamValue::Bool(b) => V::Boolean(*b),
+        ParamValue::Color(c) => floats(&c.to_array()),
+        ParamValue::Choice(i) => match spec.kind {
+            ParamKind::Choice(options) => {
+                V::String(options.get(*i).copied().unwrap_or(options[0]).to_string())
+            }
+            _ => V::Integer(*i as i64),
+        },
+        ParamValue::Levels(l) => floats(l),
+        ParamValue::Spline(s) => {
+            let mut t = toml::Table::new();
+            let interp = INTERPOLATIONS
+                .iter()
+                .find(|e| e.1 == s.spline.interpolation)
+                .map_or("monotone-cubic", |e| e.0);
+            let space = SPACES
+                .iter()
+                .find(|e| e.1 == s.space)
+                .map_or("oklab", |e| e.0);
+            t.insert("interpolation".into(), V::String(interp.into()));
+            t.insert("space".into(), V::String(space.into()));
+            let knots = s
+                .spline
+                .knots()
+                .iter()
+                .map(|k| floats(&[k.position, k.value[0], k.value[1], k.value[2]]))
+                .collect();
+            t.insert("knots".into(), V::Array(knots));
+            V::Table(t)
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct PresetOut<'a> {
+    format: i64,
+    name: &'a str,
+    description: &'a str,
+    tags: &'a [String],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    preview: Option<&'static str>,
+    layers: Vec<LayerOut<'a>>,
+}
+
+#[derive(Serialize)]
+struct LayerOut<'a> {
+    texture: &'a str,
+    opacity: toml::Value,
+    enabled: bool,
+    params: toml::Table,
+}
+
+/// The TOML text of `material`; [`parse_preset`] reads it back equal.
+#[must_use]
+pub fn preset_to_toml(material: &Material) -> String {
+    let layers = material
+        .layers
+        .iter()
+        .map(|l| {
+            let mut params = toml::Table::new();
+            if let Some(t) = find_texture(&l.texture) {
+                for spec in t.params() {
+                    if let Some(v) = l.params.get(spec.id) {
+                        params.insert(spec.id.to_string(), value_to_toml(spec, v));
+                    }
+                }
+            }
+            LayerOut {
+                texture: &l.texture,
+                opacity: float_value(l.opacity),
+                enabled: l.enabled,
+                params,
+            }
+        })
+        .collect();
+    let out = PresetOut {
+        format: FORMAT_VERSION,
+        name: &material.name,
+        description: &material.description,
+        tags: &material.tags,
+        preview: material.preview.map(Geometry::name),
+        layers,
+    };
+    // Serializing plain strings, numbers and tables cannot fail.
+    toml::to_string(&out).unwrap_or_default()
+}
+
+/// Writes `material` to `path` atomically: into a temporary file in the
+/// same folder, flushed to disk, then renamed over the target. A failure at
+/// any step leaves the previous file as it was.
+///
+/// # Errors
+/// The I/O error, with the path in its message.
+pub fn save_preset(material: &Material, path: &Path) -> std::io::Result<()> {
+    let text = preset_to_toml(material);
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let with_path =
+        |e: std::io::Error| std::io::Error::new(e.kind(), format!("{}: {e}", path.display()));
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(with_path)?;
+    tmp.write_all(text.as_bytes()).map_err(with_path)?;
+    tmp.as_file().sync_all().map_err(with_path)?;
+    tmp.persist(path).map_err(|e| with_path(e.error))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,181 @@
+use proptest::prelude::*;
+
+use super::*;
+use crate::SplitMix64;
+
+fn random_material(rng: &mut SplitMix64) -> Material {
+    let layers = registry()
+        .iter()
+        .map(|t| {
+            let mut params = ParamSet::defaults(t.params());
+            for spec in t.params() {
+                params.set(spec.id, spec.random(rng, 0.5));
+            }
+            Layer {
+                texture: t.id().to_string(),
+                params,
+                opacity: rng.next_f32(),
+                enabled: !rng.next_u64().is_multiple_of(3),
+            }
+        })
+        .collect();
+    Material {
+        name: "Round trip \"quoted\" ünïcode".into(),
+        description: "line one\nline two".into(),
+        tags: vec!["a".into(), "b c".into()],
+        layers,
+        preview: rng
+            .next_u64()
+            .is_multiple_of(2)
+            .then_some(crate::render::Geometry::Plane),
+    }
+}
+
+#[test]
+fn every_parameter_of_every_texture_round_trips() {
+    let mut rng = SplitMix64::new(1);
+    for _ in 0..20 {
+        let m = random_material(&mut rng);
+        let text = preset_to_toml(&m);
+        let back = parse_preset(&text, "round-trip.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
+        assert_eq!(back.material, m, "{text}");
+    }
+}
+
+fn error_of(text: &str) -> PresetError {
+    parse_preset(text, "bad.toml").expect_err("must be rejected")
+}
+
+const GOOD: &str =
+    "format = 1\nname = \"x\"\n\n[[layers]]\ntexture = \"marble\"\n[layers.params]\nscale = 0.5\n";
+
+#[test]
+fn malformed_presets_name_file_line_and_column() {
+    assert!(parse_preset(GOOD, "good.toml").is_ok());
+    let cases: [(&str, usize, usize, &str); 8] = [
+        ("format = 1\nname = \"x\n", 2, 10, "string"),
+        (
+            "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marbel\"\n",
+            4,
+            11,
+            "valid: noise_color, marble",
+        ),
+        (
+            "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\n[layers.params]\nsclae = 0.5\n",
+            6,
+            1,
+            "valid: basis",
+        ),
+        (
+            "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\n[layers.params]\nscale = \"big\"\n",
+            6,
+            9,
+            "must be a number",
+        ),
+        (
+            "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\n[layers.params]\nscale = nan\n",
+            6,
+            9,
+            "finite",
+        ),
+        (
+            "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\n[layers.params]\nbasis = \"perlin\"\n",
+            6,
+            9,
+            "valid: gradient, value",
+        ),
+        ("format = 2\nname = \"x\"\n", 1, 10, "format 1"),
+        (
+            "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\nopacity = 3.0\n",
+            5,
+            11,
+            "0 to 1",
+        ),
+    ];
+    for (text, line, column, needle) in cases {
+        let e = error_of(text);
+        assert_eq!((e.line, e.column), (Some(line), Some(column)), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with(&format!("bad.toml:{line}:{column}: ")),
+            "{e}"
+        );
+        assert!(e.message.contains(needle), "{e} should mention {needle:?}");
+    }
+}
+
+#[test]
+fn out_of_range_values_are_allowed_and_noted() {
+    let text = GOOD.replace("scale = 0.5", "scale = 9.0");
+    let parsed = parse_preset(&text, "note.toml").unwrap();
+    assert_eq!(parsed.notes.len(), 1);
+    assert!(
+        parsed.notes[0].starts_with("note.toml:7:9: scale = 9"),
+        "{}",
+        parsed.notes[0]
+    );
+}
+
+#[test]
+fn colors_read_as_hex_srgb_or_linear_arrays() {
+    let hex = GOOD.replace(
+        "scale = 0.5",
+        "colors = { knots = [[0.0, 0.0, 0.0, 0.0]] }\n",
+    );
+    assert!(parse_preset(&hex, "x").is_ok());
+    let t = find_texture("checker_tiles").unwrap();
+    let spec = t.params().iter().find(|s| s.id == "color_a").unwrap();
+    let white = value_from_toml(spec, &toml::Value::String("#ffffff".into())).unwrap();
+    assert_eq!(white, ParamValue::Color(Vec3::ONE));
+    assert!(value_from_toml(spec, &toml::Value::String("#fffff".into())).is_err());
+}
+
+#[test]
+fn saving_is_atomic_and_a_failed_save_keeps_the_old_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("stone.toml");
+    let mut m = parse_preset(GOOD, "good.toml").unwrap().material;
+    save_preset(&m, &path).unwrap();
+    assert_eq!(load_preset(&path).unwrap().material, m);
+    m.name = "second".into();
+    save_preset(&m, &path).unwrap();
+    assert_eq!(load_preset(&path).unwrap().material.name, "second");
+    // A target that cannot be replaced (a directory) fails and leaves the
+    // folder with no stray temporary files.
+    let blocked = dir.path().join("blocked");
+    std::fs::create_dir(&blocked).unwrap();
+    assert!(save_preset(&m, &blocked).is_err());
+    let missing = dir.path().join("no/such/dir/x.toml");
+    let e = save_preset(&m, &missing).unwrap_err();
+    assert!(e.to_string().contains("x.toml"), "{e}");
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+    assert_eq!(load_preset(&path).unwrap().material.name, "second");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_text_never_panics(text in "\\PC{0,200}") {
+        let _ = parse_preset(&text, "random.toml");
+    }
+
+    #[test]
+    fn mutated_presets_never_panic(cut in 0usize..400, insert in "[\\[\\]=\",.a-z0-9 \\n#{}-]{0,12}") {
+        let mut rng = SplitMix64::new(cut as u64);
+        let base = preset_to_toml(&random_material(&mut rng));
+        let at = base.char_indices().map(|(i, _)| i).nth(cut % base.chars().count().max(1)).unwrap_or(0);
+        let mut text = base.clone();
+        text.insert_str(at, &insert);
+        let _ = parse_preset(&text, "mutated.toml");
+        let end = (at + insert.len() * 2).min(base.len());
+        if base.is_char_boundary(end) {
+            let cut_text = format!("{}{}", &base[..at], &base[end..]);
+            let _ = parse_preset(&cut_text, "cut.toml");
+        }
+    }
+}

@@ -1,0 +1,68 @@
+//! Rendered images: linear RGB floats, converted to sRGB bytes for display.
+
+use glam::Vec3;
+
+use crate::color::linear_to_srgb;
+
+/// A rendered image, row 0 at the top, linear RGB.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Pixels per row.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// Row-major pixels.
+    pub pixels: Vec<Vec3>,
+}
+
+impl Image {
+    /// A black image.
+    #[must_use]
+    pub fn new(width: usize, height: usize) -> Self {
+        Self {
+            width,
+            height,
+            pixels: vec![Vec3::ZERO; width * height],
+        }
+    }
+
+    /// The pixel at (x, y).
+    #[must_use]
+    pub fn get(&self, x: usize, y: usize) -> Vec3 {
+        self.pixels[y * self.width + x]
+    }
+
+    /// sRGB-encoded RGBA bytes, row-major (what a screen or PNG wants).
+    #[must_use]
+    pub fn to_srgba8(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(self.pixels.len() * 4);
+        for p in &self.pixels {
+            for c in p.to_array() {
+                out.push((linear_to_srgb(c) * 255.0 + 0.5) as u8);
+            }
+            out.push(255);
+        }
+        out
+    }
+
+    /// Whether every pixel is the same (a degenerate render).
+    #[must_use]
+    pub fn is_constant(&self) -> bool {
+        self.pixels
+            .windows(2)
+            .all(|w| (w[0] - w[1]).abs().max_element() < 1e-4)
+    }
+
+    /// Standard deviation of the pixels' luminance: how much is going on.
+    #[must_use]
+    pub fn luminance_spread(&self) -> f32 {
+        let lum: Vec<f32> = self
+            .pixels
+            .iter()
+            .map(|p| p.dot(Vec3::new(0.2126, 0.7152, 0.0722)))
+            .collect();
+        let n = lum.len().max(1) as f32;
+        let mean = lum.iter().sum::<f32>() / n;
+        (lum.iter().map(|l| (l - mean).powi(2)).sum::<f32>() / n).sqrt()
+    }
+}

@@ -1,0 +1,20 @@
+//! The preview renderer: a shape, a light and a material, rendered coarse to
+//! fine on all cores, cancellable between tiles, reporting every pass.
+//!
+//! Pass 0 evaluates every S-th pixel in x and y (S a power of two); each
+//! later pass halves the step and evaluates only the pixels new at that
+//! step, so every pixel is evaluated exactly once and the final image is
+//! bit-identical to a one-pass render. Between passes each pixel shows its
+//! nearest computed sample. Optional antialiasing passes then add one
+//! jittered subsample per pixel each.
+
+mod image;
+mod progressive;
+mod scene;
+
+pub use image::Image;
+pub use progressive::{
+    Cancelled, Generation, PassReport, RenderSettings, Scene, render, render_once,
+    render_thumbnails,
+};
+pub use scene::{Camera, Geometry, Hit, Light, intersect};

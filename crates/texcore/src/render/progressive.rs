@@ -1,0 +1,388 @@
+//! Progressive, cancellable, parallel rendering of a preview scene.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+use super::image::Image;
+use super::scene::{Camera, Geometry, Light, intersect};
+use crate::bump::BumpMethod;
+use crate::material::PreparedMaterial;
+use crate::shading::ShadingContext;
+
+/// What to render, besides the material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scene {
+    /// The shape.
+    pub geometry: Geometry,
+    /// The light.
+    pub light: Light,
+    /// Animation time in seconds.
+    pub time: f32,
+    /// How bump-mapping textures tilt normals.
+    pub bump: BumpMethod,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Self {
+            geometry: Geometry::Sphere,
+            light: Light::default(),
+            time: 0.0,
+            bump: BumpMethod::SurfaceGradient,
+        }
+    }
+}
+
+/// Image size and refinement schedule.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RenderSettings {
+    /// Pixels per row.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// Pass 0's step between evaluated pixels (rounded up to a power of two).
+    pub first_step: usize,
+    /// Jittered-subsample passes after pixel level (0 for none).
+    pub antialias_passes: usize,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self {
+            width: 512,
+            height: 512,
+            first_step: 32,
+            antialias_passes: 0,
+        }
+    }
+}
+
+/// One finished pass, as reported to the caller's sink.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PassReport {
+    /// 0 for the coarsest pass.
+    pub pass: usize,
+    /// Pixels between evaluated samples in this pass (1 at pixel level and
+    /// in antialiasing passes).
+    pub step: usize,
+    /// Samples evaluated in this pass.
+    pub new_samples: usize,
+    /// Time since the render started.
+    pub elapsed: Duration,
+    /// Whether this is the last pass.
+    pub last: bool,
+}
+
+/// A shared generation counter: a request carries the generation it was
+/// made for, and workers abandon it as soon as the counter moves on.
+#[derive(Clone, Debug, Default)]
+pub struct Generation(Arc<AtomicU64>);
+
+impl Generation {
+    /// A counter at 0.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The current generation.
+    #[must_use]
+    pub fn current(&self) -> u64 {
+        self.0.load(Ordering::Acquire)
+    }
+
+    /// Starts a new generation (making every older request stale); returns it.
+    pub fn advance(&self) -> u64 {
+        self.0.fetch_add(1, Ordering::AcqRel) + 1
+    }
+}
+
+/// The render was abandoned because its generation went stale.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Cancelled;
+
+/// Pixels per tile side: the unit of parallel work and of cancellation.
+const TILE: usize = 16;
+
+struct Frame<'a> {
+    material: &'a PreparedMaterial,
+    scene: &'a Scene,
+    camera: Camera,
+    width: usize,
+    height: usize,
+}
+
+/// The checkerboard behind transparent surfaces, linear RGB.
+fn background(x: usize, y: usize) -> Vec3 {
+    if (x / 12 + y / 12).is_multiple_of(2) {
+        Vec3::splat(0.05)
+    } else {
+        Vec3::splat(0.1)
+    }
+}
+
+impl Frame<'_> {
+    /// The color of the point (px, py) in pixel coordinates (pixel centres
+    /// at +0.5), for the pixel (x, y) it belongs to.
+    fn shade(&self, x: usize, y: usize, px: f32, py: f32) -> Vec3 {
+        let s = self.width.min(self.height) as f32;
+        let nx = (2.0 * px - self.width as f32) / s;
+        let ny = (self.height as f32 - 2.0 * py) / s;
+        let (origin, dir) = self.camera.ray(nx, ny);
+        let bg = background(x, y);
+        let Some(hit) = intersect(self.scene.geometry, origin, dir) else {
+            return bg;
+        };
+        let ctx = ShadingContext {
+            p: hit.p,
+            n: hit.n,
+            ray_origin: origin,
+            ray_dir: dir,
+            uv: hit.uv,
+            time: self.scene.time,
+            // Two pixels per unit of normalized image height at unit distance.
+            footprint: hit.distance * self.camera.tan_half_fov * 2.0 / s,
+            curvature: Some(hit.curvature),
+            bump: self.scene.bump,
+        };
+        let surface = self.material.shade(&ctx);
+        let light = &self.scene.light;
+        let n = surface.normal;
+        let diffuse = n.dot(light.direction).max(0.0);
+        let half = (light.direction - dir).normalize_or_zero();
+        let shininess = 4.0 + 60.0 * (1.0 - surface.roughness.clamp(0.0, 1.0)).powi(2);
+        let specular = if diffuse > 0.0 {
+            light.specular * n.dot(half).max(0.0).powf(shininess)
+        } else {
+            0.0
+        };
+        let lit = surface.color * (light.ambient + (1.0 - light.ambient) * diffuse)
+            + Vec3::splat(specular)
+            + surface.emission;
+        let alpha = surface.opacity.clamp(0.0, 1.0);
+        (bg * (1.0 - alpha) + lit * alpha).max(Vec3::ZERO)
+    }
+
+    /// Jitter of antialiasing subsample `k` of pixel (x, y), in [0, 1)²;
+    /// deterministic.
+    fn jitter(x: usize, y: usize, k: usize) -> (f32, f32) {
+        let mut rng = crate::SplitMix64::new(
+            ((y as u64) << 32 | x as u64) ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
+        );
+        (rng.next_f32(), rng.next_f32())
+    }
+}
+
+/// Tiles covering the image.
+fn tiles(width: usize, height: usize) -> Vec<(usize, usize)> {
+    (0..height.div_ceil(TILE))
+        .flat_map(|ty| (0..width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
+        .collect()
+}
+
+/// Whether pixel (x, y) is evaluated by the pass of `step` (first pass:
+/// every multiple of `step`; later passes: the multiples of `step` that are
+/// not multiples of `2 * step`).
+fn new_at(x: usize, y: usize, step: usize, first: bool) -> bool {
+    x.is_multiple_of(step)
+        && y.is_multiple_of(step)
+        && (first || !x.is_multiple_of(2 * step) || !y.is_multiple_of(2 * step))
+}
+
+/// Fills `display` from the samples computed so far (every multiple of
+/// `step`): each pixel shows its nearest computed sample.
+fn fill(display: &mut Image, samples: &[Vec3], step: usize) {
+    let (w, h) = (display.width, display.height);
+    let snap = |v: usize, limit: usize| {
+        let g = (v + step / 2) / step * step;
+        if g >= limit { g - step } else { g }
+    };
+    display
+        .pixels
+        .par_chunks_mut(w)
+        .enumerate()
+        .for_each(|(y, row)| {
+            let gy = snap(y, h);
+            for (x, px) in row.iter_mut().enumerate() {
+                *px = samples[gy * w + snap(x, w)];
+            }
+        });
+}
+
+/// Renders `material` progressively, calling `sink` after every pass with
+/// its report and the image so far (uncomputed pixels filled from their
+/// nearest sample). When `cancel` is given as (counter, generation), the
+/// render stops between tiles once the counter has moved past the
+/// generation.
+///
+/// # Errors
+/// [`Cancelled`] when the generation went stale.
+pub fn render(
+    material: &PreparedMaterial,
+    scene: &Scene,
+    settings: &RenderSettings,
+    cancel: Option<(&Generation, u64)>,
+    sink: &mut dyn FnMut(&PassReport, &Image),
+) -> Result<Image, Cancelled> {
+    let start = Instant::now();
+    let (w, h) = (settings.width.max(1), settings.height.max(1));
+    let frame = Frame {
+        material,
+        scene,
+        camera: Camera::framing(scene.geometry),
+        width: w,
+        height: h,
+    };
+    let stale = || cancel.is_some_and(|(g, mine)| g.current() != mine);
+    let first_step = settings
+        .first_step
+        .max(1)
+        .next_power_of_two()
+        .min(w.max(h).next_power_of_two());
+    let all_tiles = tiles(w, h);
+    let mut samples = vec![Vec3::ZERO; w * h];
+    let mut display = Image::new(w, h);
+    let mut step = first_step;
+    let mut pass = 0;
+    loop {
+        let first = pass == 0;
+        let results: Vec<Vec<(usize, Vec3)>> = all_tiles
+            .par_iter()
+            .map(|&(x0, y0)| {
+                if stale() {
+                    return Err(Cancelled);
+                }
+                let mut out = Vec::new();
+                for y in y0..(y0 + TILE).min(h) {
+                    for x in x0..(x0 + TILE).min(w) {
+                        if new_at(x, y, step, first) {
+                            out.push((
+                                y * w + x,
+                                frame.shade(x, y, x as f32 + 0.5, y as f32 + 0.5),
+                            ));
+                        }
+                    }
+                }
+                Ok(out)
+            })
+            .collect::<Result<_, _>>()?;
+        let mut new_samples = 0;
+        for tile in results {
+            new_samples += tile.len();
+            for (i, c) in tile {
+                samples[i] = c;
+            }
+        }
+        fill(&mut display, &samples, step);
+        let last = step == 1 && settings.antialias_passes == 0;
+        sink(
+            &PassReport {
+                pass,
+                step,
+                new_samples,
+                elapsed: start.elapsed(),
+                last,
+            },
+            &display,
+        );
+        if step == 1 {
+            break;
+        }
+        step /= 2;
+        pass += 1;
+    }
+    // Antialiasing: the running mean of the pixel sample and k jittered ones.
+    let mut sums = samples.clone();
+    for k in 1..=settings.antialias_passes {
+        pass += 1;
+        let results: Vec<Vec<(usize, Vec3)>> = all_tiles
+            .par_iter()
+            .map(|&(x0, y0)| {
+                if stale() {
+                    return Err(Cancelled);
+                }
+                let mut out = Vec::new();
+                for y in y0..(y0 + TILE).min(h) {
+                    for x in x0..(x0 + TILE).min(w) {
+                        let (jx, jy) = Frame::jitter(x, y, k);
+                        out.push((y * w + x, frame.shade(x, y, x as f32 + jx, y as f32 + jy)));
+                    }
+                }
+                Ok(out)
+            })
+            .collect::<Result<_, _>>()?;
+        for tile in results {
+            for (i, c) in tile {
+                sums[i] += c;
+            }
+        }
+        let scale = 1.0 / (k + 1) as f32;
+        display
+            .pixels
+            .par_iter_mut()
+            .zip(&sums)
+            .for_each(|(d, s)| *d = *s * scale);
+        let last = k == settings.antialias_passes;
+        sink(
+            &PassReport {
+                pass,
+                step: 1,
+                new_samples: w * h,
+                elapsed: start.elapsed(),
+                last,
+            },
+            &display,
+        );
+    }
+    Ok(display)
+}
+
+/// Renders every pixel in one pass (no progressive schedule, no
+/// antialiasing): the reference the progressive render must equal.
+#[must_use]
+pub fn render_once(
+    material: &PreparedMaterial,
+    scene: &Scene,
+    width: usize,
+    height: usize,
+) -> Image {
+    let (w, h) = (width.max(1), height.max(1));
+    let frame = Frame {
+        material,
+        scene,
+        camera: Camera::framing(scene.geometry),
+        width: w,
+        height: h,
+    };
+    let mut image = Image::new(w, h);
+    image
+        .pixels
+        .par_chunks_mut(w)
+        .enumerate()
+        .for_each(|(y, row)| {
+            for (x, px) in row.iter_mut().enumerate() {
+                *px = frame.shade(x, y, x as f32 + 0.5, y as f32 + 0.5);
+            }
+        });
+    image
+}
+
+/// Renders many small images at once (preset browser, evolution gallery),
+/// in parallel.
+#[must_use]
+pub fn render_thumbnails(
+    jobs: &[(&PreparedMaterial, Scene)],
+    width: usize,
+    height: usize,
+) -> Vec<Image> {
+    jobs.par_iter()
+        .map(|(m, scene)| render_once(m, scene, width, height))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests;

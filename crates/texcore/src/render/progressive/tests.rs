@@ -1,0 +1,220 @@
+use std::sync::atomic::AtomicUsize;
+
+use super::*;
+use crate::shading::Surface;
+use crate::texture::Shader;
+
+/// Counts its evaluations; optionally slow.
+struct Counting {
+    calls: Arc<AtomicUsize>,
+    delay: Duration,
+}
+
+impl Shader for Counting {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        if !self.delay.is_zero() {
+            let until = Instant::now() + self.delay;
+            while Instant::now() < until {
+                std::hint::spin_loop();
+            }
+        }
+        s.color = Vec3::new(ctx.p.x.abs(), ctx.p.y.abs(), ctx.p.z.abs());
+    }
+}
+
+fn counting(delay: Duration) -> (PreparedMaterial, Arc<AtomicUsize>) {
+    let calls = Arc::new(AtomicUsize::new(0));
+    let m = PreparedMaterial::from_shaders(vec![(
+        Box::new(Counting {
+            calls: Arc::clone(&calls),
+            delay,
+        }),
+        1.0,
+    )]);
+    (m, calls)
+}
+
+/// The plane fills a square frame.
+fn plane() -> Scene {
+    Scene {
+        geometry: Geometry::Plane,
+        ..Scene::default()
+    }
+}
+
+#[test]
+fn every_pixel_is_evaluated_exactly_once() {
+    for (w, h) in [(64, 64), (100, 37), (1, 1), (33, 70)] {
+        let square = w == h;
+        let (m, calls) = counting(Duration::ZERO);
+        let settings = RenderSettings {
+            width: w,
+            height: h,
+            first_step: 16,
+            antialias_passes: 0,
+        };
+        let mut total = 0;
+        let mut steps = vec![];
+        render(&m, &plane(), &settings, None, &mut |r, _| {
+            total += r.new_samples;
+            steps.push(r.step);
+        })
+        .unwrap();
+        // Every pixel once: as many texture evaluations as a one-pass render
+        // makes (pixels that miss the shape evaluate nothing).
+        let progressive_calls = calls.swap(0, Ordering::Relaxed);
+        let _ = render_once(&m, &plane(), w, h);
+        assert_eq!(progressive_calls, calls.load(Ordering::Relaxed), "{w}x{h}");
+        assert_eq!(total, w * h);
+        if square {
+            assert_eq!(progressive_calls, w * h, "the plane fills a square frame");
+        }
+        assert_eq!(*steps.last().unwrap(), 1);
+        assert!(
+            steps.windows(2).all(|s| s[1] * 2 == s[0]),
+            "steps halve: {steps:?}"
+        );
+    }
+}
+
+#[test]
+fn the_final_image_equals_a_one_pass_render() {
+    let mut material = crate::Material::default();
+    material.layers.push(crate::Layer::new("marble").unwrap());
+    material
+        .layers
+        .push(crate::Layer::new("weathering").unwrap());
+    let m = material.prepare();
+    for geometry in Geometry::ALL {
+        let scene = Scene {
+            geometry,
+            ..Scene::default()
+        };
+        let settings = RenderSettings {
+            width: 96,
+            height: 80,
+            first_step: 32,
+            antialias_passes: 0,
+        };
+        let progressive = render(&m, &scene, &settings, None, &mut |_, _| {}).unwrap();
+        let once = render_once(&m, &scene, 96, 80);
+        let same = progressive
+            .pixels
+            .iter()
+            .zip(&once.pixels)
+            .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits));
+        assert!(same, "{geometry:?}");
+        assert!(!once.is_constant());
+    }
+}
+
+#[test]
+fn coarse_passes_show_the_nearest_sample() {
+    let (m, _) = counting(Duration::ZERO);
+    let settings = RenderSettings {
+        width: 64,
+        height: 64,
+        first_step: 16,
+        antialias_passes: 0,
+    };
+    let mut first: Option<Image> = None;
+    render(&m, &plane(), &settings, None, &mut |r, img| {
+        if r.pass == 0 {
+            first = Some(img.clone());
+        }
+    })
+    .unwrap();
+    let img = first.unwrap();
+    let once = render_once(&m, &plane(), 64, 64);
+    // Pixel (5, 9) is nearest to the sample at (0, 16); (7, 7) to (0, 0).
+    assert_eq!(img.get(5, 9), once.get(0, 16));
+    assert_eq!(img.get(7, 7), once.get(0, 0));
+    assert_eq!(
+        img.get(60, 60),
+        once.get(48, 48),
+        "no sample beyond the image"
+    );
+}
+
+#[test]
+fn cancellation_abandons_a_slow_render_within_milliseconds() {
+    let (m, calls) = counting(Duration::from_micros(20));
+    let generation = Generation::new();
+    let mine = generation.current();
+    let settings = RenderSettings {
+        width: 256,
+        height: 256,
+        first_step: 8,
+        antialias_passes: 0,
+    };
+    std::thread::scope(|s| {
+        let g = generation.clone();
+        let worker = s.spawn(move || {
+            let r = render(&m, &plane(), &settings, Some((&g, mine)), &mut |_, _| {});
+            (r.is_err(), Instant::now())
+        });
+        std::thread::sleep(Duration::from_millis(30));
+        let cancelled_at = Instant::now();
+        generation.advance();
+        let (was_cancelled, stopped_at) = worker.join().unwrap();
+        assert!(was_cancelled, "a stale render must report Cancelled");
+        let latency = stopped_at.duration_since(cancelled_at);
+        // One 16×16 tile of 20 µs samples is 5 ms; allow scheduling slack.
+        assert!(
+            latency < Duration::from_millis(25),
+            "stopped {latency:?} after the change"
+        );
+        assert!(
+            calls.load(Ordering::Relaxed) < 256 * 256 / 2,
+            "most of the work was skipped"
+        );
+    });
+}
+
+#[test]
+fn antialiasing_passes_add_jittered_samples() {
+    let mut material = crate::Material::default();
+    material
+        .layers
+        .push(crate::Layer::new("checker_tiles").unwrap());
+    let m = material.prepare();
+    let settings = RenderSettings {
+        width: 48,
+        height: 48,
+        first_step: 8,
+        antialias_passes: 3,
+    };
+    let mut reports = vec![];
+    let aa = render(&m, &Scene::default(), &settings, None, &mut |r, _| {
+        reports.push(*r)
+    })
+    .unwrap();
+    let plain = render_once(&m, &Scene::default(), 48, 48);
+    assert_eq!(reports.iter().filter(|r| r.step == 1).count(), 4);
+    assert!(reports.last().unwrap().last);
+    assert_ne!(aa, plain);
+    let again = render(&m, &Scene::default(), &settings, None, &mut |_, _| {}).unwrap();
+    assert_eq!(aa, again, "antialiasing is deterministic");
+}
+
+#[test]
+fn thumbnails_render_in_parallel() {
+    let mats: Vec<PreparedMaterial> = ["marble", "checker_tiles", "radar"]
+        .iter()
+        .map(|id| {
+            crate::Material {
+                layers: vec![crate::Layer::new(id).unwrap()],
+                ..Default::default()
+            }
+            .prepare()
+        })
+        .collect();
+    let jobs: Vec<(&PreparedMaterial, Scene)> =
+        mats.iter().map(|m| (m, Scene::default())).collect();
+    let thumbs = render_thumbnails(&jobs, 32, 32);
+    assert_eq!(thumbs.len(), 3);
+    for (t, (m, s)) in thumbs.iter().zip(&jobs) {
+        assert_eq!(*t, render_once(m, s, 32, 32));
+    }
+}
