@@ -6,9 +6,6 @@
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    eprintln!(
-        "bake: preset baking is not available in this build yet (texcore {})",
-        env!("CARGO_PKG_VERSION")
-    );
+    eprintln!("bake: preset baking is not available in this build yet (texcore {})", env!("CARGO_PKG_VERSION"));
     ExitCode::from(2)
 }

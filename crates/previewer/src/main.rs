@@ -39,29 +39,17 @@ impl eframe::App for App {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let f = &mut self.fractal;
         let mut changed = false;
-        changed |= ui
-            .add(egui::Slider::new(&mut f.scale, 0.05..=4.0).text("scale"))
-            .changed();
-        changed |= ui
-            .add(egui::Slider::new(&mut f.octaves, 1.0..=10.0).text("octaves"))
-            .changed();
-        changed |= ui
-            .add(egui::Slider::new(&mut f.amplitude_ratio, 0.2..=0.8).text("amplitude ratio"))
-            .changed();
-        changed |= ui
-            .add(egui::Slider::new(&mut f.seed, 0..=100).text("seed"))
-            .changed();
+        changed |= ui.add(egui::Slider::new(&mut f.scale, 0.05..=4.0).text("scale")).changed();
+        changed |= ui.add(egui::Slider::new(&mut f.octaves, 1.0..=10.0).text("octaves")).changed();
+        changed |= ui.add(egui::Slider::new(&mut f.amplitude_ratio, 0.2..=0.8).text("amplitude ratio")).changed();
+        changed |= ui.add(egui::Slider::new(&mut f.seed, 0..=100).text("seed")).changed();
         changed |= ui.checkbox(&mut f.rotate, "rotate octaves").changed();
         if changed || self.dirty || self.texture.is_none() {
             let image = render_sphere(&self.fractal);
             match &mut self.texture {
                 Some(t) => t.set(image, egui::TextureOptions::LINEAR),
                 None => {
-                    self.texture = Some(ui.ctx().load_texture(
-                        "sphere",
-                        image,
-                        egui::TextureOptions::LINEAR,
-                    ));
+                    self.texture = Some(ui.ctx().load_texture("sphere", image, egui::TextureOptions::LINEAR));
                 }
             }
             self.dirty = false;
@@ -75,23 +63,14 @@ impl eframe::App for App {
 fn main() -> eframe::Result {
     let options = eframe::NativeOptions {
         renderer: eframe::Renderer::Glow,
-        viewport: egui::ViewportBuilder::default()
-            .with_inner_size([560.0, 720.0])
-            .with_title("Patina"),
+        viewport: egui::ViewportBuilder::default().with_inner_size([560.0, 720.0]).with_title("Patina"),
         ..Default::default()
     };
     eframe::run_native(
         "Patina",
         options,
         Box::new(|_cc| {
-            Ok(Box::new(App {
-                fractal: Fractal {
-                    scale: 0.6,
-                    ..Fractal::default()
-                },
-                texture: None,
-                dirty: true,
-            }))
+            Ok(Box::new(App { fractal: Fractal { scale: 0.6, ..Fractal::default() }, texture: None, dirty: true }))
         }),
     )
 }

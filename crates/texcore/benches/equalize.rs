@@ -8,10 +8,7 @@ use std::hint::black_box;
 use texcore::{DEFAULT_SAMPLES, Equalizer, Fractal};
 
 fn rebuild(c: &mut Criterion) {
-    let fractal = Fractal {
-        octaves: 8.0,
-        ..Fractal::default()
-    };
+    let fractal = Fractal { octaves: 8.0, ..Fractal::default() };
     let mut group = c.benchmark_group("equalize");
     group.sample_size(20);
     group.bench_function("rebuild 250k samples, 8-octave fBm", |b| {

@@ -23,16 +23,8 @@ struct Points {
 
 fn points() -> Points {
     let mut rng = SplitMix64::new(1);
-    let mut axis = || {
-        (0..POINTS)
-            .map(|_| rng.range(-100.0, 100.0))
-            .collect::<Vec<f32>>()
-    };
-    Points {
-        x: axis(),
-        y: axis(),
-        z: axis(),
-    }
+    let mut axis = || (0..POINTS).map(|_| rng.range(-100.0, 100.0)).collect::<Vec<f32>>();
+    Points { x: axis(), y: axis(), z: axis() }
 }
 
 fn gradient_noise(c: &mut Criterion) {
@@ -63,8 +55,7 @@ fn gradient_noise(c: &mut Criterion) {
     group.bench_function(BenchmarkId::new("noise-rs", "Perlin"), |b| {
         b.iter(|| {
             for i in 0..POINTS {
-                out[i] =
-                    perlin.get([f64::from(p.x[i]), f64::from(p.y[i]), f64::from(p.z[i])]) as f32;
+                out[i] = perlin.get([f64::from(p.x[i]), f64::from(p.y[i]), f64::from(p.z[i])]) as f32;
             }
             black_box(&out);
         });
@@ -89,24 +80,13 @@ fn fbm8(c: &mut Criterion) {
     let (mut gx, mut gy, mut gz) = (vec![0.0; POINTS], vec![0.0; POINTS], vec![0.0; POINTS]);
     let mut group = c.benchmark_group("fbm8");
     group.throughput(Throughput::Elements(POINTS as u64));
-    let patina = Fractal {
-        octaves: 8.0,
-        scale: 8.0,
-        rotate: true,
-        ..Fractal::default()
-    }
-    .prepare();
+    let patina = Fractal { octaves: 8.0, scale: 8.0, rotate: true, ..Fractal::default() }.prepare();
     group.bench_function(BenchmarkId::new("patina", "rotated batch"), |b| {
         b.iter(|| patina.values3_batch([&p.x, &p.y, &p.z], Footprint::None, black_box(&mut out)));
     });
     group.bench_function(BenchmarkId::new("patina", "rotated batch+gradient"), |b| {
         b.iter(|| {
-            patina.samples3_batch(
-                [&p.x, &p.y, &p.z],
-                Footprint::None,
-                &mut out,
-                [&mut gx, &mut gy, &mut gz],
-            );
+            patina.samples3_batch([&p.x, &p.y, &p.z], Footprint::None, &mut out, [&mut gx, &mut gy, &mut gz]);
             black_box(&out);
         });
     });

@@ -31,35 +31,17 @@ fn main() -> ExitCode {
     };
     let prepare_start = std::time::Instant::now();
     let material = parsed.material.prepare();
-    println!(
-        "{}: prepared in {:.1} ms",
-        parsed.material.name,
-        prepare_start.elapsed().as_secs_f64() * 1e3
-    );
-    let scene = Scene {
-        geometry: parsed.material.preview.unwrap_or_default(),
-        ..Scene::default()
-    };
-    let settings = RenderSettings {
-        width: size,
-        height: size,
-        ..RenderSettings::default()
-    };
+    println!("{}: prepared in {:.1} ms", parsed.material.name, prepare_start.elapsed().as_secs_f64() * 1e3);
+    let scene = Scene { geometry: parsed.material.preview.unwrap_or_default(), ..Scene::default() };
+    let settings = RenderSettings { width: size, height: size, ..RenderSettings::default() };
     println!("{:>4} {:>5} {:>10} {:>10}", "pass", "step", "samples", "ms");
     let image = render(&material, &scene, &settings, None, &mut |r, _| {
-        println!(
-            "{:>4} {:>5} {:>10} {:>10.2}",
-            r.pass,
-            r.step,
-            r.new_samples,
-            r.elapsed.as_secs_f64() * 1e3
-        );
+        println!("{:>4} {:>5} {:>10} {:>10.2}", r.pass, r.step, r.new_samples, r.elapsed.as_secs_f64() * 1e3);
     })
     .expect("nothing cancels this render");
     if let Some(path) = png {
         let bytes = image.to_srgba8();
-        let buffer =
-            image::RgbaImage::from_raw(size as u32, size as u32, bytes).expect("sizes match");
+        let buffer = image::RgbaImage::from_raw(size as u32, size as u32, bytes).expect("sizes match");
         if let Err(e) = buffer.save(&path) {
             eprintln!("{}: {e}", path.display());
             return ExitCode::from(2);

@@ -6,21 +6,13 @@ use glam::Vec3;
 /// sRGB transfer function: linear [0, 1] to encoded [0, 1].
 #[must_use]
 pub fn linear_to_srgb(c: f32) -> f32 {
-    if c <= 0.003_130_8 {
-        12.92 * c.max(0.0)
-    } else {
-        1.055 * c.min(1.0).powf(1.0 / 2.4) - 0.055
-    }
+    if c <= 0.003_130_8 { 12.92 * c.max(0.0) } else { 1.055 * c.min(1.0).powf(1.0 / 2.4) - 0.055 }
 }
 
 /// Inverse sRGB transfer function: encoded [0, 1] to linear [0, 1].
 #[must_use]
 pub fn srgb_to_linear(c: f32) -> f32 {
-    if c <= 0.040_45 {
-        c.max(0.0) / 12.92
-    } else {
-        ((c.min(1.0) + 0.055) / 1.055).powf(2.4)
-    }
+    if c <= 0.040_45 { c.max(0.0) / 12.92 } else { ((c.min(1.0) + 0.055) / 1.055).powf(2.4) }
 }
 
 /// Linear RGB to Oklab (L, a, b), after Björn Ottosson (2020).
@@ -116,10 +108,7 @@ mod tests {
         let white = linear_to_oklab(Vec3::ONE);
         assert!((white - Vec3::X).abs().max_element() < 1e-3, "{white}");
         let red = linear_to_oklab(Vec3::X);
-        assert!(
-            (red - Vec3::new(0.628, 0.2249, 0.1258)).abs().max_element() < 2e-3,
-            "{red}"
-        );
+        assert!((red - Vec3::new(0.628, 0.2249, 0.1258)).abs().max_element() < 2e-3, "{red}");
     }
 
     #[test]

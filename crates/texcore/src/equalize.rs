@@ -43,27 +43,15 @@ impl Equalizer {
     #[must_use]
     pub fn build(fractal: &Fractal, samples: usize, seed: u64) -> Self {
         let samples = samples.max(2);
-        let unit = Fractal {
-            scale: 1.0,
-            ..fractal.clone()
-        }
-        .prepare();
+        let unit = Fractal { scale: 1.0, ..fractal.clone() }.prepare();
         let mut rng = SplitMix64::new(seed ^ 0x6571_7561_6c69_7a65);
-        let mut axis = || {
-            (0..samples)
-                .map(|_| rng.range(-VOLUME, VOLUME))
-                .collect::<Vec<f32>>()
-        };
+        let mut axis = || (0..samples).map(|_| rng.range(-VOLUME, VOLUME)).collect::<Vec<f32>>();
         let (x, y, z) = (axis(), axis(), axis());
         let mut values = vec![0.0f32; samples];
         unit.values3_batch([&x, &y, &z], Footprint::None, &mut values);
         let n = samples as f64;
         let mean = values.iter().map(|&v| f64::from(v)).sum::<f64>() / n;
-        let var = values
-            .iter()
-            .map(|&v| (f64::from(v) - mean).powi(2))
-            .sum::<f64>()
-            / n;
+        let var = values.iter().map(|&v| (f64::from(v) - mean).powi(2)).sum::<f64>() / n;
         values.sort_unstable_by(f32::total_cmp);
         let quantiles = (0..=TABLE_INTERVALS)
             .map(|k| {
@@ -74,11 +62,7 @@ impl Equalizer {
                 values[i] + t * (values[i + 1] - values[i])
             })
             .collect();
-        Self {
-            quantiles,
-            mean: mean as f32,
-            std_dev: var.sqrt() as f32,
-        }
+        Self { quantiles, mean: mean as f32, std_dev: var.sqrt() as f32 }
     }
 
     /// The noise value below which `fraction` (0 to 1) of the surface lies.
@@ -91,11 +75,7 @@ impl Equalizer {
     /// ```
     #[must_use]
     pub fn value_at(&self, fraction: f32) -> f32 {
-        let f = if fraction.is_finite() {
-            fraction.clamp(0.0, 1.0)
-        } else {
-            0.5
-        };
+        let f = if fraction.is_finite() { fraction.clamp(0.0, 1.0) } else { 0.5 };
         let pos = f * TABLE_INTERVALS as f32;
         let i = (pos as usize).min(TABLE_INTERVALS - 1);
         let t = pos - i as f32;
@@ -115,11 +95,7 @@ impl Equalizer {
         // q[i] < value <= q[i + 1]
         let i = q.partition_point(|&v| v < value) - 1;
         let span = q[i + 1] - q[i];
-        let t = if span > 0.0 {
-            (value - q[i]) / span
-        } else {
-            1.0
-        };
+        let t = if span > 0.0 { (value - q[i]) / span } else { 1.0 };
         (i as f32 + t) / TABLE_INTERVALS as f32
     }
 
@@ -132,10 +108,7 @@ impl Equalizer {
     /// The Gaussian with the samples' mean and standard deviation.
     #[must_use]
     pub fn gaussian(&self) -> Gaussian {
-        Gaussian {
-            mean: self.mean,
-            std_dev: self.std_dev,
-        }
+        Gaussian { mean: self.mean, std_dev: self.std_dev }
     }
 
     /// Largest difference, in fraction of the surface, between the Gaussian
@@ -181,8 +154,7 @@ impl Gaussian {
     /// Fraction of the surface below `value`: ½(1 + erf((v − μ)/(σ√2))).
     #[must_use]
     pub fn fraction_below(&self, value: f32) -> f32 {
-        let z = f64::from(value - self.mean)
-            / (f64::from(self.std_dev.max(1e-12)) * std::f64::consts::SQRT_2);
+        let z = f64::from(value - self.mean) / (f64::from(self.std_dev.max(1e-12)) * std::f64::consts::SQRT_2);
         (0.5 * (1.0 + erf(z))) as f32
     }
 
@@ -270,9 +242,7 @@ impl DistributionKey {
             Basis::Value => vec![1],
             Basis::Simplex => vec![2],
             Basis::Cellular(c) => vec![3, c.metric as u32, c.output as u32, c.jitter.to_bits()],
-            Basis::Wave(t) => std::iter::once(4)
-                .chain(t.samples().iter().map(|s| s.to_bits()))
-                .collect(),
+            Basis::Wave(t) => std::iter::once(4).chain(t.samples().iter().map(|s| s.to_bits())).collect(),
         };
         let kind = match fractal.kind {
             FractalKind::Fbm => [0, 0, 0],
@@ -322,11 +292,7 @@ impl EqualizationCache {
             return Arc::clone(t);
         }
         // Measured outside the lock so other configurations are not held up.
-        let table = Arc::new(Equalizer::build(
-            fractal,
-            DEFAULT_SAMPLES,
-            u64::from(fractal.seed),
-        ));
+        let table = Arc::new(Equalizer::build(fractal, DEFAULT_SAMPLES, u64::from(fractal.seed)));
         let mut tables = self.lock();
         if tables.len() >= CACHE_CAPACITY {
             tables.clear();
@@ -348,9 +314,7 @@ impl EqualizationCache {
 
     fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<DistributionKey, Arc<Equalizer>>> {
         // A panic while holding the lock cannot leave the map inconsistent.
-        self.tables
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner)
+        self.tables.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 }
 
@@ -382,20 +346,10 @@ mod tests {
         let mut out = vec![];
         for octaves in [3.0, 10.0] {
             for basis in [Basis::Gradient, Basis::Cellular(CellularConfig::default())] {
-                out.push(Fractal {
-                    basis,
-                    octaves,
-                    scale: 0.7,
-                    seed: 5,
-                    ..Fractal::default()
-                });
+                out.push(Fractal { basis, octaves, scale: 0.7, seed: 5, ..Fractal::default() });
             }
         }
-        out.push(Fractal {
-            kind: FractalKind::RIDGED,
-            octaves: 6.0,
-            ..Fractal::default()
-        });
+        out.push(Fractal { kind: FractalKind::RIDGED, octaves: 6.0, ..Fractal::default() });
         out
     }
 
@@ -410,10 +364,7 @@ mod tests {
             let values: Vec<f32> = (0..n)
                 .map(|_| {
                     let s = 64.0 * fractal.scale;
-                    f.value3(
-                        Vec3::new(rng.range(-s, s), rng.range(-s, s), rng.range(-s, s)),
-                        0.0,
-                    )
+                    f.value3(Vec3::new(rng.range(-s, s), rng.range(-s, s), rng.range(-s, s)), 0.0)
                 })
                 .collect();
             for p in [0.05, 0.10, 0.20, 0.50, 0.80, 0.95] {
@@ -448,27 +399,12 @@ mod tests {
 
     #[test]
     fn gaussian_model_error_is_measured_and_small_for_fbm() {
-        let fbm = Equalizer::build(
-            &Fractal {
-                octaves: 8.0,
-                ..Fractal::default()
-            },
-            DEFAULT_SAMPLES,
-            3,
-        );
+        let fbm = Equalizer::build(&Fractal { octaves: 8.0, ..Fractal::default() }, DEFAULT_SAMPLES, 3);
         let err = fbm.gaussian_error();
         // fBm of gradient noise is close to normal but its tails die faster.
-        assert!(
-            err < 0.03,
-            "Gaussian model off by {:.2}% for fBm",
-            err * 100.0
-        );
+        assert!(err < 0.03, "Gaussian model off by {:.2}% for fBm", err * 100.0);
         let cells = Equalizer::build(
-            &Fractal {
-                basis: Basis::Cellular(CellularConfig::default()),
-                octaves: 2.0,
-                ..Fractal::default()
-            },
+            &Fractal { basis: Basis::Cellular(CellularConfig::default()), octaves: 2.0, ..Fractal::default() },
             DEFAULT_SAMPLES,
             3,
         );
@@ -481,52 +417,24 @@ mod tests {
     #[test]
     fn cache_keys_on_the_distribution_only() {
         let cache = EqualizationCache::new();
-        let base = Fractal {
-            octaves: 4.0,
-            seed: 9,
-            ..Fractal::default()
-        };
+        let base = Fractal { octaves: 4.0, seed: 9, ..Fractal::default() };
         let a = cache.get(&base);
         // The scale (like colors and levels, which a fractal does not hold)
         // leaves the distribution alone: the same table comes back.
-        let b = cache.get(&Fractal {
-            scale: 3.0,
-            ..base.clone()
-        });
+        let b = cache.get(&Fractal { scale: 3.0, ..base.clone() });
         assert!(Arc::ptr_eq(&a, &b));
         assert_eq!(cache.len(), 1);
         // An octave change measures a new table.
-        let c = cache.get(&Fractal {
-            octaves: 5.0,
-            ..base.clone()
-        });
+        let c = cache.get(&Fractal { octaves: 5.0, ..base.clone() });
         assert!(!Arc::ptr_eq(&a, &c));
         assert_eq!(cache.len(), 2);
         for other in [
-            Fractal {
-                amplitude_ratio: 0.6,
-                ..base.clone()
-            },
-            Fractal {
-                size_ratio: 0.45,
-                ..base.clone()
-            },
-            Fractal {
-                seed: 10,
-                ..base.clone()
-            },
-            Fractal {
-                rotate: false,
-                ..base.clone()
-            },
-            Fractal {
-                kind: FractalKind::Turbulence,
-                ..base.clone()
-            },
-            Fractal {
-                basis: Basis::Simplex,
-                ..base.clone()
-            },
+            Fractal { amplitude_ratio: 0.6, ..base.clone() },
+            Fractal { size_ratio: 0.45, ..base.clone() },
+            Fractal { seed: 10, ..base.clone() },
+            Fractal { rotate: false, ..base.clone() },
+            Fractal { kind: FractalKind::Turbulence, ..base.clone() },
+            Fractal { basis: Basis::Simplex, ..base.clone() },
         ] {
             assert_ne!(DistributionKey::of(&other), DistributionKey::of(&base));
         }

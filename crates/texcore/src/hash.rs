@@ -127,9 +127,7 @@ mod tests {
 
     #[test]
     fn floor_to_int_matches_floor() {
-        for &x in &[
-            -2.5f32, -2.0, -1.0e-7, 0.0, 0.3, 1.0, 7.999, -7.999, 123456.5,
-        ] {
+        for &x in &[-2.5f32, -2.0, -1.0e-7, 0.0, 0.3, 1.0, 7.999, -7.999, 123456.5] {
             assert_eq!(floor_to_int(x), x.floor() as i32, "x = {x}");
         }
         assert_eq!(floor_to_int(f32::NAN), -(1 << 30));
@@ -156,12 +154,7 @@ mod tests {
         // Every bit, the sign bit included, is set about half the time.
         let mut counts = [0u32; 32];
         for i in 0..4096i32 {
-            let h = hash3(
-                spread_seed(3),
-                i.wrapping_mul(PRIME_X),
-                (i / 7).wrapping_mul(PRIME_Y),
-                0,
-            );
+            let h = hash3(spread_seed(3), i.wrapping_mul(PRIME_X), (i / 7).wrapping_mul(PRIME_Y), 0);
             for (b, c) in counts.iter_mut().enumerate() {
                 *c += ((h as u32) >> b) & 1;
             }

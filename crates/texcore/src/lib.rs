@@ -71,27 +71,21 @@ mod texture;
 
 pub use bump::{BumpMethod, FieldRidge, RidgeProfile, bump_normal};
 pub use equalize::{
-    DEFAULT_SAMPLES, DistributionKey, EqualizationCache, Equalizer, Gaussian, TABLE_INTERVALS, erf,
-    erf_inv,
+    DEFAULT_SAMPLES, DistributionKey, EqualizationCache, Equalizer, Gaussian, TABLE_INTERVALS, erf, erf_inv,
 };
-pub use fractal::{
-    DEFAULT_SIZE_RATIO, Footprint, Fractal, FractalKind, MAX_OCTAVES, PreparedFractal,
-};
+pub use fractal::{DEFAULT_SIZE_RATIO, Footprint, Fractal, FractalKind, MAX_OCTAVES, PreparedFractal};
 pub use glam;
 pub use hash::SplitMix64;
-pub use mapping::{
-    ColorSpace, ColorSpline, Interpolation, Knot, PreparedColorSpline, Ramp, Remap, Spline,
-    Transition,
-};
+pub use mapping::{ColorSpace, ColorSpline, Interpolation, Knot, PreparedColorSpline, Ramp, Remap, Spline, Transition};
 pub use material::{Layer, Material, PreparedMaterial};
 pub use noise::{
-    Basis, CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, Noise, Sample3,
-    Sample4, WaveTable, cellular3, cellular4,
+    Basis, CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, Noise, Sample3, Sample4, WaveTable,
+    cellular3, cellular4,
 };
 pub use param::{ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
 pub use preset::{
-    FORMAT_VERSION, Parsed, PresetError, load_preset, parse_preset, preset_to_toml, save_preset,
-    value_from_toml, value_to_toml,
+    FORMAT_VERSION, Parsed, PresetError, load_preset, parse_preset, preset_to_toml, save_preset, value_from_toml,
+    value_to_toml,
 };
 pub use rotation::{MIN_SEPARATION_DEGREES, RotationTable, lattice_separation_degrees};
 pub use shading::{ShadingContext, Surface};

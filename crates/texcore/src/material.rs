@@ -26,12 +26,7 @@ impl Layer {
     #[must_use]
     pub fn new(id: &str) -> Option<Self> {
         let t = find_texture(id)?;
-        Some(Self {
-            texture: id.to_string(),
-            params: ParamSet::defaults(t.params()),
-            opacity: 1.0,
-            enabled: true,
-        })
+        Some(Self { texture: id.to_string(), params: ParamSet::defaults(t.params()), opacity: 1.0, enabled: true })
     }
 }
 
@@ -80,9 +75,7 @@ impl Material {
     /// Whether any enabled layer changes with time.
     #[must_use]
     pub fn animated(&self) -> bool {
-        self.layers
-            .iter()
-            .any(|l| l.enabled && find_texture(&l.texture).is_some_and(|t| t.animated()))
+        self.layers.iter().any(|l| l.enabled && find_texture(&l.texture).is_some_and(|t| t.animated()))
     }
 }
 
@@ -91,10 +84,7 @@ impl PreparedMaterial {
     /// registry), each with its layer opacity, bottom first.
     #[must_use]
     pub fn from_shaders(layers: Vec<(Box<dyn Shader>, f32)>) -> Self {
-        Self {
-            layers,
-            animated: false,
-        }
+        Self { layers, animated: false }
     }
 
     /// The surface at `ctx`.
@@ -107,6 +97,22 @@ impl PreparedMaterial {
             surface = surface.mix(&layer, *opacity);
         }
         surface
+    }
+
+    /// The surfaces at many contexts, equal to [`PreparedMaterial::shade`]
+    /// at each, computed a layer at a time so each layer can vectorize.
+    #[must_use]
+    pub fn shade_batch(&self, ctxs: &[ShadingContext]) -> Vec<Surface> {
+        let mut surfaces: Vec<Surface> = ctxs.iter().map(Surface::base).collect();
+        let mut layer = surfaces.clone();
+        for (shader, opacity) in &self.layers {
+            layer.copy_from_slice(&surfaces);
+            shader.shade_batch(ctxs, &mut layer);
+            for (s, l) in surfaces.iter_mut().zip(&layer) {
+                *s = s.mix(l, *opacity);
+            }
+        }
+        surfaces
     }
 
     /// Whether the material changes with time.
@@ -128,18 +134,12 @@ mod tests {
         let mut blue = Layer::new("solid_fade").unwrap();
         blue.params.set("color", crate::ParamValue::Color(Vec3::Z));
         blue.opacity = 0.25;
-        let m = Material {
-            layers: vec![red.clone(), blue.clone()],
-            ..Material::default()
-        };
+        let m = Material { layers: vec![red.clone(), blue.clone()], ..Material::default() };
         let ctx = ShadingContext::at(Vec3::ZERO, Vec3::Z);
         let c = m.prepare().shade(&ctx).color;
         assert!((c - Vec3::new(0.75, 0.0, 0.25)).length() < 1e-6, "{c}");
         blue.enabled = false;
-        let m = Material {
-            layers: vec![red, blue],
-            ..Material::default()
-        };
+        let m = Material { layers: vec![red, blue], ..Material::default() };
         assert_eq!(m.prepare().shade(&ctx).color, Vec3::X);
         assert!(Layer::new("no_such_texture").is_none());
     }

@@ -101,13 +101,7 @@ pub struct ParamSpec {
 impl ParamSpec {
     /// A float parameter with a suggested range.
     #[must_use]
-    pub fn float(
-        id: &'static str,
-        label: &'static str,
-        doc: &'static str,
-        default: f32,
-        range: (f32, f32),
-    ) -> Self {
+    pub fn float(id: &'static str, label: &'static str, doc: &'static str, default: f32, range: (f32, f32)) -> Self {
         Self {
             id,
             label,
@@ -122,13 +116,7 @@ impl ParamSpec {
 
     /// An integer parameter with a suggested range.
     #[must_use]
-    pub fn int(
-        id: &'static str,
-        label: &'static str,
-        doc: &'static str,
-        default: i64,
-        range: (i64, i64),
-    ) -> Self {
+    pub fn int(id: &'static str, label: &'static str, doc: &'static str, default: i64, range: (i64, i64)) -> Self {
         Self {
             id,
             label,
@@ -194,12 +182,7 @@ impl ParamSpec {
 
     /// A color spline parameter.
     #[must_use]
-    pub fn spline(
-        id: &'static str,
-        label: &'static str,
-        doc: &'static str,
-        default: ColorSpline,
-    ) -> Self {
+    pub fn spline(id: &'static str, label: &'static str, doc: &'static str, default: ColorSpline) -> Self {
         Self {
             id,
             label,
@@ -214,12 +197,7 @@ impl ParamSpec {
 
     /// Four transition levels, as fractions of the surface.
     #[must_use]
-    pub fn levels(
-        id: &'static str,
-        label: &'static str,
-        doc: &'static str,
-        default: [f32; 4],
-    ) -> Self {
+    pub fn levels(id: &'static str, label: &'static str, doc: &'static str, default: [f32; 4]) -> Self {
         Self {
             id,
             label,
@@ -253,21 +231,11 @@ impl ParamSpec {
     /// # Errors
     /// A [`ParamError`] saying what is wrong and what is valid.
     pub fn check(&self, value: &ParamValue) -> Result<Option<String>, ParamError> {
-        let wrong = || ParamError::WrongKind {
-            param: self.id.to_string(),
-            expected: self.kind.name(),
-        };
-        let not_finite = || ParamError::NotFinite {
-            param: self.id.to_string(),
-        };
+        let wrong = || ParamError::WrongKind { param: self.id.to_string(), expected: self.kind.name() };
+        let not_finite = || ParamError::NotFinite { param: self.id.to_string() };
         let outside = |v: f32| {
             self.range.and_then(|(lo, hi)| {
-                (v < lo || v > hi).then(|| {
-                    format!(
-                        "{} = {v} is outside the suggested range {lo} to {hi}",
-                        self.id
-                    )
-                })
+                (v < lo || v > hi).then(|| format!("{} = {v} is outside the suggested range {lo} to {hi}", self.id))
             })
         };
         match (&self.kind, value) {
@@ -296,11 +264,8 @@ impl ParamSpec {
                 Ok(None)
             }
             (ParamKind::ColorSpline, ParamValue::Spline(s)) => {
-                let ok = s
-                    .spline
-                    .knots()
-                    .iter()
-                    .all(|k| k.position.is_finite() && k.value.iter().all(|c| c.is_finite()));
+                let ok =
+                    s.spline.knots().iter().all(|k| k.position.is_finite() && k.value.iter().all(|c| c.is_finite()));
                 if !ok {
                     return Err(not_finite());
                 }
@@ -362,27 +327,19 @@ impl ParamSpec {
                 ParamValue::Int(rng.range(lo, hi + 1.0).floor().min(hi) as i64)
             }
             (ParamKind::Bool, _) => ParamValue::Bool(rng.next_u64() & 1 == 1),
-            (ParamKind::Color, _) => {
-                ParamValue::Color(Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()))
-            }
+            (ParamKind::Color, _) => ParamValue::Color(Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32())),
             (ParamKind::Choice(options), _) => {
                 ParamValue::Choice((rng.next_u64() % options.len().max(1) as u64) as usize)
             }
             (ParamKind::ColorSpline, ParamValue::Spline(s)) => {
                 let mut s = s.clone();
                 for i in 0..s.spline.knots().len() {
-                    s.spline
-                        .set_value(i, [rng.next_f32(), rng.next_f32(), rng.next_f32()]);
+                    s.spline.set_value(i, [rng.next_f32(), rng.next_f32(), rng.next_f32()]);
                 }
                 ParamValue::Spline(s)
             }
             (ParamKind::Levels, _) => {
-                let mut l = [
-                    rng.next_f32(),
-                    rng.next_f32(),
-                    rng.next_f32(),
-                    rng.next_f32(),
-                ];
+                let mut l = [rng.next_f32(), rng.next_f32(), rng.next_f32(), rng.next_f32()];
                 l.sort_by(f32::total_cmp);
                 ParamValue::Levels(l)
             }
@@ -442,12 +399,7 @@ impl ParamSet {
     /// Every parameter at its default.
     #[must_use]
     pub fn defaults(specs: &[ParamSpec]) -> Self {
-        Self {
-            values: specs
-                .iter()
-                .map(|s| (s.id.to_string(), s.default.clone()))
-                .collect(),
-        }
+        Self { values: specs.iter().map(|s| (s.id.to_string(), s.default.clone())).collect() }
     }
 
     /// Sets `id` to `value` without checking (see [`ParamSpec::check`]).
@@ -532,11 +484,7 @@ impl ParamSet {
     pub fn spline(&self, specs: &[ParamSpec], id: &str) -> ColorSpline {
         match self.get(id).unwrap_or(&find(specs, id).default) {
             ParamValue::Spline(s) => s.clone(),
-            _ => ColorSpline::new(
-                &[(0.0, Vec3::ZERO), (1.0, Vec3::ONE)],
-                Interpolation::Linear,
-                ColorSpace::Oklab,
-            ),
+            _ => ColorSpline::new(&[(0.0, Vec3::ZERO), (1.0, Vec3::ONE)], Interpolation::Linear, ColorSpace::Oklab),
         }
     }
 
@@ -553,10 +501,7 @@ impl ParamSet {
 /// The spec `id` of a table. Asking for an id a texture does not declare is
 /// a programming error in that texture, caught by its table-walking test.
 fn find<'a>(specs: &'a [ParamSpec], id: &str) -> &'a ParamSpec {
-    specs
-        .iter()
-        .find(|s| s.id == id)
-        .unwrap_or_else(|| panic!("texture asks for undeclared parameter {id:?}"))
+    specs.iter().find(|s| s.id == id).unwrap_or_else(|| panic!("texture asks for undeclared parameter {id:?}"))
 }
 
 #[cfg(test)]
@@ -565,23 +510,11 @@ mod tests {
 
     fn specs() -> Vec<ParamSpec> {
         vec![
-            ParamSpec::float(
-                "squigginess",
-                "Squigginess",
-                "How squiggly",
-                0.5,
-                (0.0, 1.0),
-            )
-            .remapped(55.0, 107.0),
+            ParamSpec::float("squigginess", "Squigginess", "How squiggly", 0.5, (0.0, 1.0)).remapped(55.0, 107.0),
             ParamSpec::int("seed", "Seed", "Random seed", 3, (0, 1000)),
             ParamSpec::choice("basis", "Basis", "Noise basis", &["gradient", "value"], 1),
             ParamSpec::color("tint", "Tint", "Tint color", Vec3::ONE),
-            ParamSpec::levels(
-                "levels",
-                "Levels",
-                "Transition levels",
-                [0.1, 0.2, 0.8, 0.9],
-            ),
+            ParamSpec::levels("levels", "Levels", "Transition levels", [0.1, 0.2, 0.8, 0.9]),
         ]
     }
 
@@ -593,41 +526,20 @@ mod tests {
         assert_eq!(set.int(&s, "seed"), 3);
         assert_eq!(set.choice(&s, "basis"), 1);
         assert_eq!(set.color(&s, "tint"), Vec3::ONE);
-        assert_eq!(
-            ParamSet::default().float(&s, "squigginess"),
-            81.0,
-            "unset reads the default"
-        );
+        assert_eq!(ParamSet::default().float(&s, "squigginess"), 81.0, "unset reads the default");
     }
 
     #[test]
     fn checks_reject_nan_and_wrong_kinds_and_report_out_of_range() {
         let s = specs();
-        assert!(matches!(
-            s[0].check(&ParamValue::Float(f32::NAN)),
-            Err(ParamError::NotFinite { .. })
-        ));
-        assert!(matches!(
-            s[0].check(&ParamValue::Float(f32::INFINITY)),
-            Err(ParamError::NotFinite { .. })
-        ));
-        assert!(matches!(
-            s[0].check(&ParamValue::Bool(true)),
-            Err(ParamError::WrongKind { .. })
-        ));
+        assert!(matches!(s[0].check(&ParamValue::Float(f32::NAN)), Err(ParamError::NotFinite { .. })));
+        assert!(matches!(s[0].check(&ParamValue::Float(f32::INFINITY)), Err(ParamError::NotFinite { .. })));
+        assert!(matches!(s[0].check(&ParamValue::Bool(true)), Err(ParamError::WrongKind { .. })));
         assert_eq!(s[0].check(&ParamValue::Float(0.3)), Ok(None));
         let note = s[0].check(&ParamValue::Float(1.1)).unwrap().unwrap();
         assert!(note.contains("outside the suggested range"), "{note}");
-        assert!(
-            s[2].check(&ParamValue::Choice(7))
-                .unwrap_err()
-                .to_string()
-                .contains("gradient, value")
-        );
-        assert!(
-            s[3].check(&ParamValue::Color(Vec3::new(f32::NAN, 0.0, 0.0)))
-                .is_err()
-        );
+        assert!(s[2].check(&ParamValue::Choice(7)).unwrap_err().to_string().contains("gradient, value"));
+        assert!(s[3].check(&ParamValue::Color(Vec3::new(f32::NAN, 0.0, 0.0))).is_err());
     }
 
     #[test]

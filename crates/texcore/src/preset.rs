@@ -135,12 +135,7 @@ impl Context<'_> {
             }
             None => (None, None),
         };
-        PresetError {
-            origin: self.origin.to_string(),
-            line,
-            column,
-            message: message.into(),
-        }
+        PresetError { origin: self.origin.to_string(), line, column, message: message.into() }
     }
 
     fn note(&self, span: Range<usize>, message: &str) -> String {
@@ -155,15 +150,11 @@ impl Context<'_> {
 /// A [`PresetError`] naming the line and column of the first problem.
 pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
     let cx = Context { text, origin };
-    let file: PresetFile =
-        toml::from_str(text).map_err(|e| cx.error(e.span(), e.message().trim().to_string()))?;
+    let file: PresetFile = toml::from_str(text).map_err(|e| cx.error(e.span(), e.message().trim().to_string()))?;
     if *file.format.get_ref() != FORMAT_VERSION {
         return Err(cx.error(
             Some(file.format.span()),
-            format!(
-                "unsupported preset format {}; this version reads format {FORMAT_VERSION}",
-                file.format.get_ref()
-            ),
+            format!("unsupported preset format {}; this version reads format {FORMAT_VERSION}", file.format.get_ref()),
         ));
     }
     let preview = match &file.preview {
@@ -172,11 +163,7 @@ pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
             let valid: Vec<&str> = Geometry::ALL.iter().map(|g| g.name()).collect();
             cx.error(
                 Some(name.span()),
-                format!(
-                    "unknown preview shape {:?}; valid: {}",
-                    name.get_ref(),
-                    valid.join(", ")
-                ),
+                format!("unknown preview shape {:?}; valid: {}", name.get_ref(), valid.join(", ")),
             )
         })?),
     };
@@ -186,38 +173,24 @@ pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
         let id = layer.texture.get_ref();
         let Some(texture) = find_texture(id) else {
             let valid: Vec<&str> = registry().iter().map(|t| t.id()).collect();
-            return Err(cx.error(
-                Some(layer.texture.span()),
-                format!("unknown texture {id:?}; valid: {}", valid.join(", ")),
-            ));
+            return Err(
+                cx.error(Some(layer.texture.span()), format!("unknown texture {id:?}; valid: {}", valid.join(", ")))
+            );
         };
         let opacity = *layer.opacity.get_ref();
         if !opacity.is_finite() || !(0.0..=1.0).contains(&opacity) {
-            return Err(cx.error(
-                Some(layer.opacity.span()),
-                "opacity must be a number from 0 to 1",
-            ));
+            return Err(cx.error(Some(layer.opacity.span()), "opacity must be a number from 0 to 1"));
         }
         let mut params = ParamSet::defaults(texture.params());
         for (key, value) in &layer.params {
-            let Some(spec) = texture
-                .params()
-                .iter()
-                .find(|s| s.id == key.get_ref().as_str())
-            else {
+            let Some(spec) = texture.params().iter().find(|s| s.id == key.get_ref().as_str()) else {
                 let valid: Vec<&str> = texture.params().iter().map(|s| s.id).collect();
                 return Err(cx.error(
                     Some(key.span()),
-                    format!(
-                        "{} has no parameter {:?}; valid: {}",
-                        texture.id(),
-                        key.get_ref(),
-                        valid.join(", ")
-                    ),
+                    format!("{} has no parameter {:?}; valid: {}", texture.id(), key.get_ref(), valid.join(", ")),
                 ));
             };
-            let v = value_from_toml(spec, value.get_ref())
-                .map_err(|m| cx.error(Some(value.span()), m))?;
+            let v = value_from_toml(spec, value.get_ref()).map_err(|m| cx.error(Some(value.span()), m))?;
             match spec.check(&v) {
                 Ok(Some(note)) => notes.push(cx.note(value.span(), &note)),
                 Ok(None) => {}
@@ -225,21 +198,10 @@ pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
             }
             params.set(spec.id, v);
         }
-        layers.push(Layer {
-            texture: id.clone(),
-            params,
-            opacity: opacity as f32,
-            enabled: layer.enabled,
-        });
+        layers.push(Layer { texture: id.clone(), params, opacity: opacity as f32, enabled: layer.enabled });
     }
     Ok(Parsed {
-        material: Material {
-            name: file.name,
-            description: file.description,
-            tags: file.tags,
-            layers,
-            preview,
-        },
+        material: Material { name: file.name, description: file.description, tags: file.tags, layers, preview },
         notes,
     })
 }
@@ -265,10 +227,7 @@ const INTERPOLATIONS: [(&str, Interpolation); 4] = [
     ("monotone-cubic", Interpolation::MonotoneCubic),
     ("catmull-rom", Interpolation::CatmullRom),
 ];
-const SPACES: [(&str, ColorSpace); 2] = [
-    ("linear-rgb", ColorSpace::LinearRgb),
-    ("oklab", ColorSpace::Oklab),
-];
+const SPACES: [(&str, ColorSpace); 2] = [("linear-rgb", ColorSpace::LinearRgb), ("oklab", ColorSpace::Oklab)];
 
 fn number(v: &toml::Value) -> Option<f64> {
     match v {
@@ -281,18 +240,13 @@ fn number(v: &toml::Value) -> Option<f64> {
 fn finite_f32(v: &toml::Value, what: &str) -> Result<f32, String> {
     let n = number(v).ok_or_else(|| format!("{what} must be a number"))?;
     if !n.is_finite() {
-        return Err(format!(
-            "{what} must be a finite number (NaN and infinity are not allowed)"
-        ));
+        return Err(format!("{what} must be a finite number (NaN and infinity are not allowed)"));
     }
     Ok(n as f32)
 }
 
 fn numbers<const N: usize>(v: &toml::Value, what: &str) -> Result<[f32; N], String> {
-    let arr = v
-        .as_array()
-        .filter(|a| a.len() == N)
-        .ok_or_else(|| format!("{what} must be an array of {N} numbers"))?;
+    let arr = v.as_array().filter(|a| a.len() == N).ok_or_else(|| format!("{what} must be an array of {N} numbers"))?;
     let mut out = [0.0; N];
     for (o, x) in out.iter_mut().zip(arr) {
         *o = finite_f32(x, what)?;
@@ -321,26 +275,16 @@ pub fn value_from_toml(spec: &ParamSpec, v: &toml::Value) -> Result<ParamValue, 
     let id = spec.id;
     match spec.kind {
         ParamKind::Float => finite_f32(v, id).map(ParamValue::Float),
-        ParamKind::Int => v
-            .as_integer()
-            .map(ParamValue::Int)
-            .ok_or_else(|| format!("{id} takes an integer")),
-        ParamKind::Bool => v
-            .as_bool()
-            .map(ParamValue::Bool)
-            .ok_or_else(|| format!("{id} takes true or false")),
+        ParamKind::Int => v.as_integer().map(ParamValue::Int).ok_or_else(|| format!("{id} takes an integer")),
+        ParamKind::Bool => v.as_bool().map(ParamValue::Bool).ok_or_else(|| format!("{id} takes true or false")),
         ParamKind::Color => match v {
-            toml::Value::String(s) => parse_hex_color(s).map(ParamValue::Color).ok_or_else(|| {
-                format!(
-                    "{id}: {s:?} is not a color; write \"#rrggbb\" (sRGB) or [r, g, b] (linear)"
-                )
-            }),
+            toml::Value::String(s) => parse_hex_color(s)
+                .map(ParamValue::Color)
+                .ok_or_else(|| format!("{id}: {s:?} is not a color; write \"#rrggbb\" (sRGB) or [r, g, b] (linear)")),
             _ => numbers::<3>(v, id).map(|c| ParamValue::Color(Vec3::from_array(c))),
         },
         ParamKind::Choice(options) => {
-            let s = v
-                .as_str()
-                .ok_or_else(|| format!("{id} takes one of: {}", options.join(", ")))?;
+            let s = v.as_str().ok_or_else(|| format!("{id} takes one of: {}", options.join(", ")))?;
             options
                 .iter()
                 .position(|o| *o == s)
@@ -349,14 +293,10 @@ pub fn value_from_toml(spec: &ParamSpec, v: &toml::Value) -> Result<ParamValue, 
         }
         ParamKind::Levels => numbers::<4>(v, id).map(ParamValue::Levels),
         ParamKind::ColorSpline => {
-            let t = v
-                .as_table()
-                .ok_or_else(|| format!("{id} takes a table {{ interpolation, space, knots }}"))?;
+            let t = v.as_table().ok_or_else(|| format!("{id} takes a table {{ interpolation, space, knots }}"))?;
             for key in t.keys() {
                 if !["interpolation", "space", "knots"].contains(&key.as_str()) {
-                    return Err(format!(
-                        "{id} has no field {key:?}; valid: interpolation, space, knots"
-                    ));
+                    return Err(format!("{id} has no field {key:?}; valid: interpolation, space, knots"));
                 }
             }
             let pick = |field: &str, names: &[&str]| -> Result<Option<usize>, String> {
@@ -364,9 +304,7 @@ pub fn value_from_toml(spec: &ParamSpec, v: &toml::Value) -> Result<ParamValue, 
                     .map(|x| {
                         x.as_str()
                             .and_then(|s| names.iter().position(|n| *n == s))
-                            .ok_or_else(|| {
-                                format!("{id}.{field} must be one of: {}", names.join(", "))
-                            })
+                            .ok_or_else(|| format!("{id}.{field} must be one of: {}", names.join(", ")))
                     })
                     .transpose()
             };
@@ -379,16 +317,10 @@ pub fn value_from_toml(spec: &ParamSpec, v: &toml::Value) -> Result<ParamValue, 
             let mut knots = Vec::with_capacity(knots_v.len());
             for k in knots_v {
                 let [position, r, g, b] = numbers::<4>(k, &format!("{id}.knots entry"))?;
-                knots.push(Knot {
-                    position,
-                    value: [r, g, b],
-                });
+                knots.push(Knot { position, value: [r, g, b] });
             }
             Ok(ParamValue::Spline(ColorSpline {
-                spline: Spline::new(
-                    knots,
-                    interp.map_or(Interpolation::MonotoneCubic, |i| INTERPOLATIONS[i].1),
-                ),
+                spline: Spline::new(knots, interp.map_or(Interpolation::MonotoneCubic, |i| INTERPOLATIONS[i].1)),
                 space: space.map_or(ColorSpace::Oklab, |i| SPACES[i].1),
             }))
         }
@@ -412,30 +344,19 @@ pub fn value_to_toml(spec: &ParamSpec, v: &ParamValue) -> toml::Value {
         ParamValue::Bool(b) => V::Boolean(*b),
         ParamValue::Color(c) => floats(&c.to_array()),
         ParamValue::Choice(i) => match spec.kind {
-            ParamKind::Choice(options) => {
-                V::String(options.get(*i).copied().unwrap_or(options[0]).to_string())
-            }
+            ParamKind::Choice(options) => V::String(options.get(*i).copied().unwrap_or(options[0]).to_string()),
             _ => V::Integer(*i as i64),
         },
         ParamValue::Levels(l) => floats(l),
         ParamValue::Spline(s) => {
             let mut t = toml::Table::new();
-            let interp = INTERPOLATIONS
-                .iter()
-                .find(|e| e.1 == s.spline.interpolation)
-                .map_or("monotone-cubic", |e| e.0);
-            let space = SPACES
-                .iter()
-                .find(|e| e.1 == s.space)
-                .map_or("oklab", |e| e.0);
+            let interp =
+                INTERPOLATIONS.iter().find(|e| e.1 == s.spline.interpolation).map_or("monotone-cubic", |e| e.0);
+            let space = SPACES.iter().find(|e| e.1 == s.space).map_or("oklab", |e| e.0);
             t.insert("interpolation".into(), V::String(interp.into()));
             t.insert("space".into(), V::String(space.into()));
-            let knots = s
-                .spline
-                .knots()
-                .iter()
-                .map(|k| floats(&[k.position, k.value[0], k.value[1], k.value[2]]))
-                .collect();
+            let knots =
+                s.spline.knots().iter().map(|k| floats(&[k.position, k.value[0], k.value[1], k.value[2]])).collect();
             t.insert("knots".into(), V::Array(knots));
             V::Table(t)
         }
@@ -476,12 +397,7 @@ pub fn preset_to_toml(material: &Material) -> String {
                     }
                 }
             }
-            LayerOut {
-                texture: &l.texture,
-                opacity: float_value(l.opacity),
-                enabled: l.enabled,
-                params,
-            }
+            LayerOut { texture: &l.texture, opacity: float_value(l.opacity), enabled: l.enabled, params }
         })
         .collect();
     let out = PresetOut {
@@ -508,8 +424,7 @@ pub fn save_preset(material: &Material, path: &Path) -> std::io::Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let with_path =
-        |e: std::io::Error| std::io::Error::new(e.kind(), format!("{}: {e}", path.display()));
+    let with_path = |e: std::io::Error| std::io::Error::new(e.kind(), format!("{}: {e}", path.display()));
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(with_path)?;
     tmp.write_all(text.as_bytes()).map_err(with_path)?;
     tmp.as_file().sync_all().map_err(with_path)?;

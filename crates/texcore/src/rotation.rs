@@ -23,14 +23,7 @@ pub struct RotationTable {
 /// The 24 rotations that map the cube to itself.
 fn cube_symmetries() -> Vec<Mat3> {
     let mut out = Vec::with_capacity(24);
-    let perms = [
-        [0, 1, 2],
-        [0, 2, 1],
-        [1, 0, 2],
-        [1, 2, 0],
-        [2, 0, 1],
-        [2, 1, 0],
-    ];
+    let perms = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
     for perm in perms {
         for signs in 0..8 {
             let mut cols = [Vec3::ZERO; 3];
@@ -58,11 +51,7 @@ fn rotation_angle(m: Mat3) -> f32 {
 #[must_use]
 pub fn lattice_separation_degrees(a: Mat3, b: Mat3) -> f32 {
     let rel = a.transpose() * b;
-    cube_symmetries()
-        .into_iter()
-        .map(|s| rotation_angle(rel * s))
-        .fold(f32::INFINITY, f32::min)
-        .to_degrees()
+    cube_symmetries().into_iter().map(|s| rotation_angle(rel * s)).fold(f32::INFINITY, f32::min).to_degrees()
 }
 
 impl RotationTable {
@@ -80,12 +69,8 @@ impl RotationTable {
             let (u1, u2, u3) = (rng.next_f32(), rng.next_f32(), rng.next_f32());
             let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
             let tau = std::f32::consts::TAU;
-            let q = Quat::from_xyzw(
-                a * (tau * u2).sin(),
-                a * (tau * u2).cos(),
-                b * (tau * u3).sin(),
-                b * (tau * u3).cos(),
-            );
+            let q =
+                Quat::from_xyzw(a * (tau * u2).sin(), a * (tau * u2).cos(), b * (tau * u3).sin(), b * (tau * u3).cos());
             let m = Mat3::from_quat(q.normalize());
             let image = m * Vec3::X;
             if image.min_element() <= 0.0 {
@@ -93,9 +78,7 @@ impl RotationTable {
             }
             let far_enough = rotations.iter().all(|&r| {
                 let rel = r.transpose() * m;
-                symmetries
-                    .iter()
-                    .all(|&s| rotation_angle(rel * s) >= min_angle)
+                symmetries.iter().all(|&s| rotation_angle(rel * s) >= min_angle)
             });
             if far_enough {
                 rotations.push(m);
@@ -123,15 +106,8 @@ mod tests {
             assert_eq!(rs.len(), 16);
             for (i, &r) in rs.iter().enumerate() {
                 let should_be_identity = r.transpose() * r;
-                assert!(
-                    should_be_identity.abs_diff_eq(Mat3::IDENTITY, 1e-5),
-                    "not orthonormal"
-                );
-                assert!(
-                    (r.determinant() - 1.0).abs() < 1e-5,
-                    "determinant {}",
-                    r.determinant()
-                );
+                assert!(should_be_identity.abs_diff_eq(Mat3::IDENTITY, 1e-5), "not orthonormal");
+                assert!((r.determinant() - 1.0).abs() < 1e-5, "determinant {}", r.determinant());
                 let image = r * Vec3::X;
                 assert!(image.min_element() > 0.0, "(1,0,0) maps to {image}");
                 for &other in &rs[i + 1..] {

@@ -69,14 +69,7 @@ impl Surface {
     /// The surface before any layer: mid gray, the geometric normal, opaque.
     #[must_use]
     pub fn base(ctx: &ShadingContext) -> Self {
-        Self {
-            color: Vec3::splat(0.5),
-            normal: ctx.n,
-            emission: Vec3::ZERO,
-            opacity: 1.0,
-            height: 0.0,
-            roughness: 0.5,
-        }
+        Self { color: Vec3::splat(0.5), normal: ctx.n, emission: Vec3::ZERO, opacity: 1.0, height: 0.0, roughness: 0.5 }
     }
 
     /// This surface bumped by a height field: `height` and its 3D gradient
@@ -101,11 +94,7 @@ impl Surface {
         }
         Surface {
             color: self.color.lerp(over.color, t),
-            normal: self
-                .normal
-                .lerp(over.normal, t)
-                .try_normalize()
-                .unwrap_or(over.normal),
+            normal: self.normal.lerp(over.normal, t).try_normalize().unwrap_or(over.normal),
             emission: self.emission.lerp(over.emission, t),
             opacity: self.opacity + t * (over.opacity - self.opacity),
             height: self.height + t * (over.height - self.height),

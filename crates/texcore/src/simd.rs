@@ -135,8 +135,5 @@ pub(crate) use multiversion;
 /// the paths).
 #[must_use]
 pub fn available_levels() -> Vec<SimdLevel> {
-    [SimdLevel::Scalar, SimdLevel::Avx2, SimdLevel::Avx512]
-        .into_iter()
-        .filter(|&l| l <= detect())
-        .collect()
+    [SimdLevel::Scalar, SimdLevel::Avx2, SimdLevel::Avx512].into_iter().filter(|&l| l <= detect()).collect()
 }

@@ -26,13 +26,7 @@ pub struct FieldRidge {
 
 impl Default for FieldRidge {
     fn default() -> Self {
-        Self {
-            low: 0.0,
-            high: 0.15,
-            bottom_slope: 0.0,
-            top_slope: 0.0,
-            fold: true,
-        }
+        Self { low: 0.0, high: 0.15, bottom_slope: 0.0, top_slope: 0.0, fold: true }
     }
 }
 
@@ -53,11 +47,7 @@ impl FieldRidge {
         } else {
             (sample.value, sample.grad)
         };
-        let (lo, hi) = if self.low <= self.high {
-            (self.low, self.high)
-        } else {
-            (self.high, self.low)
-        };
+        let (lo, hi) = if self.low <= self.high { (self.low, self.high) } else { (self.high, self.low) };
         let span = hi - lo;
         if v <= lo {
             return (0.0, Vec3::ZERO);
@@ -83,27 +73,13 @@ mod tests {
 
     #[test]
     fn gradient_matches_differences_of_a_noise_driven_ridge() {
-        let f = Fractal {
-            octaves: 4.0,
-            ..Fractal::default()
-        }
-        .prepare();
-        let ridge = FieldRidge {
-            low: 0.05,
-            high: 0.3,
-            bottom_slope: 0.5,
-            top_slope: 1.5,
-            fold: true,
-        };
+        let f = Fractal { octaves: 4.0, ..Fractal::default() }.prepare();
+        let ridge = FieldRidge { low: 0.05, high: 0.3, bottom_slope: 0.5, top_slope: 1.5, fold: true };
         let height = |p: Vec3| ridge.eval(f.sample3(p, 0.0)).0;
         let mut rng = SplitMix64::new(9);
         let mut checked = 0;
         for _ in 0..3000 {
-            let p = Vec3::new(
-                rng.range(-3.0, 3.0),
-                rng.range(-3.0, 3.0),
-                rng.range(-3.0, 3.0),
-            );
+            let p = Vec3::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
             let v = f.value3(p, 0.0).abs();
             // Away from the creases at the levels and at the fold.
             if (v - 0.05).abs() < 0.01 || (v - 0.3).abs() < 0.01 || v < 0.01 {
@@ -116,10 +92,7 @@ mod tests {
                 height(p + Vec3::Y * h) - height(p - Vec3::Y * h),
                 height(p + Vec3::Z * h) - height(p - Vec3::Z * h),
             ) / (2.0 * h);
-            assert!(
-                (fd - g).length() < 3e-2 * (1.0 + g.length()),
-                "{fd} vs {g} at {p}"
-            );
+            assert!((fd - g).length() < 3e-2 * (1.0 + g.length()), "{fd} vs {g} at {p}");
             checked += 1;
         }
         assert!(checked > 2000);
@@ -127,31 +100,12 @@ mod tests {
 
     #[test]
     fn levels_give_floor_and_top() {
-        let r = FieldRidge {
-            low: 0.2,
-            high: 0.6,
-            fold: false,
-            ..FieldRidge::default()
-        };
-        let at = |v: f32| {
-            r.eval(Sample3 {
-                value: v,
-                grad: Vec3::Y,
-            })
-            .0
-        };
+        let r = FieldRidge { low: 0.2, high: 0.6, fold: false, ..FieldRidge::default() };
+        let at = |v: f32| r.eval(Sample3 { value: v, grad: Vec3::Y }).0;
         assert_eq!(at(0.1), 0.0);
         assert_eq!(at(0.7), 1.0);
         assert!((at(0.4) - 0.5).abs() < 1e-6); // slopes 0,0: the S curve's midpoint
         let folded = FieldRidge { fold: true, ..r };
-        assert_eq!(
-            folded
-                .eval(Sample3 {
-                    value: -0.7,
-                    grad: Vec3::Y
-                })
-                .0,
-            1.0
-        );
+        assert_eq!(folded.eval(Sample3 { value: -0.7, grad: Vec3::Y }).0, 1.0);
     }
 }

@@ -60,12 +60,7 @@ mod tests {
             let t = i as f32 / 100.0;
             assert!((p1(t) + p4(t) - 1.0).abs() < 1e-6, "P1 + P4 = 1 at {t}");
             assert!((dp1(t) + dp4(t)).abs() < 1e-5);
-            for (f, df) in [
-                (p1 as fn(f32) -> f32, dp1 as fn(f32) -> f32),
-                (p4, dp4),
-                (r1, dr1),
-                (r4, dr4),
-            ] {
+            for (f, df) in [(p1 as fn(f32) -> f32, dp1 as fn(f32) -> f32), (p4, dp4), (r1, dr1), (r4, dr4)] {
                 let h = 1e-3;
                 let fd = (f(t + h) - f(t - h)) / (2.0 * h);
                 assert!((fd - df(t)).abs() < 1e-3);

@@ -54,11 +54,7 @@ mod tests {
 
     fn random_unit(rng: &mut SplitMix64) -> Vec3 {
         loop {
-            let v = Vec3::new(
-                rng.range(-1.0, 1.0),
-                rng.range(-1.0, 1.0),
-                rng.range(-1.0, 1.0),
-            );
+            let v = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
             if v.length_squared() > 0.01 && v.length_squared() <= 1.0 {
                 return v.normalize();
             }
@@ -137,8 +133,7 @@ mod tests {
         // normal is the surface-gradient result (the exact one divides g_s by
         // 1 + A h), so a small A matches closely.
         let a = 0.02;
-        let point =
-            |th: f32, ph: f32| Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
+        let point = |th: f32, ph: f32| Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
         let surface = |th: f32, ph: f32| {
             let p = point(th, ph);
             p * (1.0 + a * field(p).0)

@@ -40,41 +40,16 @@ impl Default for RidgeProfile {
 
 impl RidgeProfile {
     /// Fig. 6.4's straight bevel: slopes 1 and 1, a straight line.
-    pub const BEVEL: Self = Self {
-        ridge_width: 0.1,
-        plateau_width: 0.0,
-        bottom_slope: 1.0,
-        top_slope: 1.0,
-    };
+    pub const BEVEL: Self = Self { ridge_width: 0.1, plateau_width: 0.0, bottom_slope: 1.0, top_slope: 1.0 };
     /// A smooth S step: slopes 0 and 0, blending into floor and top.
-    pub const SMOOTH: Self = Self {
-        ridge_width: 0.1,
-        plateau_width: 0.0,
-        bottom_slope: 0.0,
-        top_slope: 0.0,
-    };
+    pub const SMOOTH: Self = Self { ridge_width: 0.1, plateau_width: 0.0, bottom_slope: 0.0, top_slope: 0.0 };
     /// A mortared joint: a concave rounded depression with a flat bottom
     /// (slope 0 at the floor, 2 at the top: h = t², a parabola).
-    pub const MORTAR: Self = Self {
-        ridge_width: 0.12,
-        plateau_width: 0.03,
-        bottom_slope: 0.0,
-        top_slope: 2.0,
-    };
+    pub const MORTAR: Self = Self { ridge_width: 0.12, plateau_width: 0.03, bottom_slope: 0.0, top_slope: 2.0 };
     /// A convex caulk bead: steep at the floor, flat on top (h = 2t − t²).
-    pub const BEAD: Self = Self {
-        ridge_width: 0.12,
-        plateau_width: 0.0,
-        bottom_slope: 2.0,
-        top_slope: 0.0,
-    };
+    pub const BEAD: Self = Self { ridge_width: 0.12, plateau_width: 0.0, bottom_slope: 2.0, top_slope: 0.0 };
     /// A boxy groove: a wide flat floor between steep straight walls.
-    pub const GROOVE: Self = Self {
-        ridge_width: 0.1,
-        plateau_width: 0.07,
-        bottom_slope: 1.0,
-        top_slope: 1.0,
-    };
+    pub const GROOVE: Self = Self { ridge_width: 0.1, plateau_width: 0.07, bottom_slope: 1.0, top_slope: 1.0 };
 
     /// The five named shapes of Fig. 6.4, with their names.
     pub const PRESETS: [(&'static str, Self); 5] = [
@@ -89,24 +64,13 @@ impl RidgeProfile {
     #[must_use]
     pub fn curve(&self, t: f32) -> (f32, f32) {
         let (sb, st) = (self.bottom_slope, self.top_slope);
-        (
-            p4(t) + sb * r1(t) + st * r4(t),
-            dp4(t) + sb * dr1(t) + st * dr4(t),
-        )
+        (p4(t) + sb * r1(t) + st * r4(t), dp4(t) + sb * dr1(t) + st * dr4(t))
     }
 
     /// Half-widths of the seam and its plateau, sanitized.
     fn half_widths(&self) -> (f32, f32) {
-        let w = if self.ridge_width.is_finite() {
-            self.ridge_width.max(0.0) * 0.5
-        } else {
-            0.0
-        };
-        let p = if self.plateau_width.is_finite() {
-            self.plateau_width.max(0.0) * 0.5
-        } else {
-            0.0
-        };
+        let w = if self.ridge_width.is_finite() { self.ridge_width.max(0.0) * 0.5 } else { 0.0 };
+        let p = if self.plateau_width.is_finite() { self.plateau_width.max(0.0) * 0.5 } else { 0.0 };
         (w, p.min(w * 0.99))
     }
 
@@ -165,14 +129,8 @@ mod tests {
             }
             // Continuous at both ends of the bevel.
             let eps = 1e-5;
-            assert!(
-                shape.height(p + eps).0 < 1e-3,
-                "{name} leaves the floor at 0"
-            );
-            assert!(
-                (shape.height(w - eps).0 - 1.0).abs() < 1e-3,
-                "{name} reaches the top at 1"
-            );
+            assert!(shape.height(p + eps).0 < 1e-3, "{name} leaves the floor at 0");
+            assert!((shape.height(w - eps).0 - 1.0).abs() < 1e-3, "{name} reaches the top at 1");
         }
     }
 
@@ -182,10 +140,7 @@ mod tests {
         for ((name, shape), (sb, st)) in RidgeProfile::PRESETS.into_iter().zip(expected) {
             let (_, d0) = shape.curve(0.0);
             let (_, d1) = shape.curve(1.0);
-            assert!(
-                (d0 - sb).abs() < 1e-6 && (d1 - st).abs() < 1e-6,
-                "{name}: {d0}, {d1}"
-            );
+            assert!((d0 - sb).abs() < 1e-6 && (d1 - st).abs() < 1e-6, "{name}: {d0}, {d1}");
             assert_eq!(shape.curve(0.0).0, 0.0);
             assert!((shape.curve(1.0).0 - 1.0).abs() < 1e-6);
         }
@@ -206,28 +161,18 @@ mod tests {
                 let h = 1e-5;
                 let fd = (shape.height(d + h).0 - shape.height(d - h).0) / (2.0 * h);
                 let (_, slope) = shape.height(d);
-                assert!(
-                    (fd - slope).abs() < 1e-2 * (1.0 + slope.abs()),
-                    "{name} at {d}: {fd} vs {slope}"
-                );
+                assert!((fd - slope).abs() < 1e-2 * (1.0 + slope.abs()), "{name} at {d}: {fd} vs {slope}");
             }
         }
     }
 
     #[test]
     fn a_plateau_wider_than_the_ridge_is_clamped() {
-        let odd = RidgeProfile {
-            ridge_width: 0.1,
-            plateau_width: 0.5,
-            ..RidgeProfile::BEVEL
-        };
+        let odd = RidgeProfile { ridge_width: 0.1, plateau_width: 0.5, ..RidgeProfile::BEVEL };
         let (h, s) = odd.height(0.0499);
         assert!(h.is_finite() && s.is_finite());
         assert_eq!(odd.height(0.2), (1.0, 0.0));
-        let nan = RidgeProfile {
-            ridge_width: f32::NAN,
-            ..RidgeProfile::BEVEL
-        };
+        let nan = RidgeProfile { ridge_width: f32::NAN, ..RidgeProfile::BEVEL };
         assert_eq!(nan.height(0.0), (1.0, 0.0));
     }
 }

@@ -41,10 +41,7 @@ pub enum FractalKind {
 
 impl FractalKind {
     /// The ridged multifractal with its classic offset 1 and gain 2.
-    pub const RIDGED: Self = Self::Ridged {
-        offset: 1.0,
-        gain: 2.0,
-    };
+    pub const RIDGED: Self = Self::Ridged { offset: 1.0, gain: 2.0 };
 }
 
 /// A fractal noise configuration: everything that fixes its pattern.
@@ -136,29 +133,18 @@ impl Fractal {
         let a = finite_or(self.amplitude_ratio, d.amplitude_ratio).clamp(0.0, 4.0);
         let count = n.ceil() as usize;
         let partial = n - (count - 1) as f32;
-        let amplitudes: Vec<f32> = (0..count)
-            .map(|i| a.powi(i as i32) * if i + 1 == count { partial } else { 1.0 })
-            .collect();
-        let norm = amplitudes
-            .iter()
-            .map(|w| w * w)
-            .sum::<f32>()
-            .sqrt()
-            .max(1e-12);
+        let amplitudes: Vec<f32> =
+            (0..count).map(|i| a.powi(i as i32) * if i + 1 == count { partial } else { 1.0 }).collect();
+        let norm = amplitudes.iter().map(|w| w * w).sum::<f32>().sqrt().max(1e-12);
         let table = RotationTable::new(u64::from(self.seed), count);
         let mut rng = crate::hash::SplitMix64::new(u64::from(self.seed).wrapping_add(0x000f_f5e7));
         let octaves = (0..count)
             .map(|i| {
                 let wavelength = scale * s.powi(i as i32);
                 let inv = 1.0 / wavelength;
-                let r = if self.rotate {
-                    table.rotations()[i]
-                } else {
-                    glam::Mat3::IDENTITY
-                };
+                let r = if self.rotate { table.rotations()[i] } else { glam::Mat3::IDENTITY };
                 // glam is column-major: row k of R is (x_axis[k], y_axis[k], z_axis[k]).
-                let m =
-                    [0, 1, 2].map(|k| [r.x_axis[k] * inv, r.y_axis[k] * inv, r.z_axis[k] * inv]);
+                let m = [0, 1, 2].map(|k| [r.x_axis[k] * inv, r.y_axis[k] * inv, r.z_axis[k] * inv]);
                 Octave {
                     m,
                     inv_wavelength: inv,
@@ -167,17 +153,11 @@ impl Fractal {
                     // origin, and f32 lattice coordinates lose precision far out.
                     offset: [0; 4].map(|_| rng.range(-16.0, 16.0)),
                     weight: amplitudes[i] / norm,
-                    seed: crate::hash::spread_seed(
-                        self.seed.wrapping_add((i as u32).wrapping_mul(0x3c6e_f372)),
-                    ),
+                    seed: crate::hash::spread_seed(self.seed.wrapping_add((i as u32).wrapping_mul(0x3c6e_f372))),
                 }
             })
             .collect();
-        PreparedFractal {
-            basis: self.basis.clone(),
-            kind: self.kind,
-            octaves,
-        }
+        PreparedFractal { basis: self.basis.clone(), kind: self.kind, octaves }
     }
 }
 
@@ -476,28 +456,15 @@ impl PreparedFractal {
     /// Octaves actually evaluated for a pixel of world size `footprint`.
     #[must_use]
     pub fn octaves_at(&self, footprint: f32) -> usize {
-        self.octaves
-            .iter()
-            .take_while(|o| footprint_fade(o.wavelength, footprint) > 0.0)
-            .count()
+        self.octaves.iter().take_while(|o| footprint_fade(o.wavelength, footprint) > 0.0).count()
     }
 
     fn point3<const G: bool>(&self, p: Vec3, footprint: f32) -> Dual<3> {
-        with_kernel!(&self.basis, 0, |k| one_point::<_, 3, G>(
-            &k,
-            self,
-            p.to_array(),
-            footprint
-        ))
+        with_kernel!(&self.basis, 0, |k| one_point::<_, 3, G>(&k, self, p.to_array(), footprint))
     }
 
     fn point4<const G: bool>(&self, p: Vec4, footprint: f32) -> Dual<4> {
-        with_kernel!(&self.basis, 0, |k| one_point::<_, 4, G>(
-            &k,
-            self,
-            p.to_array(),
-            footprint
-        ))
+        with_kernel!(&self.basis, 0, |k| one_point::<_, 4, G>(&k, self, p.to_array(), footprint))
     }
 
     /// Value and gradient at a 3D point; `footprint` is the world size of
@@ -505,10 +472,7 @@ impl PreparedFractal {
     #[must_use]
     pub fn sample3(&self, p: Vec3, footprint: f32) -> Sample3 {
         let d = self.point3::<true>(p, footprint);
-        Sample3 {
-            value: d.value,
-            grad: Vec3::from_array(d.grad),
-        }
+        Sample3 { value: d.value, grad: Vec3::from_array(d.grad) }
     }
 
     /// Value alone at a 3D point.
@@ -521,10 +485,7 @@ impl PreparedFractal {
     #[must_use]
     pub fn sample4(&self, p: Vec4, footprint: f32) -> Sample4 {
         let d = self.point4::<true>(p, footprint);
-        Sample4 {
-            value: d.value,
-            grad: Vec4::from_array(d.grad),
-        }
+        Sample4 { value: d.value, grad: Vec4::from_array(d.grad) }
     }
 
     /// Value alone at a 4D point (x, y, z, time).
@@ -540,31 +501,17 @@ impl PreparedFractal {
     /// When the slices differ in length.
     pub fn values3_batch(&self, p: [&[f32]; 3], footprint: Footprint<'_>, out: &mut [f32]) {
         check_batch(&p.map(<[f32]>::len), footprint, &[out.len()]);
-        with_kernel!(&self.basis, 0, |k| values3_kernel(
-            &k, self, p, footprint, out
-        ));
+        with_kernel!(&self.basis, 0, |k| values3_kernel(&k, self, p, footprint, out));
     }
 
     /// Values and gradients at many 3D points (structure of arrays).
     ///
     /// # Panics
     /// When the slices differ in length.
-    pub fn samples3_batch(
-        &self,
-        p: [&[f32]; 3],
-        footprint: Footprint<'_>,
-        value: &mut [f32],
-        grad: [&mut [f32]; 3],
-    ) {
+    pub fn samples3_batch(&self, p: [&[f32]; 3], footprint: Footprint<'_>, value: &mut [f32], grad: [&mut [f32]; 3]) {
         let lens = grad.each_ref().map(|g| g.len());
-        check_batch(
-            &p.map(<[f32]>::len),
-            footprint,
-            &[value.len(), lens[0], lens[1], lens[2]],
-        );
-        with_kernel!(&self.basis, 0, |k| samples3_kernel(
-            &k, self, p, footprint, value, grad
-        ));
+        check_batch(&p.map(<[f32]>::len), footprint, &[value.len(), lens[0], lens[1], lens[2]]);
+        with_kernel!(&self.basis, 0, |k| samples3_kernel(&k, self, p, footprint, value, grad));
     }
 
     /// Values at many 4D points (structure of arrays).
@@ -573,31 +520,17 @@ impl PreparedFractal {
     /// When the slices differ in length.
     pub fn values4_batch(&self, p: [&[f32]; 4], footprint: Footprint<'_>, out: &mut [f32]) {
         check_batch(&p.map(<[f32]>::len), footprint, &[out.len()]);
-        with_kernel!(&self.basis, 0, |k| values4_kernel(
-            &k, self, p, footprint, out
-        ));
+        with_kernel!(&self.basis, 0, |k| values4_kernel(&k, self, p, footprint, out));
     }
 
     /// Values and gradients at many 4D points (structure of arrays).
     ///
     /// # Panics
     /// When the slices differ in length.
-    pub fn samples4_batch(
-        &self,
-        p: [&[f32]; 4],
-        footprint: Footprint<'_>,
-        value: &mut [f32],
-        grad: [&mut [f32]; 4],
-    ) {
+    pub fn samples4_batch(&self, p: [&[f32]; 4], footprint: Footprint<'_>, value: &mut [f32], grad: [&mut [f32]; 4]) {
         let lens = grad.each_ref().map(|g| g.len());
-        check_batch(
-            &p.map(<[f32]>::len),
-            footprint,
-            &[value.len(), lens[0], lens[1], lens[2], lens[3]],
-        );
-        with_kernel!(&self.basis, 0, |k| samples4_kernel(
-            &k, self, p, footprint, value, grad
-        ));
+        check_batch(&p.map(<[f32]>::len), footprint, &[value.len(), lens[0], lens[1], lens[2], lens[3]]);
+        with_kernel!(&self.basis, 0, |k| samples4_kernel(&k, self, p, footprint, value, grad));
     }
 }
 
@@ -611,10 +544,7 @@ fn one_point<K: EvalD<D>, const D: usize, const G: bool>(
     footprint: f32,
 ) -> Dual<D> {
     let pts: [[f32; 1]; D] = p.map(|c| [c]);
-    let chunk = Chunk {
-        p: std::array::from_fn(|a| &pts[a][..]),
-        footprint: Footprint::Uniform(footprint),
-    };
+    let chunk = Chunk { p: std::array::from_fn(|a| &pts[a][..]), footprint: Footprint::Uniform(footprint) };
     let mut value = [0.0];
     let mut g = [[0.0f32; 1]; D];
     {

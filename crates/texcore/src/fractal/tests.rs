@@ -5,30 +5,15 @@ use crate::hash::SplitMix64;
 use crate::simd::{available_levels, with_forced_level};
 
 fn kinds() -> [FractalKind; 3] {
-    [
-        FractalKind::Fbm,
-        FractalKind::Turbulence,
-        FractalKind::RIDGED,
-    ]
+    [FractalKind::Fbm, FractalKind::Turbulence, FractalKind::RIDGED]
 }
 
 fn config(basis: Basis, kind: FractalKind) -> Fractal {
-    Fractal {
-        basis,
-        kind,
-        scale: 2.0,
-        octaves: 6.5,
-        seed: 3,
-        ..Fractal::default()
-    }
+    Fractal { basis, kind, scale: 2.0, octaves: 6.5, seed: 3, ..Fractal::default() }
 }
 
 fn random_point(rng: &mut SplitMix64) -> Vec3 {
-    Vec3::new(
-        rng.range(-10.0, 10.0),
-        rng.range(-10.0, 10.0),
-        rng.range(-10.0, 10.0),
-    )
+    Vec3::new(rng.range(-10.0, 10.0), rng.range(-10.0, 10.0), rng.range(-10.0, 10.0))
 }
 
 /// Whether `analytic` is the derivative of `f` at 0 along one axis: it must
@@ -41,9 +26,7 @@ fn matches_derivative(f: impl Fn(f32) -> f32, analytic: f32, h: f32) -> bool {
     let central = (right - left) / (2.0 * h);
     let forward = (right - mid) / h;
     let backward = (mid - left) / h;
-    [central, forward, backward]
-        .iter()
-        .any(|d| (d - analytic).abs() < tol)
+    [central, forward, backward].iter().any(|d| (d - analytic).abs() < tol)
 }
 
 #[test]
@@ -65,35 +48,20 @@ fn fractal_gradients_match_finite_differences_with_rotation_and_clamping() {
                 let ok = [Vec3::X, Vec3::Y, Vec3::Z]
                     .iter()
                     .enumerate()
-                    .all(|(a, &axis)| {
-                        matches_derivative(|t| f.value3(p + axis * t, footprint), s.grad[a], h)
-                    });
+                    .all(|(a, &axis)| matches_derivative(|t| f.value3(p + axis * t, footprint), s.grad[a], h));
                 bad3 += usize::from(!ok);
                 let q = p.extend(rng.range(-2.0, 2.0));
                 let s4 = f.sample4(q, footprint);
-                let ok =
-                    [Vec4::X, Vec4::Y, Vec4::Z, Vec4::W]
-                        .iter()
-                        .enumerate()
-                        .all(|(a, &axis)| {
-                            matches_derivative(|t| f.value4(q + axis * t, footprint), s4.grad[a], h)
-                        });
+                let ok = [Vec4::X, Vec4::Y, Vec4::Z, Vec4::W]
+                    .iter()
+                    .enumerate()
+                    .all(|(a, &axis)| matches_derivative(|t| f.value4(q + axis * t, footprint), s4.grad[a], h));
                 bad4 += usize::from(!ok);
             }
             // Two creases within h of one point are rare but possible.
-            let allowed = if kind == FractalKind::Fbm {
-                0
-            } else {
-                samples / 200
-            };
-            assert!(
-                bad3 <= allowed,
-                "{basis:?} {kind:?}: {bad3} of {samples} 3D gradients off"
-            );
-            assert!(
-                bad4 <= allowed,
-                "{basis:?} {kind:?}: {bad4} of {samples} 4D gradients off"
-            );
+            let allowed = if kind == FractalKind::Fbm { 0 } else { samples / 200 };
+            assert!(bad3 <= allowed, "{basis:?} {kind:?}: {bad3} of {samples} 3D gradients off");
+            assert!(bad4 <= allowed, "{basis:?} {kind:?}: {bad4} of {samples} 4D gradients off");
         }
     }
 }
@@ -101,11 +69,7 @@ fn fractal_gradients_match_finite_differences_with_rotation_and_clamping() {
 fn std_dev(f: &PreparedFractal, rng: &mut SplitMix64, samples: usize) -> f64 {
     let (mut sum, mut sum2) = (0.0f64, 0.0f64);
     for _ in 0..samples {
-        let p = Vec3::new(
-            rng.range(-500.0, 500.0),
-            rng.range(-500.0, 500.0),
-            rng.range(-500.0, 500.0),
-        );
+        let p = Vec3::new(rng.range(-500.0, 500.0), rng.range(-500.0, 500.0), rng.range(-500.0, 500.0));
         let v = f64::from(f.value3(p, 0.0));
         sum += v;
         sum2 += v * v;
@@ -117,25 +81,11 @@ fn std_dev(f: &PreparedFractal, rng: &mut SplitMix64, samples: usize) -> f64 {
 #[test]
 fn normalization_keeps_the_spread_within_ten_percent() {
     let mut rng = SplitMix64::new(4);
-    let reference = std_dev(
-        &Fractal {
-            octaves: 6.0,
-            ..Fractal::default()
-        }
-        .prepare(),
-        &mut rng,
-        40_000,
-    );
+    let reference = std_dev(&Fractal { octaves: 6.0, ..Fractal::default() }.prepare(), &mut rng, 40_000);
     for octaves in [3.0, 4.5, 6.0, 8.0, 10.0] {
         for amplitude_ratio in [0.3, 0.5, 0.7] {
             for size_ratio in [0.4, 0.485_743, 0.6] {
-                let f = Fractal {
-                    octaves,
-                    amplitude_ratio,
-                    size_ratio,
-                    ..Fractal::default()
-                }
-                .prepare();
+                let f = Fractal { octaves, amplitude_ratio, size_ratio, ..Fractal::default() }.prepare();
                 let sd = std_dev(&f, &mut rng, 40_000);
                 assert!(
                     (sd / reference - 1.0).abs() < 0.10,
@@ -150,17 +100,11 @@ fn normalization_keeps_the_spread_within_ten_percent() {
 fn batches_equal_per_point_results_at_every_level() {
     let mut rng = SplitMix64::new(6);
     let n = 150;
-    let pts: Vec<Vec4> = (0..n)
-        .map(|_| random_point(&mut rng).extend(rng.range(-3.0, 3.0)))
-        .collect();
+    let pts: Vec<Vec4> = (0..n).map(|_| random_point(&mut rng).extend(rng.range(-3.0, 3.0))).collect();
     let fps: Vec<f32> = (0..n).map(|_| rng.range(0.0, 0.2)).collect();
     let axis = |k: usize| pts.iter().map(|p| p[k]).collect::<Vec<f32>>();
     let (x, y, z, w) = (axis(0), axis(1), axis(2), axis(3));
-    for basis in [
-        Basis::Gradient,
-        Basis::Cellular(Default::default()),
-        Basis::Wave(Default::default()),
-    ] {
+    for basis in [Basis::Gradient, Basis::Cellular(Default::default()), Basis::Wave(Default::default())] {
         for kind in kinds() {
             let f = config(basis.clone(), kind).prepare();
             for level in available_levels() {
@@ -169,19 +113,10 @@ fn batches_equal_per_point_results_at_every_level() {
                     let mut g = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
                     f.values3_batch([&x, &y, &z], Footprint::PerPoint(&fps), &mut v);
                     for i in 0..n {
-                        assert_eq!(
-                            v[i],
-                            f.value3(pts[i].truncate(), fps[i]),
-                            "{kind:?} {level:?}"
-                        );
+                        assert_eq!(v[i], f.value3(pts[i].truncate(), fps[i]), "{kind:?} {level:?}");
                     }
                     let [gx, gy, gz, gw] = &mut g;
-                    f.samples3_batch(
-                        [&x, &y, &z],
-                        Footprint::PerPoint(&fps),
-                        &mut v,
-                        [gx, gy, gz],
-                    );
+                    f.samples3_batch([&x, &y, &z], Footprint::PerPoint(&fps), &mut v, [gx, gy, gz]);
                     for i in 0..n {
                         let s = f.sample3(pts[i].truncate(), fps[i]);
                         assert_eq!((v[i], Vec3::new(gx[i], gy[i], gz[i])), (s.value, s.grad));
@@ -193,10 +128,7 @@ fn batches_equal_per_point_results_at_every_level() {
                     f.samples4_batch([&x, &y, &z, &w], Footprint::None, &mut v, [gx, gy, gz, gw]);
                     for i in 0..n {
                         let s = f.sample4(pts[i], 0.0);
-                        assert_eq!(
-                            (v[i], Vec4::new(gx[i], gy[i], gz[i], gw[i])),
-                            (s.value, s.grad)
-                        );
+                        assert_eq!((v[i], Vec4::new(gx[i], gy[i], gz[i], gw[i])), (s.value, s.grad));
                     }
                 });
             }
@@ -206,11 +138,7 @@ fn batches_equal_per_point_results_at_every_level() {
 
 #[test]
 fn footprint_drops_fine_octaves_smoothly() {
-    let f = Fractal {
-        octaves: 10.0,
-        ..Fractal::default()
-    }
-    .prepare();
+    let f = Fractal { octaves: 10.0, ..Fractal::default() }.prepare();
     assert_eq!(f.octaves_at(0.0), 10);
     // Wavelengths are s^i; at footprint s^4 octaves 0..=3 remain (λ > footprint).
     assert_eq!(f.octaves_at(DEFAULT_SIZE_RATIO.powi(4) * 1.001), 4);
@@ -221,11 +149,7 @@ fn footprint_drops_fine_octaves_smoothly() {
     for i in 1..=200 {
         let fp = 0.01 + i as f32 * 0.001;
         let v = f.value3(p, fp);
-        assert!(
-            (v - prev).abs() < 0.02,
-            "jump of {} at footprint {fp}",
-            v - prev
-        );
+        assert!((v - prev).abs() < 0.02, "jump of {} at footprint {fp}", v - prev);
         prev = v;
     }
     // A footprint below the finest wavelength changes nothing.
@@ -235,14 +159,7 @@ fn footprint_drops_fine_octaves_smoothly() {
 #[test]
 fn fractional_octaves_blend_continuously() {
     let p = Vec3::new(1.3, -0.2, 4.0);
-    let at = |n: f32| {
-        Fractal {
-            octaves: n,
-            ..Fractal::default()
-        }
-        .prepare()
-        .value3(p, 0.0)
-    };
+    let at = |n: f32| Fractal { octaves: n, ..Fractal::default() }.prepare().value3(p, 0.0);
     assert!((at(4.0) - at(3.999)).abs() < 1e-3);
     assert!((at(4.001) - at(4.0)).abs() < 1e-3);
     assert_ne!(at(4.0), at(4.5));
@@ -250,21 +167,9 @@ fn fractional_octaves_blend_continuously() {
 
 #[test]
 fn deterministic_and_seeded() {
-    let a = Fractal {
-        seed: 1,
-        ..Fractal::default()
-    }
-    .prepare();
-    let b = Fractal {
-        seed: 1,
-        ..Fractal::default()
-    }
-    .prepare();
-    let c = Fractal {
-        seed: 2,
-        ..Fractal::default()
-    }
-    .prepare();
+    let a = Fractal { seed: 1, ..Fractal::default() }.prepare();
+    let b = Fractal { seed: 1, ..Fractal::default() }.prepare();
+    let c = Fractal { seed: 2, ..Fractal::default() }.prepare();
     let p = Vec3::new(0.5, 0.25, 0.125);
     assert_eq!(a.value3(p, 0.0).to_bits(), b.value3(p, 0.0).to_bits());
     assert_ne!(a.value3(p, 0.0), c.value3(p, 0.0));
@@ -281,10 +186,6 @@ fn bad_settings_are_clamped_not_panicking() {
     }
     .prepare();
     assert!(f.value3(Vec3::ONE, 0.0).is_finite());
-    let f = Fractal {
-        octaves: 100.0,
-        ..Fractal::default()
-    }
-    .prepare();
+    let f = Fractal { octaves: 100.0, ..Fractal::default() }.prepare();
     assert_eq!(f.octave_count(), MAX_OCTAVES);
 }

@@ -34,11 +34,7 @@ impl Remap {
     #[must_use]
     pub fn invert(&self, y: f32) -> f32 {
         let span = self.high - self.low;
-        if span == 0.0 {
-            0.0
-        } else {
-            (y - self.low) / span
-        }
+        if span == 0.0 { 0.0 } else { (y - self.low) / span }
     }
 }
 

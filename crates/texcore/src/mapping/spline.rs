@@ -43,15 +43,9 @@ impl<const N: usize> Spline<N> {
     /// A spline through `knots` (sorted here; non-finite positions are dropped).
     #[must_use]
     pub fn new(knots: Vec<Knot<N>>, interpolation: Interpolation) -> Self {
-        let mut knots: Vec<Knot<N>> = knots
-            .into_iter()
-            .filter(|k| k.position.is_finite())
-            .collect();
+        let mut knots: Vec<Knot<N>> = knots.into_iter().filter(|k| k.position.is_finite()).collect();
         knots.sort_by(|a, b| a.position.total_cmp(&b.position));
-        Self {
-            knots,
-            interpolation,
-        }
+        Self { knots, interpolation }
     }
 
     /// The knots, sorted by position.
@@ -115,16 +109,10 @@ impl<const N: usize> Spline<N> {
         let i = k.partition_point(|kn| kn.position <= x) - 1;
         let (a, b) = (&k[i], &k[i + 1]);
         let span = b.position - a.position;
-        let t = if span > 0.0 {
-            (x - a.position) / span
-        } else {
-            1.0
-        };
+        let t = if span > 0.0 { (x - a.position) / span } else { 1.0 };
         match self.interpolation {
             Interpolation::Constant => a.value,
-            Interpolation::Linear => {
-                std::array::from_fn(|c| a.value[c] + t * (b.value[c] - a.value[c]))
-            }
+            Interpolation::Linear => std::array::from_fn(|c| a.value[c] + t * (b.value[c] - a.value[c])),
             Interpolation::MonotoneCubic | Interpolation::CatmullRom => {
                 let (ma, mb) = (self.tangent(i), self.tangent(i + 1));
                 let (t2, t3) = (t * t, t * t * t);
@@ -132,9 +120,7 @@ impl<const N: usize> Spline<N> {
                 let h10 = t3 - 2.0 * t2 + t;
                 let h01 = -2.0 * t3 + 3.0 * t2;
                 let h11 = t3 - t2;
-                std::array::from_fn(|c| {
-                    h00 * a.value[c] + h10 * span * ma[c] + h01 * b.value[c] + h11 * span * mb[c]
-                })
+                std::array::from_fn(|c| h00 * a.value[c] + h10 * span * ma[c] + h01 * b.value[c] + h11 * span * mb[c])
             }
         }
     }
@@ -143,13 +129,7 @@ impl<const N: usize> Spline<N> {
     fn secant(&self, i: usize) -> [f32; N] {
         let (a, b) = (&self.knots[i], &self.knots[i + 1]);
         let span = b.position - a.position;
-        std::array::from_fn(|c| {
-            if span > 0.0 {
-                (b.value[c] - a.value[c]) / span
-            } else {
-                0.0
-            }
-        })
+        std::array::from_fn(|c| if span > 0.0 { (b.value[c] - a.value[c]) / span } else { 0.0 })
     }
 
     /// Tangent (dvalue/dposition) at knot `i` for the cubic interpolations.
@@ -162,22 +142,12 @@ impl<const N: usize> Spline<N> {
                 Interpolation::MonotoneCubic => std::array::from_fn(|c| {
                     // Harmonic mean of the secants, zero at extrema: never
                     // more than twice the smaller secant, so no overshoot.
-                    if d0[c] * d1[c] > 0.0 {
-                        2.0 * d0[c] * d1[c] / (d0[c] + d1[c])
-                    } else {
-                        0.0
-                    }
+                    if d0[c] * d1[c] > 0.0 { 2.0 * d0[c] * d1[c] / (d0[c] + d1[c]) } else { 0.0 }
                 }),
                 _ => {
                     let (p, n) = (&self.knots[i - 1], &self.knots[i + 1]);
                     let span = n.position - p.position;
-                    std::array::from_fn(|c| {
-                        if span > 0.0 {
-                            (n.value[c] - p.value[c]) / span
-                        } else {
-                            0.0
-                        }
-                    })
+                    std::array::from_fn(|c| if span > 0.0 { (n.value[c] - p.value[c]) / span } else { 0.0 })
                 }
             },
             (None, Some(d)) | (Some(d), None) => d,
@@ -210,17 +180,8 @@ impl ColorSpline {
     /// A color spline through `(position, linear RGB)` pairs.
     #[must_use]
     pub fn new(knots: &[(f32, Vec3)], interpolation: Interpolation, space: ColorSpace) -> Self {
-        let knots = knots
-            .iter()
-            .map(|&(position, c)| Knot {
-                position,
-                value: c.to_array(),
-            })
-            .collect();
-        Self {
-            spline: Spline::new(knots, interpolation),
-            space,
-        }
+        let knots = knots.iter().map(|&(position, c)| Knot { position, value: c.to_array() }).collect();
+        Self { spline: Spline::new(knots, interpolation), space }
     }
 
     /// The spline converted once into its blending space, for evaluation.
@@ -232,10 +193,7 @@ impl ColorSpline {
                 k.value = linear_to_oklab(Vec3::from_array(k.value)).to_array();
             }
         }
-        PreparedColorSpline {
-            spline,
-            space: self.space,
-        }
+        PreparedColorSpline { spline, space: self.space }
     }
 }
 
@@ -264,21 +222,13 @@ mod tests {
     use super::*;
     use crate::SplitMix64;
 
-    fn random_spline(
-        rng: &mut SplitMix64,
-        n: usize,
-        interpolation: Interpolation,
-        monotone: bool,
-    ) -> Spline<2> {
+    fn random_spline(rng: &mut SplitMix64, n: usize, interpolation: Interpolation, monotone: bool) -> Spline<2> {
         let mut value = [0.0f32; 2];
         let knots = (0..n)
             .map(|_| {
                 let position = rng.range(-1.0, 2.0);
                 if monotone {
-                    value = [
-                        value[0] + rng.range(0.0, 1.0),
-                        value[1] - rng.range(0.0, 1.0),
-                    ];
+                    value = [value[0] + rng.range(0.0, 1.0), value[1] - rng.range(0.0, 1.0)];
                 } else {
                     value = [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)];
                 }
@@ -300,19 +250,13 @@ mod tests {
     #[test]
     fn splines_pass_through_their_knots() {
         let mut rng = SplitMix64::new(1);
-        for interpolation in [
-            Interpolation::Constant,
-            Interpolation::Linear,
-            Interpolation::MonotoneCubic,
-            Interpolation::CatmullRom,
-        ] {
+        for interpolation in
+            [Interpolation::Constant, Interpolation::Linear, Interpolation::MonotoneCubic, Interpolation::CatmullRom]
+        {
             let s = random_spline(&mut rng, 7, interpolation, false);
             for k in s.knots() {
                 let v = s.eval(k.position);
-                assert!(
-                    (v[0] - k.value[0]).abs() < 1e-5 && (v[1] - k.value[1]).abs() < 1e-5,
-                    "{interpolation:?}"
-                );
+                assert!((v[0] - k.value[0]).abs() < 1e-5 && (v[1] - k.value[1]).abs() < 1e-5, "{interpolation:?}");
             }
         }
     }
@@ -335,31 +279,15 @@ mod tests {
         let step = |interp| {
             Spline::new(
                 vec![
-                    Knot {
-                        position: 0.0,
-                        value: [0.0],
-                    },
-                    Knot {
-                        position: 1.0,
-                        value: [0.0],
-                    },
-                    Knot {
-                        position: 2.0,
-                        value: [1.0],
-                    },
-                    Knot {
-                        position: 3.0,
-                        value: [1.0],
-                    },
+                    Knot { position: 0.0, value: [0.0] },
+                    Knot { position: 1.0, value: [0.0] },
+                    Knot { position: 2.0, value: [1.0] },
+                    Knot { position: 3.0, value: [1.0] },
                 ],
                 interp,
             )
         };
-        let max = |s: &Spline<1>| {
-            (0..300)
-                .map(|i| s.eval(i as f32 / 100.0)[0])
-                .fold(f32::MIN, f32::max)
-        };
+        let max = |s: &Spline<1>| (0..300).map(|i| s.eval(i as f32 / 100.0)[0]).fold(f32::MIN, f32::max);
         assert!(max(&step(Interpolation::CatmullRom)) > 1.0);
         assert!(max(&step(Interpolation::MonotoneCubic)) <= 1.0);
     }
@@ -371,10 +299,7 @@ mod tests {
         for _ in 0..50 {
             match rng.next_u64() % 3 {
                 0 => {
-                    s.insert(Knot {
-                        position: rng.range(0.0, 1.0),
-                        value: [rng.next_f32()],
-                    });
+                    s.insert(Knot { position: rng.range(0.0, 1.0), value: [rng.next_f32()] });
                 }
                 1 if !s.knots().is_empty() => {
                     let i = (rng.next_u64() as usize) % s.knots().len();
@@ -396,33 +321,18 @@ mod tests {
     #[test]
     fn ends_clamp_and_empty_spline_is_zero() {
         let s = Spline::new(
-            vec![
-                Knot {
-                    position: 0.2,
-                    value: [1.0],
-                },
-                Knot {
-                    position: 0.8,
-                    value: [3.0],
-                },
-            ],
+            vec![Knot { position: 0.2, value: [1.0] }, Knot { position: 0.8, value: [3.0] }],
             Interpolation::CatmullRom,
         );
         assert_eq!(s.eval(-5.0), [1.0]);
         assert_eq!(s.eval(5.0), [3.0]);
         assert_eq!(s.eval(f32::NAN), [1.0]);
-        assert_eq!(
-            Spline::<2>::new(vec![], Interpolation::Linear).eval(0.5),
-            [0.0, 0.0]
-        );
+        assert_eq!(Spline::<2>::new(vec![], Interpolation::Linear).eval(0.5), [0.0, 0.0]);
     }
 
     #[test]
     fn oklab_color_spline_hits_knots_and_blends_perceptually() {
-        let knots = [
-            (0.0, Vec3::new(1.0, 0.0, 0.0)),
-            (1.0, Vec3::new(0.0, 0.0, 1.0)),
-        ];
+        let knots = [(0.0, Vec3::new(1.0, 0.0, 0.0)), (1.0, Vec3::new(0.0, 0.0, 1.0))];
         let lab = ColorSpline::new(&knots, Interpolation::Linear, ColorSpace::Oklab).prepare();
         let rgb = ColorSpline::new(&knots, Interpolation::Linear, ColorSpace::LinearRgb).prepare();
         assert!((lab.eval(0.0) - knots[0].1).abs().max_element() < 1e-4);

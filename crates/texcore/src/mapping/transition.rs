@@ -33,13 +33,7 @@ pub struct Transition {
 impl Default for Transition {
     /// A single rise across the middle, no fall: 0.3 → 0.7.
     fn default() -> Self {
-        Self {
-            t1_begin: 0.3,
-            t1_end: 0.7,
-            t2_begin: 2.0,
-            t2_end: 2.0,
-            ramp: Ramp::Smooth,
-        }
+        Self { t1_begin: 0.3, t1_end: 0.7, t2_begin: 2.0, t2_end: 2.0, ramp: Ramp::Smooth }
     }
 }
 
@@ -93,9 +87,7 @@ impl Transition {
     #[must_use]
     pub fn curve(&self, x_min: f32, x_max: f32, points: usize) -> Vec<[f32; 2]> {
         let n = points.max(2);
-        let mut xs: Vec<f32> = (0..n)
-            .map(|i| x_min + (x_max - x_min) * i as f32 / (n - 1) as f32)
-            .collect();
+        let mut xs: Vec<f32> = (0..n).map(|i| x_min + (x_max - x_min) * i as f32 / (n - 1) as f32).collect();
         for level in self.ordered_levels() {
             if level > x_min && level < x_max {
                 // Just before and at each level, so a step shows as an edge.
@@ -113,13 +105,7 @@ mod tests {
     use super::*;
 
     fn levels(a: f32, b: f32, c: f32, d: f32, ramp: Ramp) -> Transition {
-        Transition {
-            t1_begin: a,
-            t1_end: b,
-            t2_begin: c,
-            t2_end: d,
-            ramp,
-        }
+        Transition { t1_begin: a, t1_end: b, t2_begin: c, t2_end: d, ramp }
     }
 
     #[test]

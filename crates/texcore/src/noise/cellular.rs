@@ -60,11 +60,7 @@ pub struct CellularConfig {
 
 impl Default for CellularConfig {
     fn default() -> Self {
-        Self {
-            metric: Metric::Euclidean,
-            output: CellularOutput::F1,
-            jitter: 0.9,
-        }
+        Self { metric: Metric::Euclidean, output: CellularOutput::F1, jitter: 0.9 }
     }
 }
 
@@ -151,11 +147,7 @@ fn distance<const N: usize>(metric: Metric, d: [f32; N]) -> (f32, [f32; N]) {
 const PRIMES: [i32; 4] = [PRIME_X, PRIME_Y, PRIME_Z, PRIME_W];
 
 #[inline(always)]
-fn cellular<const N: usize, const CELLS: usize>(
-    seed: i32,
-    p: [f32; N],
-    cfg: &CellularConfig,
-) -> Raw<N> {
+fn cellular<const N: usize, const CELLS: usize>(seed: i32, p: [f32; N], cfg: &CellularConfig) -> Raw<N> {
     let base: [i32; N] = std::array::from_fn(|a| floor_to_int(p[a]));
     let jitter = cfg.jitter.clamp(0.0, 1.0);
     let mut sites = [[0.0f32; N]; CELLS];
@@ -175,11 +167,7 @@ fn cellular<const N: usize, const CELLS: usize>(
         let h2 = mix(h, PRIME_W);
         let mut site = [0.0; N];
         for a in 0..N {
-            let r = if a < 3 {
-                bits_to_unit(h, 10 * a as u32)
-            } else {
-                bits_to_unit(h2, 0)
-            };
+            let r = if a < 3 { bits_to_unit(h, 10 * a as u32) } else { bits_to_unit(h2, 0) };
             site[a] = cell[a] as f32 + 0.5 + (r - 0.5) * jitter;
         }
         *site_slot = site;
@@ -205,10 +193,7 @@ fn cellular<const N: usize, const CELLS: usize>(
                 continue;
             }
             let dj: f32 = (0..N).map(|a| (p[a] - s[a]).powi(2)).sum();
-            let sep: f32 = (0..N)
-                .map(|a| (s[a] - nearest[a]).powi(2))
-                .sum::<f32>()
-                .sqrt();
+            let sep: f32 = (0..N).map(|a| (s[a] - nearest[a]).powi(2)).sum::<f32>().sqrt();
             if sep > 0.0 {
                 let plane = (dj - d1) / (2.0 * sep);
                 if plane < border {
@@ -219,10 +204,7 @@ fn cellular<const N: usize, const CELLS: usize>(
         }
         (border, grad)
     } else {
-        (
-            0.5 * (second.0 - best.0),
-            std::array::from_fn(|a| 0.5 * (second.1[a] - best.1[a])),
-        )
+        (0.5 * (second.0 - best.0), std::array::from_fn(|a| 0.5 * (second.1[a] - best.1[a])))
     };
     Raw {
         f1: best.0,
@@ -280,10 +262,7 @@ fn pick<const N: usize>(r: &Raw<N>, output: CellularOutput) -> (f32, [f32; N]) {
     match output {
         CellularOutput::F1 => (r.f1, r.grad_f1),
         CellularOutput::F2 => (r.f2, r.grad_f2),
-        CellularOutput::F2MinusF1 => (
-            r.f2 - r.f1,
-            std::array::from_fn(|a| r.grad_f2[a] - r.grad_f1[a]),
-        ),
+        CellularOutput::F2MinusF1 => (r.f2 - r.f1, std::array::from_fn(|a| r.grad_f2[a] - r.grad_f1[a])),
     }
 }
 

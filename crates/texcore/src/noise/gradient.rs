@@ -35,11 +35,7 @@ pub(crate) fn corner3<const G: bool>(h: i32, x: f32, y: f32, z: f32) -> Dual<3> 
         let su = flip_if(h, 0, 1.0);
         let sv = flip_if(h, 1, 1.0);
         let pick = |c: bool, s: f32| if c { s } else { 0.0 };
-        grad = [
-            pick(u_is_x, su) + pick(v_is_x, sv),
-            pick(!u_is_x, su) + pick(v_is_y, sv),
-            pick(!v_is_y & !v_is_x, sv),
-        ];
+        grad = [pick(u_is_x, su) + pick(v_is_x, sv), pick(!u_is_x, su) + pick(v_is_y, sv), pick(!v_is_y & !v_is_x, sv)];
     }
     Dual::new(value, grad)
 }
@@ -61,9 +57,7 @@ pub(crate) fn gradient3_with_fade<const G: bool>(
     z: f32,
     fade: impl Fn(f32) -> (f32, f32),
 ) -> Dual<3> {
-    Cell3::locate(x, y, z).blend::<G>(fade, |hashed, d| {
-        corner3::<G>(mix(seed, hashed), d[0], d[1], d[2])
-    })
+    Cell3::locate(x, y, z).blend::<G>(fade, |hashed, d| corner3::<G>(mix(seed, hashed), d[0], d[1], d[2]))
 }
 
 /// Dot product of 4D corner gradient `h` with the offset, and the gradient.
@@ -92,7 +86,6 @@ pub(crate) fn corner4<const G: bool>(h: i32, x: f32, y: f32, z: f32, w: f32) -> 
 /// 4D gradient noise: value in [-1, 1] and, when `G`, its analytic gradient.
 #[inline(always)]
 pub(crate) fn gradient4<const G: bool>(seed: i32, x: f32, y: f32, z: f32, w: f32) -> Dual<4> {
-    let r = Cell4::locate([x, y, z, w])
-        .blend::<G>(|hashed, d| corner4::<G>(mix(seed, hashed), d[0], d[1], d[2], d[3]));
+    let r = Cell4::locate([x, y, z, w]).blend::<G>(|hashed, d| corner4::<G>(mix(seed, hashed), d[0], d[1], d[2], d[3]));
     Dual::new(r.value * SCALE4, r.grad.map(|g| g * SCALE4))
 }

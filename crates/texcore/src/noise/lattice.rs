@@ -30,13 +30,7 @@ impl<const N: usize> Dual<N> {
 /// derivative is `dt`): value a + t(b - a); gradient by the product rule.
 /// When `G` is false the gradient arithmetic is dead and compiles away.
 #[inline(always)]
-pub(crate) fn lerp<const N: usize, const G: bool>(
-    a: Dual<N>,
-    b: Dual<N>,
-    t: f32,
-    dt: f32,
-    axis: usize,
-) -> Dual<N> {
+pub(crate) fn lerp<const N: usize, const G: bool>(a: Dual<N>, b: Dual<N>, t: f32, dt: f32, axis: usize) -> Dual<N> {
     let diff = b.value - a.value;
     let value = a.value + t * diff;
     let mut grad = [0.0; N];
@@ -85,10 +79,7 @@ impl Cell3 {
         let [hx, hy, hz] = self.hashed;
         let [fx, fy, fz] = self.frac;
         let c = |dx: usize, dy: usize, dz: usize| {
-            corner(
-                hx[dx] ^ hy[dy] ^ hz[dz],
-                [fx - dx as f32, fy - dy as f32, fz - dz as f32],
-            )
+            corner(hx[dx] ^ hy[dy] ^ hz[dz], [fx - dx as f32, fy - dy as f32, fz - dz as f32])
         };
         let (u, du) = fade(fx);
         let (v, dv) = fade(fy);
@@ -128,10 +119,7 @@ impl Cell4 {
     /// Blends `corner(hashed corner, offset)` over the sixteen corners with
     /// the quintic fade, written out as two cubes along w.
     #[inline(always)]
-    pub(crate) fn blend<const G: bool>(
-        &self,
-        corner: impl Fn(i32, [f32; 4]) -> Dual<4>,
-    ) -> Dual<4> {
+    pub(crate) fn blend<const G: bool>(&self, corner: impl Fn(i32, [f32; 4]) -> Dual<4>) -> Dual<4> {
         let [hx, hy, hz, hw] = self.hashed;
         let [fx, fy, fz, fw] = self.frac;
         let (u, du) = quintic(fx);
@@ -142,12 +130,7 @@ impl Cell4 {
             let c = |dx: usize, dy: usize, dz: usize| {
                 corner(
                     hx[dx] ^ hy[dy] ^ hz[dz] ^ hw[dw_i],
-                    [
-                        fx - dx as f32,
-                        fy - dy as f32,
-                        fz - dz as f32,
-                        fw - dw_i as f32,
-                    ],
+                    [fx - dx as f32, fy - dy as f32, fz - dz as f32, fw - dw_i as f32],
                 )
             };
             let x00 = lerp::<4, G>(c(0, 0, 0), c(1, 0, 0), u, du, 0);

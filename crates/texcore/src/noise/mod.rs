@@ -19,9 +19,7 @@ mod simplex;
 mod value;
 mod wave;
 
-pub use cellular::{
-    CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, cellular3, cellular4,
-};
+pub use cellular::{CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, cellular3, cellular4};
 pub use wave::WaveTable;
 
 use glam::{Vec3, Vec4};
@@ -221,39 +219,27 @@ impl Noise {
     /// Value and analytic gradient at a 3D point.
     #[must_use]
     pub fn sample3(&self, p: Vec3) -> Sample3 {
-        let d = with_kernel!(&self.basis, self.hashed_seed(), |k| k
-            .eval3::<true>(p.to_array()));
-        Sample3 {
-            value: d.value,
-            grad: Vec3::from_array(d.grad),
-        }
+        let d = with_kernel!(&self.basis, self.hashed_seed(), |k| k.eval3::<true>(p.to_array()));
+        Sample3 { value: d.value, grad: Vec3::from_array(d.grad) }
     }
 
     /// Value alone at a 3D point (cheaper than [`Noise::sample3`]).
     #[must_use]
     pub fn value3(&self, p: Vec3) -> f32 {
-        with_kernel!(&self.basis, self.hashed_seed(), |k| k
-            .eval3::<false>(p.to_array())
-            .value)
+        with_kernel!(&self.basis, self.hashed_seed(), |k| k.eval3::<false>(p.to_array()).value)
     }
 
     /// Value and analytic gradient at a 4D point.
     #[must_use]
     pub fn sample4(&self, p: Vec4) -> Sample4 {
-        let d = with_kernel!(&self.basis, self.hashed_seed(), |k| k
-            .eval4::<true>(p.to_array()));
-        Sample4 {
-            value: d.value,
-            grad: Vec4::from_array(d.grad),
-        }
+        let d = with_kernel!(&self.basis, self.hashed_seed(), |k| k.eval4::<true>(p.to_array()));
+        Sample4 { value: d.value, grad: Vec4::from_array(d.grad) }
     }
 
     /// Value alone at a 4D point.
     #[must_use]
     pub fn value4(&self, p: Vec4) -> f32 {
-        with_kernel!(&self.basis, self.hashed_seed(), |k| k
-            .eval4::<false>(p.to_array())
-            .value)
+        with_kernel!(&self.basis, self.hashed_seed(), |k| k.eval4::<false>(p.to_array()).value)
     }
 
     /// Values at many 3D points given as separate coordinate slices
@@ -264,11 +250,7 @@ impl Noise {
     /// When the slices differ in length.
     pub fn values3_batch(&self, x: &[f32], y: &[f32], z: &[f32], out: &mut [f32]) {
         check_lengths(&[x.len(), y.len(), z.len()], &[out.len()]);
-        with_kernel!(&self.basis, self.hashed_seed(), |k| values3_kernel(
-            &k,
-            [x, y, z],
-            out
-        ))
+        with_kernel!(&self.basis, self.hashed_seed(), |k| values3_kernel(&k, [x, y, z], out))
     }
 
     /// Values and gradients at many 3D points (structure of arrays); `grad`
@@ -276,25 +258,10 @@ impl Noise {
     ///
     /// # Panics
     /// When the slices differ in length.
-    pub fn samples3_batch(
-        &self,
-        x: &[f32],
-        y: &[f32],
-        z: &[f32],
-        value: &mut [f32],
-        grad: [&mut [f32]; 3],
-    ) {
+    pub fn samples3_batch(&self, x: &[f32], y: &[f32], z: &[f32], value: &mut [f32], grad: [&mut [f32]; 3]) {
         let lens = grad.each_ref().map(|g| g.len());
-        check_lengths(
-            &[x.len(), y.len(), z.len()],
-            &[value.len(), lens[0], lens[1], lens[2]],
-        );
-        with_kernel!(&self.basis, self.hashed_seed(), |k| samples3_kernel(
-            &k,
-            [x, y, z],
-            value,
-            grad
-        ))
+        check_lengths(&[x.len(), y.len(), z.len()], &[value.len(), lens[0], lens[1], lens[2]]);
+        with_kernel!(&self.basis, self.hashed_seed(), |k| samples3_kernel(&k, [x, y, z], value, grad))
     }
 
     /// Values at many 4D points (structure of arrays). Equals
@@ -304,11 +271,7 @@ impl Noise {
     /// When the slices differ in length.
     pub fn values4_batch(&self, x: &[f32], y: &[f32], z: &[f32], w: &[f32], out: &mut [f32]) {
         check_lengths(&[x.len(), y.len(), z.len(), w.len()], &[out.len()]);
-        with_kernel!(&self.basis, self.hashed_seed(), |k| values4_kernel(
-            &k,
-            [x, y, z, w],
-            out
-        ))
+        with_kernel!(&self.basis, self.hashed_seed(), |k| values4_kernel(&k, [x, y, z, w], out))
     }
 
     /// Values and gradients at many 4D points (structure of arrays).
@@ -317,13 +280,8 @@ impl Noise {
     /// When the slices differ in length.
     pub fn samples4_batch(&self, p: [&[f32]; 4], value: &mut [f32], grad: [&mut [f32]; 4]) {
         let lens = grad.each_ref().map(|g| g.len());
-        check_lengths(
-            &p.map(<[f32]>::len),
-            &[value.len(), lens[0], lens[1], lens[2], lens[3]],
-        );
-        with_kernel!(&self.basis, self.hashed_seed(), |k| samples4_kernel(
-            &k, p, value, grad
-        ))
+        check_lengths(&p.map(<[f32]>::len), &[value.len(), lens[0], lens[1], lens[2], lens[3]]);
+        with_kernel!(&self.basis, self.hashed_seed(), |k| samples4_kernel(&k, p, value, grad))
     }
 }
 

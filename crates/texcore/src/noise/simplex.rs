@@ -60,39 +60,19 @@ const G4: f32 = 0.138_196_6; // (5 - sqrt 5) / 20
 #[inline(always)]
 pub(crate) fn simplex3<const G: bool>(seed: i32, x: f32, y: f32, z: f32) -> Dual<3> {
     let s = (x + y + z) * F3;
-    let (i, j, k) = (
-        floor_to_int(x + s),
-        floor_to_int(y + s),
-        floor_to_int(z + s),
-    );
+    let (i, j, k) = (floor_to_int(x + s), floor_to_int(y + s), floor_to_int(z + s));
     let t = (i.wrapping_add(j).wrapping_add(k)) as f32 * G3;
     let d0 = [x - (i as f32 - t), y - (j as f32 - t), z - (k as f32 - t)];
     // Rank the coordinates to find the simplex (branch-free, after Gustavson's 4D method).
     let (cxy, cxz, cyz) = (d0[0] > d0[1], d0[0] > d0[2], d0[1] > d0[2]);
-    let rank = [
-        i32::from(cxy) + i32::from(cxz),
-        i32::from(!cxy) + i32::from(cyz),
-        i32::from(!cxz) + i32::from(!cyz),
-    ];
+    let rank = [i32::from(cxy) + i32::from(cxz), i32::from(!cxy) + i32::from(cyz), i32::from(!cxz) + i32::from(!cyz)];
     let step = |min_rank: i32| {
-        [
-            i32::from(rank[0] >= min_rank),
-            i32::from(rank[1] >= min_rank),
-            i32::from(rank[2] >= min_rank),
-        ]
+        [i32::from(rank[0] >= min_rank), i32::from(rank[1] >= min_rank), i32::from(rank[2] >= min_rank)]
     };
-    let base = [
-        i.wrapping_mul(PRIME_X),
-        j.wrapping_mul(PRIME_Y),
-        k.wrapping_mul(PRIME_Z),
-    ];
+    let base = [i.wrapping_mul(PRIME_X), j.wrapping_mul(PRIME_Y), k.wrapping_mul(PRIME_Z)];
     let mut acc = Dual::new(0.0, [0.0; 3]);
     let mut add = |o: [i32; 3], n: f32| {
-        let d = [
-            d0[0] - o[0] as f32 + n * G3,
-            d0[1] - o[1] as f32 + n * G3,
-            d0[2] - o[2] as f32 + n * G3,
-        ];
+        let d = [d0[0] - o[0] as f32 + n * G3, d0[1] - o[1] as f32 + n * G3, d0[2] - o[2] as f32 + n * G3];
         let h = hash3(
             seed,
             base[0].wrapping_add(PRIME_X & -o[0]),
@@ -112,31 +92,12 @@ pub(crate) fn simplex3<const G: bool>(seed: i32, x: f32, y: f32, z: f32) -> Dual
 #[inline(always)]
 pub(crate) fn simplex4<const G: bool>(seed: i32, x: f32, y: f32, z: f32, w: f32) -> Dual<4> {
     let s = (x + y + z + w) * F4;
-    let cell = [
-        floor_to_int(x + s),
-        floor_to_int(y + s),
-        floor_to_int(z + s),
-        floor_to_int(w + s),
-    ];
-    let t = (cell[0]
-        .wrapping_add(cell[1])
-        .wrapping_add(cell[2])
-        .wrapping_add(cell[3])) as f32
-        * G4;
-    let d0 = [
-        x - (cell[0] as f32 - t),
-        y - (cell[1] as f32 - t),
-        z - (cell[2] as f32 - t),
-        w - (cell[3] as f32 - t),
-    ];
+    let cell = [floor_to_int(x + s), floor_to_int(y + s), floor_to_int(z + s), floor_to_int(w + s)];
+    let t = (cell[0].wrapping_add(cell[1]).wrapping_add(cell[2]).wrapping_add(cell[3])) as f32 * G4;
+    let d0 = [x - (cell[0] as f32 - t), y - (cell[1] as f32 - t), z - (cell[2] as f32 - t), w - (cell[3] as f32 - t)];
     let gt = |a: usize, b: usize| i32::from(d0[a] > d0[b]);
     let (xy, xz, xw, yz, yw, zw) = (gt(0, 1), gt(0, 2), gt(0, 3), gt(1, 2), gt(1, 3), gt(2, 3));
-    let rank = [
-        xy + xz + xw,
-        (1 - xy) + yz + yw,
-        (1 - xz) + (1 - yz) + zw,
-        (1 - xw) + (1 - yw) + (1 - zw),
-    ];
+    let rank = [xy + xz + xw, (1 - xy) + yz + yw, (1 - xz) + (1 - yz) + zw, (1 - xw) + (1 - yw) + (1 - zw)];
     let step = |min_rank: i32| {
         [
             i32::from(rank[0] >= min_rank),
@@ -188,12 +149,7 @@ pub(crate) fn brute_force3(seed: i32, p: [f32; 3]) -> f32 {
                 let v = [base[0] + di, base[1] + dj, base[2] + dk];
                 let t = (v[0] + v[1] + v[2]) as f32 * G3;
                 let d: [f32; 3] = std::array::from_fn(|a| p[a] - (v[a] as f32 - t));
-                let h = hash3(
-                    seed,
-                    v[0].wrapping_mul(PRIME_X),
-                    v[1].wrapping_mul(PRIME_Y),
-                    v[2].wrapping_mul(PRIME_Z),
-                );
+                let h = hash3(seed, v[0].wrapping_mul(PRIME_X), v[1].wrapping_mul(PRIME_Y), v[2].wrapping_mul(PRIME_Z));
                 add_corner3::<false>(&mut acc, d, corner3::<true>(h, d[0], d[1], d[2]));
             }
         }

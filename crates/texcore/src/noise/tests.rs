@@ -8,34 +8,17 @@ use crate::hash::{SplitMix64, spread_seed};
 use crate::simd::available_levels;
 
 fn all_bases() -> Vec<Basis> {
-    let mut bases = vec![
-        Basis::Gradient,
-        Basis::Value,
-        Basis::Simplex,
-        Basis::Wave(WaveTable::sine()),
-    ];
+    let mut bases = vec![Basis::Gradient, Basis::Value, Basis::Simplex, Basis::Wave(WaveTable::sine())];
     for metric in [Metric::Euclidean, Metric::Manhattan, Metric::Chebyshev] {
-        for output in [
-            CellularOutput::F1,
-            CellularOutput::F2,
-            CellularOutput::F2MinusF1,
-        ] {
-            bases.push(Basis::Cellular(CellularConfig {
-                metric,
-                output,
-                jitter: 0.9,
-            }));
+        for output in [CellularOutput::F1, CellularOutput::F2, CellularOutput::F2MinusF1] {
+            bases.push(Basis::Cellular(CellularConfig { metric, output, jitter: 0.9 }));
         }
     }
     bases
 }
 
 fn random_point3(rng: &mut SplitMix64, extent: f32) -> Vec3 {
-    Vec3::new(
-        rng.range(-extent, extent),
-        rng.range(-extent, extent),
-        rng.range(-extent, extent),
-    )
+    Vec3::new(rng.range(-extent, extent), rng.range(-extent, extent), rng.range(-extent, extent))
 }
 
 /// Cellular distances have creases on cell borders (F1) and where the second
@@ -45,10 +28,7 @@ fn random_point3(rng: &mut SplitMix64, extent: f32) -> Vec3 {
 /// one-sided analytic gradient; such points are a few percent at h = 1e-3.
 fn allowed_failures(basis: &Basis, samples: usize) -> usize {
     match basis {
-        Basis::Cellular(CellularConfig {
-            metric: Metric::Euclidean,
-            ..
-        }) => samples / 50,
+        Basis::Cellular(CellularConfig { metric: Metric::Euclidean, .. }) => samples / 50,
         Basis::Cellular(_) => samples / 20,
         _ => 0,
     }
@@ -95,9 +75,7 @@ fn gradients4_match_central_differences() {
             let p = random_point3(&mut rng, 20.0).extend(rng.range(-20.0, 20.0));
             let s = noise.sample4(p);
             let axes = [Vec4::X, Vec4::Y, Vec4::Z, Vec4::W];
-            let fd = Vec4::from_array(
-                axes.map(|a| (noise.value4(p + a * h) - noise.value4(p - a * h)) / (2.0 * h)),
-            );
+            let fd = Vec4::from_array(axes.map(|a| (noise.value4(p + a * h) - noise.value4(p - a * h)) / (2.0 * h)));
             if (fd - s.grad).length() > 2e-2 * (1.0 + s.grad.length()) {
                 failures += 1;
                 // A crease averages two one-sided gradients (at most 4 long for
@@ -143,19 +121,12 @@ fn deterministic_per_seed_and_seeds_differ() {
         for _ in 0..200 {
             let p = random_point3(&mut rng, 50.0);
             assert_eq!(a.value3(p).to_bits(), b.value3(p).to_bits());
-            assert_eq!(
-                a.value4(p.extend(0.5)).to_bits(),
-                b.value4(p.extend(0.5)).to_bits()
-            );
+            assert_eq!(a.value4(p.extend(0.5)).to_bits(), b.value4(p.extend(0.5)).to_bits());
             if (a.value3(p) - c.value3(p)).abs() > 1e-3 {
                 differ += 1;
             }
         }
-        assert!(
-            differ > 150,
-            "{basis:?}: seeds 3 and 4 agree at {} of 200 points",
-            200 - differ
-        );
+        assert!(differ > 150, "{basis:?}: seeds 3 and 4 agree at {} of 200 points", 200 - differ);
     }
 }
 
@@ -163,9 +134,7 @@ fn deterministic_per_seed_and_seeds_differ() {
 fn batches_equal_per_point_results_at_every_simd_level() {
     let mut rng = SplitMix64::new(10);
     let n = 203; // not a multiple of any vector width
-    let pts: Vec<Vec4> = (0..n)
-        .map(|_| random_point3(&mut rng, 30.0).extend(rng.range(-5.0, 5.0)))
-        .collect();
+    let pts: Vec<Vec4> = (0..n).map(|_| random_point3(&mut rng, 30.0).extend(rng.range(-5.0, 5.0))).collect();
     let (x, y, z, w): (Vec<f32>, Vec<f32>, Vec<f32>, Vec<f32>) = (
         pts.iter().map(|p| p.x).collect(),
         pts.iter().map(|p| p.y).collect(),
@@ -182,11 +151,7 @@ fn batches_equal_per_point_results_at_every_simd_level() {
                 noise.values3_batch(&x, &y, &z, &mut v);
             });
             for i in 0..n {
-                assert_eq!(
-                    v[i].to_bits(),
-                    noise.value3(pts[i].truncate()).to_bits(),
-                    "{basis:?} {level:?}"
-                );
+                assert_eq!(v[i].to_bits(), noise.value3(pts[i].truncate()).to_bits(), "{basis:?} {level:?}");
             }
             super::batch_at(level, || {
                 noise.samples3_batch(&x, &y, &z, &mut v, [gx, gy, gz]);
@@ -194,11 +159,7 @@ fn batches_equal_per_point_results_at_every_simd_level() {
             for i in 0..n {
                 let s = noise.sample3(pts[i].truncate());
                 assert_eq!(v[i], s.value);
-                assert_eq!(
-                    Vec3::new(gx[i], gy[i], gz[i]),
-                    s.grad,
-                    "{basis:?} {level:?}"
-                );
+                assert_eq!(Vec3::new(gx[i], gy[i], gz[i]), s.grad, "{basis:?} {level:?}");
             }
             super::batch_at(level, || {
                 noise.values4_batch(&x, &y, &z, &w, &mut v);
@@ -212,11 +173,7 @@ fn batches_equal_per_point_results_at_every_simd_level() {
             for i in 0..n {
                 let s = noise.sample4(pts[i]);
                 assert_eq!(v[i], s.value);
-                assert_eq!(
-                    Vec4::new(gx[i], gy[i], gz[i], gw[i]),
-                    s.grad,
-                    "{basis:?} {level:?}"
-                );
+                assert_eq!(Vec4::new(gx[i], gy[i], gz[i], gw[i]), s.grad, "{basis:?} {level:?}");
             }
         }
     }
@@ -246,18 +203,14 @@ fn quintic_fade_leaves_no_creases_on_lattice_planes() {
         let (y, z) = (rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
         let k = (rng.range(-2.0, 2.0)).floor();
         let quintic = |x: f32| gradient::gradient3::<false>(seed, x, y, z).value;
-        let cubic_noise =
-            |x: f32| gradient::gradient3_with_fade::<false>(seed, x, y, z, cubic).value;
+        let cubic_noise = |x: f32| gradient::gradient3_with_fade::<false>(seed, x, y, z, cubic).value;
         worst_quintic = worst_quintic.max(second_derivative_jump(quintic, k));
         mean_cubic += second_derivative_jump(cubic_noise, k) / trials as f32;
     }
     // The quintic's second derivative is continuous: what is left is O(h²)
     // and round-off (≈0.2 here). The cubic's jumps by a finite amount (its
     // fade's second derivative goes from -6 to +6 across the plane): ≈4.
-    assert!(
-        worst_quintic < 0.3,
-        "quintic second derivative jumps by {worst_quintic}"
-    );
+    assert!(worst_quintic < 0.3, "quintic second derivative jumps by {worst_quintic}");
     assert!(
         worst_quintic < 0.1 * mean_cubic,
         "quintic worst jump {worst_quintic} is not small beside the cubic's mean {mean_cubic}"
@@ -316,16 +269,8 @@ fn cellular_border_is_the_distance_to_the_voronoi_boundary() {
         }
         // Sampled directions never undercut the exact distance, and the best of
         // 400 comes close to it.
-        assert!(
-            shortest >= s.border - 1e-4,
-            "walk {shortest} < border {}",
-            s.border
-        );
-        assert!(
-            shortest <= s.border + 0.05 + 0.1 * s.border,
-            "walk {shortest} vs border {}",
-            s.border
-        );
+        assert!(shortest >= s.border - 1e-4, "walk {shortest} < border {}", s.border);
+        assert!(shortest <= s.border + 0.05 + 0.1 * s.border, "walk {shortest} vs border {}", s.border);
     }
 }
 

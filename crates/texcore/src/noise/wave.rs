@@ -27,25 +27,18 @@ impl WaveTable {
     /// Returns a message when there are fewer than 4 samples or one is not finite.
     pub fn try_new(samples: Vec<f32>) -> Result<Self, String> {
         if samples.len() < 4 {
-            return Err(format!(
-                "a wave table needs at least 4 samples, got {}",
-                samples.len()
-            ));
+            return Err(format!("a wave table needs at least 4 samples, got {}", samples.len()));
         }
         if let Some(i) = samples.iter().position(|s| !s.is_finite()) {
             return Err(format!("wave table sample {i} is not a finite number"));
         }
-        Ok(Self {
-            samples: samples.into(),
-        })
+        Ok(Self { samples: samples.into() })
     }
 
     /// One period of sin(2πx), 64 samples.
     #[must_use]
     pub fn sine() -> Self {
-        let samples = (0..64)
-            .map(|i| (std::f32::consts::TAU * i as f32 / 64.0).sin())
-            .collect();
+        let samples = (0..64).map(|i| (std::f32::consts::TAU * i as f32 / 64.0).sin()).collect();
         Self { samples }
     }
 
@@ -85,13 +78,7 @@ impl Default for WaveTable {
 const INV_SQRT2: f32 = std::f32::consts::FRAC_1_SQRT_2;
 
 #[inline(always)]
-pub(crate) fn wave3<const G: bool>(
-    seed: i32,
-    table: &WaveTable,
-    x: f32,
-    y: f32,
-    z: f32,
-) -> Dual<3> {
+pub(crate) fn wave3<const G: bool>(seed: i32, table: &WaveTable, x: f32, y: f32, z: f32) -> Dual<3> {
     Cell3::locate(x, y, z).blend::<G>(quintic, |hashed, d| {
         let h = mix(seed, hashed);
         let dir = corner3::<true>(h, d[0], d[1], d[2]);
@@ -104,14 +91,7 @@ pub(crate) fn wave3<const G: bool>(
 const INV_SQRT3: f32 = 0.577_350_26;
 
 #[inline(always)]
-pub(crate) fn wave4<const G: bool>(
-    seed: i32,
-    table: &WaveTable,
-    x: f32,
-    y: f32,
-    z: f32,
-    w: f32,
-) -> Dual<4> {
+pub(crate) fn wave4<const G: bool>(seed: i32, table: &WaveTable, x: f32, y: f32, z: f32, w: f32) -> Dual<4> {
     Cell4::locate([x, y, z, w]).blend::<G>(|hashed, d| {
         let h = mix(seed, hashed);
         let dir = corner4::<true>(h, d[0], d[1], d[2], d[3]);
@@ -135,11 +115,7 @@ mod tests {
             let x = i as f32 / 200.0 + 0.0013;
             let h = 1e-3;
             let fd = (t.eval(x + h).0 - t.eval(x - h).0) / (2.0 * h);
-            assert!(
-                (fd - t.eval(x).1).abs() < 0.05,
-                "x = {x}: {fd} vs {}",
-                t.eval(x).1
-            );
+            assert!((fd - t.eval(x).1).abs() < 0.05, "x = {x}: {fd} vs {}", t.eval(x).1);
             // close to the true sine
             assert!((t.eval(x).0 - (std::f32::consts::TAU * x).sin()).abs() < 1e-3);
         }

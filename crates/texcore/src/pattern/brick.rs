@@ -23,20 +23,10 @@ impl Figure for Brick {
         let shift = if r & 1 == 1 { 0.5 * w } else { 0.0 };
         let col = ((p.x - shift) / w).floor();
         let local = Vec2::new(p.x - shift - col * w, p.y - row * h);
-        let (distance, to_edge) = nearest([
-            (local.x, Vec2::NEG_X),
-            (w - local.x, Vec2::X),
-            (local.y, Vec2::NEG_Y),
-            (h - local.y, Vec2::Y),
-        ]);
+        let (distance, to_edge) =
+            nearest([(local.x, Vec2::NEG_X), (w - local.x, Vec2::X), (local.y, Vec2::NEG_Y), (h - local.y, Vec2::Y)]);
         let c = col as i32;
-        FigureSample {
-            distance,
-            to_edge,
-            cell: [c, r],
-            parity: (r & 1) as u32,
-            cell_id: cell_hash(c, r),
-        }
+        FigureSample { distance, to_edge, cell: [c, r], parity: (r & 1) as u32, cell_id: cell_hash(c, r) }
     }
 }
 
@@ -48,10 +38,7 @@ mod tests {
 
     #[test]
     fn edge_distance_equals_brute_force() {
-        let f = Brick {
-            width: 1.2,
-            height: 0.5,
-        };
+        let f = Brick { width: 1.2, height: 0.5 };
         let mut rng = SplitMix64::new(2);
         for _ in 0..5000 {
             let p = Vec2::new(rng.range(-10.0, 10.0), rng.range(-10.0, 10.0));
@@ -61,20 +48,13 @@ mod tests {
             let size = Vec2::new(1.2, 0.5);
             let corners = [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y].map(|c| origin + c * size);
             let brute = polygon_distance(p, &corners);
-            assert!(
-                (s.distance - brute).abs() < 1e-5,
-                "{} vs {brute}",
-                s.distance
-            );
+            assert!((s.distance - brute).abs() < 1e-5, "{} vs {brute}", s.distance);
         }
     }
 
     #[test]
     fn rows_are_offset_by_half_a_brick() {
-        let f = Brick {
-            width: 1.0,
-            height: 0.5,
-        };
+        let f = Brick { width: 1.0, height: 0.5 };
         // The vertical joint at x = 1 in row 0 is mid-brick in row 1.
         assert!(f.sample(Vec2::new(1.0, 0.25)).distance < 1e-6);
         assert!((f.sample(Vec2::new(1.0, 0.75)).distance - 0.25).abs() < 1e-6);

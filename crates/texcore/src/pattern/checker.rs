@@ -18,12 +18,8 @@ impl Figure for Checker {
         let local = p - cell * size;
         let (i, j) = (cell.x as i32, cell.y as i32);
         // Distances to the left, right, bottom and top edges.
-        let candidates = [
-            (local.x, Vec2::NEG_X),
-            (size - local.x, Vec2::X),
-            (local.y, Vec2::NEG_Y),
-            (size - local.y, Vec2::Y),
-        ];
+        let candidates =
+            [(local.x, Vec2::NEG_X), (size - local.x, Vec2::X), (local.y, Vec2::NEG_Y), (size - local.y, Vec2::Y)];
         let (distance, to_edge) = nearest(candidates);
         FigureSample {
             distance,
@@ -37,11 +33,7 @@ impl Figure for Checker {
 
 /// The smallest (distance, direction) pair; ties go to the first.
 pub(crate) fn nearest<const N: usize>(candidates: [(f32, Vec2); N]) -> (f32, Vec2) {
-    candidates
-        .into_iter()
-        .fold((f32::INFINITY, Vec2::X), |best, c| {
-            if c.0 < best.0 { c } else { best }
-        })
+    candidates.into_iter().fold((f32::INFINITY, Vec2::X), |best, c| if c.0 < best.0 { c } else { best })
 }
 
 #[cfg(test)]
@@ -60,11 +52,7 @@ mod tests {
             let origin = Vec2::new(s.cell[0] as f32, s.cell[1] as f32) * 0.7;
             let corners = [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y].map(|c| origin + c * 0.7);
             let brute = polygon_distance(p, &corners);
-            assert!(
-                (s.distance - brute).abs() < 1e-5,
-                "{} vs {brute}",
-                s.distance
-            );
+            assert!((s.distance - brute).abs() < 1e-5, "{} vs {brute}", s.distance);
             // Walking the distance toward the edge lands on it.
             let on_edge = p + s.to_edge * s.distance;
             let brute_on = polygon_distance(on_edge, &corners);

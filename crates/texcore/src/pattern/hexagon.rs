@@ -59,10 +59,11 @@ impl Figure for Hexagon {
         }
         let [i, j] = best.1;
         let offset = best.2;
-        let (k, reach) = NORMALS.iter().map(|n| offset.dot(*n)).enumerate().fold(
-            (0, f32::NEG_INFINITY),
-            |b, (k, v)| if v > b.1 { (k, v) } else { b },
-        );
+        let (k, reach) = NORMALS
+            .iter()
+            .map(|n| offset.dot(*n))
+            .enumerate()
+            .fold((0, f32::NEG_INFINITY), |b, (k, v)| if v > b.1 { (k, v) } else { b });
         FigureSample {
             distance: (0.5 * w - reach).max(0.0),
             to_edge: NORMALS[k],
@@ -96,11 +97,7 @@ mod tests {
                 })
                 .collect();
             let brute = polygon_distance(p, &corners);
-            assert!(
-                (s.distance - brute).abs() < 1e-4,
-                "{} vs {brute} at {p}",
-                s.distance
-            );
+            assert!((s.distance - brute).abs() < 1e-4, "{} vs {brute} at {p}", s.distance);
             // The point is in its own hexagon: nearer its centre than any neighbour's.
             for n in NORMALS {
                 assert!((p - c).length() <= (p - (c + n * 0.8)).length() + 1e-4);

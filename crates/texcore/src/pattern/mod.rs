@@ -43,23 +43,14 @@ pub trait Figure {
         let (height, slope) = profile.height(s.distance);
         // Distance grows away from the edge, against `to_edge`.
         let grad = (-s.to_edge * slope).extend(0.0);
-        (
-            s,
-            Sample3 {
-                value: height,
-                grad,
-            },
-        )
+        (s, Sample3 { value: height, grad })
     }
 }
 
 /// A random id for an integer cell.
 pub(crate) fn cell_hash(i: i32, j: i32) -> u32 {
     use crate::hash::{PRIME_X, PRIME_Y, mix};
-    mix(
-        0x1234_5678,
-        i.wrapping_mul(PRIME_X) ^ j.wrapping_mul(PRIME_Y),
-    ) as u32
+    mix(0x1234_5678, i.wrapping_mul(PRIME_X) ^ j.wrapping_mul(PRIME_Y)) as u32
 }
 
 /// Brute-force distance from `p` to the closed polygon through `corners`:
@@ -71,9 +62,7 @@ pub(crate) fn polygon_distance(p: Vec2, corners: &[Vec2]) -> f32 {
         let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
         (a + ab * t - p).length()
     };
-    (0..corners.len())
-        .map(|k| segment(corners[k], corners[(k + 1) % corners.len()]))
-        .fold(f32::INFINITY, f32::min)
+    (0..corners.len()).map(|k| segment(corners[k], corners[(k + 1) % corners.len()])).fold(f32::INFINITY, f32::min)
 }
 
 #[cfg(test)]
@@ -88,17 +77,9 @@ mod tests {
         let figures: [Box<dyn Figure>; 3] = [
             Box::new(Checker { size: 1.0 }),
             Box::new(Hexagon { size: 1.0 }),
-            Box::new(Brick {
-                width: 1.0,
-                height: 0.45,
-            }),
+            Box::new(Brick { width: 1.0, height: 0.45 }),
         ];
-        let profile = RidgeProfile {
-            ridge_width: 0.2,
-            plateau_width: 0.04,
-            bottom_slope: 0.5,
-            top_slope: 1.5,
-        };
+        let profile = RidgeProfile { ridge_width: 0.2, plateau_width: 0.04, bottom_slope: 0.5, top_slope: 1.5 };
         let mut rng = SplitMix64::new(4);
         for f in &figures {
             for _ in 0..2000 {
@@ -123,11 +104,7 @@ mod tests {
                     height(p + Vec3::Y * h_eps) - height(p - Vec3::Y * h_eps),
                     0.0,
                 ) / (2.0 * h_eps);
-                assert!(
-                    (fd - h.grad).length() < 1e-2 * (1.0 + h.grad.length()),
-                    "{fd} vs {}",
-                    h.grad
-                );
+                assert!((fd - h.grad).length() < 1e-2 * (1.0 + h.grad.length()), "{fd} vs {}", h.grad);
             }
         }
     }

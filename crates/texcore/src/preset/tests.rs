@@ -24,10 +24,7 @@ fn random_material(rng: &mut SplitMix64) -> Material {
         description: "line one\nline two".into(),
         tags: vec!["a".into(), "b c".into()],
         layers,
-        preview: rng
-            .next_u64()
-            .is_multiple_of(2)
-            .then_some(crate::render::Geometry::Plane),
+        preview: rng.next_u64().is_multiple_of(2).then_some(crate::render::Geometry::Plane),
     }
 }
 
@@ -46,20 +43,14 @@ fn error_of(text: &str) -> PresetError {
     parse_preset(text, "bad.toml").expect_err("must be rejected")
 }
 
-const GOOD: &str =
-    "format = 1\nname = \"x\"\n\n[[layers]]\ntexture = \"marble\"\n[layers.params]\nscale = 0.5\n";
+const GOOD: &str = "format = 1\nname = \"x\"\n\n[[layers]]\ntexture = \"marble\"\n[layers.params]\nscale = 0.5\n";
 
 #[test]
 fn malformed_presets_name_file_line_and_column() {
     assert!(parse_preset(GOOD, "good.toml").is_ok());
     let cases: [(&str, usize, usize, &str); 8] = [
         ("format = 1\nname = \"x\n", 2, 10, "string"),
-        (
-            "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marbel\"\n",
-            4,
-            11,
-            "valid: noise_color, marble",
-        ),
+        ("format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marbel\"\n", 4, 11, "valid: noise_color, marble"),
         (
             "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\n[layers.params]\nsclae = 0.5\n",
             6,
@@ -72,12 +63,7 @@ fn malformed_presets_name_file_line_and_column() {
             9,
             "must be a number",
         ),
-        (
-            "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\n[layers.params]\nscale = nan\n",
-            6,
-            9,
-            "finite",
-        ),
+        ("format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\n[layers.params]\nscale = nan\n", 6, 9, "finite"),
         (
             "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\n[layers.params]\nbasis = \"perlin\"\n",
             6,
@@ -85,21 +71,12 @@ fn malformed_presets_name_file_line_and_column() {
             "valid: gradient, value",
         ),
         ("format = 2\nname = \"x\"\n", 1, 10, "format 1"),
-        (
-            "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\nopacity = 3.0\n",
-            5,
-            11,
-            "0 to 1",
-        ),
+        ("format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\nopacity = 3.0\n", 5, 11, "0 to 1"),
     ];
     for (text, line, column, needle) in cases {
         let e = error_of(text);
         assert_eq!((e.line, e.column), (Some(line), Some(column)), "{e}");
-        assert!(
-            e.to_string()
-                .starts_with(&format!("bad.toml:{line}:{column}: ")),
-            "{e}"
-        );
+        assert!(e.to_string().starts_with(&format!("bad.toml:{line}:{column}: ")), "{e}");
         assert!(e.message.contains(needle), "{e} should mention {needle:?}");
     }
 }
@@ -109,19 +86,12 @@ fn out_of_range_values_are_allowed_and_noted() {
     let text = GOOD.replace("scale = 0.5", "scale = 9.0");
     let parsed = parse_preset(&text, "note.toml").unwrap();
     assert_eq!(parsed.notes.len(), 1);
-    assert!(
-        parsed.notes[0].starts_with("note.toml:7:9: scale = 9"),
-        "{}",
-        parsed.notes[0]
-    );
+    assert!(parsed.notes[0].starts_with("note.toml:7:9: scale = 9"), "{}", parsed.notes[0]);
 }
 
 #[test]
 fn colors_read_as_hex_srgb_or_linear_arrays() {
-    let hex = GOOD.replace(
-        "scale = 0.5",
-        "colors = { knots = [[0.0, 0.0, 0.0, 0.0]] }\n",
-    );
+    let hex = GOOD.replace("scale = 0.5", "colors = { knots = [[0.0, 0.0, 0.0, 0.0]] }\n");
     assert!(parse_preset(&hex, "x").is_ok());
     let t = find_texture("checker_tiles").unwrap();
     let spec = t.params().iter().find(|s| s.id == "color_a").unwrap();
@@ -148,10 +118,7 @@ fn saving_is_atomic_and_a_failed_save_keeps_the_old_file() {
     let missing = dir.path().join("no/such/dir/x.toml");
     let e = save_preset(&m, &missing).unwrap_err();
     assert!(e.to_string().contains("x.toml"), "{e}");
-    let names: Vec<_> = std::fs::read_dir(dir.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+    let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(names.len(), 2, "{names:?}");
     assert_eq!(load_preset(&path).unwrap().material.name, "second");
 }

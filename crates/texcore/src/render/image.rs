@@ -19,11 +19,7 @@ impl Image {
     /// A black image.
     #[must_use]
     pub fn new(width: usize, height: usize) -> Self {
-        Self {
-            width,
-            height,
-            pixels: vec![Vec3::ZERO; width * height],
-        }
+        Self { width, height, pixels: vec![Vec3::ZERO; width * height] }
     }
 
     /// The pixel at (x, y).
@@ -48,19 +44,13 @@ impl Image {
     /// Whether every pixel is the same (a degenerate render).
     #[must_use]
     pub fn is_constant(&self) -> bool {
-        self.pixels
-            .windows(2)
-            .all(|w| (w[0] - w[1]).abs().max_element() < 1e-4)
+        self.pixels.windows(2).all(|w| (w[0] - w[1]).abs().max_element() < 1e-4)
     }
 
     /// Standard deviation of the pixels' luminance: how much is going on.
     #[must_use]
     pub fn luminance_spread(&self) -> f32 {
-        let lum: Vec<f32> = self
-            .pixels
-            .iter()
-            .map(|p| p.dot(Vec3::new(0.2126, 0.7152, 0.0722)))
-            .collect();
+        let lum: Vec<f32> = self.pixels.iter().map(|p| p.dot(Vec3::new(0.2126, 0.7152, 0.0722))).collect();
         let n = lum.len().max(1) as f32;
         let mean = lum.iter().sum::<f32>() / n;
         (lum.iter().map(|l| (l - mean).powi(2)).sum::<f32>() / n).sqrt()

@@ -14,7 +14,6 @@ mod scene;
 
 pub use image::Image;
 pub use progressive::{
-    Cancelled, Generation, PassReport, RenderSettings, Scene, render, render_once,
-    render_thumbnails,
+    Cancelled, Generation, PassReport, RenderSettings, Scene, render, render_once, render_thumbnails,
 };
 pub use scene::{Camera, Geometry, Hit, Light, intersect};

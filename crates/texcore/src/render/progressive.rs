@@ -11,7 +11,7 @@ use super::image::Image;
 use super::scene::{Camera, Geometry, Light, intersect};
 use crate::bump::BumpMethod;
 use crate::material::PreparedMaterial;
-use crate::shading::ShadingContext;
+use crate::shading::{ShadingContext, Surface};
 
 /// What to render, besides the material.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,12 +28,7 @@ pub struct Scene {
 
 impl Default for Scene {
     fn default() -> Self {
-        Self {
-            geometry: Geometry::Sphere,
-            light: Light::default(),
-            time: 0.0,
-            bump: BumpMethod::SurfaceGradient,
-        }
+        Self { geometry: Geometry::Sphere, light: Light::default(), time: 0.0, bump: BumpMethod::SurfaceGradient }
     }
 }
 
@@ -52,12 +47,7 @@ pub struct RenderSettings {
 
 impl Default for RenderSettings {
     fn default() -> Self {
-        Self {
-            width: 512,
-            height: 512,
-            first_step: 32,
-            antialias_passes: 0,
-        }
+        Self { width: 512, height: 512, first_step: 32, antialias_passes: 0 }
     }
 }
 
@@ -118,48 +108,41 @@ struct Frame<'a> {
 
 /// The checkerboard behind transparent surfaces, linear RGB.
 fn background(x: usize, y: usize) -> Vec3 {
-    if (x / 12 + y / 12).is_multiple_of(2) {
-        Vec3::splat(0.05)
-    } else {
-        Vec3::splat(0.1)
-    }
+    if (x / 12 + y / 12).is_multiple_of(2) { Vec3::splat(0.05) } else { Vec3::splat(0.1) }
 }
 
 impl Frame<'_> {
-    /// The color of the point (px, py) in pixel coordinates (pixel centres
-    /// at +0.5), for the pixel (x, y) it belongs to.
-    fn shade(&self, x: usize, y: usize, px: f32, py: f32) -> Vec3 {
+    /// The shading context of the point (px, py) in pixel coordinates
+    /// (pixel centres at +0.5), or None where the ray misses the shape.
+    fn context(&self, px: f32, py: f32) -> Option<ShadingContext> {
         let s = self.width.min(self.height) as f32;
         let nx = (2.0 * px - self.width as f32) / s;
         let ny = (self.height as f32 - 2.0 * py) / s;
         let (origin, dir) = self.camera.ray(nx, ny);
-        let bg = background(x, y);
-        let Some(hit) = intersect(self.scene.geometry, origin, dir) else {
-            return bg;
-        };
-        let ctx = ShadingContext {
+        let hit = intersect(self.scene.geometry, origin, dir)?;
+        Some(ShadingContext {
             p: hit.p,
             n: hit.n,
             ray_origin: origin,
             ray_dir: dir,
             uv: hit.uv,
             time: self.scene.time,
-            // Two pixels per unit of normalized image height at unit distance.
+            // One pixel's size at the hit: the view's height at that
+            // distance over the image's shorter side.
             footprint: hit.distance * self.camera.tan_half_fov * 2.0 / s,
             curvature: Some(hit.curvature),
             bump: self.scene.bump,
-        };
-        let surface = self.material.shade(&ctx);
+        })
+    }
+
+    /// The lit color of `surface` at `ctx`, over the background `bg`.
+    fn light(&self, ctx: &ShadingContext, surface: &Surface, bg: Vec3) -> Vec3 {
         let light = &self.scene.light;
         let n = surface.normal;
         let diffuse = n.dot(light.direction).max(0.0);
-        let half = (light.direction - dir).normalize_or_zero();
+        let half = (light.direction - ctx.ray_dir).normalize_or_zero();
         let shininess = 4.0 + 60.0 * (1.0 - surface.roughness.clamp(0.0, 1.0)).powi(2);
-        let specular = if diffuse > 0.0 {
-            light.specular * n.dot(half).max(0.0).powf(shininess)
-        } else {
-            0.0
-        };
+        let specular = if diffuse > 0.0 { light.specular * n.dot(half).max(0.0).powf(shininess) } else { 0.0 };
         let lit = surface.color * (light.ambient + (1.0 - light.ambient) * diffuse)
             + Vec3::splat(specular)
             + surface.emission;
@@ -167,21 +150,38 @@ impl Frame<'_> {
         (bg * (1.0 - alpha) + lit * alpha).max(Vec3::ZERO)
     }
 
+    /// Shades a batch of samples: (pixel index, x, y, point in pixel
+    /// coordinates). The material sees all hits at once, so textures can
+    /// vectorize across them.
+    fn shade_samples(&self, samples: &[(usize, usize, usize, f32, f32)]) -> Vec<(usize, Vec3)> {
+        let mut ctxs = Vec::with_capacity(samples.len());
+        let mut which = Vec::with_capacity(samples.len());
+        let mut out: Vec<(usize, Vec3)> = samples.iter().map(|&(i, x, y, _, _)| (i, background(x, y))).collect();
+        for (k, &(_, _, _, px, py)) in samples.iter().enumerate() {
+            if let Some(ctx) = self.context(px, py) {
+                ctxs.push(ctx);
+                which.push(k);
+            }
+        }
+        let surfaces = self.material.shade_batch(&ctxs);
+        for ((ctx, surface), k) in ctxs.iter().zip(&surfaces).zip(which) {
+            out[k].1 = self.light(ctx, surface, out[k].1);
+        }
+        out
+    }
+
     /// Jitter of antialiasing subsample `k` of pixel (x, y), in [0, 1)²;
     /// deterministic.
     fn jitter(x: usize, y: usize, k: usize) -> (f32, f32) {
-        let mut rng = crate::SplitMix64::new(
-            ((y as u64) << 32 | x as u64) ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
-        );
+        let mut rng =
+            crate::SplitMix64::new(((y as u64) << 32 | x as u64) ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
         (rng.next_f32(), rng.next_f32())
     }
 }
 
 /// Tiles covering the image.
 fn tiles(width: usize, height: usize) -> Vec<(usize, usize)> {
-    (0..height.div_ceil(TILE))
-        .flat_map(|ty| (0..width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
-        .collect()
+    (0..height.div_ceil(TILE)).flat_map(|ty| (0..width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE))).collect()
 }
 
 /// Whether pixel (x, y) is evaluated by the pass of `step` (first pass:
@@ -201,16 +201,12 @@ fn fill(display: &mut Image, samples: &[Vec3], step: usize) {
         let g = (v + step / 2) / step * step;
         if g >= limit { g - step } else { g }
     };
-    display
-        .pixels
-        .par_chunks_mut(w)
-        .enumerate()
-        .for_each(|(y, row)| {
-            let gy = snap(y, h);
-            for (x, px) in row.iter_mut().enumerate() {
-                *px = samples[gy * w + snap(x, w)];
-            }
-        });
+    display.pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+        let gy = snap(y, h);
+        for (x, px) in row.iter_mut().enumerate() {
+            *px = samples[gy * w + snap(x, w)];
+        }
+    });
 }
 
 /// Renders `material` progressively, calling `sink` after every pass with
@@ -230,19 +226,9 @@ pub fn render(
 ) -> Result<Image, Cancelled> {
     let start = Instant::now();
     let (w, h) = (settings.width.max(1), settings.height.max(1));
-    let frame = Frame {
-        material,
-        scene,
-        camera: Camera::framing(scene.geometry),
-        width: w,
-        height: h,
-    };
+    let frame = Frame { material, scene, camera: Camera::framing(scene.geometry), width: w, height: h };
     let stale = || cancel.is_some_and(|(g, mine)| g.current() != mine);
-    let first_step = settings
-        .first_step
-        .max(1)
-        .next_power_of_two()
-        .min(w.max(h).next_power_of_two());
+    let first_step = settings.first_step.max(1).next_power_of_two().min(w.max(h).next_power_of_two());
     let all_tiles = tiles(w, h);
     let mut samples = vec![Vec3::ZERO; w * h];
     let mut display = Image::new(w, h);
@@ -256,18 +242,15 @@ pub fn render(
                 if stale() {
                     return Err(Cancelled);
                 }
-                let mut out = Vec::new();
+                let mut todo = Vec::new();
                 for y in y0..(y0 + TILE).min(h) {
                     for x in x0..(x0 + TILE).min(w) {
                         if new_at(x, y, step, first) {
-                            out.push((
-                                y * w + x,
-                                frame.shade(x, y, x as f32 + 0.5, y as f32 + 0.5),
-                            ));
+                            todo.push((y * w + x, x, y, x as f32 + 0.5, y as f32 + 0.5));
                         }
                     }
                 }
-                Ok(out)
+                Ok(frame.shade_samples(&todo))
             })
             .collect::<Result<_, _>>()?;
         let mut new_samples = 0;
@@ -279,16 +262,7 @@ pub fn render(
         }
         fill(&mut display, &samples, step);
         let last = step == 1 && settings.antialias_passes == 0;
-        sink(
-            &PassReport {
-                pass,
-                step,
-                new_samples,
-                elapsed: start.elapsed(),
-                last,
-            },
-            &display,
-        );
+        sink(&PassReport { pass, step, new_samples, elapsed: start.elapsed(), last }, &display);
         if step == 1 {
             break;
         }
@@ -305,14 +279,14 @@ pub fn render(
                 if stale() {
                     return Err(Cancelled);
                 }
-                let mut out = Vec::new();
+                let mut todo = Vec::new();
                 for y in y0..(y0 + TILE).min(h) {
                     for x in x0..(x0 + TILE).min(w) {
                         let (jx, jy) = Frame::jitter(x, y, k);
-                        out.push((y * w + x, frame.shade(x, y, x as f32 + jx, y as f32 + jy)));
+                        todo.push((y * w + x, x, y, x as f32 + jx, y as f32 + jy));
                     }
                 }
-                Ok(out)
+                Ok(frame.shade_samples(&todo))
             })
             .collect::<Result<_, _>>()?;
         for tile in results {
@@ -321,22 +295,9 @@ pub fn render(
             }
         }
         let scale = 1.0 / (k + 1) as f32;
-        display
-            .pixels
-            .par_iter_mut()
-            .zip(&sums)
-            .for_each(|(d, s)| *d = *s * scale);
+        display.pixels.par_iter_mut().zip(&sums).for_each(|(d, s)| *d = *s * scale);
         let last = k == settings.antialias_passes;
-        sink(
-            &PassReport {
-                pass,
-                step: 1,
-                new_samples: w * h,
-                elapsed: start.elapsed(),
-                last,
-            },
-            &display,
-        );
+        sink(&PassReport { pass, step: 1, new_samples: w * h, elapsed: start.elapsed(), last }, &display);
     }
     Ok(display)
 }
@@ -344,44 +305,24 @@ pub fn render(
 /// Renders every pixel in one pass (no progressive schedule, no
 /// antialiasing): the reference the progressive render must equal.
 #[must_use]
-pub fn render_once(
-    material: &PreparedMaterial,
-    scene: &Scene,
-    width: usize,
-    height: usize,
-) -> Image {
+pub fn render_once(material: &PreparedMaterial, scene: &Scene, width: usize, height: usize) -> Image {
     let (w, h) = (width.max(1), height.max(1));
-    let frame = Frame {
-        material,
-        scene,
-        camera: Camera::framing(scene.geometry),
-        width: w,
-        height: h,
-    };
+    let frame = Frame { material, scene, camera: Camera::framing(scene.geometry), width: w, height: h };
     let mut image = Image::new(w, h);
-    image
-        .pixels
-        .par_chunks_mut(w)
-        .enumerate()
-        .for_each(|(y, row)| {
-            for (x, px) in row.iter_mut().enumerate() {
-                *px = frame.shade(x, y, x as f32 + 0.5, y as f32 + 0.5);
-            }
-        });
+    image.pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+        let todo: Vec<_> = (0..w).map(|x| (x, x, y, x as f32 + 0.5, y as f32 + 0.5)).collect();
+        for (x, c) in frame.shade_samples(&todo) {
+            row[x] = c;
+        }
+    });
     image
 }
 
 /// Renders many small images at once (preset browser, evolution gallery),
 /// in parallel.
 #[must_use]
-pub fn render_thumbnails(
-    jobs: &[(&PreparedMaterial, Scene)],
-    width: usize,
-    height: usize,
-) -> Vec<Image> {
-    jobs.par_iter()
-        .map(|(m, scene)| render_once(m, scene, width, height))
-        .collect()
+pub fn render_thumbnails(jobs: &[(&PreparedMaterial, Scene)], width: usize, height: usize) -> Vec<Image> {
+    jobs.par_iter().map(|(m, scene)| render_once(m, scene, width, height)).collect()
 }
 
 #[cfg(test)]

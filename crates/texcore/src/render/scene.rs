@@ -22,12 +22,7 @@ pub enum Geometry {
 
 impl Geometry {
     /// Every shape, for menus.
-    pub const ALL: [Geometry; 4] = [
-        Geometry::Sphere,
-        Geometry::Plane,
-        Geometry::Cylinder,
-        Geometry::Torus,
-    ];
+    pub const ALL: [Geometry; 4] = [Geometry::Sphere, Geometry::Plane, Geometry::Cylinder, Geometry::Torus];
 
     /// Lowercase name, as presets write it.
     #[must_use]
@@ -60,11 +55,7 @@ pub struct Light {
 
 impl Default for Light {
     fn default() -> Self {
-        Self {
-            direction: Vec3::new(-0.5, -0.8, 0.6).normalize(),
-            ambient: 0.15,
-            specular: 0.25,
-        }
+        Self { direction: Vec3::new(-0.5, -0.8, 0.6).normalize(), ambient: 0.15, specular: 0.25 }
     }
 }
 
@@ -102,16 +93,8 @@ impl Camera {
     #[must_use]
     pub fn framing(geometry: Geometry) -> Self {
         match geometry {
-            Geometry::Plane => Self {
-                eye: Vec3::new(0.0, 0.0, 4.5),
-                up: Vec3::Y,
-                tan_half_fov: 0.98 / 4.5,
-            },
-            _ => Self {
-                eye: Vec3::new(0.0, -4.2, 1.4),
-                up: Vec3::Z,
-                tan_half_fov: 1.12 / 4.43,
-            },
+            Geometry::Plane => Self { eye: Vec3::new(0.0, 0.0, 4.5), up: Vec3::Y, tan_half_fov: 0.98 / 4.5 },
+            _ => Self { eye: Vec3::new(0.0, -4.2, 1.4), up: Vec3::Z, tan_half_fov: 1.12 / 4.43 },
         }
     }
 
@@ -145,14 +128,7 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
                     n.y.atan2(n.x) / std::f32::consts::TAU + 0.5,
                     n.z.clamp(-1.0, 1.0).asin() / std::f32::consts::PI + 0.5,
                 );
-                Hit {
-                    p,
-                    n,
-                    ray: (origin, dir),
-                    distance: t,
-                    uv,
-                    curvature: 1.0,
-                }
+                Hit { p, n, ray: (origin, dir), distance: t, uv, curvature: 1.0 }
             })
         }
         Geometry::Plane => {
@@ -183,18 +159,8 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
                 let p = origin + dir * t;
                 if t > 0.0 && p.z.abs() <= 1.0 {
                     let n = (p.truncate() / r).extend(0.0);
-                    let uv = Vec2::new(
-                        p.y.atan2(p.x) / std::f32::consts::TAU + 0.5,
-                        (p.z + 1.0) * 0.5,
-                    );
-                    best = Some(Hit {
-                        p,
-                        n,
-                        ray: (origin, dir),
-                        distance: t,
-                        uv,
-                        curvature: 0.5 / r,
-                    });
+                    let uv = Vec2::new(p.y.atan2(p.x) / std::f32::consts::TAU + 0.5, (p.z + 1.0) * 0.5);
+                    best = Some(Hit { p, n, ray: (origin, dir), distance: t, uv, curvature: 0.5 / r });
                 }
             }
             // The top cap.
@@ -247,18 +213,9 @@ fn torus(origin: Vec3, dir: Vec3) -> Option<Hit> {
             // Mean curvature of a torus: (R + 2r cos v) / (2r (R + r cos v)).
             let cos_v = n.dot(ring_dir);
             let curvature = (RING + 2.0 * TUBE * cos_v) / (2.0 * TUBE * (RING + TUBE * cos_v));
-            let uv = Vec2::new(
-                p.y.atan2(p.x) / std::f32::consts::TAU + 0.5,
-                n.z.atan2(cos_v) / std::f32::consts::TAU + 0.5,
-            );
-            return Some(Hit {
-                p,
-                n,
-                ray: (origin, dir),
-                distance: t,
-                uv,
-                curvature,
-            });
+            let uv =
+                Vec2::new(p.y.atan2(p.x) / std::f32::consts::TAU + 0.5, n.z.atan2(cos_v) / std::f32::consts::TAU + 0.5);
+            return Some(Hit { p, n, ray: (origin, dir), distance: t, uv, curvature });
         }
         t += d;
         if t > t_max {
@@ -294,9 +251,6 @@ mod tests {
         }
         let cam = Camera::framing(Geometry::Sphere);
         let (o, d) = cam.ray(0.99, 0.99);
-        assert!(
-            intersect(Geometry::Sphere, o, d).is_none(),
-            "corners miss the sphere"
-        );
+        assert!(intersect(Geometry::Sphere, o, d).is_none(), "corners miss the sphere");
     }
 }

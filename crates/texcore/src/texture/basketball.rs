@@ -18,18 +18,8 @@ impl Basketball {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::color(
-                    "ball_color",
-                    "Leather",
-                    "Color of the ball",
-                    Vec3::new(0.75, 0.22, 0.04),
-                ),
-                ParamSpec::color(
-                    "stripe_color",
-                    "Stripes",
-                    "Color of the seams",
-                    Vec3::new(0.02, 0.015, 0.01),
-                ),
+                ParamSpec::color("ball_color", "Leather", "Color of the ball", Vec3::new(0.75, 0.22, 0.04)),
+                ParamSpec::color("stripe_color", "Stripes", "Color of the seams", Vec3::new(0.02, 0.015, 0.01)),
                 ParamSpec::float(
                     "stripe_width",
                     "Stripe width",
@@ -37,20 +27,8 @@ impl Basketball {
                     0.035,
                     (0.005, 0.1),
                 ),
-                ParamSpec::int(
-                    "pips",
-                    "Pips",
-                    "Number of pebbles on the leather",
-                    2500,
-                    (100, 20000),
-                ),
-                ParamSpec::float(
-                    "pip_size",
-                    "Pip size",
-                    "Pip radius relative to their spacing",
-                    0.4,
-                    (0.1, 0.6),
-                ),
+                ParamSpec::int("pips", "Pips", "Number of pebbles on the leather", 2500, (100, 20000)),
+                ParamSpec::float("pip_size", "Pip size", "Pip radius relative to their spacing", 0.4, (0.1, 0.6)),
                 ParamSpec::float(
                     "bump",
                     "Bump height",
@@ -97,11 +75,7 @@ impl PointGrid {
             sorted[fill[c] as usize] = p;
             fill[c] += 1;
         }
-        Self {
-            cells_per_axis,
-            starts: counts,
-            points: sorted,
-        }
+        Self { cells_per_axis, starts: counts, points: sorted }
     }
 
     /// The nearest stored point to `q` within one cell's width, if any.
@@ -186,15 +160,9 @@ impl Prepared {
         let candidates = [
             (n.z.abs(), Vec3::Z * n.z.signum()),
             (n.x.abs(), Vec3::X * n.x.signum()),
-            (
-                (n.y.abs() - side).abs(),
-                Vec3::Y * (n.y.signum() * (n.y.abs() - side).signum()),
-            ),
+            ((n.y.abs() - side).abs(), Vec3::Y * (n.y.signum() * (n.y.abs() - side).signum())),
         ];
-        candidates.into_iter().fold(
-            (f32::INFINITY, Vec3::ZERO),
-            |b, c| if c.0 < b.0 { c } else { b },
-        )
+        candidates.into_iter().fold((f32::INFINITY, Vec3::ZERO), |b, c| if c.0 < b.0 { c } else { b })
     }
 }
 
@@ -207,11 +175,7 @@ impl Shader for Prepared {
         // A rounded groove across the seam, and a pip bump on the leather.
         let groove = (seam_d / half).min(1.0);
         let groove_h = groove * groove;
-        let groove_grad = if seam_d < half {
-            seam_g * (2.0 * groove / half) / radius
-        } else {
-            Vec3::ZERO
-        };
+        let groove_grad = if seam_d < half { seam_g * (2.0 * groove / half) / radius } else { Vec3::ZERO };
         let (mut pip_h, mut pip_grad) = (0.0, Vec3::ZERO);
         if let Some((pip, d)) = self.grid.nearest(n)
             && d < self.pip_radius
@@ -222,15 +186,8 @@ impl Shader for Prepared {
             pip_grad = (n - pip) * (-4.0 * t / (self.pip_radius * self.pip_radius)) / radius;
         }
         let on_leather = if seam_d < half { 0.0 } else { 1.0 };
-        s.color = self
-            .stripe
-            .lerp(self.ball * (1.0 - 0.25 * pip_h), on_leather);
-        s.bump(
-            ctx,
-            groove_h + 0.5 * pip_h * on_leather - 1.0,
-            groove_grad + pip_grad * (0.5 * on_leather),
-            self.bump,
-        );
+        s.color = self.stripe.lerp(self.ball * (1.0 - 0.25 * pip_h), on_leather);
+        s.bump(ctx, groove_h + 0.5 * pip_h * on_leather - 1.0, groove_grad + pip_grad * (0.5 * on_leather), self.bump);
     }
 }
 
@@ -246,16 +203,11 @@ mod tests {
         let mut rng = SplitMix64::new(4);
         let mut found = 0;
         for _ in 0..3000 {
-            let q = Vec3::new(
-                rng.range(-1.0, 1.0),
-                rng.range(-1.0, 1.0),
-                rng.range(-1.0, 1.0),
-            )
-            .normalize();
-            let scan = points.iter().map(|&p| (p, (p - q).length())).fold(
-                (Vec3::ZERO, f32::INFINITY),
-                |b, c| if c.1 < b.1 { c } else { b },
-            );
+            let q = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize();
+            let scan = points
+                .iter()
+                .map(|&p| (p, (p - q).length()))
+                .fold((Vec3::ZERO, f32::INFINITY), |b, c| if c.1 < b.1 { c } else { b });
             // Within the grid's reach the index must agree with the scan.
             if scan.1 < spacing {
                 let (p, d) = grid.nearest(q).expect("a pip within reach");
@@ -263,9 +215,6 @@ mod tests {
                 found += 1;
             }
         }
-        assert!(
-            found > 2900,
-            "points this dense are always near a pip ({found})"
-        );
+        assert!(found > 2900, "points this dense are always near a pip ({found})");
     }
 }

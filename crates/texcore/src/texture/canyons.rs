@@ -5,7 +5,7 @@
 use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
-use super::{Shader, Texture, texture_info};
+use super::{Shader, Texture, batch, texture_info};
 use crate::Sample3;
 use crate::bump::FieldRidge;
 use crate::fractal::PreparedFractal;
@@ -20,68 +20,16 @@ impl Canyons {
     pub(crate) fn new() -> Self {
         let mut specs = noise_specs(1.5, 5.0);
         specs.extend([
-            ParamSpec::float(
-                "level",
-                "Canyon level",
-                "Noise value the canyons follow",
-                0.0,
-                (-0.5, 0.5),
-            ),
-            ParamSpec::float(
-                "floor_width",
-                "Floor width",
-                "Flat canyon floor, in noise units",
-                0.03,
-                (0.0, 0.3),
-            ),
-            ParamSpec::float(
-                "wall_width",
-                "Wall width",
-                "How far the walls climb, in noise units",
-                0.12,
-                (0.01, 0.5),
-            ),
-            ParamSpec::float(
-                "bottom_slope",
-                "Bottom slope",
-                "Wall slope at the floor",
-                0.5,
-                (0.0, 3.0),
-            ),
-            ParamSpec::float(
-                "top_slope",
-                "Top slope",
-                "Wall slope at the rim",
-                2.0,
-                (0.0, 3.0),
-            ),
-            ParamSpec::color(
-                "rock_color",
-                "Rock",
-                "Color of the plateau rock",
-                Vec3::new(0.55, 0.3, 0.18),
-            ),
-            ParamSpec::color(
-                "floor_color",
-                "Floor",
-                "Color of the canyon floor",
-                Vec3::new(0.25, 0.2, 0.12),
-            ),
-            ParamSpec::float(
-                "strata",
-                "Strata",
-                "Banding of the walls by height",
-                0.3,
-                (0.0, 1.0),
-            ),
-            ParamSpec::float(
-                "depth",
-                "Depth",
-                "Bump depth of the canyons; negative raises ridges",
-                0.04,
-                (-0.2, 0.2),
-            )
-            .with_unit("world units"),
+            ParamSpec::float("level", "Canyon level", "Noise value the canyons follow", 0.0, (-0.5, 0.5)),
+            ParamSpec::float("floor_width", "Floor width", "Flat canyon floor, in noise units", 0.03, (0.0, 0.3)),
+            ParamSpec::float("wall_width", "Wall width", "How far the walls climb, in noise units", 0.12, (0.01, 0.5)),
+            ParamSpec::float("bottom_slope", "Bottom slope", "Wall slope at the floor", 0.5, (0.0, 3.0)),
+            ParamSpec::float("top_slope", "Top slope", "Wall slope at the rim", 2.0, (0.0, 3.0)),
+            ParamSpec::color("rock_color", "Rock", "Color of the plateau rock", Vec3::new(0.55, 0.3, 0.18)),
+            ParamSpec::color("floor_color", "Floor", "Color of the canyon floor", Vec3::new(0.25, 0.2, 0.12)),
+            ParamSpec::float("strata", "Strata", "Banding of the walls by height", 0.3, (0.0, 1.0)),
+            ParamSpec::float("depth", "Depth", "Bump depth of the canyons; negative raises ridges", 0.04, (-0.2, 0.2))
+                .with_unit("world units"),
         ]);
         Self { specs }
     }
@@ -98,11 +46,7 @@ struct Prepared {
 }
 
 impl Texture for Canyons {
-    texture_info!(
-        "canyons",
-        "Canyons",
-        "Fractal noise cut into squiggly canyons by a ridge on the noise field"
-    );
+    texture_info!("canyons", "Canyons", "Fractal noise cut into squiggly canyons by a ridge on the noise field");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
@@ -127,18 +71,24 @@ impl Texture for Canyons {
 
 impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
-        let n = self.noise.sample3(ctx.p, ctx.footprint);
-        let (h, grad) = self.ridge.eval(Sample3 {
-            value: n.value - self.level,
-            grad: n.grad,
-        });
-        let bands = 1.0
-            - self.strata
-                * 0.5
-                * (1.0 + (h * 9.0 * std::f32::consts::PI).cos())
-                * h
-                * (1.0 - h)
-                * 4.0;
+        self.apply(ctx, s, self.noise.sample3(ctx.p, ctx.footprint));
+    }
+
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        let noise = batch::fractal3(&self.noise, ctxs, true);
+        for ((ctx, s), n) in ctxs.iter().zip(surfaces).zip(noise) {
+            self.apply(ctx, s, n);
+        }
+    }
+}
+
+impl Prepared {
+    /// The canyon from the noise sample `n`.
+    fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
+        let (h, grad) = self.ridge.eval(Sample3 { value: n.value - self.level, grad: n.grad });
+        // Strata: darker bands up the walls, none on the floor or plateau.
+        let wall = 4.0 * h * (1.0 - h);
+        let bands = 1.0 - self.strata * 0.5 * (1.0 + (h * 9.0 * std::f32::consts::PI).cos()) * wall;
         s.color = self.floor.lerp(self.rock, h) * bands;
         s.bump(ctx, h, grad, self.depth);
     }

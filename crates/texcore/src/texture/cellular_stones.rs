@@ -17,47 +17,12 @@ pub(crate) struct CellularStones {
 impl CellularStones {
     pub(crate) fn new() -> Self {
         let mut specs = vec![
-            ParamSpec::float(
-                "size",
-                "Stone size",
-                "Typical stone diameter",
-                0.4,
-                (0.05, 2.0),
-            )
-            .with_unit("world units"),
-            ParamSpec::float(
-                "jitter",
-                "Irregularity",
-                "0 a regular grid of stones, 1 fully random",
-                0.9,
-                (0.0, 1.0),
-            ),
-            ParamSpec::color(
-                "stone_color",
-                "Stone color",
-                "Base color of the stones",
-                Vec3::new(0.45, 0.43, 0.4),
-            ),
-            ParamSpec::color(
-                "gap_color",
-                "Gap color",
-                "Color in the gaps",
-                Vec3::new(0.12, 0.1, 0.08),
-            ),
-            ParamSpec::float(
-                "variation",
-                "Variation",
-                "Random variation of each stone's color",
-                0.4,
-                (0.0, 1.0),
-            ),
-            ParamSpec::int(
-                "seed",
-                "Seed",
-                "Different seeds give different stones",
-                0,
-                (0, 1000),
-            ),
+            ParamSpec::float("size", "Stone size", "Typical stone diameter", 0.4, (0.05, 2.0)).with_unit("world units"),
+            ParamSpec::float("jitter", "Irregularity", "0 a regular grid of stones, 1 fully random", 0.9, (0.0, 1.0)),
+            ParamSpec::color("stone_color", "Stone color", "Base color of the stones", Vec3::new(0.45, 0.43, 0.4)),
+            ParamSpec::color("gap_color", "Gap color", "Color in the gaps", Vec3::new(0.12, 0.1, 0.08)),
+            ParamSpec::float("variation", "Variation", "Random variation of each stone's color", 0.4, (0.0, 1.0)),
+            ParamSpec::int("seed", "Seed", "Different seeds give different stones", 0, (0, 1000)),
         ];
         specs.extend(ridge_specs(0.06, 0.01, 4));
         Self { specs }
@@ -76,21 +41,14 @@ struct Prepared {
 }
 
 impl Texture for CellularStones {
-    texture_info!(
-        "cellular_stones",
-        "Stones",
-        "Worley cells as stones or paving with per-stone color and ridged gaps"
-    );
+    texture_info!("cellular_stones", "Stones", "Worley cells as stones or paving with per-stone color and ridged gaps");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         Box::new(Prepared {
             size: params.float(s, "size").abs().max(1e-4),
             seed: params.int(s, "seed") as u32,
-            cells: CellularConfig {
-                jitter: params.float(s, "jitter"),
-                ..CellularConfig::default()
-            },
+            cells: CellularConfig { jitter: params.float(s, "jitter"), ..CellularConfig::default() },
             profile: ridge(params, s),
             stone: params.color(s, "stone_color"),
             gap: params.color(s, "gap_color"),
@@ -106,9 +64,7 @@ impl Shader for Prepared {
         // Border distance in world units; its gradient is the nearest
         // border's normal (the cell scale cancels in the chain rule).
         let (h, slope) = self.profile.height(c.border * self.size);
-        s.color = self
-            .gap
-            .lerp(vary(self.stone, c.cell_id, self.variation), h);
+        s.color = self.gap.lerp(vary(self.stone, c.cell_id, self.variation), h);
         s.bump(ctx, h, c.border_grad * slope, self.bump);
     }
 }

@@ -16,33 +16,11 @@ pub(crate) struct CheckerTiles {
 impl CheckerTiles {
     pub(crate) fn new() -> Self {
         let mut specs = vec![
-            ParamSpec::float("size", "Tile size", "Side of one square", 0.5, (0.05, 2.0))
-                .with_unit("world units"),
-            ParamSpec::color(
-                "color_a",
-                "Tile color A",
-                "Color of the even squares",
-                Vec3::new(0.8, 0.78, 0.72),
-            ),
-            ParamSpec::color(
-                "color_b",
-                "Tile color B",
-                "Color of the odd squares",
-                Vec3::new(0.08, 0.08, 0.09),
-            ),
-            ParamSpec::color(
-                "joint_color",
-                "Joint color",
-                "Color of the mortar or grout",
-                Vec3::new(0.35, 0.33, 0.3),
-            ),
-            ParamSpec::float(
-                "variation",
-                "Variation",
-                "Random variation of each tile's color",
-                0.1,
-                (0.0, 1.0),
-            ),
+            ParamSpec::float("size", "Tile size", "Side of one square", 0.5, (0.05, 2.0)).with_unit("world units"),
+            ParamSpec::color("color_a", "Tile color A", "Color of the even squares", Vec3::new(0.8, 0.78, 0.72)),
+            ParamSpec::color("color_b", "Tile color B", "Color of the odd squares", Vec3::new(0.08, 0.08, 0.09)),
+            ParamSpec::color("joint_color", "Joint color", "Color of the mortar or grout", Vec3::new(0.35, 0.33, 0.3)),
+            ParamSpec::float("variation", "Variation", "Random variation of each tile's color", 0.1, (0.0, 1.0)),
         ];
         specs.extend(ridge_specs(0.04, 0.01, 3));
         specs.push(projection_spec());
@@ -62,16 +40,12 @@ impl Texture for CheckerTiles {
         let (a, b) = (params.color(s, "color_a"), params.color(s, "color_b"));
         let variation = params.float(s, "variation");
         Box::new(TileShader {
-            figure: Checker {
-                size: params.float(s, "size"),
-            },
+            figure: Checker { size: params.float(s, "size") },
             projection: params.choice(s, "projection"),
             profile: ridge(params, s),
             bump: params.float(s, "bump"),
             joint_color: params.color(s, "joint_color"),
-            tile_color: Box::new(move |t| {
-                vary(if t.parity == 0 { a } else { b }, t.cell_id, variation)
-            }),
+            tile_color: Box::new(move |t| vary(if t.parity == 0 { a } else { b }, t.cell_id, variation)),
         })
     }
 }

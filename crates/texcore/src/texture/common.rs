@@ -17,13 +17,7 @@ pub(crate) const FRACTALS: &[&str] = &["fbm", "turbulence", "ridged"];
 /// seed and rotation.
 pub(crate) fn noise_specs(scale: f32, octaves: f32) -> Vec<ParamSpec> {
     vec![
-        ParamSpec::choice(
-            "basis",
-            "Noise basis",
-            "The function summed in every octave",
-            BASES,
-            0,
-        ),
+        ParamSpec::choice("basis", "Noise basis", "The function summed in every octave", BASES, 0),
         ParamSpec::choice(
             "fractal",
             "Fractal",
@@ -31,14 +25,7 @@ pub(crate) fn noise_specs(scale: f32, octaves: f32) -> Vec<ParamSpec> {
             FRACTALS,
             0,
         ),
-        ParamSpec::float(
-            "scale",
-            "Scale",
-            "Size of the largest features",
-            scale,
-            (0.05, 4.0),
-        )
-        .with_unit("world units"),
+        ParamSpec::float("scale", "Scale", "Size of the largest features", scale, (0.05, 4.0)).with_unit("world units"),
         ParamSpec::float(
             "octaves",
             "Octaves",
@@ -60,19 +47,8 @@ pub(crate) fn noise_specs(scale: f32, octaves: f32) -> Vec<ParamSpec> {
             DEFAULT_SIZE_RATIO,
             (0.4, 0.6),
         ),
-        ParamSpec::int(
-            "seed",
-            "Seed",
-            "Different seeds give unrelated patterns",
-            0,
-            (0, 1000),
-        ),
-        ParamSpec::bool(
-            "rotate",
-            "Rotate octaves",
-            "Rotate each octave to hide lattice artifacts",
-            true,
-        ),
+        ParamSpec::int("seed", "Seed", "Different seeds give unrelated patterns", 0, (0, 1000)),
+        ParamSpec::bool("rotate", "Rotate octaves", "Rotate each octave to hide lattice artifacts", true),
     ]
 }
 

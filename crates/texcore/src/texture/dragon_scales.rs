@@ -25,14 +25,8 @@ impl DragonScales {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::float(
-                    "size",
-                    "Scale size",
-                    "Size of a scale where the skin is flat",
-                    0.25,
-                    (0.02, 1.0),
-                )
-                .with_unit("world units"),
+                ParamSpec::float("size", "Scale size", "Size of a scale where the skin is flat", 0.25, (0.02, 1.0))
+                    .with_unit("world units"),
                 ParamSpec::float(
                     "curvature_response",
                     "Curvature response",
@@ -40,33 +34,11 @@ impl DragonScales {
                     2.0,
                     (0.0, 8.0),
                 ),
-                ParamSpec::color(
-                    "scale_color",
-                    "Scale color",
-                    "Color of a scale's centre",
-                    Vec3::new(0.1, 0.35, 0.15),
-                ),
-                ParamSpec::color(
-                    "edge_color",
-                    "Edge color",
-                    "Color at a scale's rim",
-                    Vec3::new(0.02, 0.06, 0.03),
-                ),
-                ParamSpec::float(
-                    "variation",
-                    "Variation",
-                    "Random variation between scales",
-                    0.3,
-                    (0.0, 1.0),
-                ),
-                ParamSpec::float(
-                    "bump",
-                    "Bump height",
-                    "How far each scale bulges",
-                    0.01,
-                    (-0.05, 0.05),
-                )
-                .with_unit("world units"),
+                ParamSpec::color("scale_color", "Scale color", "Color of a scale's centre", Vec3::new(0.1, 0.35, 0.15)),
+                ParamSpec::color("edge_color", "Edge color", "Color at a scale's rim", Vec3::new(0.02, 0.06, 0.03)),
+                ParamSpec::float("variation", "Variation", "Random variation between scales", 0.3, (0.0, 1.0)),
+                ParamSpec::float("bump", "Bump height", "How far each scale bulges", 0.01, (-0.05, 0.05))
+                    .with_unit("world units"),
                 ParamSpec::int("seed", "Seed", "Layout of the scales", 0, (0, 1000)),
             ],
         }
@@ -91,11 +63,7 @@ struct Prepared {
 }
 
 impl Texture for DragonScales {
-    texture_info!(
-        "dragon_scales",
-        "Dragon scales",
-        "Cellular scales that shrink where the surface curves sharply"
-    );
+    texture_info!("dragon_scales", "Dragon scales", "Cellular scales that shrink where the surface curves sharply");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
@@ -115,21 +83,12 @@ impl Prepared {
     /// Color, height and height gradient of the scales of one size level.
     fn scales_at(&self, p: Vec3, level: u32) -> (Vec3, f32, Vec3, u32) {
         let size = self.size / (1u32 << level.min(16)) as f32;
-        let cfg = CellularConfig {
-            jitter: 0.8,
-            ..CellularConfig::default()
-        };
+        let cfg = CellularConfig { jitter: 0.8, ..CellularConfig::default() };
         let c = cellular3(p / size, self.seed.wrapping_add(level), &cfg);
         // Each scale a convex bead from its rim inward.
-        let bead = RidgeProfile {
-            ridge_width: 1.0,
-            plateau_width: 0.0,
-            ..RidgeProfile::BEAD
-        };
+        let bead = RidgeProfile { ridge_width: 1.0, plateau_width: 0.0, ..RidgeProfile::BEAD };
         let (h, slope) = bead.height(c.border);
-        let color = self
-            .edge
-            .lerp(vary(self.center, c.cell_id, self.variation), h);
+        let color = self.edge.lerp(vary(self.center, c.cell_id, self.variation), h);
         (color, h, c.border_grad * (slope / size), c.cell_id)
     }
 
@@ -178,9 +137,8 @@ mod tests {
         };
         // Count scale changes along a line: more (smaller scales) when curved.
         let changes = |curvature: Option<f32>| {
-            let ids: Vec<u32> = (0..2000)
-                .map(|i| shader.scale_id(Vec3::new(i as f32 * 0.002, 0.1, 0.0), curvature))
-                .collect();
+            let ids: Vec<u32> =
+                (0..2000).map(|i| shader.scale_id(Vec3::new(i as f32 * 0.002, 0.1, 0.0), curvature)).collect();
             ids.windows(2).filter(|w| w[0] != w[1]).count()
         };
         let flat = changes(None);

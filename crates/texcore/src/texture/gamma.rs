@@ -28,11 +28,7 @@ struct Prepared {
 }
 
 impl Texture for Gamma {
-    texture_info!(
-        "gamma",
-        "Gamma",
-        "Gamma-corrects the incoming color: c^(1/γ)"
-    );
+    texture_info!("gamma", "Gamma", "Gamma-corrects the incoming color: c^(1/γ)");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let g = params.float(&self.specs, "gamma").max(1e-3);

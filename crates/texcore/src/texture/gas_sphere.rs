@@ -6,7 +6,7 @@
 use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
-use super::{Shader, Texture, texture_info};
+use super::{Shader, Texture, batch, texture_info};
 use crate::fractal::PreparedFractal;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
@@ -27,47 +27,13 @@ impl GasSphere {
                 (0.1, 4.0),
             )
             .with_unit("world units"),
-            ParamSpec::float(
-                "density",
-                "Density",
-                "Optical density per world unit",
-                1.5,
-                (0.0, 8.0),
-            ),
-            ParamSpec::float(
-                "contrast",
-                "Contrast",
-                "How much the noise varies the density",
-                1.5,
-                (0.0, 4.0),
-            ),
-            ParamSpec::float(
-                "bias",
-                "Bias",
-                "Density where the noise is 0",
-                0.4,
-                (-1.0, 1.0),
-            ),
+            ParamSpec::float("density", "Density", "Optical density per world unit", 1.5, (0.0, 8.0)),
+            ParamSpec::float("contrast", "Contrast", "How much the noise varies the density", 1.5, (0.0, 4.0)),
+            ParamSpec::float("bias", "Bias", "Density where the noise is 0", 0.4, (-1.0, 1.0)),
             ParamSpec::int("steps", "Steps", "Samples along each chord", 24, (4, 128)),
-            ParamSpec::color(
-                "gas_color",
-                "Gas color",
-                "Color of the glowing gas",
-                Vec3::new(1.0, 0.55, 0.2),
-            ),
-            ParamSpec::float(
-                "intensity",
-                "Intensity",
-                "Brightness of the gas",
-                1.5,
-                (0.0, 8.0),
-            ),
-            ParamSpec::bool(
-                "see_through",
-                "See-through",
-                "Thin gas lets the background through",
-                false,
-            ),
+            ParamSpec::color("gas_color", "Gas color", "Color of the glowing gas", Vec3::new(1.0, 0.55, 0.2)),
+            ParamSpec::float("intensity", "Intensity", "Brightness of the gas", 1.5, (0.0, 8.0)),
+            ParamSpec::bool("see_through", "See-through", "Thin gas lets the background through", false),
         ]);
         Self { specs }
     }
@@ -122,26 +88,23 @@ impl Prepared {
         (t1 > t0).then_some((t0, t1))
     }
 
-    /// Optical depth along the ray: ∫ density ds by the midpoint rule.
-    fn optical_depth(&self, ctx: &ShadingContext) -> f32 {
+    /// The midpoint-rule sample points along the ray's chord, and the step.
+    fn march(&self, ctx: &ShadingContext) -> Option<(Vec<Vec3>, f32)> {
         let dir = ctx.ray_dir.try_normalize().unwrap_or(-ctx.n);
-        let Some((t0, t1)) = self.chord(ctx.ray_origin, dir) else {
-            return 0.0;
-        };
+        let (t0, t1) = self.chord(ctx.ray_origin, dir)?;
         let dt = (t1 - t0) / self.steps as f32;
-        (0..self.steps)
-            .map(|i| {
-                let p = ctx.ray_origin + dir * (t0 + (i as f32 + 0.5) * dt);
-                (self.bias + self.contrast * self.noise.value3(p, ctx.footprint)).max(0.0) * dt
-            })
-            .sum::<f32>()
-            * self.density
+        let points = (0..self.steps).map(|i| ctx.ray_origin + dir * (t0 + (i as f32 + 0.5) * dt)).collect();
+        Some((points, dt))
     }
-}
 
-impl Shader for Prepared {
-    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
-        let tau = self.optical_depth(ctx);
+    /// Optical depth from the noise values along a chord: ∫ density ds by
+    /// the midpoint rule, summed in march order.
+    fn depth_from(&self, values: impl Iterator<Item = f32>, dt: f32) -> f32 {
+        values.map(|v| (self.bias + self.contrast * v).max(0.0) * dt).sum::<f32>() * self.density
+    }
+
+    /// The gas's look for optical depth `tau`.
+    fn apply(&self, s: &mut Surface, tau: f32) {
         let absorbed = 1.0 - (-tau).exp();
         s.color = Vec3::ZERO; // no shading: all the light is the gas's own
         if self.see_through {
@@ -149,6 +112,38 @@ impl Shader for Prepared {
             s.emission = self.color * self.intensity;
         } else {
             s.emission = self.color * (self.intensity * absorbed);
+        }
+    }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let tau = match self.march(ctx) {
+            Some((points, dt)) => self.depth_from(points.iter().map(|&p| self.noise.value3(p, ctx.footprint)), dt),
+            None => 0.0,
+        };
+        self.apply(s, tau);
+    }
+
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        // Every sample of every chord in one vectorized batch.
+        let (mut points, mut footprints, mut spans) = (Vec::new(), Vec::new(), Vec::with_capacity(ctxs.len()));
+        for ctx in ctxs {
+            let start = points.len();
+            let dt = match self.march(ctx) {
+                Some((march, dt)) => {
+                    points.extend(march);
+                    dt
+                }
+                None => 0.0,
+            };
+            footprints.resize(points.len(), ctx.footprint);
+            spans.push((start, points.len(), dt));
+        }
+        let values = batch::fractal3_at(&self.noise, &points, &footprints, false);
+        for (s, (start, end, dt)) in surfaces.iter_mut().zip(spans) {
+            let tau = if end > start { self.depth_from(values[start..end].iter().map(|n| n.value), dt) } else { 0.0 };
+            self.apply(s, tau);
         }
     }
 }
@@ -179,11 +174,7 @@ mod tests {
             let chord = 2.0 * (1.0f32 - offset * offset).sqrt();
             // Constant density: optical depth = density · chord exactly.
             let expected = 1.5 * (1.0 - (-0.5 * chord).exp());
-            assert!(
-                (s.emission.x - expected).abs() < 1e-4,
-                "offset {offset}: {} vs {expected}",
-                s.emission.x
-            );
+            assert!((s.emission.x - expected).abs() < 1e-4, "offset {offset}: {} vs {expected}", s.emission.x);
             assert!(s.emission.x < last);
             last = s.emission.x;
         }

@@ -15,45 +15,18 @@ pub(crate) struct HexTiles {
 impl HexTiles {
     pub(crate) fn new() -> Self {
         let mut specs = vec![
-            ParamSpec::float(
-                "size",
-                "Hexagon size",
-                "Width across the flats",
-                0.4,
-                (0.05, 2.0),
-            )
-            .with_unit("world units"),
+            ParamSpec::float("size", "Hexagon size", "Width across the flats", 0.4, (0.05, 2.0))
+                .with_unit("world units"),
             ParamSpec::color(
                 "color_a",
                 "Color A",
                 "First of three tile colors (no two neighbours match)",
                 Vec3::new(0.7, 0.55, 0.3),
             ),
-            ParamSpec::color(
-                "color_b",
-                "Color B",
-                "Second tile color",
-                Vec3::new(0.6, 0.45, 0.25),
-            ),
-            ParamSpec::color(
-                "color_c",
-                "Color C",
-                "Third tile color",
-                Vec3::new(0.75, 0.62, 0.4),
-            ),
-            ParamSpec::color(
-                "joint_color",
-                "Joint color",
-                "Color of the joints",
-                Vec3::new(0.15, 0.12, 0.1),
-            ),
-            ParamSpec::float(
-                "variation",
-                "Variation",
-                "Random variation of each tile's color",
-                0.1,
-                (0.0, 1.0),
-            ),
+            ParamSpec::color("color_b", "Color B", "Second tile color", Vec3::new(0.6, 0.45, 0.25)),
+            ParamSpec::color("color_c", "Color C", "Third tile color", Vec3::new(0.75, 0.62, 0.4)),
+            ParamSpec::color("joint_color", "Joint color", "Color of the joints", Vec3::new(0.15, 0.12, 0.1)),
+            ParamSpec::float("variation", "Variation", "Random variation of each tile's color", 0.1, (0.0, 1.0)),
         ];
         specs.extend(ridge_specs(0.04, 0.0, 1));
         specs.push(projection_spec());
@@ -62,31 +35,19 @@ impl HexTiles {
 }
 
 impl Texture for HexTiles {
-    texture_info!(
-        "hex_tiles",
-        "Hexagon mesh",
-        "Hexagonal tiles with ridged joints"
-    );
+    texture_info!("hex_tiles", "Hexagon mesh", "Hexagonal tiles with ridged joints");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
-        let colors = [
-            params.color(s, "color_a"),
-            params.color(s, "color_b"),
-            params.color(s, "color_c"),
-        ];
+        let colors = [params.color(s, "color_a"), params.color(s, "color_b"), params.color(s, "color_c")];
         let variation = params.float(s, "variation");
         Box::new(TileShader {
-            figure: Hexagon {
-                size: params.float(s, "size"),
-            },
+            figure: Hexagon { size: params.float(s, "size") },
             projection: params.choice(s, "projection"),
             profile: ridge(params, s),
             bump: params.float(s, "bump"),
             joint_color: params.color(s, "joint_color"),
-            tile_color: Box::new(move |t| {
-                vary(colors[t.parity as usize % 3], t.cell_id, variation)
-            }),
+            tile_color: Box::new(move |t| vary(colors[t.parity as usize % 3], t.cell_id, variation)),
         })
     }
 }

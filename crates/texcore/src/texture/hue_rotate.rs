@@ -16,22 +16,8 @@ impl HueRotate {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::float(
-                    "degrees",
-                    "Hue shift",
-                    "How far the hue turns",
-                    120.0,
-                    (0.0, 360.0),
-                )
-                .with_unit("°"),
-                ParamSpec::float(
-                    "speed",
-                    "Speed",
-                    "Further turn per second",
-                    0.0,
-                    (-180.0, 180.0),
-                )
-                .with_unit("°/s"),
+                ParamSpec::float("degrees", "Hue shift", "How far the hue turns", 120.0, (0.0, 360.0)).with_unit("°"),
+                ParamSpec::float("speed", "Speed", "Further turn per second", 0.0, (-180.0, 180.0)).with_unit("°/s"),
             ],
         }
     }
@@ -43,17 +29,10 @@ struct Prepared {
 }
 
 impl Texture for HueRotate {
-    texture_info!(
-        "hue_rotate",
-        "Hue rotation",
-        "Rotates the incoming color's hue (HSV), optionally over time"
-    );
+    texture_info!("hue_rotate", "Hue rotation", "Rotates the incoming color's hue (HSV), optionally over time");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
-        Box::new(Prepared {
-            degrees: params.float(&self.specs, "degrees"),
-            speed: params.float(&self.specs, "speed"),
-        })
+        Box::new(Prepared { degrees: params.float(&self.specs, "degrees"), speed: params.float(&self.specs, "speed") })
     }
 
     fn animated(&self) -> bool {

@@ -59,21 +59,9 @@ impl LedDisplay {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::float(
-                    "value",
-                    "Number",
-                    "The number shown (at time 0)",
-                    1234.0,
-                    (-999.0, 9999.0),
-                ),
+                ParamSpec::float("value", "Number", "The number shown (at time 0)", 1234.0, (-999.0, 9999.0)),
                 ParamSpec::int("digits", "Digits", "How many digit positions", 4, (1, 8)),
-                ParamSpec::int(
-                    "decimals",
-                    "Decimals",
-                    "Digits after the decimal point",
-                    0,
-                    (0, 3),
-                ),
+                ParamSpec::int("decimals", "Decimals", "Digits after the decimal point", 0, (0, 3)),
                 ParamSpec::float(
                     "countdown",
                     "Countdown rate",
@@ -81,32 +69,11 @@ impl LedDisplay {
                     0.0,
                     (0.0, 10.0),
                 ),
-                ParamSpec::float(
-                    "digit_height",
-                    "Digit height",
-                    "Height of one digit",
-                    0.5,
-                    (0.05, 2.0),
-                )
-                .with_unit("world units"),
-                ParamSpec::color(
-                    "lit_color",
-                    "Lit",
-                    "Color of lit segments",
-                    Vec3::new(1.0, 0.15, 0.05),
-                ),
-                ParamSpec::color(
-                    "unlit_color",
-                    "Unlit",
-                    "Color of dark segments",
-                    Vec3::new(0.06, 0.02, 0.02),
-                ),
-                ParamSpec::color(
-                    "background",
-                    "Background",
-                    "Color of the display face",
-                    Vec3::new(0.01, 0.01, 0.01),
-                ),
+                ParamSpec::float("digit_height", "Digit height", "Height of one digit", 0.5, (0.05, 2.0))
+                    .with_unit("world units"),
+                ParamSpec::color("lit_color", "Lit", "Color of lit segments", Vec3::new(1.0, 0.15, 0.05)),
+                ParamSpec::color("unlit_color", "Unlit", "Color of dark segments", Vec3::new(0.06, 0.02, 0.02)),
+                ParamSpec::color("background", "Background", "Color of the display face", Vec3::new(0.01, 0.01, 0.01)),
                 ParamSpec::float("glow", "Glow", "Emission of lit segments", 2.0, (0.0, 8.0)),
             ],
         }
@@ -126,11 +93,7 @@ struct Prepared {
 }
 
 impl Texture for LedDisplay {
-    texture_info!(
-        "led_display",
-        "LED display",
-        "A seven-segment display of a decimal number, with a countdown"
-    );
+    texture_info!("led_display", "LED display", "A seven-segment display of a decimal number, with a countdown");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
@@ -157,11 +120,7 @@ impl Prepared {
     fn value_at(&self, time: f32) -> f32 {
         if self.countdown > 0.0 {
             let v = self.value - self.countdown * time.max(0.0);
-            if self.value >= 0.0 {
-                v.max(0.0)
-            } else {
-                v.min(0.0)
-            }
+            if self.value >= 0.0 { v.max(0.0) } else { v.min(0.0) }
         } else {
             self.value
         }
@@ -186,8 +145,7 @@ impl Prepared {
         {
             masks[first_blank] = MINUS;
         }
-        let point = (self.decimals > 0 && self.decimals < self.digits)
-            .then(|| self.digits - 1 - self.decimals);
+        let point = (self.decimals > 0 && self.decimals < self.digits).then(|| self.digits - 1 - self.decimals);
         (masks, point)
     }
 }
@@ -196,10 +154,7 @@ impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
         let total = self.digits as f32 * PITCH;
         // Display coordinates in digit units, origin at the lower left.
-        let q = Vec2::new(
-            ctx.p.x / self.height + total * 0.5,
-            ctx.p.y / self.height + 0.5,
-        );
+        let q = Vec2::new(ctx.p.x / self.height + total * 0.5, ctx.p.y / self.height + 0.5);
         s.color = self.background;
         s.emission = Vec3::ZERO;
         if q.y < -0.1 || q.y > 1.1 || q.x < 0.0 || q.x >= total {
@@ -281,11 +236,7 @@ mod tests {
         let shader = t.prepare(&p);
         for (time, digit) in [(0.0, 9u8), (1.0, 8), (4.0, 5), (8.6, 0), (100.0, 0)] {
             for k in 0..7 {
-                assert_eq!(
-                    lit(shader.as_ref(), 1, k, time),
-                    segments_of_digit(digit) >> k & 1 == 1,
-                    "t={time}"
-                );
+                assert_eq!(lit(shader.as_ref(), 1, k, time), segments_of_digit(digit) >> k & 1 == 1, "t={time}");
             }
         }
     }

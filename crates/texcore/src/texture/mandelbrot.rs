@@ -24,20 +24,8 @@ impl Mandelbrot {
                     -0.75,
                     (-2.0, 1.0),
                 ),
-                ParamSpec::float(
-                    "center_y",
-                    "Centre (imaginary)",
-                    "Imaginary part at the origin",
-                    0.0,
-                    (-1.5, 1.5),
-                ),
-                ParamSpec::float(
-                    "zoom",
-                    "Zoom",
-                    "World units per unit of the complex plane",
-                    1.0,
-                    (0.1, 1000.0),
-                ),
+                ParamSpec::float("center_y", "Centre (imaginary)", "Imaginary part at the origin", 0.0, (-1.5, 1.5)),
+                ParamSpec::float("zoom", "Zoom", "World units per unit of the complex plane", 1.0, (0.1, 1000.0)),
                 ParamSpec::int(
                     "iterations",
                     "Iterations",
@@ -68,12 +56,7 @@ impl Mandelbrot {
                         ColorSpace::Oklab,
                     ),
                 ),
-                ParamSpec::color(
-                    "inside_color",
-                    "Inside",
-                    "Color of points in the set",
-                    Vec3::ZERO,
-                ),
+                ParamSpec::color("inside_color", "Inside", "Color of points in the set", Vec3::ZERO),
             ],
         }
     }
@@ -89,19 +72,12 @@ struct Prepared {
 }
 
 impl Texture for Mandelbrot {
-    texture_info!(
-        "mandelbrot",
-        "Mandelbrot set",
-        "The Mandelbrot set on the XY plane with smooth iteration coloring"
-    );
+    texture_info!("mandelbrot", "Mandelbrot set", "The Mandelbrot set on the XY plane with smooth iteration coloring");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         Box::new(Prepared {
-            center: (
-                f64::from(params.float(s, "center_x")),
-                f64::from(params.float(s, "center_y")),
-            ),
+            center: (f64::from(params.float(s, "center_x")), f64::from(params.float(s, "center_y"))),
             zoom: f64::from(params.float(s, "zoom")).abs().max(1e-9),
             iterations: params.int(s, "iterations").clamp(1, 100_000) as u32,
             cycle: params.float(s, "cycle").max(1e-3),

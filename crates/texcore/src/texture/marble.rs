@@ -5,7 +5,7 @@
 use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
-use super::{Shader, Texture, texture_info};
+use super::{Shader, Texture, batch, texture_info};
 use crate::Sample3;
 use crate::bump::FieldRidge;
 use crate::fractal::PreparedFractal;
@@ -28,13 +28,7 @@ impl Marble {
                 2.0,
                 (0.2, 8.0),
             ),
-            ParamSpec::float(
-                "turbulence",
-                "Turbulence",
-                "How far the noise bends the veins",
-                1.5,
-                (0.0, 4.0),
-            ),
+            ParamSpec::float("turbulence", "Turbulence", "How far the noise bends the veins", 1.5, (0.0, 4.0)),
             ParamSpec::float(
                 "vein_width",
                 "Vein width",
@@ -79,11 +73,7 @@ struct Prepared {
 }
 
 impl Texture for Marble {
-    texture_info!(
-        "marble",
-        "Marble",
-        "Turbulence-perturbed sine veins through a color spline, with raised veins"
-    );
+    texture_info!("marble", "Marble", "Turbulence-perturbed sine veins through a color spline, with raised veins");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
@@ -105,14 +95,24 @@ impl Texture for Marble {
 
 impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
-        let n = self.noise.sample3(ctx.p, ctx.footprint);
+        self.apply(ctx, s, self.noise.sample3(ctx.p, ctx.footprint));
+    }
+
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        let noise = batch::fractal3(&self.noise, ctxs, true);
+        for ((ctx, s), n) in ctxs.iter().zip(surfaces).zip(noise) {
+            self.apply(ctx, s, n);
+        }
+    }
+}
+
+impl Prepared {
+    /// The veins from the noise sample `n`.
+    fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
         let tau = std::f32::consts::TAU;
         let phase = tau * self.frequency * ctx.p.x + self.turbulence * tau * n.value;
         let phase_grad = Vec3::X * (tau * self.frequency) + n.grad * (self.turbulence * tau);
-        let field = Sample3 {
-            value: phase.sin(),
-            grad: phase_grad * phase.cos(),
-        };
+        let field = Sample3 { value: phase.sin(), grad: phase_grad * phase.cos() };
         // |sin| runs from 0 in a vein to 1 between veins; the spline sets
         // how wide and dark the veins look.
         s.color = self.colors.eval(field.value.abs());

@@ -4,6 +4,7 @@
 //! Each texture lives in its own file; [`registry`] lists them all.
 
 mod basketball;
+mod batch;
 mod brick_wall;
 mod canyons;
 mod cellular_stones;
@@ -78,6 +79,16 @@ pub trait Texture: Send + Sync {
 pub trait Shader: Send + Sync {
     /// Modifies `surface` at `ctx`.
     fn shade(&self, ctx: &ShadingContext, surface: &mut Surface);
+
+    /// Modifies many surfaces at once; must equal [`Shader::shade`] per
+    /// point, bit for bit. Textures built on fractal noise override it to
+    /// evaluate the noise for the whole batch with the vectorized fractal
+    /// sums.
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        for (ctx, s) in ctxs.iter().zip(surfaces) {
+            self.shade(ctx, s);
+        }
+    }
 }
 
 /// Every texture, in menu order.

@@ -8,12 +8,11 @@ use std::sync::Arc;
 use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
-use super::{Shader, Texture, texture_info};
+use super::{Shader, Texture, batch, texture_info};
+use crate::Sample3;
 use crate::equalize::{EqualizationCache, Equalizer};
 use crate::fractal::PreparedFractal;
-use crate::mapping::{
-    ColorSpace, ColorSpline, Interpolation, PreparedColorSpline, Ramp, Transition,
-};
+use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline, Ramp, Transition};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -35,12 +34,7 @@ impl NoiseColor {
                 MAPPINGS,
                 0,
             ),
-            ParamSpec::color(
-                "color",
-                "Color",
-                "The color the levels apply",
-                Vec3::new(0.9, 0.9, 0.92),
-            ),
+            ParamSpec::color("color", "Color", "The color the levels apply", Vec3::new(0.9, 0.9, 0.92)),
             ParamSpec::levels(
                 "levels",
                 "Levels",
@@ -62,13 +56,7 @@ impl NoiseColor {
                     ColorSpace::Oklab,
                 ),
             ),
-            ParamSpec::float(
-                "blend",
-                "Blend",
-                "How much the result covers the incoming color",
-                1.0,
-                (0.0, 1.0),
-            ),
+            ParamSpec::float("blend", "Blend", "How much the result covers the incoming color", 1.0, (0.0, 1.0)),
             ParamSpec::float(
                 "bump",
                 "Bump height",
@@ -103,23 +91,12 @@ impl Texture for NoiseColor {
         let s = &self.specs;
         let f = fractal(params, s);
         let [a, b, c, d] = params.levels(s, "levels");
-        let ramp = if params.choice(s, "ramp") == 1 {
-            Ramp::Linear
-        } else {
-            Ramp::Smooth
-        };
+        let ramp = if params.choice(s, "ramp") == 1 { Ramp::Linear } else { Ramp::Smooth };
         Box::new(Prepared {
             noise: f.prepare(),
             table: EqualizationCache::global().get(&f),
-            spline: (params.choice(s, "mapping") == 1)
-                .then(|| params.spline(s, "colors").prepare()),
-            transition: Transition {
-                t1_begin: a,
-                t1_end: b,
-                t2_begin: c,
-                t2_end: d,
-                ramp,
-            },
+            spline: (params.choice(s, "mapping") == 1).then(|| params.spline(s, "colors").prepare()),
+            transition: Transition { t1_begin: a, t1_end: b, t2_begin: c, t2_end: d, ramp },
             color: params.color(s, "color"),
             blend: params.float(s, "blend"),
             bump: params.float(s, "bump"),
@@ -132,19 +109,27 @@ impl Shader for Prepared {
         let n = if self.bump != 0.0 {
             self.noise.sample3(ctx.p, ctx.footprint)
         } else {
-            crate::Sample3 {
-                value: self.noise.value3(ctx.p, ctx.footprint),
-                grad: Vec3::ZERO,
-            }
+            Sample3 { value: self.noise.value3(ctx.p, ctx.footprint), grad: Vec3::ZERO }
         };
+        self.apply(ctx, s, n);
+    }
+
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        let noise = batch::fractal3(&self.noise, ctxs, self.bump != 0.0);
+        for ((ctx, s), n) in ctxs.iter().zip(surfaces).zip(noise) {
+            self.apply(ctx, s, n);
+        }
+    }
+}
+
+impl Prepared {
+    /// Everything after the noise: equalization, mapping, blend and bump.
+    fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
         let percent = self.table.fraction_below(n.value);
-        let color = match &self.spline {
+        s.color = match &self.spline {
             Some(spline) => s.color.lerp(spline.eval(percent), self.blend),
-            None => s
-                .color
-                .lerp(self.color, self.transition.eval(percent).0 * self.blend),
+            None => s.color.lerp(self.color, self.transition.eval(percent).0 * self.blend),
         };
-        s.color = color;
         s.bump(ctx, n.value, n.grad, self.bump);
     }
 }

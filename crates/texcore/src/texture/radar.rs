@@ -17,21 +17,9 @@ impl Radar {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::float(
-                    "radius",
-                    "Screen radius",
-                    "Radius of the round screen",
-                    1.0,
-                    (0.1, 4.0),
-                )
-                .with_unit("world units"),
-                ParamSpec::float(
-                    "sweep_speed",
-                    "Sweep speed",
-                    "Turns of the beam per second",
-                    0.25,
-                    (0.0, 2.0),
-                ),
+                ParamSpec::float("radius", "Screen radius", "Radius of the round screen", 1.0, (0.1, 4.0))
+                    .with_unit("world units"),
+                ParamSpec::float("sweep_speed", "Sweep speed", "Turns of the beam per second", 0.25, (0.0, 2.0)),
                 ParamSpec::float(
                     "trail",
                     "Trail",
@@ -39,13 +27,7 @@ impl Radar {
                     0.12,
                     (0.01, 1.0),
                 ),
-                ParamSpec::int(
-                    "blips",
-                    "Blips",
-                    "Number of targets on the screen",
-                    10,
-                    (0, 40),
-                ),
+                ParamSpec::int("blips", "Blips", "Number of targets on the screen", 10, (0, 40)),
                 ParamSpec::float(
                     "blip_size",
                     "Blip size",
@@ -62,24 +44,9 @@ impl Radar {
                 ),
                 ParamSpec::int("rings", "Range rings", "Circles marking range", 4, (0, 10)),
                 ParamSpec::int("seed", "Seed", "Where the blips are", 1, (0, 1000)),
-                ParamSpec::color(
-                    "phosphor",
-                    "Phosphor",
-                    "Color of the glow",
-                    Vec3::new(0.2, 1.0, 0.3),
-                ),
-                ParamSpec::color(
-                    "screen_color",
-                    "Screen",
-                    "Color of the dark screen",
-                    Vec3::new(0.01, 0.03, 0.015),
-                ),
-                ParamSpec::color(
-                    "bezel_color",
-                    "Bezel",
-                    "Color outside the screen",
-                    Vec3::new(0.05, 0.05, 0.05),
-                ),
+                ParamSpec::color("phosphor", "Phosphor", "Color of the glow", Vec3::new(0.2, 1.0, 0.3)),
+                ParamSpec::color("screen_color", "Screen", "Color of the dark screen", Vec3::new(0.01, 0.03, 0.015)),
+                ParamSpec::color("bezel_color", "Bezel", "Color outside the screen", Vec3::new(0.05, 0.05, 0.05)),
             ],
         }
     }
@@ -167,10 +134,7 @@ impl Shader for Prepared {
         let mut grid = 0.0f32;
         if self.rings > 0 {
             let ring = r * self.rings as f32;
-            grid = grid.max(
-                (1.0 - (ring - ring.round()).abs() / (line_width * self.rings as f32))
-                    .clamp(0.0, 1.0),
-            );
+            grid = grid.max((1.0 - (ring - ring.round()).abs() / (line_width * self.rings as f32)).clamp(0.0, 1.0));
         }
         grid = grid
             .max((1.0 - q.x.abs() / line_width).clamp(0.0, 1.0))
@@ -207,9 +171,6 @@ mod tests {
         let just_after = glow_at(swept + 0.05);
         let later = glow_at(swept + 2.0);
         let just_before = glow_at(swept - 0.05 + 4.0); // a full turn later, just before the next pass
-        assert!(
-            just_after > later && later > just_before,
-            "{just_after} {later} {just_before}"
-        );
+        assert!(just_after > later && later > just_before, "{just_after} {later} {just_before}");
     }
 }

@@ -16,12 +16,7 @@ impl SolidFade {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::color(
-                    "color",
-                    "Color",
-                    "The covering color",
-                    Vec3::new(0.8, 0.1, 0.1),
-                ),
+                ParamSpec::color("color", "Color", "The covering color", Vec3::new(0.8, 0.1, 0.1)),
                 ParamSpec::float(
                     "fade",
                     "Fade",
@@ -36,13 +31,7 @@ impl SolidFade {
                     0.0,
                     (-1.0, 1.0),
                 ),
-                ParamSpec::float(
-                    "opacity",
-                    "Surface opacity",
-                    "1 opaque, 0 fully transparent",
-                    1.0,
-                    (0.0, 1.0),
-                ),
+                ParamSpec::float("opacity", "Surface opacity", "1 opaque, 0 fully transparent", 1.0, (0.0, 1.0)),
             ],
         }
     }
@@ -56,11 +45,7 @@ struct Prepared {
 }
 
 impl Texture for SolidFade {
-    texture_info!(
-        "solid_fade",
-        "Solid color",
-        "Covers the surface with a color by a fade amount; sets its opacity"
-    );
+    texture_info!("solid_fade", "Solid color", "Covers the surface with a color by a fade amount; sets its opacity");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
@@ -98,10 +83,7 @@ mod tests {
         for (fade, expected) in [(0.0, under), (1.0, Vec3::new(0.8, 0.1, 0.1))] {
             let mut params = ParamSet::defaults(&t.specs);
             params.set("fade", ParamValue::Float(fade));
-            let mut s = Surface {
-                color: under,
-                ..Surface::base(&ctx)
-            };
+            let mut s = Surface { color: under, ..Surface::base(&ctx) };
             t.prepare(&params).shade(&ctx, &mut s);
             assert!((s.color - expected).length() < 1e-6, "fade {fade}");
         }

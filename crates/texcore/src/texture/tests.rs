@@ -9,30 +9,17 @@ use crate::shading::{ShadingContext, Surface};
 
 fn random_context(rng: &mut SplitMix64) -> ShadingContext {
     let n = loop {
-        let v = Vec3::new(
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
-        );
+        let v = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
         if v.length_squared() > 0.01 {
             break v.normalize();
         }
     };
-    let p = n * rng.range(0.5, 1.5)
-        + Vec3::new(
-            rng.range(-0.2, 0.2),
-            rng.range(-0.2, 0.2),
-            rng.range(-0.2, 0.2),
-        );
+    let p = n * rng.range(0.5, 1.5) + Vec3::new(rng.range(-0.2, 0.2), rng.range(-0.2, 0.2), rng.range(-0.2, 0.2));
     let mut ctx = ShadingContext::at(p, n);
     ctx.ray_origin = p + Vec3::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), 4.0);
     ctx.ray_dir = (p - ctx.ray_origin).normalize();
     ctx.time = rng.range(0.0, 20.0);
-    ctx.footprint = if rng.next_u64().is_multiple_of(2) {
-        0.0
-    } else {
-        rng.range(0.0, 0.05)
-    };
+    ctx.footprint = if rng.next_u64().is_multiple_of(2) { 0.0 } else { rng.range(0.0, 0.05) };
     ctx.curvature = (rng.next_u64().is_multiple_of(2)).then(|| rng.range(-20.0, 20.0));
     ctx
 }
@@ -40,11 +27,7 @@ fn random_context(rng: &mut SplitMix64) -> ShadingContext {
 #[test]
 fn ids_are_unique_and_specs_are_sane() {
     let mut ids: Vec<&str> = registry().iter().map(|t| t.id()).collect();
-    assert_eq!(
-        ids.len(),
-        18,
-        "the chapter's texture library has 18 textures"
-    );
+    assert_eq!(ids.len(), 18, "the chapter's texture library has 18 textures");
     ids.sort_unstable();
     ids.dedup();
     assert_eq!(ids.len(), 18, "texture ids are unique");
@@ -52,26 +35,10 @@ fn ids_are_unique_and_specs_are_sane() {
         let mut names: Vec<&str> = t.params().iter().map(|p| p.id).collect();
         names.sort_unstable();
         names.dedup();
-        assert_eq!(
-            names.len(),
-            t.params().len(),
-            "{}: parameter ids are unique",
-            t.id()
-        );
+        assert_eq!(names.len(), t.params().len(), "{}: parameter ids are unique", t.id());
         for spec in t.params() {
-            assert!(
-                !spec.label.is_empty() && !spec.doc.is_empty(),
-                "{}.{} needs a label and a doc",
-                t.id(),
-                spec.id
-            );
-            assert_eq!(
-                spec.check(&spec.default).map(|_| ()),
-                Ok(()),
-                "{}.{} default",
-                t.id(),
-                spec.id
-            );
+            assert!(!spec.label.is_empty() && !spec.doc.is_empty(), "{}.{} needs a label and a doc", t.id(), spec.id);
+            assert_eq!(spec.check(&spec.default).map(|_| ()), Ok(()), "{}.{} default", t.id(), spec.id);
             if matches!(spec.kind, ParamKind::Float | ParamKind::Int) {
                 let (lo, hi) = spec.range.expect("numbers have a suggested range");
                 assert!(lo < hi, "{}.{} range", t.id(), spec.id);
@@ -103,24 +70,40 @@ fn every_texture_gives_finite_attributes_and_unit_normals() {
                 let mut s = Surface::base(&ctx);
                 shader.shade(&ctx, &mut s);
                 let what = format!("{} round {round} at {:?}", t.id(), ctx.p);
-                assert!(
-                    s.color.is_finite() && s.emission.is_finite(),
-                    "{what}: {s:?}"
-                );
-                assert!(
-                    s.opacity.is_finite() && s.height.is_finite() && s.roughness.is_finite(),
-                    "{what}: {s:?}"
-                );
-                assert!(
-                    (s.normal.length() - 1.0).abs() < 1e-4,
-                    "{what}: normal {}",
-                    s.normal
-                );
-                assert!(
-                    s.color.min_element() >= 0.0,
-                    "{what}: negative color {}",
-                    s.color
-                );
+                assert!(s.color.is_finite() && s.emission.is_finite(), "{what}: {s:?}");
+                assert!(s.opacity.is_finite() && s.height.is_finite() && s.roughness.is_finite(), "{what}: {s:?}");
+                assert!((s.normal.length() - 1.0).abs() < 1e-4, "{what}: normal {}", s.normal);
+                assert!(s.color.min_element() >= 0.0, "{what}: negative color {}", s.color);
+            }
+        }
+    }
+}
+
+#[test]
+fn batch_shading_equals_per_point_shading() {
+    let mut rng = SplitMix64::new(7);
+    for t in registry() {
+        for round in 0..4 {
+            let mut params = ParamSet::defaults(t.params());
+            if round > 0 {
+                for spec in t.params() {
+                    params.set(spec.id, spec.random(&mut rng, 0.0));
+                }
+            }
+            let shader = t.prepare(&params);
+            let ctxs: Vec<ShadingContext> = (0..70).map(|_| random_context(&mut rng)).collect();
+            let incoming: Vec<Surface> = ctxs
+                .iter()
+                .map(|c| Surface {
+                    color: Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()),
+                    ..Surface::base(c)
+                })
+                .collect();
+            let mut batch = incoming.clone();
+            shader.shade_batch(&ctxs, &mut batch);
+            for ((ctx, mut one), b) in ctxs.iter().zip(incoming).zip(&batch) {
+                shader.shade(ctx, &mut one);
+                assert_eq!(one, *b, "{} round {round}", t.id());
             }
         }
     }

@@ -5,7 +5,7 @@
 use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
-use super::{Shader, Texture, texture_info};
+use super::{Shader, Texture, batch, texture_info};
 use crate::fractal::PreparedFractal;
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
 use crate::param::{ParamSet, ParamSpec};
@@ -19,20 +19,8 @@ impl TimeNoise {
     pub(crate) fn new() -> Self {
         let mut specs = noise_specs(0.8, 6.0);
         specs.extend([
-            ParamSpec::float(
-                "speed",
-                "Speed",
-                "How fast the pattern churns (time units per second)",
-                0.3,
-                (0.0, 3.0),
-            ),
-            ParamSpec::float(
-                "contrast",
-                "Contrast",
-                "Spread of the noise across the colors",
-                1.8,
-                (0.2, 5.0),
-            ),
+            ParamSpec::float("speed", "Speed", "How fast the pattern churns (time units per second)", 0.3, (0.0, 3.0)),
+            ParamSpec::float("contrast", "Contrast", "Spread of the noise across the colors", 1.8, (0.2, 5.0)),
             ParamSpec::spline(
                 "colors",
                 "Colors",
@@ -55,14 +43,8 @@ impl TimeNoise {
                 0.0,
                 (0.0, 4.0),
             ),
-            ParamSpec::float(
-                "bump",
-                "Bump height",
-                "Bump from the noise; 0 off",
-                0.0,
-                (-0.1, 0.1),
-            )
-            .with_unit("world units"),
+            ParamSpec::float("bump", "Bump height", "Bump from the noise; 0 off", 0.0, (-0.1, 0.1))
+                .with_unit("world units"),
         ]);
         Self { specs }
     }
@@ -78,11 +60,7 @@ struct Prepared {
 }
 
 impl Texture for TimeNoise {
-    texture_info!(
-        "time_noise",
-        "4D animated noise",
-        "Fractal noise in space and time: lava, boiling clouds"
-    );
+    texture_info!("time_noise", "4D animated noise", "Fractal noise in space and time: lava, boiling clouds");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
@@ -103,9 +81,20 @@ impl Texture for TimeNoise {
 
 impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
-        let n = self
-            .noise
-            .sample4(ctx.p.extend(ctx.time * self.speed), ctx.footprint);
+        self.apply(ctx, s, self.noise.sample4(ctx.p.extend(ctx.time * self.speed), ctx.footprint));
+    }
+
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        let noise = batch::fractal4(&self.noise, ctxs, |c| c.time * self.speed, true);
+        for ((ctx, s), n) in ctxs.iter().zip(surfaces).zip(noise) {
+            self.apply(ctx, s, n);
+        }
+    }
+}
+
+impl Prepared {
+    /// Colors, glow and bump from the noise sample `n`.
+    fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: crate::Sample4) {
         let t = (0.5 + 0.5 * self.contrast * n.value).clamp(0.0, 1.0);
         let color = self.colors.eval(t);
         s.color = color;

@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
-use super::{Shader, Texture, texture_info};
+use super::{Shader, Texture, batch, texture_info};
 use crate::fractal::PreparedFractal;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
@@ -33,17 +33,10 @@ struct Prepared {
 }
 
 impl Texture for Weathering {
-    texture_info!(
-        "weathering",
-        "Weathering",
-        "Scales the incoming color by 1 + αF for a fractal noise F"
-    );
+    texture_info!("weathering", "Weathering", "Scales the incoming color by 1 + αF for a fractal noise F");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
-        Box::new(Prepared {
-            noise: fractal(params, &self.specs).prepare(),
-            alpha: params.float(&self.specs, "alpha"),
-        })
+        Box::new(Prepared { noise: fractal(params, &self.specs).prepare(), alpha: params.float(&self.specs, "alpha") })
     }
 }
 
@@ -57,6 +50,12 @@ impl Prepared {
 impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
         s.color = (s.color * self.factor(ctx)).max(Vec3::ZERO);
+    }
+
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        for (s, n) in surfaces.iter_mut().zip(batch::fractal3(&self.noise, ctxs, false)) {
+            s.color = (s.color * (1.0 + self.alpha * n.value)).max(Vec3::ZERO);
+        }
     }
 }
 
@@ -74,17 +73,10 @@ mod tests {
         let noise = fractal(&params, &w.specs).prepare();
         let mut rng = crate::SplitMix64::new(1);
         for _ in 0..200 {
-            let p = Vec3::new(
-                rng.range(-3.0, 3.0),
-                rng.range(-3.0, 3.0),
-                rng.range(-3.0, 3.0),
-            );
+            let p = Vec3::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
             let ctx = ShadingContext::at(p, Vec3::Z);
             let base = Vec3::new(0.2, 0.4, 0.6);
-            let mut s = Surface {
-                color: base,
-                ..Surface::base(&ctx)
-            };
+            let mut s = Surface { color: base, ..Surface::base(&ctx) };
             shader.shade(&ctx, &mut s);
             let f = noise.value3(p, 0.0);
             assert!((s.color - base * (1.0 + 0.3 * f)).length() < 1e-5);

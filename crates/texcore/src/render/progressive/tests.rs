@@ -25,22 +25,13 @@ impl Shader for Counting {
 
 fn counting(delay: Duration) -> (PreparedMaterial, Arc<AtomicUsize>) {
     let calls = Arc::new(AtomicUsize::new(0));
-    let m = PreparedMaterial::from_shaders(vec![(
-        Box::new(Counting {
-            calls: Arc::clone(&calls),
-            delay,
-        }),
-        1.0,
-    )]);
+    let m = PreparedMaterial::from_shaders(vec![(Box::new(Counting { calls: Arc::clone(&calls), delay }), 1.0)]);
     (m, calls)
 }
 
 /// The plane fills a square frame.
 fn plane() -> Scene {
-    Scene {
-        geometry: Geometry::Plane,
-        ..Scene::default()
-    }
+    Scene { geometry: Geometry::Plane, ..Scene::default() }
 }
 
 #[test]
@@ -48,12 +39,7 @@ fn every_pixel_is_evaluated_exactly_once() {
     for (w, h) in [(64, 64), (100, 37), (1, 1), (33, 70)] {
         let square = w == h;
         let (m, calls) = counting(Duration::ZERO);
-        let settings = RenderSettings {
-            width: w,
-            height: h,
-            first_step: 16,
-            antialias_passes: 0,
-        };
+        let settings = RenderSettings { width: w, height: h, first_step: 16, antialias_passes: 0 };
         let mut total = 0;
         let mut steps = vec![];
         render(&m, &plane(), &settings, None, &mut |r, _| {
@@ -71,10 +57,7 @@ fn every_pixel_is_evaluated_exactly_once() {
             assert_eq!(progressive_calls, w * h, "the plane fills a square frame");
         }
         assert_eq!(*steps.last().unwrap(), 1);
-        assert!(
-            steps.windows(2).all(|s| s[1] * 2 == s[0]),
-            "steps halve: {steps:?}"
-        );
+        assert!(steps.windows(2).all(|s| s[1] * 2 == s[0]), "steps halve: {steps:?}");
     }
 }
 
@@ -82,21 +65,11 @@ fn every_pixel_is_evaluated_exactly_once() {
 fn the_final_image_equals_a_one_pass_render() {
     let mut material = crate::Material::default();
     material.layers.push(crate::Layer::new("marble").unwrap());
-    material
-        .layers
-        .push(crate::Layer::new("weathering").unwrap());
+    material.layers.push(crate::Layer::new("weathering").unwrap());
     let m = material.prepare();
     for geometry in Geometry::ALL {
-        let scene = Scene {
-            geometry,
-            ..Scene::default()
-        };
-        let settings = RenderSettings {
-            width: 96,
-            height: 80,
-            first_step: 32,
-            antialias_passes: 0,
-        };
+        let scene = Scene { geometry, ..Scene::default() };
+        let settings = RenderSettings { width: 96, height: 80, first_step: 32, antialias_passes: 0 };
         let progressive = render(&m, &scene, &settings, None, &mut |_, _| {}).unwrap();
         let once = render_once(&m, &scene, 96, 80);
         let same = progressive
@@ -112,12 +85,7 @@ fn the_final_image_equals_a_one_pass_render() {
 #[test]
 fn coarse_passes_show_the_nearest_sample() {
     let (m, _) = counting(Duration::ZERO);
-    let settings = RenderSettings {
-        width: 64,
-        height: 64,
-        first_step: 16,
-        antialias_passes: 0,
-    };
+    let settings = RenderSettings { width: 64, height: 64, first_step: 16, antialias_passes: 0 };
     let mut first: Option<Image> = None;
     render(&m, &plane(), &settings, None, &mut |r, img| {
         if r.pass == 0 {
@@ -130,11 +98,7 @@ fn coarse_passes_show_the_nearest_sample() {
     // Pixel (5, 9) is nearest to the sample at (0, 16); (7, 7) to (0, 0).
     assert_eq!(img.get(5, 9), once.get(0, 16));
     assert_eq!(img.get(7, 7), once.get(0, 0));
-    assert_eq!(
-        img.get(60, 60),
-        once.get(48, 48),
-        "no sample beyond the image"
-    );
+    assert_eq!(img.get(60, 60), once.get(48, 48), "no sample beyond the image");
 }
 
 #[test]
@@ -142,12 +106,7 @@ fn cancellation_abandons_a_slow_render_within_milliseconds() {
     let (m, calls) = counting(Duration::from_micros(20));
     let generation = Generation::new();
     let mine = generation.current();
-    let settings = RenderSettings {
-        width: 256,
-        height: 256,
-        first_step: 8,
-        antialias_passes: 0,
-    };
+    let settings = RenderSettings { width: 256, height: 256, first_step: 8, antialias_passes: 0 };
     std::thread::scope(|s| {
         let g = generation.clone();
         let worker = s.spawn(move || {
@@ -161,35 +120,19 @@ fn cancellation_abandons_a_slow_render_within_milliseconds() {
         assert!(was_cancelled, "a stale render must report Cancelled");
         let latency = stopped_at.duration_since(cancelled_at);
         // One 16×16 tile of 20 µs samples is 5 ms; allow scheduling slack.
-        assert!(
-            latency < Duration::from_millis(25),
-            "stopped {latency:?} after the change"
-        );
-        assert!(
-            calls.load(Ordering::Relaxed) < 256 * 256 / 2,
-            "most of the work was skipped"
-        );
+        assert!(latency < Duration::from_millis(25), "stopped {latency:?} after the change");
+        assert!(calls.load(Ordering::Relaxed) < 256 * 256 / 2, "most of the work was skipped");
     });
 }
 
 #[test]
 fn antialiasing_passes_add_jittered_samples() {
     let mut material = crate::Material::default();
-    material
-        .layers
-        .push(crate::Layer::new("checker_tiles").unwrap());
+    material.layers.push(crate::Layer::new("checker_tiles").unwrap());
     let m = material.prepare();
-    let settings = RenderSettings {
-        width: 48,
-        height: 48,
-        first_step: 8,
-        antialias_passes: 3,
-    };
+    let settings = RenderSettings { width: 48, height: 48, first_step: 8, antialias_passes: 3 };
     let mut reports = vec![];
-    let aa = render(&m, &Scene::default(), &settings, None, &mut |r, _| {
-        reports.push(*r)
-    })
-    .unwrap();
+    let aa = render(&m, &Scene::default(), &settings, None, &mut |r, _| reports.push(*r)).unwrap();
     let plain = render_once(&m, &Scene::default(), 48, 48);
     assert_eq!(reports.iter().filter(|r| r.step == 1).count(), 4);
     assert!(reports.last().unwrap().last);
@@ -202,16 +145,9 @@ fn antialiasing_passes_add_jittered_samples() {
 fn thumbnails_render_in_parallel() {
     let mats: Vec<PreparedMaterial> = ["marble", "checker_tiles", "radar"]
         .iter()
-        .map(|id| {
-            crate::Material {
-                layers: vec![crate::Layer::new(id).unwrap()],
-                ..Default::default()
-            }
-            .prepare()
-        })
+        .map(|id| crate::Material { layers: vec![crate::Layer::new(id).unwrap()], ..Default::default() }.prepare())
         .collect();
-    let jobs: Vec<(&PreparedMaterial, Scene)> =
-        mats.iter().map(|m| (m, Scene::default())).collect();
+    let jobs: Vec<(&PreparedMaterial, Scene)> = mats.iter().map(|m| (m, Scene::default())).collect();
     let thumbs = render_thumbnails(&jobs, 32, 32);
     assert_eq!(thumbs.len(), 3);
     for (t, (m, s)) in thumbs.iter().zip(&jobs) {

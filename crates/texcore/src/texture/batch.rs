@@ -1,0 +1,64 @@
+//! Fractal noise for a whole batch of shading contexts at once, through the
+//! vectorized fractal sums; the textures built on noise use it in their
+//! `shade_batch`.
+
+use glam::{Vec3, Vec4};
+
+use crate::fractal::{Footprint, PreparedFractal};
+use crate::noise::{Sample3, Sample4};
+use crate::shading::ShadingContext;
+
+/// The fractal at every context's point and footprint: values and, when
+/// `gradients`, gradients (zero otherwise). Equal to the per-point calls.
+pub(crate) fn fractal3(noise: &PreparedFractal, ctxs: &[ShadingContext], gradients: bool) -> Vec<Sample3> {
+    let points: Vec<Vec3> = ctxs.iter().map(|c| c.p).collect();
+    let footprints: Vec<f32> = ctxs.iter().map(|c| c.footprint).collect();
+    fractal3_at(noise, &points, &footprints, gradients)
+}
+
+/// The fractal at arbitrary points with their footprints.
+pub(crate) fn fractal3_at(
+    noise: &PreparedFractal,
+    points: &[Vec3],
+    footprints: &[f32],
+    gradients: bool,
+) -> Vec<Sample3> {
+    let n = points.len();
+    let axis = |k: usize| points.iter().map(|p| p[k]).collect::<Vec<f32>>();
+    let (x, y, z) = (axis(0), axis(1), axis(2));
+    let mut value = vec![0.0; n];
+    if gradients {
+        let (mut gx, mut gy, mut gz) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        noise.samples3_batch([&x, &y, &z], Footprint::PerPoint(footprints), &mut value, [&mut gx, &mut gy, &mut gz]);
+        (0..n).map(|i| Sample3 { value: value[i], grad: Vec3::new(gx[i], gy[i], gz[i]) }).collect()
+    } else {
+        noise.values3_batch([&x, &y, &z], Footprint::PerPoint(footprints), &mut value);
+        value.into_iter().map(|value| Sample3 { value, grad: Vec3::ZERO }).collect()
+    }
+}
+
+/// The fractal at every context's point extended by `w(ctx)` as the fourth
+/// coordinate (time), with gradients when asked.
+pub(crate) fn fractal4(
+    noise: &PreparedFractal,
+    ctxs: &[ShadingContext],
+    w: impl Fn(&ShadingContext) -> f32,
+    gradients: bool,
+) -> Vec<Sample4> {
+    let n = ctxs.len();
+    let axis = |k: usize| ctxs.iter().map(|c| c.p[k]).collect::<Vec<f32>>();
+    let (x, y, z) = (axis(0), axis(1), axis(2));
+    let t: Vec<f32> = ctxs.iter().map(&w).collect();
+    let footprints: Vec<f32> = ctxs.iter().map(|c| c.footprint).collect();
+    let fp = Footprint::PerPoint(&footprints);
+    let mut value = vec![0.0; n];
+    if gradients {
+        let mut g = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        let [gx, gy, gz, gw] = &mut g;
+        noise.samples4_batch([&x, &y, &z, &t], fp, &mut value, [gx, gy, gz, gw]);
+        (0..n).map(|i| Sample4 { value: value[i], grad: Vec4::new(g[0][i], g[1][i], g[2][i], g[3][i]) }).collect()
+    } else {
+        noise.values4_batch([&x, &y, &z, &t], fp, &mut value);
+        value.into_iter().map(|value| Sample4 { value, grad: Vec4::ZERO }).collect()
+    }
+}
