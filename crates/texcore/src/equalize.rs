@@ -300,6 +300,13 @@ impl EqualizationCache {
         Arc::clone(tables.entry(key).or_insert(table))
     }
 
+    /// The table for `fractal` if it was measured already (never measures:
+    /// for UIs that must not wait).
+    #[must_use]
+    pub fn peek(&self, fractal: &Fractal) -> Option<Arc<Equalizer>> {
+        self.lock().get(&DistributionKey::of(fractal)).cloned()
+    }
+
     /// Tables held.
     #[must_use]
     pub fn len(&self) -> usize {

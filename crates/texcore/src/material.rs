@@ -21,6 +21,28 @@ pub struct Layer {
 }
 
 impl Layer {
+    /// The fractal noise this layer sums, for textures with the standard
+    /// noise parameters (for histograms and equalization plots).
+    #[must_use]
+    pub fn fractal(&self) -> Option<crate::Fractal> {
+        let t = find_texture(&self.texture)?;
+        t.params()
+            .iter()
+            .any(|s| s.id == "amplitude_ratio")
+            .then(|| crate::texture::fractal_of_params(&self.params, t.params()))
+    }
+
+    /// The ridge profile of this layer's joints, for textures with ridged
+    /// joints (for the profile plot).
+    #[must_use]
+    pub fn ridge_profile(&self) -> Option<crate::RidgeProfile> {
+        let t = find_texture(&self.texture)?;
+        t.params()
+            .iter()
+            .any(|s| s.id == "ridge_width")
+            .then(|| crate::texture::ridge_of_params(&self.params, t.params()))
+    }
+
     /// A layer of texture `id` at its default parameters (None for an
     /// unknown id).
     #[must_use]

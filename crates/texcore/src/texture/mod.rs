@@ -53,6 +53,7 @@ use std::sync::OnceLock;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
+pub(crate) use common::{fractal as fractal_of_params, ridge as ridge_of_params};
 pub use led_display::segments_of_digit;
 
 /// A kind of texture: its identity, its parameter table, and how to turn

@@ -1,0 +1,108 @@
+//! A widget for every parameter, generated from its `ParamSpec`: sliders
+//! over the suggested range (typing any value is allowed), color pickers,
+//! choice boxes, the spline editor and level fields; each with the doc line
+//! as tooltip, a reset to default and a lock.
+
+use eframe::egui::{self, Button, Checkbox, ComboBox, DragValue, Slider, SliderClamping, Ui};
+use texcore::glam::Vec3;
+use texcore::{ParamKind, ParamSet, ParamSpec, ParamValue};
+
+use crate::spline_editor::spline_editor;
+
+/// What happened to one parameter this frame.
+#[derive(Default)]
+pub struct Edit {
+    /// The value changed.
+    pub changed: bool,
+    /// The change is part of a continuing drag (one undo step for all of it).
+    pub dragging: bool,
+}
+
+/// One parameter row: label, widget, reset and lock.
+pub fn param_row(ui: &mut Ui, spec: &ParamSpec, params: &mut ParamSet, locked: &mut bool) -> Edit {
+    let mut edit = Edit::default();
+    let current = params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
+    ui.horizontal(|ui| {
+        let label = ui.label(spec.label).on_hover_text(spec.doc);
+        let mut value = current.clone();
+        let response = match (&spec.kind, &mut value) {
+            (ParamKind::Float, ParamValue::Float(v)) => {
+                let (lo, hi) = spec.range.unwrap_or((0.0, 1.0));
+                let mut slider = Slider::new(v, lo..=hi).clamping(SliderClamping::Never);
+                if !spec.unit.is_empty() {
+                    slider = slider.suffix(format!(" {}", spec.unit));
+                }
+                Some(ui.add(slider).labelled_by(label.id))
+            }
+            (ParamKind::Int, ParamValue::Int(v)) => {
+                let (lo, hi) = spec.range.unwrap_or((0.0, 100.0));
+                Some(
+                    ui.add(Slider::new(v, lo as i64..=hi as i64).clamping(SliderClamping::Never)).labelled_by(label.id),
+                )
+            }
+            (ParamKind::Bool, ParamValue::Bool(b)) => Some(ui.add(Checkbox::without_text(b)).labelled_by(label.id)),
+            (ParamKind::Color, ParamValue::Color(c)) => {
+                let mut rgb = c.to_array();
+                let r = ui.color_edit_button_rgb(&mut rgb).labelled_by(label.id);
+                *c = Vec3::from_array(rgb);
+                Some(r)
+            }
+            (ParamKind::Choice(options), ParamValue::Choice(i)) => {
+                let before = *i;
+                let inner = ComboBox::from_id_salt(spec.id)
+                    .selected_text(options.get(*i).copied().unwrap_or("?"))
+                    .show_ui(ui, |ui| {
+                        for (k, name) in options.iter().enumerate() {
+                            ui.selectable_value(i, k, *name);
+                        }
+                    });
+                let mut r = inner.response.labelled_by(label.id);
+                if *i != before {
+                    r.mark_changed();
+                }
+                Some(r)
+            }
+            (ParamKind::Levels, ParamValue::Levels(l)) => {
+                let names = ["T1 begin", "T1 end", "T2 begin", "T2 end"];
+                let mut any: Option<egui::Response> = None;
+                for (v, name) in l.iter_mut().zip(names) {
+                    let r = ui
+                        .add(DragValue::new(v).speed(0.005).range(0.0..=1.0).max_decimals(3))
+                        .on_hover_text(format!("{} {name}", spec.label));
+                    any = Some(match any {
+                        Some(a) => a | r,
+                        None => r,
+                    });
+                }
+                any
+            }
+            (ParamKind::ColorSpline, ParamValue::Spline(_)) => None,
+            _ => None,
+        };
+        if let Some(r) = response {
+            edit.changed |= r.changed() && value != current;
+            edit.dragging |= r.dragged() || r.has_focus();
+        }
+        if edit.changed {
+            params.set(spec.id, value);
+        }
+        let reset_name = format!("Reset {} to its default", spec.label);
+        let reset = ui.add(Button::new("reset").small()).accessible_name(&reset_name).on_hover_text(reset_name);
+        if reset.clicked() && current != spec.default {
+            params.set(spec.id, spec.default.clone());
+            edit.changed = true;
+        }
+        ui.add(Checkbox::without_text(locked))
+            .on_hover_text(format!("Lock {} (randomize, mutate and evolution leave it alone)", spec.label));
+    });
+    if let (ParamKind::ColorSpline, Some(ParamValue::Spline(s))) = (&spec.kind, params.get(spec.id).cloned()) {
+        let mut spline = s;
+        let (changed, dragging) = spline_editor(ui, spec.id, spec.label, &mut spline);
+        if changed {
+            params.set(spec.id, ParamValue::Spline(spline));
+            edit.changed = true;
+            edit.dragging |= dragging;
+        }
+    }
+    edit
+}

@@ -1,0 +1,136 @@
+//! The editor driven through its accessibility tree (egui_kittest): no
+//! window or GPU needed.
+
+use std::time::{Duration, Instant};
+
+use eframe::egui::{self, accesskit::Role};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use previewer::PatinaApp;
+use texcore::{Layer, Material, ParamKind, ParamValue, registry};
+
+fn harness_for(material: Material) -> Harness<'static, PatinaApp> {
+    let app = PatinaApp::new(material, None, None);
+    Harness::builder().with_size(egui::vec2(1500.0, 3200.0)).build_ui_state(|ui, app: &mut PatinaApp| app.ui(ui), app)
+}
+
+/// Steps the UI until `done` holds (the render worker runs in real time).
+fn step_until(h: &mut Harness<'_, PatinaApp>, what: &str, done: impl Fn(&PatinaApp) -> bool) {
+    let start = Instant::now();
+    while !done(h.state()) {
+        assert!(start.elapsed() < Duration::from_secs(60), "timed out waiting for {what}");
+        h.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// Nodes whose role is `role` (any, when None) and whose name passes `name`.
+fn count(h: &Harness<'_, PatinaApp>, role: Option<Role>, name: impl Fn(&str) -> bool) -> usize {
+    h.query_all_by(|n| role.is_none_or(|r| n.role() == r) && n.label().is_some_and(|l| name(&l))).count()
+}
+
+fn one_layer(id: &str) -> Material {
+    Material { name: id.into(), layers: vec![Layer::new(id).unwrap()], ..Material::default() }
+}
+
+#[test]
+fn every_parameter_of_every_texture_has_a_labeled_widget() {
+    for texture in registry() {
+        // The harness itself fails when any input widget has no accessible name.
+        let mut h = harness_for(one_layer(texture.id()));
+        h.run_steps(3);
+        for spec in texture.params() {
+            let named = |role: Role| count(&h, Some(role), |l| l == spec.label);
+            match spec.kind {
+                ParamKind::Float | ParamKind::Int => {
+                    assert!(named(Role::Slider) >= 1, "{}.{}: slider", texture.id(), spec.id);
+                }
+                ParamKind::Bool => assert!(named(Role::CheckBox) >= 1, "{}.{}: checkbox", texture.id(), spec.id),
+                ParamKind::Levels => {
+                    let fields = count(&h, Some(Role::SpinButton), |l| l.starts_with(spec.label));
+                    assert_eq!(fields, 4, "{}.{}", texture.id(), spec.id);
+                }
+                ParamKind::ColorSpline => {
+                    let knots = count(&h, Some(Role::Button), |l| l.starts_with(&format!("{} knot", spec.label)));
+                    assert!(knots >= 2, "{}.{}: spline knots", texture.id(), spec.id);
+                }
+                ParamKind::Color | ParamKind::Choice(_) => {
+                    assert!(count(&h, None, |l| l == spec.label) >= 1, "{}.{}", texture.id(), spec.id);
+                }
+            }
+            h.get_by_label(&format!("Reset {} to its default", spec.label));
+            assert!(count(&h, None, |l| l.starts_with(&format!("Lock {} ", spec.label))) >= 1);
+        }
+    }
+}
+
+#[test]
+fn changing_a_slider_restarts_the_render_and_the_new_image_arrives() {
+    let mut h = harness_for(one_layer("marble"));
+    step_until(&mut h, "the first image", |a| a.generation() > 0 && a.shown().0 == a.generation());
+    let before = h.state().generation();
+    h.get_by_role_and_label(Role::Slider, "Scale").set_value_accesskit(2.5);
+    h.run_steps(2);
+    let after = h.state().generation();
+    assert!(after > before, "the generation advances with the change");
+    assert_eq!(h.state().material().layers[0].params.get("scale"), Some(&ParamValue::Float(2.5)));
+    step_until(&mut h, "the new image", |a| a.shown().0 == after);
+    step_until(&mut h, "the final pass", |a| a.shown().1.is_some_and(|r| r.step == 1));
+}
+
+#[test]
+fn undo_restores_the_previous_value_and_redo_reapplies_it() {
+    let mut h = harness_for(one_layer("checker_tiles"));
+    h.run_steps(2);
+    let original = h.state().material().clone();
+    h.get_by_role_and_label(Role::Slider, "Tile size").set_value_accesskit(1.25);
+    h.run_steps(2);
+    assert_ne!(h.state().material(), &original);
+    let edited = h.state().material().clone();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().material(), &original, "undo");
+    h.state_mut().redo();
+    assert_eq!(h.state().material(), &edited, "redo");
+}
+
+#[test]
+fn randomize_changes_every_unlocked_parameter_and_no_locked_one() {
+    let mut h = harness_for(one_layer("noise_color"));
+    h.run_steps(2);
+    h.get_by_label("Lock Scale (randomize, mutate and evolution leave it alone)").click();
+    h.get_by_label("Lock Octaves (randomize, mutate and evolution leave it alone)").click();
+    h.run_steps(2);
+    let before = h.state().material().clone();
+    h.get_by_role_and_label(Role::Button, "Randomize").click();
+    h.run_steps(2);
+    let after = h.state().material();
+    let params = registry().iter().find(|t| t.id() == "noise_color").unwrap().params();
+    let (b, a) = (&before.layers[0].params, &after.layers[0].params);
+    assert_eq!(b.get("scale"), a.get("scale"));
+    assert_eq!(b.get("octaves"), a.get("octaves"));
+    for spec in params.iter().filter(|s| s.id != "scale" && s.id != "octaves") {
+        assert_ne!(b.get(spec.id), a.get(spec.id), "{} changes", spec.id);
+    }
+}
+
+#[test]
+fn saving_then_loading_a_preset_round_trips_and_a_bad_file_keeps_the_material() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("mine.toml");
+    let mut h = harness_for(one_layer("bricks"));
+    h.run_steps(1);
+    h.state_mut().randomize();
+    let saved = h.state().material().clone();
+    assert!(h.state_mut().save_to(&path));
+    h.state_mut().randomize();
+    assert_ne!(h.state().material(), &saved);
+    assert!(h.state_mut().load_from(&path));
+    assert_eq!(h.state().material(), &saved);
+    std::fs::write(dir.path().join("broken.toml"), "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"nope\"\n")
+        .unwrap();
+    assert!(!h.state_mut().load_from(&dir.path().join("broken.toml")));
+    assert_eq!(h.state().material(), &saved, "a failed load keeps the current material");
+    assert!(h.state().messages().iter().any(|m| m.contains("broken.toml:4:11")), "{:?}", h.state().messages());
+    h.run_steps(1);
+}
