@@ -1,11 +1,22 @@
-//! `bake`: bakes Patina presets into image maps.
+//! `bake`: bakes Patina presets into PNG and OpenEXR maps. See `bake --help`.
 //!
-//! The full command line (DESIGN.md) arrives with presets; until then the
-//! binary explains itself and exits with status 2, so scripts fail loudly.
+//! Every failure is one line on stderr naming the problem (file:line:col
+//! where there is one), exit status 2, and nothing written or overwritten.
 
 use std::process::ExitCode;
 
+use clap::Parser;
+
 fn main() -> ExitCode {
-    eprintln!("bake: preset baking is not available in this build yet (texcore {})", env!("CARGO_PKG_VERSION"));
-    ExitCode::from(2)
+    let args = bake::cli::Args::parse();
+    match bake::cli::run(&args) {
+        Ok(text) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("bake: {e:#}");
+            ExitCode::from(2)
+        }
+    }
 }

@@ -1,0 +1,138 @@
+//! Baking Patina presets into 2D image maps (PNG 8/16-bit, OpenEXR float)
+//! through a UV mapping: sphere, cylinder, plane or a mesh's own UVs. The
+//! `bake` binary is a thin command line over [`cli::run`]; the previewer's
+//! export calls [`bake_to_file`] directly.
+//!
+//! PNG maps are streamed: bands of rows are baked in parallel and written as
+//! they finish, so memory stays bounded for any size. EXR maps and mesh
+//! bakes (whose island margins need neighbouring rows) are held whole.
+
+pub mod bake;
+pub mod cli;
+pub mod mapping;
+pub mod mesh;
+pub mod write;
+
+use std::ops::Range;
+use std::path::Path;
+
+use anyhow::Result;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use texcore::PreparedMaterial;
+
+use crate::bake::{BakeSpec, Mapping};
+use crate::write::{Format, PngStream, png_row, write_exr};
+
+/// Where and how a map is written.
+pub struct Output<'a> {
+    /// The file.
+    pub path: &'a Path,
+    /// PNG or EXR.
+    pub format: Format,
+    /// PNG bits per sample (8 or 16).
+    pub bits: u8,
+    /// Island margin for mesh bakes, in texels.
+    pub margin: usize,
+}
+
+/// Rows baked and written at a time when streaming.
+const BAND: usize = 16;
+
+/// Bakes rows `rows` of `spec` and writes them to `out` atomically. With
+/// `progress`, shows a progress bar when stderr is a terminal.
+///
+/// # Errors
+/// When the file cannot be written; nothing is left behind then.
+pub fn bake_to_file(
+    material: &PreparedMaterial,
+    spec: &BakeSpec,
+    rows: Range<usize>,
+    out: &Output<'_>,
+    progress: bool,
+) -> Result<()> {
+    let bar = if progress {
+        ProgressBar::with_draw_target(Some(rows.len() as u64), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} rows {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let band_height = rows.len();
+    let streaming = out.format == Format::Png && !matches!(spec.mapping, Mapping::Mesh(_));
+    if streaming {
+        let mut png = PngStream::create(out.path, spec.width, band_height, spec.channel, out.bits)?;
+        let mut y = rows.start;
+        while y < rows.end {
+            let end = (y + BAND).min(rows.end);
+            let texels = spec.rows(material, y..end);
+            let mut bytes = Vec::new();
+            for (k, row) in texels.chunks(spec.width).enumerate() {
+                bytes.extend(png_row(spec.channel, out.bits, y + k, row));
+            }
+            png.write_rows(&bytes)?;
+            bar.inc((end - y) as u64);
+            y = end;
+        }
+        png.finish(out.path)?;
+    } else {
+        let mut texels = spec.rows(material, rows.clone());
+        bar.inc(band_height as u64);
+        if matches!(spec.mapping, Mapping::Mesh(_)) {
+            let mut values: Vec<[f32; 4]> = texels.iter().map(|t| t.0).collect();
+            let mut covered: Vec<bool> = texels.iter().map(|t| t.1).collect();
+            mesh::dilate(&mut ArrayVec4(&mut values), &mut covered, spec.width, band_height, out.margin);
+            texels = values.into_iter().zip(covered).collect();
+        }
+        match out.format {
+            Format::Exr => write_exr(out.path, spec.width, band_height, spec.channel, &texels)?,
+            Format::Png => {
+                let mut png = PngStream::create(out.path, spec.width, band_height, spec.channel, out.bits)?;
+                for (k, row) in texels.chunks(spec.width).enumerate() {
+                    png.write_rows(&png_row(spec.channel, out.bits, rows.start + k, row))?;
+                }
+                png.finish(out.path)?;
+            }
+        }
+    }
+    bar.finish_and_clear();
+    Ok(())
+}
+
+/// `[f32; 4]` texels as the arithmetic `mesh::dilate` averages.
+struct ArrayVec4<'a>(&'a mut Vec<[f32; 4]>);
+
+impl std::ops::Deref for ArrayVec4<'_> {
+    type Target = [Px];
+    fn deref(&self) -> &[Px] {
+        // SAFETY: Px is a transparent wrapper of [f32; 4].
+        unsafe { std::slice::from_raw_parts(self.0.as_ptr().cast(), self.0.len()) }
+    }
+}
+
+impl std::ops::DerefMut for ArrayVec4<'_> {
+    fn deref_mut(&mut self) -> &mut [Px] {
+        // SAFETY: as above.
+        unsafe { std::slice::from_raw_parts_mut(self.0.as_mut_ptr().cast(), self.0.len()) }
+    }
+}
+
+/// A texel value with the + and * the margin averaging needs.
+#[derive(Clone, Copy, Default)]
+#[repr(transparent)]
+struct Px([f32; 4]);
+
+impl std::ops::Add for Px {
+    type Output = Px;
+    fn add(self, o: Px) -> Px {
+        Px([self.0[0] + o.0[0], self.0[1] + o.0[1], self.0[2] + o.0[2], self.0[3] + o.0[3]])
+    }
+}
+
+impl std::ops::Mul<f32> for Px {
+    type Output = Px;
+    fn mul(self, s: f32) -> Px {
+        Px(self.0.map(|c| c * s))
+    }
+}

@@ -1,0 +1,177 @@
+//! Writing maps: PNG (8 or 16 bit, streamed row by row, dithered when
+//! quantizing to 8 bits) and OpenEXR (float), always into a temporary file
+//! beside the target that is renamed over it only when complete.
+
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use texcore::color::linear_to_srgb;
+
+use crate::bake::{Channel, Texel};
+
+/// The file format, from the output's extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// PNG.
+    Png,
+    /// OpenEXR.
+    Exr,
+}
+
+impl Format {
+    /// The format of `path`.
+    ///
+    /// # Errors
+    /// When the extension is neither .png nor .exr.
+    pub fn of(path: &Path) -> Result<Self> {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("png") => Ok(Format::Png),
+            Some("exr") => Ok(Format::Exr),
+            _ => bail!("{}: the output must end in .png or .exr", path.display()),
+        }
+    }
+}
+
+/// PNG height maps store 0.5 + HEIGHT_SCALE · height (so ±0.05 world units
+/// span the range); EXR stores the height itself.
+pub const HEIGHT_SCALE: f32 = 10.0;
+
+/// A texel's components as PNG stores them, in 0..1.
+fn png_components(channel: Channel, v: [f32; 4]) -> [f32; 3] {
+    match channel {
+        Channel::Color | Channel::Emission => [linear_to_srgb(v[0]), linear_to_srgb(v[1]), linear_to_srgb(v[2])],
+        Channel::Normal => [v[0] * 0.5 + 0.5, v[1] * 0.5 + 0.5, v[2] * 0.5 + 0.5],
+        Channel::Height => [0.5 + HEIGHT_SCALE * v[0], 0.0, 0.0],
+        Channel::Opacity => [v[0], 0.0, 0.0],
+    }
+}
+
+/// Deterministic dither in [−0.5, 0.5) of one quantization step.
+fn dither(x: usize, y: usize, c: usize) -> f32 {
+    let mut h =
+        (x as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ (y as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f) ^ c as u64;
+    h ^= h >> 31;
+    h = h.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    h ^= h >> 29;
+    (h >> 40) as f32 / (1u64 << 24) as f32 - 0.5
+}
+
+/// Encodes one row of texels (row `y` of the image) for PNG.
+#[must_use]
+pub fn png_row(channel: Channel, bits: u8, y: usize, texels: &[Texel]) -> Vec<u8> {
+    let comps = channel.components();
+    let mut out = Vec::with_capacity(texels.len() * comps * usize::from(bits / 8));
+    for (x, (v, _)) in texels.iter().enumerate() {
+        let c = png_components(channel, *v);
+        for (k, &value) in c.iter().take(comps).enumerate() {
+            if bits == 16 {
+                let q = (value.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16;
+                out.extend_from_slice(&q.to_be_bytes());
+            } else {
+                let q = (value.clamp(0.0, 1.0) * 255.0 + 0.5 + dither(x, y, k)).clamp(0.0, 255.0) as u8;
+                out.push(q);
+            }
+        }
+    }
+    out
+}
+
+/// A PNG being written row by row into a temporary file.
+pub struct PngStream {
+    writer: png::StreamWriter<'static, std::fs::File>,
+    tmp: tempfile::NamedTempFile,
+}
+
+/// Opens a temporary file beside `path` (so the final rename is atomic).
+fn temp_beside(path: &Path) -> Result<tempfile::NamedTempFile> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    tempfile::NamedTempFile::new_in(dir).with_context(|| format!("{}: cannot write there", path.display()))
+}
+
+impl PngStream {
+    /// Starts a PNG of `width` × `height` for `channel` at `bits` per sample.
+    ///
+    /// # Errors
+    /// When the temporary file cannot be created or the header written.
+    pub fn create(path: &Path, width: usize, height: usize, channel: Channel, bits: u8) -> Result<Self> {
+        let tmp = temp_beside(path)?;
+        // A second handle writes; `tmp` keeps the name for the final rename.
+        let file = tmp.reopen().with_context(|| format!("{}: cannot write there", path.display()))?;
+        let mut encoder = png::Encoder::new(file, width as u32, height as u32);
+        encoder.set_color(if channel.components() == 1 { png::ColorType::Grayscale } else { png::ColorType::Rgb });
+        encoder.set_depth(if bits == 16 { png::BitDepth::Sixteen } else { png::BitDepth::Eight });
+        if matches!(channel, Channel::Color | Channel::Emission) {
+            encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        }
+        let writer = encoder.write_header().context("writing the PNG header")?;
+        let writer = writer.into_stream_writer().context("starting the PNG stream")?;
+        Ok(Self { writer, tmp })
+    }
+
+    /// Appends encoded rows.
+    ///
+    /// # Errors
+    /// On a write error.
+    pub fn write_rows(&mut self, bytes: &[u8]) -> Result<()> {
+        self.writer.write_all(bytes).context("writing PNG rows")
+    }
+
+    /// Finishes the file and renames it over `path`.
+    ///
+    /// # Errors
+    /// On a write or rename error; the target is then untouched.
+    pub fn finish(self, path: &Path) -> Result<()> {
+        self.writer.finish().context("finishing the PNG")?;
+        self.tmp.as_file().sync_all().context("flushing the PNG")?;
+        self.tmp.persist(path).map_err(|e| e.error).with_context(|| format!("{}: cannot replace", path.display()))?;
+        Ok(())
+    }
+}
+
+/// Writes a whole image as OpenEXR float: R, G, B, A for color; R, G, B for
+/// normal and emission; a single Y channel for height and opacity.
+///
+/// # Errors
+/// On a write or rename error; the target is then untouched.
+pub fn write_exr(path: &Path, width: usize, height: usize, channel: Channel, texels: &[Texel]) -> Result<()> {
+    use exr::prelude::*;
+    let file = temp_beside(path)?;
+    let at = |p: Vec2<usize>| texels[p.y() * width + p.x()].0;
+    let size = (width, height);
+    let mut out = BufWriter::new(file);
+    let result = match channel {
+        Channel::Color => Image::from_channels(
+            size,
+            SpecificChannels::rgba(|p: Vec2<usize>| {
+                let v = at(p);
+                (v[0], v[1], v[2], v[3])
+            }),
+        )
+        .write()
+        .to_buffered(&mut out),
+        Channel::Normal | Channel::Emission => Image::from_channels(
+            size,
+            SpecificChannels::rgb(|p: Vec2<usize>| {
+                let v = at(p);
+                (v[0], v[1], v[2])
+            }),
+        )
+        .write()
+        .to_buffered(&mut out),
+        Channel::Height | Channel::Opacity => Image::from_channels(
+            size,
+            SpecificChannels::build().with_channel("Y").with_pixel_fn(|p: Vec2<usize>| (at(p)[0],)),
+        )
+        .write()
+        .to_buffered(&mut out),
+    };
+    result.map_err(|e| anyhow::anyhow!("writing EXR: {e}"))?;
+    let file = out.into_inner().map_err(|e| e.into_error()).context("flushing the EXR")?;
+    file.as_file().sync_all().ok();
+    file.persist(path).map_err(|e| e.error).with_context(|| format!("{}: cannot replace", path.display()))?;
+    Ok(())
+}
