@@ -104,6 +104,8 @@ impl PngStream {
         let mut encoder = png::Encoder::new(file, width as u32, height as u32);
         encoder.set_color(if channel.components() == 1 { png::ColorType::Grayscale } else { png::ColorType::Rgb });
         encoder.set_depth(if bits == 16 { png::BitDepth::Sixteen } else { png::BitDepth::Eight });
+        // Fast deflate: baking, not compression, should be the cost of a bake.
+        encoder.set_compression(png::Compression::Fast);
         if matches!(channel, Channel::Color | Channel::Emission) {
             encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         }

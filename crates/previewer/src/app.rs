@@ -10,6 +10,7 @@ use texcore::glam::Vec3;
 use texcore::render::{Geometry, PassReport, Scene, render_thumbnails};
 use texcore::{BumpMethod, Layer, Material, ParamKind, SplitMix64, find_texture, registry};
 
+use crate::gallery::{Action, Gallery};
 use crate::history::History;
 use crate::library::Library;
 use crate::params_ui::param_row;
@@ -84,7 +85,38 @@ pub struct PatinaApp {
     library: Option<Library>,
     save_as_name: String,
     preview_size: usize,
+    export: ExportForm,
+    gallery: Option<Gallery>,
 }
+
+/// The export form: bake the current material through the bake library.
+struct ExportForm {
+    path: String,
+    size: (usize, usize),
+    mapping: usize,
+    channel: usize,
+    samples: u32,
+    running: Option<Receiver<String>>,
+}
+
+impl Default for ExportForm {
+    fn default() -> Self {
+        let dir = user_presets_dir()
+            .and_then(|d| d.parent().map(|p| p.join("exports")))
+            .unwrap_or_else(|| PathBuf::from("."));
+        Self {
+            path: dir.join("patina-map.png").display().to_string(),
+            size: (2048, 1024),
+            mapping: 0,
+            channel: 0,
+            samples: 2,
+            running: None,
+        }
+    }
+}
+
+const EXPORT_MAPPINGS: [&str; 3] = ["sphere", "cylinder", "plane"];
+const EXPORT_CHANNELS: [&str; 5] = ["color", "height", "normal", "emission", "opacity"];
 
 /// The preset the previewer opens first.
 #[must_use]
@@ -118,6 +150,8 @@ impl PatinaApp {
             library: None,
             save_as_name: String::new(),
             preview_size: 512,
+            export: ExportForm::default(),
+            gallery: None,
         }
     }
 
@@ -319,7 +353,13 @@ impl PatinaApp {
         egui::Panel::right("params").resizable(true).default_size(380.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| self.params_panel(ui));
         });
-        egui::CentralPanel::default().show(ui, |ui| self.preview_panel(ui));
+        egui::CentralPanel::default().show(ui, |ui| {
+            if self.gallery.is_some() {
+                self.gallery_panel(ui);
+            } else {
+                self.preview_panel(ui);
+            }
+        });
         self.request_if_changed();
     }
 
@@ -376,6 +416,7 @@ impl PatinaApp {
                     }
                 });
             });
+            ui.menu_button("Export", |ui| self.export_ui(ui));
             ui.menu_button("Edit", |ui| {
                 if ui.add_enabled(self.history.can_undo(), Button::new("Undo")).clicked() {
                     self.undo();
@@ -392,6 +433,16 @@ impl PatinaApp {
             if ui.button("Mutate").on_hover_text("A small random step from here").clicked() {
                 self.mutate();
             }
+            if ui
+                .button(if self.gallery.is_some() { "Stop evolving" } else { "Evolve" })
+                .on_hover_text("A gallery of variants that learns from your picks")
+                .clicked()
+            {
+                self.gallery = match self.gallery {
+                    Some(_) => None,
+                    None => Some(Gallery::new(&self.material, &self.locks, self.rng.next_u64())),
+                };
+            }
             let polishing = self.polish.is_some();
             if ui
                 .button(if polishing { "Stop polishing" } else { "Polish" })
@@ -403,7 +454,117 @@ impl PatinaApp {
         });
     }
 
+    /// Bakes the current material to a file on a background thread, through
+    /// the same code as the `bake` binary.
+    pub fn export_to(
+        &mut self,
+        path: PathBuf,
+        mapping: bake::bake::Mapping,
+        channel: bake::bake::Channel,
+        size: (usize, usize),
+        samples: u32,
+    ) {
+        let material = self.material.clone();
+        let time = self.scene.time;
+        let (tx, rx) = std::sync::mpsc::channel();
+        let _ = std::thread::Builder::new().name("patina-export".into()).spawn(move || {
+            let result = (|| -> anyhow::Result<()> {
+                let format = bake::write::Format::of(&path)?;
+                if let Some(dir) = path.parent() {
+                    std::fs::create_dir_all(dir)?;
+                }
+                let spec = bake::bake::BakeSpec {
+                    mapping,
+                    channel,
+                    width: size.0,
+                    height: size.1,
+                    samples: samples as usize,
+                    time,
+                    filter: bake::bake::Filter::Box,
+                    normal_space: bake::bake::NormalSpace::Tangent,
+                    green: bake::bake::Green::Opengl,
+                };
+                let out = bake::Output { path: &path, format, bits: 8, margin: 4 };
+                bake::bake_to_file(&material.prepare(), &spec, 0..size.1, &out, false)
+            })();
+            let _ = tx.send(match result {
+                Ok(()) => format!("exported {}", path.display()),
+                Err(e) => format!("export failed, nothing was written: {e:#}"),
+            });
+        });
+        self.export.running = Some(rx);
+    }
+
+    /// Whether an export is still running.
+    #[must_use]
+    pub fn exporting(&self) -> bool {
+        self.export.running.is_some()
+    }
+
+    fn export_ui(&mut self, ui: &mut Ui) {
+        let f = &mut self.export;
+        ui.horizontal(|ui| {
+            ui.label("File");
+            ui.add(egui::TextEdit::singleline(&mut f.path).desired_width(260.0))
+                .on_hover_text("Output file, .png or .exr");
+        });
+        ui.horizontal(|ui| {
+            let l = ui.label("Mapping");
+            egui::ComboBox::from_id_salt("export-mapping")
+                .selected_text(EXPORT_MAPPINGS[f.mapping])
+                .show_ui(ui, |ui| {
+                    for (i, m) in EXPORT_MAPPINGS.iter().enumerate() {
+                        ui.selectable_value(&mut f.mapping, i, *m);
+                    }
+                })
+                .response
+                .labelled_by(l.id);
+            let l = ui.label("Channel");
+            egui::ComboBox::from_id_salt("export-channel")
+                .selected_text(EXPORT_CHANNELS[f.channel])
+                .show_ui(ui, |ui| {
+                    for (i, c) in EXPORT_CHANNELS.iter().enumerate() {
+                        ui.selectable_value(&mut f.channel, i, *c);
+                    }
+                })
+                .response
+                .labelled_by(l.id);
+        });
+        ui.horizontal(|ui| {
+            let l = ui.label("Size");
+            ui.add(egui::DragValue::new(&mut f.size.0).range(1..=16384)).labelled_by(l.id);
+            ui.add(egui::DragValue::new(&mut f.size.1).range(1..=16384)).on_hover_text("Height");
+            let l = ui.label("Samples");
+            ui.add(egui::DragValue::new(&mut f.samples).range(1..=8)).labelled_by(l.id);
+        });
+        let busy = f.running.is_some();
+        if ui.add_enabled(!busy, Button::new(if busy { "Exporting..." } else { "Export map" })).clicked() {
+            let mapping = [bake::bake::Mapping::Sphere, bake::bake::Mapping::Cylinder, bake::bake::Mapping::Plane]
+                [f.mapping]
+                .clone();
+            let channel = [
+                bake::bake::Channel::Color,
+                bake::bake::Channel::Height,
+                bake::bake::Channel::Normal,
+                bake::bake::Channel::Emission,
+                bake::bake::Channel::Opacity,
+            ][f.channel];
+            let (path, size, samples) = (PathBuf::from(f.path.trim()), f.size, f.samples);
+            self.export_to(path, mapping, channel, size, samples);
+            ui.close();
+        }
+    }
+
     fn status_line(&mut self, ui: &mut Ui) {
+        if let Some(rx) = &self.export.running
+            && let Ok(message) = rx.try_recv()
+        {
+            self.messages.push(message);
+            self.export.running = None;
+        }
+        if self.export.running.is_some() {
+            ui.ctx().request_repaint_after(std::time::Duration::from_millis(100));
+        }
         ui.horizontal(|ui| {
             match self.last_pass {
                 Some(r) => {
@@ -575,6 +736,24 @@ impl PatinaApp {
         plots::layer_plots(ui, &self.material.layers[selected]);
         if texture.animated() {
             ui.label("This texture changes with time: press Play under the preview.");
+        }
+    }
+
+    /// The evolution gallery, when it is open.
+    #[must_use]
+    pub fn gallery(&self) -> Option<&Gallery> {
+        self.gallery.as_ref()
+    }
+
+    fn gallery_panel(&mut self, ui: &mut Ui) {
+        let Some(gallery) = &mut self.gallery else { return };
+        match gallery.ui(ui) {
+            Some(Action::Open(m)) => {
+                self.set_material(m, "evolve");
+                self.gallery = None;
+            }
+            Some(Action::Close) => self.gallery = None,
+            None => {}
         }
     }
 

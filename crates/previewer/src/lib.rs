@@ -10,6 +10,7 @@
 
 mod app;
 mod explore;
+mod gallery;
 mod history;
 mod library;
 mod params_ui;
@@ -19,6 +20,7 @@ mod worker;
 
 pub use app::{AppState, PatinaApp};
 pub use explore::{mutate, randomize};
+pub use gallery::Gallery;
 pub use history::History;
 pub use worker::{RenderWorker, RenderedPass};
 

@@ -134,3 +134,38 @@ fn saving_then_loading_a_preset_round_trips_and_a_bad_file_keeps_the_material() 
     assert!(h.state().messages().iter().any(|m| m.contains("broken.toml:4:11")), "{:?}", h.state().messages());
     h.run_steps(1);
 }
+
+#[test]
+fn export_bakes_the_current_material_through_the_bake_library() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("export.png");
+    let mut h = harness_for(one_layer("marble"));
+    h.run_steps(1);
+    h.state_mut().export_to(path.clone(), bake::bake::Mapping::Sphere, bake::bake::Channel::Color, (64, 32), 1);
+    step_until(&mut h, "the export", |a| !a.exporting());
+    assert!(h.state().messages().iter().any(|m| m.starts_with("exported")), "{:?}", h.state().messages());
+    let bytes = std::fs::read(&path).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+}
+
+#[test]
+fn the_gallery_takes_picks_and_advances_a_generation() {
+    let mut h = harness_for(one_layer("marble"));
+    h.run_steps(1);
+    h.get_by_role_and_label(Role::Button, "Evolve").click();
+    h.run_steps(2);
+    assert_eq!(h.state().gallery().map(|g| g.generation_count()), Some(1));
+    h.get_by_label("Pick variant 1").click();
+    h.run_steps(1);
+    h.get_by_label("Pick variant 4").click();
+    h.run_steps(1);
+    assert_eq!(h.state().gallery().unwrap().picks, vec![0, 3]);
+    h.get_by_role_and_label(Role::Button, "Next generation").click();
+    h.run_steps(2);
+    assert_eq!(h.state().gallery().unwrap().generation_count(), 2);
+    let before = h.state().material().clone();
+    h.get_by_label("Open variant 2").click();
+    h.run_steps(2);
+    assert!(h.state().gallery().is_none(), "opening a variant returns to the editor");
+    assert_ne!(h.state().material(), &before);
+}

@@ -55,6 +55,7 @@
 pub mod bump;
 pub mod color;
 mod equalize;
+pub mod evolve;
 mod fractal;
 mod hash;
 mod mapping;

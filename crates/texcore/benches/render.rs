@@ -1,0 +1,48 @@
+//! Preview rendering of every shipped preset at 512×512: time to the first
+//! pass on screen and to full refinement (targets: 16 ms and 100 ms).
+//!
+//! cargo bench -p texcore --bench render
+
+use std::path::Path;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use texcore::render::{RenderSettings, Scene, render};
+
+fn presets(c: &mut Criterion) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets");
+    let mut files: Vec<_> = std::fs::read_dir(&dir).expect("presets/").map(|e| e.expect("entry").path()).collect();
+    files.sort();
+    let settings = RenderSettings { width: 512, height: 512, ..RenderSettings::default() };
+    let mut group = c.benchmark_group("render512");
+    group.sample_size(10).warm_up_time(Duration::from_millis(300)).measurement_time(Duration::from_secs(2));
+    for f in files {
+        let name = f.file_stem().expect("file name").to_string_lossy().into_owned();
+        let material = texcore::load_preset(&f).expect("shipped preset").material;
+        // Derived data (equalization tables) is prepared once per parameter
+        // change, outside the timing, as in the previewer.
+        let prepared = material.prepare();
+        let scene = Scene { geometry: material.preview.unwrap_or_default(), ..Scene::default() };
+        group.bench_function(format!("{name}/first pass"), |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let mut first = None;
+                    render(&prepared, &scene, &settings, None, &mut |r, _| {
+                        first.get_or_insert(r.elapsed);
+                    })
+                    .expect("not cancelled");
+                    total += first.unwrap_or_default();
+                }
+                total
+            });
+        });
+        group.bench_function(format!("{name}/full"), |b| {
+            b.iter(|| render(&prepared, &scene, &settings, None, &mut |_, _| {}).expect("not cancelled"));
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, presets);
+criterion_main!(benches);
