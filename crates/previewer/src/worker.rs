@@ -51,18 +51,28 @@ impl RenderWorker {
                 if job.generation != shared.current() {
                     continue;
                 }
-                let prepared = job.material.prepare();
                 let settings = RenderSettings { width: job.size, height: job.size, ..RenderSettings::default() };
-                let _ =
-                    render(&prepared, &job.scene, &settings, Some((&shared, job.generation)), &mut |report, image| {
-                        let bytes = image.to_srgba8();
-                        let image =
-                            eframe::egui::ColorImage::from_rgba_unmultiplied([image.width, image.height], &bytes);
-                        let _ = pass_tx.send(RenderedPass { generation: job.generation, report: *report, image });
-                        if let Some(ctx) = &repaint {
-                            ctx.request_repaint();
-                        }
+                let cancel = Some((&shared, job.generation));
+                let mut send = |report: &PassReport, image: &texcore::render::Image| {
+                    let bytes = image.to_srgba8();
+                    let image = eframe::egui::ColorImage::from_rgba_unmultiplied([image.width, image.height], &bytes);
+                    let _ = pass_tx.send(RenderedPass { generation: job.generation, report: *report, image });
+                    if let Some(ctx) = &repaint {
+                        ctx.request_repaint();
+                    }
+                };
+                // A noise configuration never measured before: show a coarse
+                // pass from quick provisional tables at once, then measure
+                // the real ones and render from them (the image that stays
+                // never depends on a provisional table).
+                if let Some(quick) = job.material.prepare_provisional() {
+                    let coarse = RenderSettings { max_passes: Some(1), ..settings };
+                    let _ = render(&quick, &job.scene, &coarse, cancel, &mut |report, image| {
+                        send(&PassReport { last: false, ..*report }, image);
                     });
+                }
+                let prepared = job.material.prepare();
+                let _ = render(&prepared, &job.scene, &settings, cancel, &mut send);
             }
         });
         // Without a thread the app still runs, it just shows no preview.

@@ -29,11 +29,19 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    let scene = Scene { geometry: parsed.material.preview.unwrap_or_default(), ..Scene::default() };
+    let settings = RenderSettings { width: size, height: size, ..RenderSettings::default() };
+    // What the previewer does after a change to the noise: a first pass from
+    // provisional tables while the real ones are measured.
+    let start = std::time::Instant::now();
+    if let Some(quick) = parsed.material.prepare_provisional() {
+        let coarse = RenderSettings { max_passes: Some(1), ..settings };
+        render(&quick, &scene, &coarse, None, &mut |_, _| {}).expect("nothing cancels this render");
+        println!("first pass from provisional tables after {:.1} ms", start.elapsed().as_secs_f64() * 1e3);
+    }
     let prepare_start = std::time::Instant::now();
     let material = parsed.material.prepare();
     println!("{}: prepared in {:.1} ms", parsed.material.name, prepare_start.elapsed().as_secs_f64() * 1e3);
-    let scene = Scene { geometry: parsed.material.preview.unwrap_or_default(), ..Scene::default() };
-    let settings = RenderSettings { width: size, height: size, ..RenderSettings::default() };
     println!("{:>4} {:>5} {:>10} {:>10}", "pass", "step", "samples", "ms");
     let image = render(&material, &scene, &settings, None, &mut |r, _| {
         println!("{:>4} {:>5} {:>10} {:>10.2}", r.pass, r.step, r.new_samples, r.elapsed.as_secs_f64() * 1e3);

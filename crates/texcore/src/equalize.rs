@@ -269,6 +269,28 @@ pub struct EqualizationCache {
     tables: Mutex<HashMap<DistributionKey, Arc<Equalizer>>>,
 }
 
+/// Samples of a provisional table: enough for a first coarse pass, fast
+/// enough (well under a millisecond for fBm) not to delay it.
+pub const PROVISIONAL_SAMPLES: usize = 2048;
+
+thread_local! {
+    static PROVISIONAL: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    static PROVISIONAL_USED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `job` (typically preparing a material) with provisional tables for
+/// every noise configuration not measured yet; returns its result and
+/// whether any provisional table was used. A renderer shows a first pass
+/// from them at once while the real tables are measured, then renders from
+/// the real ones: the final image never depends on a provisional table.
+pub fn with_provisional_tables<R>(job: impl FnOnce() -> R) -> (R, bool) {
+    PROVISIONAL.with(|p| p.set(true));
+    PROVISIONAL_USED.with(|u| u.set(false));
+    let r = job();
+    PROVISIONAL.with(|p| p.set(false));
+    (r, PROVISIONAL_USED.with(std::cell::Cell::get))
+}
+
 /// Tables kept before the cache starts over (each is 16 KiB).
 const CACHE_CAPACITY: usize = 256;
 
@@ -285,11 +307,17 @@ impl EqualizationCache {
         GLOBAL.get_or_init(Self::new)
     }
 
-    /// The table for `fractal`, measured on first use.
+    /// The table for `fractal`, measured on first use. Inside
+    /// [`with_provisional_tables`], a configuration not measured yet gets a
+    /// quick table from a few thousand samples instead, which is not kept.
     pub fn get(&self, fractal: &Fractal) -> Arc<Equalizer> {
         let key = DistributionKey::of(fractal);
         if let Some(t) = self.lock().get(&key) {
             return Arc::clone(t);
+        }
+        if PROVISIONAL.with(std::cell::Cell::get) {
+            PROVISIONAL_USED.with(|u| u.set(true));
+            return Arc::new(Equalizer::build(fractal, PROVISIONAL_SAMPLES, u64::from(fractal.seed)));
         }
         // Measured outside the lock so other configurations are not held up.
         let table = Arc::new(Equalizer::build(fractal, DEFAULT_SAMPLES, u64::from(fractal.seed)));
@@ -419,6 +447,20 @@ mod tests {
         assert!(cells.gaussian_error() > err);
         let g = fbm.gaussian();
         assert!((g.fraction_below(g.value_at(0.3)) - 0.3).abs() < 1e-5);
+    }
+
+    #[test]
+    fn provisional_tables_are_quick_and_never_kept() {
+        let cache = EqualizationCache::new();
+        let f = Fractal { octaves: 5.0, seed: 77, ..Fractal::default() };
+        let (quick, used) = with_provisional_tables(|| cache.get(&f));
+        assert!(used);
+        assert!(cache.peek(&f).is_none(), "a provisional table is not cached");
+        // It is already a fair approximation of the measured one.
+        let full = cache.get(&f);
+        assert!((quick.value_at(0.2) - full.value_at(0.2)).abs() < 0.05);
+        let (again, used) = with_provisional_tables(|| cache.get(&f));
+        assert!(!used && Arc::ptr_eq(&again, &full), "measured tables are used once they exist");
     }
 
     #[test]

@@ -72,7 +72,8 @@ mod texture;
 
 pub use bump::{BumpMethod, FieldRidge, RidgeProfile, bump_normal};
 pub use equalize::{
-    DEFAULT_SAMPLES, DistributionKey, EqualizationCache, Equalizer, Gaussian, TABLE_INTERVALS, erf, erf_inv,
+    DEFAULT_SAMPLES, DistributionKey, EqualizationCache, Equalizer, Gaussian, PROVISIONAL_SAMPLES, TABLE_INTERVALS,
+    erf, erf_inv, with_provisional_tables,
 };
 pub use fractal::{DEFAULT_SIZE_RATIO, Footprint, Fractal, FractalKind, MAX_OCTAVES, PreparedFractal};
 pub use glam;

@@ -94,6 +94,15 @@ impl Material {
         PreparedMaterial { layers, animated }
     }
 
+    /// Prepares the material at once, with provisional equalization tables
+    /// for noise configurations not measured yet; None when every table is
+    /// measured (then [`Material::prepare`] is as fast).
+    #[must_use]
+    pub fn prepare_provisional(&self) -> Option<PreparedMaterial> {
+        let (prepared, provisional) = crate::equalize::with_provisional_tables(|| self.prepare());
+        provisional.then_some(prepared)
+    }
+
     /// Whether any enabled layer changes with time.
     #[must_use]
     pub fn animated(&self) -> bool {

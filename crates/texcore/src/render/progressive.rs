@@ -43,11 +43,13 @@ pub struct RenderSettings {
     pub first_step: usize,
     /// Jittered-subsample passes after pixel level (0 for none).
     pub antialias_passes: usize,
+    /// Stop after this many passes (None: refine to the end).
+    pub max_passes: Option<usize>,
 }
 
 impl Default for RenderSettings {
     fn default() -> Self {
-        Self { width: 512, height: 512, first_step: 32, antialias_passes: 0 }
+        Self { width: 512, height: 512, first_step: 32, antialias_passes: 0, max_passes: None }
     }
 }
 
@@ -261,8 +263,12 @@ pub fn render(
             }
         }
         fill(&mut display, &samples, step);
-        let last = step == 1 && settings.antialias_passes == 0;
+        let stop_here = settings.max_passes.is_some_and(|m| pass + 1 >= m);
+        let last = (step == 1 && settings.antialias_passes == 0) || stop_here;
         sink(&PassReport { pass, step, new_samples, elapsed: start.elapsed(), last }, &display);
+        if stop_here {
+            return Ok(display);
+        }
         if step == 1 {
             break;
         }

@@ -108,3 +108,20 @@ fn batch_shading_equals_per_point_shading() {
         }
     }
 }
+
+#[test]
+fn equalization_tables_follow_the_noise_not_the_colors() {
+    use crate::param::ParamValue;
+    use crate::{EqualizationCache, Layer};
+    let cache = EqualizationCache::new();
+    let mut layer = Layer::new("noise_color").unwrap();
+    let first = cache.get(&layer.fractal().unwrap());
+    // A color or level change reuses the table...
+    layer.params.set("color", ParamValue::Color(Vec3::new(0.1, 0.7, 0.2)));
+    layer.params.set("levels", ParamValue::Levels([0.1, 0.2, 0.3, 0.4]));
+    assert!(std::sync::Arc::ptr_eq(&first, &cache.get(&layer.fractal().unwrap())));
+    // ...an octave change measures a new one.
+    layer.params.set("octaves", ParamValue::Float(3.0));
+    assert!(!std::sync::Arc::ptr_eq(&first, &cache.get(&layer.fractal().unwrap())));
+    assert_eq!(cache.len(), 2);
+}

@@ -39,7 +39,7 @@ fn every_pixel_is_evaluated_exactly_once() {
     for (w, h) in [(64, 64), (100, 37), (1, 1), (33, 70)] {
         let square = w == h;
         let (m, calls) = counting(Duration::ZERO);
-        let settings = RenderSettings { width: w, height: h, first_step: 16, antialias_passes: 0 };
+        let settings = RenderSettings { width: w, height: h, first_step: 16, antialias_passes: 0, max_passes: None };
         let mut total = 0;
         let mut steps = vec![];
         render(&m, &plane(), &settings, None, &mut |r, _| {
@@ -69,7 +69,7 @@ fn the_final_image_equals_a_one_pass_render() {
     let m = material.prepare();
     for geometry in Geometry::ALL {
         let scene = Scene { geometry, ..Scene::default() };
-        let settings = RenderSettings { width: 96, height: 80, first_step: 32, antialias_passes: 0 };
+        let settings = RenderSettings { width: 96, height: 80, first_step: 32, antialias_passes: 0, max_passes: None };
         let progressive = render(&m, &scene, &settings, None, &mut |_, _| {}).unwrap();
         let once = render_once(&m, &scene, 96, 80);
         let same = progressive
@@ -85,7 +85,7 @@ fn the_final_image_equals_a_one_pass_render() {
 #[test]
 fn coarse_passes_show_the_nearest_sample() {
     let (m, _) = counting(Duration::ZERO);
-    let settings = RenderSettings { width: 64, height: 64, first_step: 16, antialias_passes: 0 };
+    let settings = RenderSettings { width: 64, height: 64, first_step: 16, antialias_passes: 0, max_passes: None };
     let mut first: Option<Image> = None;
     render(&m, &plane(), &settings, None, &mut |r, img| {
         if r.pass == 0 {
@@ -106,7 +106,7 @@ fn cancellation_abandons_a_slow_render_within_milliseconds() {
     let (m, calls) = counting(Duration::from_micros(20));
     let generation = Generation::new();
     let mine = generation.current();
-    let settings = RenderSettings { width: 256, height: 256, first_step: 8, antialias_passes: 0 };
+    let settings = RenderSettings { width: 256, height: 256, first_step: 8, antialias_passes: 0, max_passes: None };
     std::thread::scope(|s| {
         let g = generation.clone();
         let worker = s.spawn(move || {
@@ -130,7 +130,7 @@ fn antialiasing_passes_add_jittered_samples() {
     let mut material = crate::Material::default();
     material.layers.push(crate::Layer::new("checker_tiles").unwrap());
     let m = material.prepare();
-    let settings = RenderSettings { width: 48, height: 48, first_step: 8, antialias_passes: 3 };
+    let settings = RenderSettings { width: 48, height: 48, first_step: 8, antialias_passes: 3, max_passes: None };
     let mut reports = vec![];
     let aa = render(&m, &Scene::default(), &settings, None, &mut |r, _| reports.push(*r)).unwrap();
     let plain = render_once(&m, &Scene::default(), 48, 48);
@@ -153,4 +153,15 @@ fn thumbnails_render_in_parallel() {
     for (t, (m, s)) in thumbs.iter().zip(&jobs) {
         assert_eq!(*t, render_once(m, s, 32, 32));
     }
+}
+
+#[test]
+fn max_passes_stops_early() {
+    let (m, calls) = counting(Duration::ZERO);
+    let settings = RenderSettings { width: 64, height: 64, first_step: 16, antialias_passes: 0, max_passes: Some(1) };
+    let mut reports = vec![];
+    render(&m, &plane(), &settings, None, &mut |r, _| reports.push(*r)).unwrap();
+    assert_eq!(reports.len(), 1);
+    assert!(reports[0].last);
+    assert_eq!(calls.load(Ordering::Relaxed), 16, "only the coarse grid");
 }
