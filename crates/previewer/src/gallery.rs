@@ -57,10 +57,14 @@ impl Gallery {
         self.thumbs = vec![None; materials.len()];
         let (tx, rx) = channel();
         let _ = std::thread::Builder::new().name("patina-gallery".into()).spawn(move || {
-            let prepared: Vec<_> = materials.iter().map(|m| (m.prepare(), m.preview.unwrap_or_default())).collect();
-            let jobs: Vec<_> = prepared.iter().map(|(p, g)| (p, Scene { geometry: *g, ..Scene::default() })).collect();
-            for (i, img) in render_thumbnails(&jobs, THUMB, THUMB).into_iter().enumerate() {
-                let _ = tx.send((i, ColorImage::from_rgba_unmultiplied([THUMB, THUMB], &img.to_srgba8())));
+            // One at a time (each on all cores), so they appear as they finish.
+            for (i, m) in materials.iter().enumerate() {
+                let prepared = m.prepare();
+                let scene = Scene { geometry: m.preview.unwrap_or_default(), ..Scene::default() };
+                let img = render_thumbnails(&[(&prepared, scene)], THUMB, THUMB).remove(0);
+                if tx.send((i, ColorImage::from_rgba_unmultiplied([THUMB, THUMB], &img.to_srgba8()))).is_err() {
+                    return; // the gallery moved on
+                }
             }
         });
         self.incoming = Some(rx);

@@ -70,7 +70,10 @@ pub fn thumbnail_judge(size: usize) -> impl FnMut(&Material) -> Judgement {
                 }
             })
             .collect();
-        let colors: Vec<Vec3> = m.prepare().shade_batch(&ctxs).iter().map(|s| s.color + s.emission).collect();
+        // Provisional equalization tables: judging must not wait for 250,000
+        // samples per candidate.
+        let (prepared, _) = crate::equalize::with_provisional_tables(|| m.prepare());
+        let colors: Vec<Vec3> = prepared.shade_batch(&ctxs).iter().map(|s| s.color + s.emission).collect();
         let lum: Vec<f32> = colors.iter().map(|c| c.dot(Vec3::new(0.2126, 0.7152, 0.0722))).collect();
         let mean = lum.iter().sum::<f32>() / lum.len() as f32;
         let spread = (lum.iter().map(|l| (l - mean).powi(2)).sum::<f32>() / lum.len() as f32).sqrt();
