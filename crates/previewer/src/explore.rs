@@ -4,7 +4,7 @@
 use std::collections::BTreeSet;
 
 use texcore::glam::Vec3;
-use texcore::{Material, ParamKind, ParamValue, SplitMix64, find_texture};
+use texcore::{Material, ParamKind, ParamSpec, ParamValue, SplitMix64, find_texture};
 
 /// Sets every unlocked parameter of every layer to a new random value over
 /// its suggested range, widened by `beyond` (0 stays inside); a draw equal
@@ -12,21 +12,31 @@ use texcore::{Material, ParamKind, ParamValue, SplitMix64, find_texture};
 /// so every unlocked parameter changes. `locks` holds (layer index,
 /// parameter id) pairs to leave alone.
 pub fn randomize(material: &mut Material, locks: &BTreeSet<(usize, String)>, rng: &mut SplitMix64, beyond: f32) {
+    for_each_unlocked(material, locks, |spec, current| {
+        let mut next = spec.random(rng, beyond);
+        for _ in 0..16 {
+            if next != current {
+                break;
+            }
+            next = spec.random(rng, beyond);
+        }
+        next
+    });
+}
+
+/// Replaces every unlocked parameter's value by `change(spec, current)`.
+fn for_each_unlocked(
+    material: &mut Material,
+    locks: &BTreeSet<(usize, String)>,
+    mut change: impl FnMut(&ParamSpec, ParamValue) -> ParamValue,
+) {
     for (i, layer) in material.layers.iter_mut().enumerate() {
         let Some(t) = find_texture(&layer.texture) else { continue };
         for spec in t.params() {
-            if locks.contains(&(i, spec.id.to_string())) {
-                continue;
+            if !locks.contains(&(i, spec.id.to_string())) {
+                let current = layer.params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
+                layer.params.set(spec.id, change(spec, current));
             }
-            let current = layer.params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
-            let mut next = spec.random(rng, beyond);
-            for _ in 0..16 {
-                if next != current {
-                    break;
-                }
-                next = spec.random(rng, beyond);
-            }
-            layer.params.set(spec.id, next);
         }
     }
 }
@@ -34,32 +44,24 @@ pub fn randomize(material: &mut Material, locks: &BTreeSet<(usize, String)>, rng
 /// Moves every unlocked parameter a small random step: numbers by about 5%
 /// of their range, colors slightly, choices now and then.
 pub fn mutate(material: &mut Material, locks: &BTreeSet<(usize, String)>, rng: &mut SplitMix64) {
-    for (i, layer) in material.layers.iter_mut().enumerate() {
-        let Some(t) = find_texture(&layer.texture) else { continue };
-        for spec in t.params() {
-            if locks.contains(&(i, spec.id.to_string())) {
-                continue;
+    for_each_unlocked(material, locks, |spec, current| {
+        let step = |rng: &mut SplitMix64| 0.05 * rng.next_gaussian() as f32;
+        match (&spec.kind, &current) {
+            (ParamKind::Float | ParamKind::Int, _) => {
+                spec.to_unit(&current).and_then(|u| spec.from_unit(u + step(rng))).unwrap_or(current)
             }
-            let current = layer.params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
-            let step = |rng: &mut SplitMix64| 0.05 * rng.next_gaussian() as f32;
-            let next = match (&spec.kind, &current) {
-                (ParamKind::Float | ParamKind::Int, _) => {
-                    spec.to_unit(&current).and_then(|u| spec.from_unit(u + step(rng))).unwrap_or(current)
-                }
-                (ParamKind::Color, ParamValue::Color(c)) => ParamValue::Color(
-                    (*c + Vec3::new(step(rng), step(rng), step(rng)) * 0.5).clamp(Vec3::ZERO, Vec3::ONE),
-                ),
-                (ParamKind::Choice(_) | ParamKind::Bool, _) if rng.next_f32() < 0.1 => spec.random(rng, 0.0),
-                (ParamKind::Levels, ParamValue::Levels(l)) => {
-                    let mut l = l.map(|v| (v + step(rng)).clamp(0.0, 1.0));
-                    l.sort_by(f32::total_cmp);
-                    ParamValue::Levels(l)
-                }
-                _ => current,
-            };
-            layer.params.set(spec.id, next);
+            (ParamKind::Color, ParamValue::Color(c)) => {
+                ParamValue::Color((*c + Vec3::new(step(rng), step(rng), step(rng)) * 0.5).clamp(Vec3::ZERO, Vec3::ONE))
+            }
+            (ParamKind::Choice(_) | ParamKind::Bool, _) if rng.next_f32() < 0.1 => spec.random(rng, 0.0),
+            (ParamKind::Levels, ParamValue::Levels(l)) => {
+                let mut l = l.map(|v| (v + step(rng)).clamp(0.0, 1.0));
+                l.sort_by(f32::total_cmp);
+                ParamValue::Levels(l)
+            }
+            _ => current,
         }
-    }
+    });
 }
 
 #[cfg(test)]

@@ -232,13 +232,10 @@ pub fn render(
     let stale = || cancel.is_some_and(|(g, mine)| g.current() != mine);
     let first_step = settings.first_step.max(1).next_power_of_two().min(w.max(h).next_power_of_two());
     let all_tiles = tiles(w, h);
-    let mut samples = vec![Vec3::ZERO; w * h];
-    let mut display = Image::new(w, h);
-    let mut step = first_step;
-    let mut pass = 0;
-    loop {
-        let first = pass == 0;
-        let results: Vec<Vec<(usize, Vec3)>> = all_tiles
+    // Shades, tile by tile in parallel, the pixels `pick` places a sample in
+    // (and where in the pixel); stops between tiles once stale.
+    let shade_tiles = |pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync)| {
+        all_tiles
             .par_iter()
             .map(|&(x0, y0)| {
                 if stale() {
@@ -247,14 +244,22 @@ pub fn render(
                 let mut todo = Vec::new();
                 for y in y0..(y0 + TILE).min(h) {
                     for x in x0..(x0 + TILE).min(w) {
-                        if new_at(x, y, step, first) {
-                            todo.push((y * w + x, x, y, x as f32 + 0.5, y as f32 + 0.5));
+                        if let Some((px, py)) = pick(x, y) {
+                            todo.push((y * w + x, x, y, px, py));
                         }
                     }
                 }
                 Ok(frame.shade_samples(&todo))
             })
-            .collect::<Result<_, _>>()?;
+            .collect::<Result<Vec<Vec<(usize, Vec3)>>, Cancelled>>()
+    };
+    let mut samples = vec![Vec3::ZERO; w * h];
+    let mut display = Image::new(w, h);
+    let mut step = first_step;
+    let mut pass = 0;
+    loop {
+        let first = pass == 0;
+        let results = shade_tiles(&|x, y| new_at(x, y, step, first).then_some((x as f32 + 0.5, y as f32 + 0.5)))?;
         let mut new_samples = 0;
         for tile in results {
             new_samples += tile.len();
@@ -279,22 +284,10 @@ pub fn render(
     let mut sums = samples.clone();
     for k in 1..=settings.antialias_passes {
         pass += 1;
-        let results: Vec<Vec<(usize, Vec3)>> = all_tiles
-            .par_iter()
-            .map(|&(x0, y0)| {
-                if stale() {
-                    return Err(Cancelled);
-                }
-                let mut todo = Vec::new();
-                for y in y0..(y0 + TILE).min(h) {
-                    for x in x0..(x0 + TILE).min(w) {
-                        let (jx, jy) = Frame::jitter(x, y, k);
-                        todo.push((y * w + x, x, y, x as f32 + jx, y as f32 + jy));
-                    }
-                }
-                Ok(frame.shade_samples(&todo))
-            })
-            .collect::<Result<_, _>>()?;
+        let results = shade_tiles(&|x, y| {
+            let (jx, jy) = Frame::jitter(x, y, k);
+            Some((x as f32 + jx, y as f32 + jy))
+        })?;
         for tile in results {
             for (i, c) in tile {
                 sums[i] += c;

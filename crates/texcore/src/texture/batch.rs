@@ -6,7 +6,8 @@ use glam::{Vec3, Vec4};
 
 use crate::fractal::{Footprint, PreparedFractal};
 use crate::noise::{Sample3, Sample4};
-use crate::shading::ShadingContext;
+use crate::shading::{ShadingContext, Surface};
+use crate::texture::Shader;
 
 /// The fractal at every context's point and footprint: values and, when
 /// `gradients`, gradients (zero otherwise). Equal to the per-point calls.
@@ -60,5 +61,35 @@ pub(crate) fn fractal4(
     } else {
         noise.values4_batch([&x, &y, &z, &t], fp, &mut value);
         value.into_iter().map(|value| Sample4 { value, grad: Vec4::ZERO }).collect()
+    }
+}
+
+/// A shader whose work after one fractal sample is per point: the
+/// per-point and batch paths share [`FieldShader::apply`] and differ only in
+/// how the noise is evaluated, so they agree bit for bit.
+pub(crate) trait FieldShader: Send + Sync {
+    /// The fractal sampled at each shading point.
+    fn field(&self) -> &PreparedFractal;
+    /// Whether `apply` needs the gradient.
+    fn needs_gradient(&self) -> bool;
+    /// Everything after the noise.
+    fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3);
+}
+
+impl<T: FieldShader> Shader for T {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let n = if self.needs_gradient() {
+            self.field().sample3(ctx.p, ctx.footprint)
+        } else {
+            Sample3 { value: self.field().value3(ctx.p, ctx.footprint), grad: Vec3::ZERO }
+        };
+        self.apply(ctx, s, n);
+    }
+
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        let noise = fractal3(self.field(), ctxs, self.needs_gradient());
+        for ((ctx, s), n) in ctxs.iter().zip(surfaces).zip(noise) {
+            self.apply(ctx, s, n);
+        }
     }
 }

@@ -4,8 +4,9 @@
 
 use glam::Vec3;
 
+use super::batch::FieldShader;
 use super::common::{fractal, noise_specs};
-use super::{Shader, Texture, batch, texture_info};
+use super::{Shader, Texture, texture_info};
 use crate::Sample3;
 use crate::bump::FieldRidge;
 use crate::fractal::PreparedFractal;
@@ -69,20 +70,15 @@ impl Texture for Canyons {
     }
 }
 
-impl Shader for Prepared {
-    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
-        self.apply(ctx, s, self.noise.sample3(ctx.p, ctx.footprint));
+impl FieldShader for Prepared {
+    fn field(&self) -> &PreparedFractal {
+        &self.noise
     }
 
-    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
-        let noise = batch::fractal3(&self.noise, ctxs, true);
-        for ((ctx, s), n) in ctxs.iter().zip(surfaces).zip(noise) {
-            self.apply(ctx, s, n);
-        }
+    fn needs_gradient(&self) -> bool {
+        true
     }
-}
 
-impl Prepared {
     /// The canyon from the noise sample `n`.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
         let (h, grad) = self.ridge.eval(Sample3 { value: n.value - self.level, grad: n.grad });

@@ -7,8 +7,9 @@ use std::sync::Arc;
 
 use glam::Vec3;
 
+use super::batch::FieldShader;
 use super::common::{fractal, noise_specs};
-use super::{Shader, Texture, batch, texture_info};
+use super::{Shader, Texture, texture_info};
 use crate::Sample3;
 use crate::equalize::{EqualizationCache, Equalizer};
 use crate::fractal::PreparedFractal;
@@ -104,25 +105,15 @@ impl Texture for NoiseColor {
     }
 }
 
-impl Shader for Prepared {
-    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
-        let n = if self.bump != 0.0 {
-            self.noise.sample3(ctx.p, ctx.footprint)
-        } else {
-            Sample3 { value: self.noise.value3(ctx.p, ctx.footprint), grad: Vec3::ZERO }
-        };
-        self.apply(ctx, s, n);
+impl FieldShader for Prepared {
+    fn field(&self) -> &PreparedFractal {
+        &self.noise
     }
 
-    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
-        let noise = batch::fractal3(&self.noise, ctxs, self.bump != 0.0);
-        for ((ctx, s), n) in ctxs.iter().zip(surfaces).zip(noise) {
-            self.apply(ctx, s, n);
-        }
+    fn needs_gradient(&self) -> bool {
+        self.bump != 0.0
     }
-}
 
-impl Prepared {
     /// Everything after the noise: equalization, mapping, blend and bump.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
         let percent = self.table.fraction_below(n.value);
