@@ -102,26 +102,32 @@ fn coarse_passes_show_the_nearest_sample() {
 }
 
 #[test]
-fn cancellation_abandons_a_slow_render_within_milliseconds() {
+fn cancellation_abandons_a_slow_render_within_one_tile() {
+    // 20 µs per sample: a 16×16 tile is 5 ms of work. After the generation
+    // moves on, each worker finishes at most the tile it is in, so the
+    // samples evaluated after the change are bounded by one tile per worker
+    // (counted, not timed, so a loaded machine cannot fail the test).
     let (m, calls) = counting(Duration::from_micros(20));
     let generation = Generation::new();
     let mine = generation.current();
     let settings = RenderSettings { width: 256, height: 256, first_step: 8, antialias_passes: 0, max_passes: None };
     std::thread::scope(|s| {
         let g = generation.clone();
-        let worker = s.spawn(move || {
-            let r = render(&m, &plane(), &settings, Some((&g, mine)), &mut |_, _| {});
-            (r.is_err(), Instant::now())
-        });
-        std::thread::sleep(Duration::from_millis(30));
-        let cancelled_at = Instant::now();
+        let worker = s.spawn(move || render(&m, &plane(), &settings, Some((&g, mine)), &mut |_, _| {}).is_err());
+        // Wait until the render is well under way.
+        while calls.load(Ordering::Relaxed) < 2000 {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        let at_change = calls.load(Ordering::Relaxed);
+        let changed = Instant::now();
         generation.advance();
-        let (was_cancelled, stopped_at) = worker.join().unwrap();
-        assert!(was_cancelled, "a stale render must report Cancelled");
-        let latency = stopped_at.duration_since(cancelled_at);
-        // One 16×16 tile of 20 µs samples is 5 ms; allow scheduling slack.
-        assert!(latency < Duration::from_millis(25), "stopped {latency:?} after the change");
+        assert!(worker.join().unwrap(), "a stale render must report Cancelled");
+        let after = calls.load(Ordering::Relaxed) - at_change;
+        let tile = 16 * 16;
+        assert!(after <= tile * rayon::current_num_threads(), "{after} samples after the change");
         assert!(calls.load(Ordering::Relaxed) < 256 * 256 / 2, "most of the work was skipped");
+        // A generous bound against hangs only.
+        assert!(changed.elapsed() < Duration::from_secs(5));
     });
 }
 
