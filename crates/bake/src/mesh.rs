@@ -14,8 +14,33 @@ pub struct UvMesh {
     normals: Vec<Vec3>,
     uvs: Vec<Vec2>,
     triangles: Vec<[u32; 3]>,
+    /// MikkTSpace tangent (xyz) and bitangent sign (w) per triangle corner.
+    tangents: Vec<[f32; 4]>,
     /// Triangles overlapping each cell of a GRID × GRID grid over [0, 1]².
     cells: Vec<Vec<u32>>,
+}
+
+/// The mesh as MikkTSpace sees it: triangle corners, with OBJ's upward v.
+impl mikktspace::Geometry for UvMesh {
+    fn num_faces(&self) -> usize {
+        self.triangles.len()
+    }
+    fn num_vertices_of_face(&self, _face: usize) -> usize {
+        3
+    }
+    fn position(&self, face: usize, vert: usize) -> [f32; 3] {
+        self.positions[self.triangles[face][vert] as usize].to_array()
+    }
+    fn normal(&self, face: usize, vert: usize) -> [f32; 3] {
+        self.normals[self.triangles[face][vert] as usize].to_array()
+    }
+    fn tex_coord(&self, face: usize, vert: usize) -> [f32; 2] {
+        let uv = self.uvs[self.triangles[face][vert] as usize];
+        [uv.x, 1.0 - uv.y]
+    }
+    fn set_tangent_encoded(&mut self, tangent: [f32; 4], face: usize, vert: usize) {
+        self.tangents[face * 3 + vert] = tangent;
+    }
 }
 
 const GRID: usize = 128;
@@ -29,7 +54,14 @@ impl UvMesh {
     pub fn load(path: &Path) -> Result<Self, String> {
         let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
         let (models, _) = tobj::load_obj(path, &options).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut mesh = Self { positions: vec![], normals: vec![], uvs: vec![], triangles: vec![], cells: vec![] };
+        let mut mesh = Self {
+            positions: vec![],
+            normals: vec![],
+            uvs: vec![],
+            triangles: vec![],
+            tangents: vec![],
+            cells: vec![],
+        };
         for m in models {
             let m = m.mesh;
             if m.texcoords.is_empty() {
@@ -73,6 +105,12 @@ impl UvMesh {
         for n in &mut mesh.normals {
             *n = n.try_normalize().unwrap_or(Vec3::Z);
         }
+        // Smooth tangent frames shared across triangles; where MikkTSpace
+        // gives up (degenerate UVs) the per-triangle frame below is used.
+        mesh.tangents = vec![[0.0; 4]; mesh.triangles.len() * 3];
+        if !mikktspace::generate_tangents(&mut mesh) {
+            mesh.tangents.iter_mut().for_each(|t| *t = [0.0; 4]);
+        }
         mesh.cells = vec![Vec::new(); GRID * GRID];
         for (i, &[a, b, c]) in mesh.triangles.iter().enumerate() {
             let (ua, ub, uc) = (mesh.uvs[a as usize], mesh.uvs[b as usize], mesh.uvs[c as usize]);
@@ -112,15 +150,25 @@ impl UvMesh {
             let p = pa * w1 + pb * w2 + pc * w3;
             let n =
                 (self.normals[a] * w1 + self.normals[b] * w2 + self.normals[c] * w3).try_normalize().unwrap_or(Vec3::Z);
-            // Tangent frame from the triangle's UV layout (per triangle; a
-            // MikkTSpace frame would also be smooth across triangles).
             let (e1, e2) = (pb - pa, pc - pa);
             let (d1, d2) = (ub - ua, uc - ua);
             let r = 1.0 / (d1.x * d2.y - d2.x * d1.y);
             let dpdu = (e1 * d2.y - e2 * d1.y) * r;
             let dpdv = (e2 * d1.x - e1 * d2.x) * r;
-            let tangent = (dpdu - n * n.dot(dpdu)).try_normalize().unwrap_or(Vec3::X);
-            let bitangent = n.cross(tangent) * if (-dpdv).dot(n.cross(tangent)) < 0.0 { -1.0 } else { 1.0 };
+            // MikkTSpace's tangent interpolated across the triangle, with its
+            // bitangent sign; the triangle's own UV derivatives otherwise.
+            let corners = [0, 1, 2].map(|k| self.tangents[t as usize * 3 + k]);
+            let mikk = Vec3::from_slice(&corners[0][..3]) * w1
+                + Vec3::from_slice(&corners[1][..3]) * w2
+                + Vec3::from_slice(&corners[2][..3]) * w3;
+            let (tangent, sign) = match (mikk - n * n.dot(mikk)).try_normalize() {
+                Some(t) => (t, if corners[0][3] < 0.0 { -1.0 } else { 1.0 }),
+                None => {
+                    let t = (dpdu - n * n.dot(dpdu)).try_normalize().unwrap_or(Vec3::X);
+                    (t, if (-dpdv).dot(n.cross(t)) < 0.0 { -1.0 } else { 1.0 })
+                }
+            };
+            let bitangent = n.cross(tangent) * sign;
             return Some(SurfacePoint {
                 p,
                 n,
@@ -171,5 +219,34 @@ pub fn dilate<T: Copy + Default + std::ops::Add<Output = T> + std::ops::Mul<f32,
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mikktspace_frames_follow_the_uv_layout() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/torus.obj");
+        let mesh = UvMesh::load(&path).unwrap();
+        assert!(mesh.tangents.iter().any(|t| t[0] != 0.0 || t[1] != 0.0 || t[2] != 0.0), "MikkTSpace ran");
+        let mut checked = 0;
+        for i in 0..400 {
+            let uv = Vec2::new((i % 20) as f32 / 20.0 + 0.013, (i / 20) as f32 / 20.0 + 0.017);
+            let Some(sp) = mesh.point(uv) else { continue };
+            assert!(sp.tangent.dot(sp.n).abs() < 1e-4 && (sp.tangent.length() - 1.0).abs() < 1e-4);
+            // The tangent runs the way u grows, the bitangent the way the
+            // image goes up: step across the map and compare.
+            let (Some(right), Some(up)) =
+                (mesh.point(uv + Vec2::new(0.004, 0.0)), mesh.point(uv - Vec2::new(0.0, 0.004)))
+            else {
+                continue;
+            };
+            assert!((right.p - sp.p).normalize().dot(sp.tangent) > 0.7, "tangent at {uv}");
+            assert!((up.p - sp.p).normalize().dot(sp.bitangent) > 0.7, "bitangent at {uv}");
+            checked += 1;
+        }
+        assert!(checked > 200, "{checked}");
     }
 }
