@@ -32,9 +32,16 @@ pub struct Equalizer {
     /// `quantiles[k]` is the value below which k / TABLE_INTERVALS of the
     /// surface lies.
     quantiles: Vec<f32>,
+    /// For `BUCKETS` equal slices of the value range, the first quantile at
+    /// or above each slice's start: lookups start there instead of
+    /// bisecting the whole table (a bisection mispredicts every step).
+    buckets: Vec<u32>,
     mean: f32,
     std_dev: f32,
 }
+
+/// Slices of the value range in the lookup index.
+const BUCKETS: usize = 4096;
 
 impl Equalizer {
     /// Measures `fractal`'s distribution from `samples` random points
@@ -62,7 +69,19 @@ impl Equalizer {
                 values[i] + t * (values[i + 1] - values[i])
             })
             .collect();
-        Self { quantiles, mean: mean as f32, std_dev: var.sqrt() as f32 }
+        Self::from_quantiles(quantiles, mean as f32, var.sqrt() as f32)
+    }
+
+    fn from_quantiles(quantiles: Vec<f32>, mean: f32, std_dev: f32) -> Self {
+        let (lo, hi) = (quantiles[0], quantiles[TABLE_INTERVALS]);
+        let width = (hi - lo) / BUCKETS as f32;
+        let buckets = (0..BUCKETS)
+            .map(|b| {
+                let start = lo + width * b as f32;
+                quantiles.partition_point(|&q| q < start) as u32
+            })
+            .collect();
+        Self { quantiles, buckets, mean, std_dev }
     }
 
     /// The noise value below which `fraction` (0 to 1) of the surface lies.
@@ -92,8 +111,16 @@ impl Equalizer {
         if value >= q[TABLE_INTERVALS] {
             return 1.0;
         }
-        // q[i] < value <= q[i + 1]
-        let i = q.partition_point(|&v| v < value) - 1;
+        // q[i] < value <= q[i + 1]: start at the value's bucket (every
+        // quantile before its first entry is below the bucket, so below the
+        // value) and step to the first quantile not below the value.
+        let (lo, hi) = (q[0], q[TABLE_INTERVALS]);
+        let b = (((value - lo) / (hi - lo) * BUCKETS as f32) as usize).min(BUCKETS - 1);
+        let mut j = (self.buckets[b] as usize).max(1);
+        while q[j] < value {
+            j += 1;
+        }
+        let i = j - 1;
         let span = q[i + 1] - q[i];
         let t = if span > 0.0 { (value - q[i]) / span } else { 1.0 };
         (i as f32 + t) / TABLE_INTERVALS as f32
@@ -428,6 +455,26 @@ mod tests {
         assert_eq!(eq.fraction_below(-100.0), 0.0);
         assert_eq!(eq.fraction_below(100.0), 1.0);
         assert_eq!(eq.fraction_below(f32::NAN), 0.0);
+        // The bucket index finds exactly what bisecting the table finds.
+        let mut rng = SplitMix64::new(9);
+        let (lo, hi) = eq.range();
+        for _ in 0..20_000 {
+            let v = rng.range(lo - 0.1, hi + 0.1);
+            let expected = if v <= lo {
+                0.0
+            } else if v >= hi {
+                1.0
+            } else {
+                let q = &eq.quantiles;
+                let i = q.partition_point(|&x| x < v) - 1;
+                let span = q[i + 1] - q[i];
+                (i as f32 + if span > 0.0 { (v - q[i]) / span } else { 1.0 }) / TABLE_INTERVALS as f32
+            };
+            assert_eq!(eq.fraction_below(v).to_bits(), expected.to_bits(), "at {v}");
+        }
+        for &q in eq.quantiles.iter().step_by(97) {
+            let _ = eq.fraction_below(q);
+        }
         let hist = eq.histogram(32);
         assert!((hist.iter().sum::<f32>() - 1.0).abs() < 1e-4);
     }
