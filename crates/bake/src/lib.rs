@@ -3,9 +3,9 @@
 //! `bake` binary is a thin command line over [`cli::run`]; the previewer's
 //! export calls [`bake_to_file`] directly.
 //!
-//! PNG maps are streamed: bands of rows are baked in parallel and written as
-//! they finish, so memory stays bounded for any size. EXR maps and mesh
-//! bakes (whose island margins need neighbouring rows) are held whole.
+//! Maps are streamed: bands of rows are baked in parallel and written as
+//! they finish, so memory stays bounded for any size. Mesh bakes (whose
+//! island margins need neighbouring rows) are held whole.
 
 pub mod bake;
 pub mod cli;
@@ -60,8 +60,16 @@ pub fn bake_to_file(
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let band_height = rows.len();
-    let streaming = out.format == Format::Png && !matches!(spec.mapping, Mapping::Mesh(_));
-    if streaming {
+    let mesh = matches!(spec.mapping, Mapping::Mesh(_));
+    if out.format == Format::Exr && !mesh {
+        // Rows of the output image are rows `rows.start..` of the map.
+        let band = |r: Range<usize>| {
+            let texels = spec.rows(material, rows.start + r.start..rows.start + r.end);
+            bar.inc(r.len() as u64);
+            texels
+        };
+        write_exr(out.path, spec.width, band_height, spec.channel, BAND, &band)?;
+    } else if !mesh {
         let mut png = PngStream::create(out.path, spec.width, band_height, spec.channel, out.bits)?;
         let mut y = rows.start;
         while y < rows.end {
@@ -86,7 +94,9 @@ pub fn bake_to_file(
             texels = values.into_iter().zip(covered).collect();
         }
         match out.format {
-            Format::Exr => write_exr(out.path, spec.width, band_height, spec.channel, &texels)?,
+            Format::Exr => {
+                write_exr(out.path, spec.width, band_height, spec.channel, band_height, &|_| texels.clone())?
+            }
             Format::Png => {
                 let mut png = PngStream::create(out.path, spec.width, band_height, spec.channel, out.bits)?;
                 for (k, row) in texels.chunks(spec.width).enumerate() {

@@ -134,41 +134,72 @@ impl PngStream {
     }
 }
 
-/// Writes a whole image as OpenEXR float: R, G, B, A for color; R, G, B for
-/// normal and emission; a single Y channel for height and opacity.
+/// Writes an OpenEXR float map whose texels come from `band(rows)`, a band
+/// of rows at a time: the encoder asks for pixels in row order and only the
+/// current band is held, so memory stays bounded at any size. Channels: R,
+/// G, B, A for color; R, G, B for normal and emission; a single Y for height
+/// and opacity.
 ///
 /// # Errors
 /// On a write or rename error; the target is then untouched.
-pub fn write_exr(path: &Path, width: usize, height: usize, channel: Channel, texels: &[Texel]) -> Result<()> {
+pub fn write_exr(
+    path: &Path,
+    width: usize,
+    height: usize,
+    channel: Channel,
+    rows_per_band: usize,
+    band: &(dyn Fn(std::ops::Range<usize>) -> Vec<Texel> + Sync),
+) -> Result<()> {
     use exr::prelude::*;
+    struct Cached {
+        rows: std::ops::Range<usize>,
+        texels: Vec<Texel>,
+    }
+    let cache = std::sync::Mutex::new(Cached { rows: 0..0, texels: Vec::new() });
+    let rows_per_band = rows_per_band.max(1);
+    let at = |p: Vec2<usize>| -> [f32; 4] {
+        let mut c = cache.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if !c.rows.contains(&p.y()) {
+            let start = p.y() / rows_per_band * rows_per_band;
+            let end = (start + rows_per_band).min(height);
+            c.texels = band(start..end);
+            c.rows = start..end;
+        }
+        c.texels[(p.y() - c.rows.start) * width + p.x()].0
+    };
     let file = temp_beside(path)?;
-    let at = |p: Vec2<usize>| texels[p.y() * width + p.x()].0;
     let size = (width, height);
     let mut out = BufWriter::new(file);
     let result = match channel {
-        Channel::Color => Image::from_channels(
+        Channel::Color => Image::from_encoded_channels(
             size,
+            Encoding::FAST_LOSSLESS,
             SpecificChannels::rgba(|p: Vec2<usize>| {
                 let v = at(p);
                 (v[0], v[1], v[2], v[3])
             }),
         )
         .write()
+        .non_parallel()
         .to_buffered(&mut out),
-        Channel::Normal | Channel::Emission => Image::from_channels(
+        Channel::Normal | Channel::Emission => Image::from_encoded_channels(
             size,
+            Encoding::FAST_LOSSLESS,
             SpecificChannels::rgb(|p: Vec2<usize>| {
                 let v = at(p);
                 (v[0], v[1], v[2])
             }),
         )
         .write()
+        .non_parallel()
         .to_buffered(&mut out),
-        Channel::Height | Channel::Opacity => Image::from_channels(
+        Channel::Height | Channel::Opacity => Image::from_encoded_channels(
             size,
+            Encoding::FAST_LOSSLESS,
             SpecificChannels::build().with_channel("Y").with_pixel_fn(|p: Vec2<usize>| (at(p)[0],)),
         )
         .write()
+        .non_parallel()
         .to_buffered(&mut out),
     };
     result.map_err(|e| anyhow::anyhow!("writing EXR: {e}"))?;

@@ -247,3 +247,33 @@ fn frames_write_numbered_files() {
         std::fs::read(dir.path().join("led.0003.png")).unwrap()
     );
 }
+
+#[test]
+fn exr_bakes_stream_in_bands_and_stitch_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let read = |p: &Path| image::open(p).unwrap().to_rgba32f().into_raw();
+    // 150 rows: three 64-row bands in one file, two tiles of 75.
+    let whole = dir.path().join("whole.exr");
+    assert!(bake(&[&preset("ocean.toml"), "-o", whole.to_str().unwrap(), "--size", "32x150"]).status.success());
+    let mut stitched = Vec::new();
+    for i in 1..=2 {
+        let tile = dir.path().join(format!("t{i}.exr"));
+        assert!(
+            bake(&[
+                &preset("ocean.toml"),
+                "-o",
+                tile.to_str().unwrap(),
+                "--size",
+                "32x150",
+                "--tile",
+                &format!("{i}/2")
+            ])
+            .status
+            .success()
+        );
+        stitched.extend(read(&tile));
+    }
+    let whole = read(&whole);
+    assert_eq!(whole.len(), 32 * 150 * 4);
+    assert_eq!(stitched, whole);
+}
