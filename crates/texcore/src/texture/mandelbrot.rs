@@ -105,14 +105,69 @@ impl Prepared {
     }
 }
 
-impl Shader for Prepared {
-    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
-        let cx = self.center.0 + f64::from(ctx.p.x) / self.zoom;
-        let cy = self.center.1 + f64::from(ctx.p.y) / self.zoom;
-        s.color = match self.smooth_count(cx, cy) {
+impl Prepared {
+    /// Smooth iteration counts of many points at once: eight orbits
+    /// interleaved, so the processor overlaps their dependent multiplies.
+    /// Each orbit follows exactly the arithmetic of [`Prepared::smooth_count`].
+    fn smooth_counts(&self, points: &[(f64, f64)]) -> Vec<Option<f32>> {
+        const LANES: usize = 8;
+        let mut out = Vec::with_capacity(points.len());
+        for chunk in points.chunks(LANES) {
+            let m = chunk.len();
+            let (mut x, mut y) = ([0.0f64; LANES], [0.0f64; LANES]);
+            let mut escaped: [Option<(u32, f64)>; LANES] = [None; LANES];
+            for n in 0..self.iterations {
+                let mut all = true;
+                for l in 0..m {
+                    if escaped[l].is_some() {
+                        continue;
+                    }
+                    let (x2, y2) = (x[l] * x[l], y[l] * y[l]);
+                    if x2 + y2 > 256.0 {
+                        escaped[l] = Some((n, x2 + y2));
+                        continue;
+                    }
+                    all = false;
+                    y[l] = 2.0 * x[l] * y[l] + chunk[l].1;
+                    x[l] = x2 - y2 + chunk[l].0;
+                }
+                if all {
+                    break;
+                }
+            }
+            out.extend(escaped[..m].iter().map(|e| {
+                e.map(|(n, r2)| {
+                    let log_z = 0.5 * r2.ln();
+                    (f64::from(n) + 1.0 - log_z.log2()) as f32
+                })
+            }));
+        }
+        out
+    }
+
+    fn color(&self, count: Option<f32>) -> Vec3 {
+        match count {
             Some(nu) => self.colors.eval((nu / self.cycle).rem_euclid(1.0)),
             None => self.inside,
-        };
+        }
+    }
+
+    fn point(&self, ctx: &ShadingContext) -> (f64, f64) {
+        (self.center.0 + f64::from(ctx.p.x) / self.zoom, self.center.1 + f64::from(ctx.p.y) / self.zoom)
+    }
+}
+
+impl Shader for Prepared {
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        let points: Vec<(f64, f64)> = ctxs.iter().map(|c| self.point(c)).collect();
+        for (s, count) in surfaces.iter_mut().zip(self.smooth_counts(&points)) {
+            s.color = self.color(count);
+        }
+    }
+
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        let (cx, cy) = self.point(ctx);
+        s.color = self.color(self.smooth_count(cx, cy));
     }
 }
 

@@ -81,11 +81,18 @@ impl Texture for TimeNoise {
 
 impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
-        self.apply(ctx, s, self.noise.sample4(ctx.p.extend(ctx.time * self.speed), ctx.footprint));
+        let q = ctx.p.extend(ctx.time * self.speed);
+        // Gradients only for the bump: without it the value alone is half the work.
+        let n = if self.bump != 0.0 {
+            self.noise.sample4(q, ctx.footprint)
+        } else {
+            crate::Sample4 { value: self.noise.value4(q, ctx.footprint), grad: glam::Vec4::ZERO }
+        };
+        self.apply(ctx, s, n);
     }
 
     fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
-        let noise = batch::fractal4(&self.noise, ctxs, |c| c.time * self.speed, true);
+        let noise = batch::fractal4(&self.noise, ctxs, |c| c.time * self.speed, self.bump != 0.0);
         for ((ctx, s), n) in ctxs.iter().zip(surfaces).zip(noise) {
             self.apply(ctx, s, n);
         }
