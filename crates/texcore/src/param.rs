@@ -402,6 +402,12 @@ impl ParamSet {
         Self { values: specs.iter().map(|s| (s.id.to_string(), s.default.clone())).collect() }
     }
 
+    /// Every parameter at a random value (see [`ParamSpec::random`]).
+    #[must_use]
+    pub fn random(specs: &[ParamSpec], rng: &mut crate::SplitMix64, beyond: f32) -> Self {
+        Self { values: specs.iter().map(|s| (s.id.to_string(), s.random(rng, beyond))).collect() }
+    }
+
     /// Sets `id` to `value` without checking (see [`ParamSpec::check`]).
     pub fn set(&mut self, id: &str, value: ParamValue) {
         self.values.insert(id.to_string(), value);

@@ -7,10 +7,7 @@ fn random_material(rng: &mut SplitMix64) -> Material {
     let layers = registry()
         .iter()
         .map(|t| {
-            let mut params = ParamSet::defaults(t.params());
-            for spec in t.params() {
-                params.set(spec.id, spec.random(rng, 0.5));
-            }
+            let params = ParamSet::random(t.params(), rng, 0.5);
             Layer {
                 texture: t.id().to_string(),
                 params,

@@ -58,12 +58,8 @@ fn every_texture_gives_finite_attributes_and_unit_normals() {
     let mut rng = SplitMix64::new(42);
     for t in registry() {
         for round in 0..12 {
-            let mut params = ParamSet::defaults(t.params());
-            if round > 0 {
-                for spec in t.params() {
-                    params.set(spec.id, spec.random(&mut rng, 0.0));
-                }
-            }
+            let params =
+                if round == 0 { ParamSet::defaults(t.params()) } else { ParamSet::random(t.params(), &mut rng, 0.0) };
             let shader = t.prepare(&params);
             for _ in 0..60 {
                 let ctx = random_context(&mut rng);
@@ -84,12 +80,8 @@ fn batch_shading_equals_per_point_shading() {
     let mut rng = SplitMix64::new(7);
     for t in registry() {
         for round in 0..4 {
-            let mut params = ParamSet::defaults(t.params());
-            if round > 0 {
-                for spec in t.params() {
-                    params.set(spec.id, spec.random(&mut rng, 0.0));
-                }
-            }
+            let params =
+                if round == 0 { ParamSet::defaults(t.params()) } else { ParamSet::random(t.params(), &mut rng, 0.0) };
             let shader = t.prepare(&params);
             let ctxs: Vec<ShadingContext> = (0..70).map(|_| random_context(&mut rng)).collect();
             let incoming: Vec<Surface> = ctxs
