@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 use texcore::glam::{Vec2, Vec3};
-use texcore::{PreparedMaterial, ShadingContext, SplitMix64, Surface};
+use texcore::{BumpMethod, PreparedMaterial, ShadingContext, SplitMix64, Surface};
 
 use crate::mapping::{self, SurfacePoint};
 use crate::mesh::UvMesh;
@@ -35,6 +35,50 @@ impl Mapping {
             Mapping::Mesh(m) => m.point(uv),
         }
     }
+
+    /// The surface points of many map positions `(u[i], v[i])`: each point
+    /// found is pushed to `points` with its index `i` to `found`. Equal to
+    /// [`Mapping::point`] at each; the analytic mappings run as simple loops
+    /// over the arrays, which the compiler vectorizes.
+    pub fn points(&self, u: &[f32], v: &[f32], points: &mut Vec<SurfacePoint>, found: &mut Vec<u32>) {
+        let n = u.len().min(v.len());
+        match self {
+            Mapping::Sphere => {
+                let (sin_lon, cos_lon) = sin_cos_all(u.iter().map(|&u| (u - 0.5) * std::f32::consts::TAU));
+                let (sin_lat, cos_lat) = sin_cos_all(v.iter().map(|&v| (0.5 - v) * std::f32::consts::PI));
+                points.extend((0..n).map(|i| mapping::sphere_frame(sin_lon[i], cos_lon[i], sin_lat[i], cos_lat[i])));
+                found.extend(0..n as u32);
+            }
+            Mapping::Cylinder => {
+                let (sin, cos) = sin_cos_all(u.iter().map(|&u| (u - 0.5) * std::f32::consts::TAU));
+                points.extend((0..n).map(|i| mapping::cylinder_frame(sin[i], cos[i], v[i])));
+                found.extend(0..n as u32);
+            }
+            Mapping::Plane => {
+                points.extend((0..n).map(|i| mapping::plane(Vec2::new(u[i], v[i]))));
+                found.extend(0..n as u32);
+            }
+            Mapping::Mesh(m) => {
+                for i in 0..n {
+                    if let Some(sp) = m.point(Vec2::new(u[i], v[i])) {
+                        points.push(sp);
+                        found.push(i as u32);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Sines and cosines of many angles, in one vectorizable loop.
+fn sin_cos_all(angles: impl Iterator<Item = f32>) -> (Vec<f32>, Vec<f32>) {
+    let angles: Vec<f32> = angles.collect();
+    let mut sin = vec![0.0; angles.len()];
+    let mut cos = vec![0.0; angles.len()];
+    for ((&a, s), c) in angles.iter().zip(&mut sin).zip(&mut cos) {
+        (*s, *c) = mapping::sin_cos(a);
+    }
+    (sin, cos)
 }
 
 /// What a map stores.
@@ -121,38 +165,58 @@ fn jitter(x: usize, y: usize, s: usize) -> (f32, f32) {
     (rng.next_f32(), rng.next_f32())
 }
 
-impl BakeSpec {
-    /// Subsample positions of texel (x, y) in texel units, stratified.
-    fn subsamples(&self, x: usize, y: usize) -> impl Iterator<Item = (f32, f32)> + '_ {
-        let n = self.samples.max(1);
-        (0..n * n).map(move |s| {
-            if n == 1 {
-                return (0.5, 0.5);
-            }
-            let (jx, jy) = jitter(x, y, s);
-            (((s % n) as f32 + jx) / n as f32, ((s / n) as f32 + jy) / n as f32)
-        })
-    }
+/// Texels per shading batch.
+const BLOCK_TEXELS: usize = 128;
 
-    /// The v coordinate of subsample row offset `sy` in texel row `y`.
+/// Buffers of one block of texels, reused across the blocks of a row.
+/// Subsamples are kept as arrays (structure of arrays) so each step is one
+/// simple loop.
+#[derive(Default)]
+struct Block {
+    /// Per subsample: its texel within the block, filter weight and map position.
+    texel: Vec<u32>,
+    weight: Vec<f32>,
+    u: Vec<f32>,
+    v: Vec<f32>,
+    /// The surface points the mapping found and the subsample of each.
+    points: Vec<SurfacePoint>,
+    found: Vec<u32>,
+    ctxs: Vec<ShadingContext>,
+    /// Weighted value sums and weight totals per texel.
+    sums: Vec<([f32; 4], f32)>,
+}
+
+impl BakeSpec {
+    /// The v coordinate of texel row `y` is `(y + sy) * scale + offset` for
+    /// a subsample offset `sy` in the row (0 to 1): `(scale, offset)`.
     /// Equirectangular maps run pole to pole inclusive: row y sits at
     /// v = y / (H − 1), so the first and last rows are the poles themselves
     /// and come out constant; other mappings use texel centres.
-    fn row_v(&self, y: usize, sy: f32) -> f32 {
+    fn row_v(&self) -> (f32, f32) {
         match self.mapping {
-            Mapping::Sphere if self.height > 1 => ((y as f32 + sy - 0.5) / (self.height - 1) as f32).clamp(0.0, 1.0),
-            _ => (y as f32 + sy) / self.height as f32,
+            Mapping::Sphere if self.height > 1 => {
+                let scale = 1.0 / (self.height - 1) as f32;
+                (scale, -0.5 * scale)
+            }
+            _ => (1.0 / self.height as f32, 0.0),
         }
     }
 
-    /// The shading context of a surface point, seen along its normal.
+    /// The shading context of a surface point, seen along its normal (every
+    /// mapping's normal is already unit length).
     fn context(&self, sp: &SurfacePoint) -> ShadingContext {
-        let mut ctx = ShadingContext::at(sp.p, sp.n);
-        ctx.time = self.time;
-        // One texel's world size: the mapping's stretch over the resolution.
-        ctx.footprint = (sp.scale.x / self.width as f32).max(sp.scale.y / self.height as f32);
-        ctx.curvature = sp.curvature;
-        ctx
+        ShadingContext {
+            p: sp.p,
+            n: sp.n,
+            ray_origin: sp.p + sp.n * 4.0,
+            ray_dir: -sp.n,
+            uv: Vec2::ZERO,
+            time: self.time,
+            // One texel's world size: the mapping's stretch over the resolution.
+            footprint: (sp.scale.x / self.width as f32).max(sp.scale.y / self.height as f32),
+            curvature: sp.curvature,
+            bump: BumpMethod::SurfaceGradient,
+        }
     }
 
     /// The channel's value of a shaded surface.
@@ -175,48 +239,79 @@ impl BakeSpec {
         }
     }
 
-    /// Bakes one row.
+    /// Bakes one row, a block of texels at a time: each block's subsamples
+    /// shade as one batch, long enough for the vectorized fractal sums and
+    /// small enough that its buffers stay in cache (a whole 2048-texel row
+    /// of 4 subsamples would allocate and fault in megabytes per row).
     fn row(&self, material: &PreparedMaterial, y: usize) -> Vec<Texel> {
-        let mut points = Vec::with_capacity(self.width * self.samples * self.samples);
-        let mut owners = Vec::with_capacity(points.capacity());
-        for x in 0..self.width {
-            for (sx, sy) in self.subsamples(x, y) {
-                let uv = Vec2::new((x as f32 + sx) / self.width as f32, self.row_v(y, sy));
-                if let Some(sp) = self.mapping.point(uv) {
-                    let d2 = (sx - 0.5).powi(2) + (sy - 0.5).powi(2);
-                    let weight = match self.filter {
+        let mut texels = Vec::with_capacity(self.width);
+        let mut block = Block::default();
+        for start in (0..self.width).step_by(BLOCK_TEXELS) {
+            let end = (start + BLOCK_TEXELS).min(self.width);
+            self.bake_block(material, y, start..end, &mut block);
+            texels.extend(block.sums.iter().map(|&(sum, weight)| self.texel(sum, weight)));
+        }
+        texels
+    }
+
+    /// Shades the subsamples of texels `xs` of row `y` into `block.sums`.
+    fn bake_block(&self, material: &PreparedMaterial, y: usize, xs: Range<usize>, block: &mut Block) {
+        let Block { texel, weight, u, v, points, found, ctxs, sums } = block;
+        for buffer in [&mut *weight, &mut *u, &mut *v] {
+            buffer.clear();
+        }
+        texel.clear();
+        // Stratified: subsample (i, j) of an n × n grid jitters within its
+        // cell. Reciprocals, not divides, in this per-subsample loop.
+        let n = self.samples.max(1);
+        let cell = 1.0 / n as f32;
+        let inv_width = 1.0 / self.width as f32;
+        let (v_scale, v_offset) = self.row_v();
+        for x in xs.clone() {
+            for j in 0..n {
+                for i in 0..n {
+                    let (jx, jy) = if n == 1 { (0.5, 0.5) } else { jitter(x, y, j * n + i) };
+                    let (sx, sy) = ((i as f32 + jx) * cell, (j as f32 + jy) * cell);
+                    texel.push((x - xs.start) as u32);
+                    u.push((x as f32 + sx) * inv_width);
+                    v.push(((y as f32 + sy) * v_scale + v_offset).clamp(0.0, 1.0));
+                    weight.push(match self.filter {
                         Filter::Box => 1.0,
-                        Filter::Gaussian => (-d2 / (2.0 * 0.4 * 0.4)).exp(),
-                    };
-                    points.push(sp);
-                    owners.push((x, weight));
+                        Filter::Gaussian => (-((sx - 0.5).powi(2) + (sy - 0.5).powi(2)) / (2.0 * 0.4 * 0.4)).exp(),
+                    });
                 }
             }
         }
-        let ctxs: Vec<ShadingContext> = points.iter().map(|sp| self.context(sp)).collect();
-        let surfaces = material.shade_batch(&ctxs);
-        let mut sums = vec![([0.0f32; 4], 0.0f32); self.width];
-        for ((s, sp), (x, w)) in surfaces.iter().zip(&points).zip(owners) {
-            let v = self.value(s, sp);
-            for (acc, c) in sums[x].0.iter_mut().zip(v) {
+        points.clear();
+        found.clear();
+        self.mapping.points(u, v, points, found);
+        ctxs.clear();
+        ctxs.extend(points.iter().map(|sp| self.context(sp)));
+        let surfaces = material.shade_batch(ctxs);
+        sums.clear();
+        sums.resize(xs.len(), ([0.0; 4], 0.0));
+        for ((s, sp), &i) in surfaces.iter().zip(points.iter()).zip(found.iter()) {
+            let (value, w) = (self.value(s, sp), weight[i as usize]);
+            let (sum, total) = &mut sums[texel[i as usize] as usize];
+            for (acc, c) in sum.iter_mut().zip(value) {
                 *acc += c * w;
             }
-            sums[x].1 += w;
+            *total += w;
         }
-        sums.into_iter()
-            .map(|(sum, weight)| {
-                if weight > 0.0 {
-                    let mut v = sum.map(|c| c / weight);
-                    if self.channel == Channel::Normal {
-                        let n = Vec3::new(v[0], v[1], v[2]).try_normalize().unwrap_or(Vec3::Z);
-                        v = [n.x, n.y, n.z, 1.0];
-                    }
-                    (v, true)
-                } else {
-                    ([0.0, 0.0, 0.0, 0.0], false)
-                }
-            })
-            .collect()
+    }
+
+    /// A texel from its weighted subsample sum.
+    fn texel(&self, sum: [f32; 4], weight: f32) -> Texel {
+        if weight > 0.0 {
+            let mut v = sum.map(|c| c / weight);
+            if self.channel == Channel::Normal {
+                let n = Vec3::new(v[0], v[1], v[2]).try_normalize().unwrap_or(Vec3::Z);
+                v = [n.x, n.y, n.z, 1.0];
+            }
+            (v, true)
+        } else {
+            ([0.0, 0.0, 0.0, 0.0], false)
+        }
     }
 
     /// Bakes the rows `rows`, in parallel; texels row-major.

@@ -1,11 +1,12 @@
 //! Equalization table rebuild: 250,000 samples of an 8-octave fBm, sorted
-//! into a percentile table (target <= 30 ms on 2 cores).
+//! into a percentile table (target <= 30 ms on 2 cores), and the lookup
+//! every shaded sample pays (percentile of a noise value).
 //!
 //! cargo bench -p texcore --bench equalize
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use texcore::{DEFAULT_SAMPLES, Equalizer, Fractal};
+use texcore::{DEFAULT_SAMPLES, Equalizer, Footprint, Fractal, SplitMix64};
 
 fn rebuild(c: &mut Criterion) {
     let fractal = Fractal { octaves: 8.0, ..Fractal::default() };
@@ -17,5 +18,22 @@ fn rebuild(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rebuild);
+fn lookup(c: &mut Criterion) {
+    let fractal = Fractal { octaves: 8.0, ..Fractal::default() };
+    let table = Equalizer::build(&fractal, DEFAULT_SAMPLES, 1);
+    // Values as a texture meets them: the fractal at scattered points.
+    let mut rng = SplitMix64::new(7);
+    let mut axis = || (0..4096).map(|_| rng.range(-50.0, 50.0)).collect::<Vec<f32>>();
+    let (x, y, z) = (axis(), axis(), axis());
+    let mut values = vec![0.0; 4096];
+    fractal.prepare().values3_batch([&x, &y, &z], Footprint::None, &mut values);
+    let mut group = c.benchmark_group("equalize");
+    group.throughput(criterion::Throughput::Elements(values.len() as u64));
+    group.bench_function("fraction_below, 4096 fBm values", |b| {
+        b.iter(|| values.iter().map(|&v| table.fraction_below(black_box(v))).sum::<f32>());
+    });
+    group.finish();
+}
+
+criterion_group!(benches, rebuild, lookup);
 criterion_main!(benches);

@@ -35,13 +35,17 @@ pub struct Equalizer {
     /// For `BUCKETS` equal slices of the value range, the first quantile at
     /// or above each slice's start: lookups start there instead of
     /// bisecting the whole table (a bisection mispredicts every step).
-    buckets: Vec<u32>,
+    /// Twice as many slices as intervals keep the walk from there to about
+    /// one step where the quantiles are densest.
+    buckets: Vec<u16>,
+    /// Buckets per unit of value (a multiply instead of a divide per lookup).
+    bucket_scale: f32,
     mean: f32,
     std_dev: f32,
 }
 
 /// Slices of the value range in the lookup index.
-const BUCKETS: usize = 4096;
+const BUCKETS: usize = 2 * TABLE_INTERVALS;
 
 impl Equalizer {
     /// Measures `fractal`'s distribution from `samples` random points
@@ -78,10 +82,10 @@ impl Equalizer {
         let buckets = (0..BUCKETS)
             .map(|b| {
                 let start = lo + width * b as f32;
-                quantiles.partition_point(|&q| q < start) as u32
+                quantiles.partition_point(|&q| q < start) as u16
             })
             .collect();
-        Self { quantiles, buckets, mean, std_dev }
+        Self { quantiles, buckets, bucket_scale: BUCKETS as f32 / (hi - lo), mean, std_dev }
     }
 
     /// The noise value below which `fraction` (0 to 1) of the surface lies.
@@ -114,11 +118,18 @@ impl Equalizer {
         // q[i] < value <= q[i + 1]: start at the value's bucket (every
         // quantile before its first entry is below the bucket, so below the
         // value) and step to the first quantile not below the value.
-        let (lo, hi) = (q[0], q[TABLE_INTERVALS]);
-        let b = (((value - lo) / (hi - lo) * BUCKETS as f32) as usize).min(BUCKETS - 1);
+        let b = (((value - q[0]) * self.bucket_scale) as usize).min(BUCKETS - 1);
         let mut j = (self.buckets[b] as usize).max(1);
+        // Two branch-free steps cover nearly every bucket (a branch here
+        // would mispredict half the time); the loops finish the rest, and
+        // the backward one repairs a bucket index rounded up at its edge.
+        j += usize::from(q[j] < value);
+        j += usize::from(q[j] < value);
         while q[j] < value {
             j += 1;
+        }
+        while j > 1 && q[j - 1] >= value {
+            j -= 1;
         }
         let i = j - 1;
         let span = q[i + 1] - q[i];

@@ -135,9 +135,16 @@ impl PreparedMaterial {
     #[must_use]
     pub fn shade_batch(&self, ctxs: &[ShadingContext]) -> Vec<Surface> {
         let mut surfaces: Vec<Surface> = ctxs.iter().map(Surface::base).collect();
-        let mut layer = surfaces.clone();
+        let mut layer = Vec::new();
         for (shader, opacity) in &self.layers {
-            layer.copy_from_slice(&surfaces);
+            if *opacity >= 1.0 {
+                // The layer covers what is below: mixing would return its
+                // result unchanged, so shade in place.
+                shader.shade_batch(ctxs, &mut surfaces);
+                continue;
+            }
+            layer.clear();
+            layer.extend_from_slice(&surfaces);
             shader.shade_batch(ctxs, &mut layer);
             for (s, l) in surfaces.iter_mut().zip(&layer) {
                 *s = s.mix(l, *opacity);

@@ -12,9 +12,9 @@ use crate::texture::Shader;
 /// The fractal at every context's point and footprint: values and, when
 /// `gradients`, gradients (zero otherwise). Equal to the per-point calls.
 pub(crate) fn fractal3(noise: &PreparedFractal, ctxs: &[ShadingContext], gradients: bool) -> Vec<Sample3> {
-    let points: Vec<Vec3> = ctxs.iter().map(|c| c.p).collect();
+    let axis = |k: usize| ctxs.iter().map(|c| c.p[k]).collect::<Vec<f32>>();
     let footprints: Vec<f32> = ctxs.iter().map(|c| c.footprint).collect();
-    fractal3_at(noise, &points, &footprints, gradients)
+    fractal3_soa(noise, [axis(0), axis(1), axis(2)], &footprints, gradients)
 }
 
 /// The fractal at arbitrary points with their footprints.
@@ -24,9 +24,18 @@ pub(crate) fn fractal3_at(
     footprints: &[f32],
     gradients: bool,
 ) -> Vec<Sample3> {
-    let n = points.len();
     let axis = |k: usize| points.iter().map(|p| p[k]).collect::<Vec<f32>>();
-    let (x, y, z) = (axis(0), axis(1), axis(2));
+    fractal3_soa(noise, [axis(0), axis(1), axis(2)], footprints, gradients)
+}
+
+/// The fractal at points given as coordinate arrays.
+fn fractal3_soa(
+    noise: &PreparedFractal,
+    [x, y, z]: [Vec<f32>; 3],
+    footprints: &[f32],
+    gradients: bool,
+) -> Vec<Sample3> {
+    let n = x.len();
     let mut value = vec![0.0; n];
     if gradients {
         let (mut gx, mut gy, mut gz) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
