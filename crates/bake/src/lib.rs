@@ -4,8 +4,8 @@
 //! export calls [`bake_to_file`] directly.
 //!
 //! Maps are streamed: bands of rows are baked in parallel and written as
-//! they finish, so memory stays bounded for any size. Mesh bakes (whose
-//! island margins need neighbouring rows) are held whole.
+//! they finish, so memory stays bounded for any size, mesh bakes included
+//! (their island margins are grown band by band from a few extra rows).
 
 pub mod bake;
 pub mod cli;
@@ -20,7 +20,7 @@ use anyhow::Result;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use texcore::PreparedMaterial;
 
-use crate::bake::{BakeSpec, Mapping};
+use crate::bake::{BakeSpec, Mapping, Texel};
 use crate::write::{Format, PngStream, png_row, write_exr};
 
 /// Where and how a map is written.
@@ -60,54 +60,51 @@ pub fn bake_to_file(
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let band_height = rows.len();
-    let mesh = matches!(spec.mapping, Mapping::Mesh(_));
-    if out.format == Format::Exr && !mesh {
-        // Rows of the output image are rows `rows.start..` of the map.
-        let band = |r: Range<usize>| {
-            let texels = spec.rows(material, rows.start + r.start..rows.start + r.end);
-            bar.inc(r.len() as u64);
-            texels
-        };
-        write_exr(out.path, spec.width, band_height, spec.channel, BAND, &band)?;
-    } else if !mesh {
-        let mut png = PngStream::create(out.path, spec.width, band_height, spec.channel, out.bits)?;
-        let mut y = rows.start;
-        while y < rows.end {
-            let end = (y + BAND).min(rows.end);
-            let texels = spec.rows(material, y..end);
-            let mut bytes = Vec::new();
-            for (k, row) in texels.chunks(spec.width).enumerate() {
-                bytes.extend(png_row(spec.channel, out.bits, y + k, row));
-            }
-            png.write_rows(&bytes)?;
-            bar.inc((end - y) as u64);
-            y = end;
-        }
-        png.finish(out.path)?;
-    } else {
-        let mut texels = spec.rows(material, rows.clone());
-        bar.inc(band_height as u64);
-        if matches!(spec.mapping, Mapping::Mesh(_)) {
-            let mut values: Vec<[f32; 4]> = texels.iter().map(|t| t.0).collect();
-            let mut covered: Vec<bool> = texels.iter().map(|t| t.1).collect();
-            mesh::dilate(&mut ArrayVec4(&mut values), &mut covered, spec.width, band_height, out.margin);
-            texels = values.into_iter().zip(covered).collect();
-        }
-        match out.format {
-            Format::Exr => {
-                write_exr(out.path, spec.width, band_height, spec.channel, band_height, &|_| texels.clone())?
-            }
-            Format::Png => {
-                let mut png = PngStream::create(out.path, spec.width, band_height, spec.channel, out.bits)?;
-                for (k, row) in texels.chunks(spec.width).enumerate() {
-                    png.write_rows(&png_row(spec.channel, out.bits, rows.start + k, row))?;
+    // Mesh bands bake `margin` extra rows on each side for the dilation;
+    // taller bands keep that overhead small.
+    let rows_per_band = if matches!(spec.mapping, Mapping::Mesh(_)) { BAND.max(4 * out.margin) } else { BAND };
+    // Rows `r` of the output image are rows `rows.start + r` of the map.
+    let band = |r: Range<usize>| {
+        let texels = finished_rows(material, spec, rows.start + r.start..rows.start + r.end, out.margin);
+        bar.inc(r.len() as u64);
+        texels
+    };
+    match out.format {
+        Format::Exr => write_exr(out.path, spec.width, band_height, spec.channel, rows_per_band, &band)?,
+        Format::Png => {
+            let mut png = PngStream::create(out.path, spec.width, band_height, spec.channel, out.bits)?;
+            for start in (0..band_height).step_by(rows_per_band) {
+                let end = (start + rows_per_band).min(band_height);
+                let mut bytes = Vec::new();
+                for (k, row) in band(start..end).chunks(spec.width).enumerate() {
+                    bytes.extend(png_row(spec.channel, out.bits, rows.start + start + k, row));
                 }
-                png.finish(out.path)?;
+                png.write_rows(&bytes)?;
             }
+            png.finish(out.path)?;
         }
     }
     bar.finish_and_clear();
     Ok(())
+}
+
+/// Rows `rows` of the finished map. Mesh maps grow their islands by
+/// `margin` texels; the dilation of a row depends on the `margin` rows on
+/// each side, so those are baked too and dropped after: any split into
+/// bands or tiles gives exactly the whole-map result, in memory bounded by
+/// the band.
+#[must_use]
+pub fn finished_rows(material: &PreparedMaterial, spec: &BakeSpec, rows: Range<usize>, margin: usize) -> Vec<Texel> {
+    if !matches!(spec.mapping, Mapping::Mesh(_)) || margin == 0 {
+        return spec.rows(material, rows);
+    }
+    let baked = rows.start.saturating_sub(margin)..(rows.end + margin).min(spec.height);
+    let texels = spec.rows(material, baked.clone());
+    let mut values: Vec<[f32; 4]> = texels.iter().map(|t| t.0).collect();
+    let mut covered: Vec<bool> = texels.iter().map(|t| t.1).collect();
+    mesh::dilate(&mut ArrayVec4(&mut values), &mut covered, spec.width, baked.len(), margin);
+    let keep = (rows.start - baked.start) * spec.width..(rows.end - baked.start) * spec.width;
+    values[keep.clone()].iter().copied().zip(covered[keep].iter().copied()).collect()
 }
 
 /// `[f32; 4]` texels as the arithmetic `mesh::dilate` averages.

@@ -62,32 +62,34 @@ fn equirectangular_bakes_are_seamless_and_pinch_to_the_poles() {
 
 #[test]
 fn tiles_stitch_to_exactly_the_whole_map() {
-    let dir = tempfile::tempdir().unwrap();
-    let whole = dir.path().join("whole.png");
-    assert!(
-        bake(&[&preset("marble.toml"), "-o", whole.to_str().unwrap(), "--size", "64x30", "--samples", "2"])
-            .status
-            .success()
-    );
-    let whole = rgb(&whole);
-    let mut rows: Vec<u8> = Vec::new();
-    for i in 1..=4 {
-        let tile = dir.path().join(format!("t{i}.png"));
-        let r = bake(&[
-            &preset("marble.toml"),
-            "-o",
-            tile.to_str().unwrap(),
-            "--size",
-            "64x30",
-            "--samples",
-            "2",
-            "--tile",
-            &format!("{i}/4"),
-        ]);
+    // A sphere bake, and a mesh bake whose margins grow across tile edges.
+    let blob = asset("blob.obj");
+    let cases: [&[&str]; 2] = [&["--size", "64x30"], &["--mapping", "mesh", "--mesh", &blob, "--size", "64x64"]];
+    for extra in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let whole = dir.path().join("whole.png");
+        let marble = preset("marble.toml");
+        let args = |out: &Path| {
+            let mut a =
+                vec![marble.clone(), "-o".into(), out.to_str().unwrap().to_string(), "--samples".into(), "2".into()];
+            a.extend(extra.iter().map(|s| s.to_string()));
+            a
+        };
+        let run = |a: Vec<String>| bake(&a.iter().map(String::as_str).collect::<Vec<_>>());
+        let r = run(args(&whole));
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-        rows.extend(rgb(&tile).into_raw());
+        let whole = rgb(&whole);
+        let mut rows: Vec<u8> = Vec::new();
+        for i in 1..=4 {
+            let tile = dir.path().join(format!("t{i}.png"));
+            let mut a = args(&tile);
+            a.extend(["--tile".to_string(), format!("{i}/4")]);
+            let r = run(a);
+            assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+            rows.extend(rgb(&tile).into_raw());
+        }
+        assert!(rows == whole.into_raw(), "tiles differ from the whole map for {extra:?}");
     }
-    assert_eq!(rows, whole.into_raw());
 }
 
 #[test]
