@@ -32,6 +32,10 @@ fn lookup(c: &mut Criterion) {
     group.bench_function("fraction_below, 4096 fBm values", |b| {
         b.iter(|| values.iter().map(|&v| table.fraction_below(black_box(v))).sum::<f32>());
     });
+    let mut out = vec![0.0; values.len()];
+    group.bench_function("fractions_below, 4096 fBm values", |b| {
+        b.iter(|| table.fractions_below(black_box(&values), &mut out));
+    });
     group.finish();
 }
 

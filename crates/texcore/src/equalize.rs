@@ -15,6 +15,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use crate::fractal::Fractal;
 use crate::noise::Basis;
+use crate::simd::multiversion;
 use crate::{Footprint, SplitMix64};
 
 /// Samples a table is measured from by default.
@@ -36,8 +37,9 @@ pub struct Equalizer {
     /// or above each slice's start: lookups start there instead of
     /// bisecting the whole table (a bisection mispredicts every step).
     /// Twice as many slices as intervals keep the walk from there to about
-    /// one step where the quantiles are densest.
-    buckets: Vec<u16>,
+    /// one step where the quantiles are densest. u32 so that the batch
+    /// lookups can gather them.
+    buckets: Vec<u32>,
     /// Buckets per unit of value (a multiply instead of a divide per lookup).
     bucket_scale: f32,
     mean: f32,
@@ -82,7 +84,7 @@ impl Equalizer {
         let buckets = (0..BUCKETS)
             .map(|b| {
                 let start = lo + width * b as f32;
-                quantiles.partition_point(|&q| q < start) as u16
+                quantiles.partition_point(|&q| q < start) as u32
             })
             .collect();
         Self { quantiles, buckets, bucket_scale: BUCKETS as f32 / (hi - lo), mean, std_dev }
@@ -135,6 +137,25 @@ impl Equalizer {
         let span = q[i + 1] - q[i];
         let t = if span > 0.0 { (value - q[i]) / span } else { 1.0 };
         (i as f32 + t) / TABLE_INTERVALS as f32
+    }
+
+    /// [`Equalizer::fraction_below`] of every value into `out`, bit for bit,
+    /// in one branch-free pass that vectorizes (16 lookups per gather with
+    /// AVX-512); the rare values whose bucket needs a longer walk are
+    /// finished one at a time.
+    ///
+    /// # Panics
+    /// When the slices differ in length.
+    pub fn fractions_below(&self, values: &[f32], out: &mut [f32]) {
+        assert_eq!(values.len(), out.len(), "one output per value");
+        let q: &[f32; TABLE_INTERVALS + 1] = self.quantiles[..].try_into().expect("table size");
+        let buckets: &[u32; BUCKETS] = self.buckets[..].try_into().expect("index size");
+        fractions_kernel(q, buckets, self.bucket_scale, values, out);
+        for (o, &v) in out.iter_mut().zip(values) {
+            if o.is_nan() {
+                *o = self.fraction_below(v);
+            }
+        }
     }
 
     /// The smallest and largest sampled values.
@@ -201,6 +222,45 @@ impl Gaussian {
     pub fn value_at(&self, fraction: f32) -> f32 {
         let f = f64::from(fraction.clamp(1e-7, 1.0 - 1e-7));
         self.mean + self.std_dev * (std::f64::consts::SQRT_2 * erf_inv(2.0 * f - 1.0)) as f32
+    }
+}
+
+multiversion! {
+    /// The branch-free part of [`Equalizer::fractions_below`]: the same
+    /// steps as `fraction_below`, with NaN where they did not settle.
+    fn fractions_kernel<>(
+        q: &[f32; TABLE_INTERVALS + 1],
+        buckets: &[u32; BUCKETS],
+        bucket_scale: f32,
+        values: &[f32],
+        out: &mut [f32],
+    ) {
+        let (lo, hi) = (q[0], q[TABLE_INTERVALS]);
+        for (o, &v) in out.iter_mut().zip(values) {
+            let inside = v > lo && v < hi; // false for NaN
+            let x = if inside { v } else { lo };
+            // Clamped, so the unchecked conversion is sound and vectorizes.
+            let slot = ((x - lo) * bucket_scale).clamp(0.0, (BUCKETS - 1) as f32);
+            // SAFETY: `slot` is finite and within [0, BUCKETS - 1].
+            let b: usize = unsafe { slot.to_int_unchecked::<u32>() } as usize;
+            // Every index is clamped into the table, so no bounds checks
+            // remain in the loop (and none can fail).
+            let mut j = (buckets[b.min(BUCKETS - 1)] as usize).clamp(1, TABLE_INTERVALS);
+            j = (j + usize::from(q[j] < x)).min(TABLE_INTERVALS);
+            j = (j + usize::from(q[j] < x)).min(TABLE_INTERVALS);
+            let (above, below) = (q[j], q[j - 1]);
+            let settled = above >= x && below < x;
+            let span = above - below;
+            let t = if span > 0.0 { (x - below) / span } else { 1.0 };
+            let fraction = ((j - 1) as f32 + t) / TABLE_INTERVALS as f32;
+            *o = if !inside {
+                if v >= hi { 1.0 } else { 0.0 }
+            } else if settled {
+                fraction
+            } else {
+                f32::NAN
+            };
+        }
     }
 }
 
@@ -396,6 +456,26 @@ mod tests {
     use super::*;
     use crate::{CellularConfig, FractalKind};
     use glam::Vec3;
+
+    #[test]
+    fn batch_lookups_equal_single_ones_at_every_simd_level() {
+        let table = Equalizer::build(&Fractal { octaves: 5.0, ..Fractal::default() }, 20_000, 3);
+        let (lo, hi) = table.range();
+        let mut rng = SplitMix64::new(5);
+        // Spread over and past the range, the quantiles themselves, the
+        // points between them, and the values no table can place.
+        let mut values: Vec<f32> = (0..5000).map(|_| rng.range(lo - 0.1, hi + 0.1)).collect();
+        values.extend(table.quantiles.iter().copied());
+        values.extend(table.quantiles.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+        values.extend([f32::NAN, f32::INFINITY, f32::NEG_INFINITY, lo, hi, 0.0]);
+        let expected: Vec<u32> = values.iter().map(|&v| table.fraction_below(v).to_bits()).collect();
+        for level in crate::simd::available_levels() {
+            let mut out = vec![0.0; values.len()];
+            crate::simd::with_forced_level(level, || table.fractions_below(&values, &mut out));
+            let got: Vec<u32> = out.iter().map(|f| f.to_bits()).collect();
+            assert!(got == expected, "{level:?}");
+        }
+    }
 
     #[test]
     fn erf_and_its_inverse() {

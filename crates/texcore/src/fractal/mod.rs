@@ -10,7 +10,7 @@
 use glam::{Vec3, Vec4};
 
 use crate::noise::lattice::Dual;
-use crate::noise::{Basis, Kernel, Sample3, Sample4, with_kernel};
+use crate::noise::{Basis, Kernel, Sample3, Sample4, lane, with_kernel};
 use crate::rotation::RotationTable;
 use crate::simd::multiversion;
 
@@ -172,20 +172,38 @@ fn footprint_fade(wavelength: f32, footprint: f32) -> f32 {
 
 /// Kernels evaluated in D dimensions (3 or 4), so one fractal loop serves both.
 pub(crate) trait EvalD<const D: usize>: Kernel {
-    fn eval_d<const G: bool>(&self, q: [f32; D]) -> Dual<D>;
+    fn eval_lanes<const G: bool>(
+        &self,
+        q: [&[f32]; D],
+        value: &mut [f32],
+        grad: [&mut [f32]; D],
+        back: impl Fn([f32; D]) -> [f32; D],
+    );
 }
 
 impl<K: Kernel> EvalD<3> for K {
     #[inline(always)]
-    fn eval_d<const G: bool>(&self, q: [f32; 3]) -> Dual<3> {
-        self.eval3::<G>(q)
+    fn eval_lanes<const G: bool>(
+        &self,
+        q: [&[f32]; 3],
+        value: &mut [f32],
+        grad: [&mut [f32]; 3],
+        back: impl Fn([f32; 3]) -> [f32; 3],
+    ) {
+        self.eval3_lanes::<G>(q, value, grad, back);
     }
 }
 
 impl<K: Kernel> EvalD<4> for K {
     #[inline(always)]
-    fn eval_d<const G: bool>(&self, q: [f32; 4]) -> Dual<4> {
-        self.eval4::<G>(q)
+    fn eval_lanes<const G: bool>(
+        &self,
+        q: [&[f32]; 4],
+        value: &mut [f32],
+        grad: [&mut [f32]; 4],
+        back: impl Fn([f32; 4]) -> [f32; 4],
+    ) {
+        self.eval4_lanes::<G>(q, value, grad, back);
     }
 }
 
@@ -235,20 +253,6 @@ impl<const D: usize> Chunk<'_, D> {
             Footprint::PerPoint(fp) => fp[l],
         }
     }
-}
-
-/// Point `l` of a chunk, gathered without a loop (a loop here would stop
-/// the lane loop from vectorizing).
-#[inline(always)]
-fn lane<const D: usize>(p: &[&[f32]; D], l: usize) -> [f32; D] {
-    let mut q = [0.0; D];
-    q[0] = p[0][l];
-    q[1] = p[1][l];
-    q[2] = p[2][l];
-    if D == 4 {
-        q[D - 1] = p[D - 1][l];
-    }
-    q
 }
 
 /// Sums the octaves for up to `C` points. The lane loop is innermost and
@@ -303,18 +307,8 @@ fn sum_chunk<K: EvalD<D>, const D: usize, const G: bool, const C: usize>(
         }
         {
             let q = q_store.each_ref().map(|c| &c[..m]);
-            let nv = &mut n_store[..m];
             let ng = ng_store.each_mut().map(|c| &mut c[..m]);
-            for l in 0..m {
-                let d = ko.eval_d::<G>(lane(&q, l));
-                nv[l] = d.value;
-                if G {
-                    let g = o.back(d.grad);
-                    for a in 0..D {
-                        ng[a][l] = g[a];
-                    }
-                }
-            }
+            ko.eval_lanes::<G>(q, &mut n_store[..m], ng, |g| o.back(g));
         }
         let nv = &n_store[..m];
         let ng = ng_store.each_ref().map(|c| &c[..m]);

@@ -146,6 +146,35 @@ fn distance<const N: usize>(metric: Metric, d: [f32; N]) -> (f32, [f32; N]) {
 
 const PRIMES: [i32; 4] = [PRIME_X, PRIME_Y, PRIME_Z, PRIME_W];
 
+/// The offset (−1, 0 or 1 per axis) of neighbour `n` of the 3^N cells
+/// around a point's own; axis 0 varies fastest.
+#[inline(always)]
+fn offsets<const N: usize>(n: usize) -> [i32; N] {
+    let mut rest = n;
+    std::array::from_fn(|_| {
+        let o = (rest % 3) as i32 - 1;
+        rest /= 3;
+        o
+    })
+}
+
+/// The feature point of lattice cell `cell` and the cell's hash.
+#[inline(always)]
+fn site<const N: usize>(seed: i32, cell: [i32; N], jitter: f32) -> ([f32; N], i32) {
+    let mut hp = 0i32;
+    for a in 0..N {
+        hp ^= cell[a].wrapping_mul(PRIMES[a]);
+    }
+    let h = mix(seed, hp);
+    // 4D takes its fourth coordinate from a second hash.
+    let h2 = if N > 3 { mix(h, PRIME_W) } else { 0 };
+    let site = std::array::from_fn(|a| {
+        let r = if a < 3 { bits_to_unit(h, 10 * a as u32) } else { bits_to_unit(h2, 0) };
+        cell[a] as f32 + 0.5 + (r - 0.5) * jitter
+    });
+    (site, h)
+}
+
 #[inline(always)]
 fn cellular<const N: usize, const CELLS: usize>(seed: i32, p: [f32; N], cfg: &CellularConfig) -> Raw<N> {
     let base: [i32; N] = std::array::from_fn(|a| floor_to_int(p[a]));
@@ -154,22 +183,8 @@ fn cellular<const N: usize, const CELLS: usize>(seed: i32, p: [f32; N], cfg: &Ce
     let mut best = (f32::INFINITY, [0.0; N], 0usize, 0u32);
     let mut second = (f32::INFINITY, [0.0; N]);
     for (n, site_slot) in sites.iter_mut().enumerate() {
-        // Decompose n into offsets -1..=1 per axis.
-        let mut rest = n;
-        let mut hp = 0i32;
-        let mut cell = [0i32; N];
-        for a in 0..N {
-            cell[a] = base[a] + (rest % 3) as i32 - 1;
-            rest /= 3;
-            hp ^= cell[a].wrapping_mul(PRIMES[a]);
-        }
-        let h = mix(seed, hp);
-        let h2 = mix(h, PRIME_W);
-        let mut site = [0.0; N];
-        for a in 0..N {
-            let r = if a < 3 { bits_to_unit(h, 10 * a as u32) } else { bits_to_unit(h2, 0) };
-            site[a] = cell[a] as f32 + 0.5 + (r - 0.5) * jitter;
-        }
+        let off = offsets::<N>(n);
+        let (site, h) = site::<N>(seed, std::array::from_fn(|a| base[a] + off[a]), jitter);
         *site_slot = site;
         let d: [f32; N] = std::array::from_fn(|a| p[a] - site[a]);
         let (dist, grad) = distance(cfg.metric, d);
@@ -254,6 +269,126 @@ pub fn cellular4(p: Vec4, seed: u32, cfg: &CellularConfig) -> CellSample4 {
         cell_id: r.cell_id,
         border: r.border,
         border_grad: Vec4::from_array(r.border_grad),
+    }
+}
+
+/// Points whose per-lane state (cell, two nearest) sits on the stack at once.
+const LANES: usize = 64;
+
+/// Metrics as constants, so each gets its own branch-free inner loop.
+const EUCLIDEAN: u8 = 0;
+const MANHATTAN: u8 = 1;
+const CHEBYSHEV: u8 = 2;
+
+/// What orders feature points by nearness in metric `M`: the distance
+/// itself, squared for Euclidean (the square root is taken for the two
+/// nearest only).
+#[inline(always)]
+fn nearness<const N: usize, const M: u8>(d: [f32; N]) -> f32 {
+    match M {
+        EUCLIDEAN => d.iter().map(|c| c * c).sum(),
+        MANHATTAN => d.iter().map(|c| c.abs()).sum(),
+        _ => d.iter().fold(0.0, |m, c| m.max(c.abs())),
+    }
+}
+
+/// The fractal basis value (and, when `G`, `back` of its gradient) at every
+/// lane of `q`, equal to [`cellular_basis3`] / [`cellular_basis4`] there up
+/// to ties. The neighbour loop is outside and the lane loop inside, so the
+/// search for the two nearest points is branch-free and vectorizes; only
+/// the two winners get their distance and gradient computed.
+#[inline(always)]
+pub(crate) fn cellular_lanes<const N: usize, const CELLS: usize, const G: bool>(
+    seed: i32,
+    cfg: &CellularConfig,
+    q: [&[f32]; N],
+    value: &mut [f32],
+    grad: [&mut [f32]; N],
+    back: impl Fn([f32; N]) -> [f32; N],
+) {
+    match cfg.metric {
+        Metric::Euclidean => lanes_in::<N, CELLS, G, EUCLIDEAN>(seed, cfg, q, value, grad, back),
+        Metric::Manhattan => lanes_in::<N, CELLS, G, MANHATTAN>(seed, cfg, q, value, grad, back),
+        Metric::Chebyshev => lanes_in::<N, CELLS, G, CHEBYSHEV>(seed, cfg, q, value, grad, back),
+    }
+}
+
+#[inline(always)]
+fn lanes_in<const N: usize, const CELLS: usize, const G: bool, const M: u8>(
+    seed: i32,
+    cfg: &CellularConfig,
+    q: [&[f32]; N],
+    value: &mut [f32],
+    grad: [&mut [f32]; N],
+    back: impl Fn([f32; N]) -> [f32; N],
+) {
+    let jitter = cfg.jitter.clamp(0.0, 1.0);
+    let total = value.len();
+    let mut start = 0;
+    while start < total {
+        let k = (total - start).min(LANES);
+        let p: [&[f32]; N] = q.map(|c| &c[start..start + k]);
+        let mut base_store = [[0i32; LANES]; N];
+        for a in 0..N {
+            for (b, &c) in base_store[a][..k].iter_mut().zip(p[a]) {
+                *b = floor_to_int(c);
+            }
+        }
+        let base = base_store.each_ref().map(|b| &b[..k]);
+        // Nearness and neighbour index of the nearest and second nearest.
+        let (mut near1, mut near2) = ([f32::INFINITY; LANES], [f32::INFINITY; LANES]);
+        let (mut which1, mut which2) = ([0u32; LANES], [0u32; LANES]);
+        let (n1, n2, w1, w2) = (&mut near1[..k], &mut near2[..k], &mut which1[..k], &mut which2[..k]);
+        for n in 0..CELLS {
+            let off = offsets::<N>(n);
+            for l in 0..k {
+                let (s, _) = site::<N>(seed, std::array::from_fn(|a| base[a][l] + off[a]), jitter);
+                let d = nearness::<N, M>(std::array::from_fn(|a| p[a][l] - s[a]));
+                let (closest, second) = (d < n1[l], d < n2[l]);
+                n2[l] = if closest {
+                    n1[l]
+                } else if second {
+                    d
+                } else {
+                    n2[l]
+                };
+                w2[l] = if closest {
+                    w1[l]
+                } else if second {
+                    n as u32
+                } else {
+                    w2[l]
+                };
+                n1[l] = if closest { d } else { n1[l] };
+                w1[l] = if closest { n as u32 } else { w1[l] };
+            }
+        }
+        let metric = cfg.metric;
+        for l in 0..k {
+            // A winner's distance and gradient, as the per-point search
+            // computes them; none found (NaN input) reads as infinitely far.
+            let winner = |which: u32, found: bool| {
+                let off = offsets::<N>(which as usize);
+                let (s, _) = site::<N>(seed, std::array::from_fn(|a| base[a][l] + off[a]), jitter);
+                let (dist, g) = distance(metric, std::array::from_fn(|a| p[a][l] - s[a]));
+                if found { (dist, g) } else { (f32::INFINITY, [0.0; N]) }
+            };
+            let (f1, g1) = winner(w1[l], n1[l] < f32::INFINITY);
+            let (f2, g2) = winner(w2[l], n2[l] < f32::INFINITY);
+            let (v, g) = match cfg.output {
+                CellularOutput::F1 => (f1, g1),
+                CellularOutput::F2 => (f2, g2),
+                CellularOutput::F2MinusF1 => (f2 - f1, std::array::from_fn(|a| g2[a] - g1[a])),
+            };
+            value[start + l] = v;
+            if G {
+                let g = back(g);
+                for a in 0..N {
+                    grad[a][start + l] = g[a];
+                }
+            }
+        }
+        start += k;
     }
 }
 

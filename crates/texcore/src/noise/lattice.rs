@@ -120,28 +120,41 @@ impl Cell4 {
     /// the quintic fade, written out as two cubes along w.
     #[inline(always)]
     pub(crate) fn blend<const G: bool>(&self, corner: impl Fn(i32, [f32; 4]) -> Dual<4>) -> Dual<4> {
+        let fades = self.frac.map(quintic);
+        let (q, dq) = fades[3];
+        lerp::<4, G>(self.cube::<G>(&corner, 0, fades), self.cube::<G>(&corner, 1, fades), q, dq, 3)
+    }
+
+    /// The trilinear blend of the cube at w offset `dw_i`. A method marked
+    /// `inline(always)` rather than a closure: as a closure called twice,
+    /// LLVM kept it out of line, and the batch loops stopped vectorizing.
+    #[inline(always)]
+    fn cube<const G: bool>(
+        &self,
+        corner: &impl Fn(i32, [f32; 4]) -> Dual<4>,
+        dw_i: usize,
+        fades: [(f32, f32); 4],
+    ) -> Dual<4> {
+        let [(u, du), (v, dv), (w, dw), _] = fades;
+        let c = |dx: usize, dy: usize, dz: usize| self.corner::<G>(corner, [dx, dy, dz, dw_i]);
+        let x00 = lerp::<4, G>(c(0, 0, 0), c(1, 0, 0), u, du, 0);
+        let x10 = lerp::<4, G>(c(0, 1, 0), c(1, 1, 0), u, du, 0);
+        let x01 = lerp::<4, G>(c(0, 0, 1), c(1, 0, 1), u, du, 0);
+        let x11 = lerp::<4, G>(c(0, 1, 1), c(1, 1, 1), u, du, 0);
+        let y0 = lerp::<4, G>(x00, x10, v, dv, 1);
+        let y1 = lerp::<4, G>(x01, x11, v, dv, 1);
+        lerp::<4, G>(y0, y1, w, dw, 2)
+    }
+
+    /// `corner` at the cell corner offset by `d` (each 0 or 1).
+    #[inline(always)]
+    fn corner<const G: bool>(&self, corner: &impl Fn(i32, [f32; 4]) -> Dual<4>, d: [usize; 4]) -> Dual<4> {
         let [hx, hy, hz, hw] = self.hashed;
         let [fx, fy, fz, fw] = self.frac;
-        let (u, du) = quintic(fx);
-        let (v, dv) = quintic(fy);
-        let (w, dw) = quintic(fz);
-        let (q, dq) = quintic(fw);
-        let cube = |dw_i: usize| {
-            let c = |dx: usize, dy: usize, dz: usize| {
-                corner(
-                    hx[dx] ^ hy[dy] ^ hz[dz] ^ hw[dw_i],
-                    [fx - dx as f32, fy - dy as f32, fz - dz as f32, fw - dw_i as f32],
-                )
-            };
-            let x00 = lerp::<4, G>(c(0, 0, 0), c(1, 0, 0), u, du, 0);
-            let x10 = lerp::<4, G>(c(0, 1, 0), c(1, 1, 0), u, du, 0);
-            let x01 = lerp::<4, G>(c(0, 0, 1), c(1, 0, 1), u, du, 0);
-            let x11 = lerp::<4, G>(c(0, 1, 1), c(1, 1, 1), u, du, 0);
-            let y0 = lerp::<4, G>(x00, x10, v, dv, 1);
-            let y1 = lerp::<4, G>(x01, x11, v, dv, 1);
-            lerp::<4, G>(y0, y1, w, dw, 2)
-        };
-        lerp::<4, G>(cube(0), cube(1), q, dq, 3)
+        corner(
+            hx[d[0]] ^ hy[d[1]] ^ hz[d[2]] ^ hw[d[3]],
+            [fx - d[0] as f32, fy - d[1] as f32, fz - d[2] as f32, fw - d[3] as f32],
+        )
     }
 }
 

@@ -101,6 +101,70 @@ pub(crate) trait Kernel: Sync {
     fn reseed(&self, seed: i32) -> Self;
     fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3>;
     fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4>;
+
+    /// [`Kernel::eval3`] at every lane `l` of `q` into `value[l]` and, when
+    /// `G`, `back(gradient)` into `grad[..][l]`. Kernels whose per-point work
+    /// is itself a loop (cellular) override it to loop over lanes innermost.
+    #[inline(always)]
+    fn eval3_lanes<const G: bool>(
+        &self,
+        q: [&[f32]; 3],
+        value: &mut [f32],
+        grad: [&mut [f32]; 3],
+        back: impl Fn([f32; 3]) -> [f32; 3],
+    ) {
+        each_lane!(self, eval3, G, q, value, grad, back);
+    }
+
+    /// [`Kernel::eval3_lanes`] in 4D.
+    #[inline(always)]
+    fn eval4_lanes<const G: bool>(
+        &self,
+        q: [&[f32]; 4],
+        value: &mut [f32],
+        grad: [&mut [f32]; 4],
+        back: impl Fn([f32; 4]) -> [f32; 4],
+    ) {
+        each_lane!(self, eval4, G, q, value, grad, back);
+    }
+}
+
+/// `$kernel.$eval` at every lane, one point at a time (the loop vectorizes
+/// when the kernel is branch-free). A macro, not a function taking a
+/// closure: LLVM declined to inline such a closure once the kernel was
+/// inlined into it, and the loop stopped vectorizing. Every slice is cut to
+/// `value`'s length first so the loop carries no bounds checks.
+macro_rules! each_lane {
+    ($kernel:ident, $eval:ident, $g:ident, $q:ident, $value:ident, $grad:ident, $back:ident) => {{
+        let m = $value.len();
+        let q = $q.map(|c| &c[..m]);
+        let grad = if $g { $grad.map(|g| &mut g[..m]) } else { $grad };
+        for l in 0..m {
+            let d = $kernel.$eval::<$g>(lane(&q, l));
+            $value[l] = d.value;
+            if $g {
+                let g = $back(d.grad);
+                for (a, component) in g.into_iter().enumerate() {
+                    grad[a][l] = component;
+                }
+            }
+        }
+    }};
+}
+use each_lane;
+
+/// Point `l` of a chunk, gathered without a loop (a loop here would stop
+/// the lane loop from vectorizing).
+#[inline(always)]
+pub(crate) fn lane<const D: usize>(p: &[&[f32]; D], l: usize) -> [f32; D] {
+    let mut q = [0.0; D];
+    q[0] = p[0][l];
+    q[1] = p[1][l];
+    q[2] = p[2][l];
+    if D == 4 {
+        q[D - 1] = p[D - 1][l];
+    }
+    q
 }
 
 macro_rules! lattice_kernel {
@@ -145,6 +209,26 @@ impl Kernel for CellularKernel {
     fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4> {
         let (v, g) = cellular::cellular_basis4(self.0, p, &self.1);
         Dual::new(v, g)
+    }
+    #[inline(always)]
+    fn eval3_lanes<const G: bool>(
+        &self,
+        q: [&[f32]; 3],
+        value: &mut [f32],
+        grad: [&mut [f32]; 3],
+        back: impl Fn([f32; 3]) -> [f32; 3],
+    ) {
+        cellular::cellular_lanes::<3, 27, G>(self.0, &self.1, q, value, grad, back);
+    }
+    #[inline(always)]
+    fn eval4_lanes<const G: bool>(
+        &self,
+        q: [&[f32]; 4],
+        value: &mut [f32],
+        grad: [&mut [f32]; 4],
+        back: impl Fn([f32; 4]) -> [f32; 4],
+    ) {
+        cellular::cellular_lanes::<4, 81, G>(self.0, &self.1, q, value, grad, back);
     }
 }
 

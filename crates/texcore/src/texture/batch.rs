@@ -83,6 +83,14 @@ pub(crate) trait FieldShader: Send + Sync {
     fn needs_gradient(&self) -> bool;
     /// Everything after the noise.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3);
+    /// [`FieldShader::apply`] at every point of a batch; shaders with a
+    /// batch form of part of it (equalization lookups) override it, with
+    /// the same results.
+    fn apply_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface], noise: &[Sample3]) {
+        for ((ctx, s), n) in ctxs.iter().zip(surfaces).zip(noise) {
+            self.apply(ctx, s, *n);
+        }
+    }
 }
 
 impl<T: FieldShader> Shader for T {
@@ -97,8 +105,6 @@ impl<T: FieldShader> Shader for T {
 
     fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
         let noise = fractal3(self.field(), ctxs, self.needs_gradient());
-        for ((ctx, s), n) in ctxs.iter().zip(surfaces).zip(noise) {
-            self.apply(ctx, s, n);
-        }
+        self.apply_batch(ctxs, surfaces, &noise);
     }
 }

@@ -116,7 +116,23 @@ impl FieldShader for Prepared {
 
     /// Everything after the noise: equalization, mapping, blend and bump.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
-        let percent = self.table.fraction_below(n.value);
+        self.finish(ctx, s, n, self.table.fraction_below(n.value));
+    }
+
+    /// The equalization lookups of a batch run as one vectorized pass.
+    fn apply_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface], noise: &[Sample3]) {
+        let values: Vec<f32> = noise.iter().map(|n| n.value).collect();
+        let mut percents = vec![0.0; values.len()];
+        self.table.fractions_below(&values, &mut percents);
+        for (((ctx, s), n), percent) in ctxs.iter().zip(surfaces).zip(noise).zip(percents) {
+            self.finish(ctx, s, *n, percent);
+        }
+    }
+}
+
+impl Prepared {
+    /// Mapping, blend and bump, given the noise and its percentile.
+    fn finish(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3, percent: f32) {
         s.color = match &self.spline {
             Some(spline) => s.color.lerp(spline.eval(percent), self.blend),
             None => s.color.lerp(self.color, self.transition.eval(percent).0 * self.blend),
