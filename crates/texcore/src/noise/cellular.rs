@@ -177,60 +177,96 @@ fn site<const N: usize>(seed: i32, cell: [i32; N], jitter: f32) -> ([f32; N], i3
 
 #[inline(always)]
 fn cellular<const N: usize, const CELLS: usize>(seed: i32, p: [f32; N], cfg: &CellularConfig) -> Raw<N> {
+    match cfg.metric {
+        Metric::Euclidean => cellular_in::<N, CELLS, EUCLIDEAN>(seed, p, cfg),
+        Metric::Manhattan => cellular_in::<N, CELLS, MANHATTAN>(seed, p, cfg),
+        Metric::Chebyshev => cellular_in::<N, CELLS, CHEBYSHEV>(seed, p, cfg),
+    }
+}
+
+#[inline(always)]
+fn cellular_in<const N: usize, const CELLS: usize, const M: u8>(
+    seed: i32,
+    p: [f32; N],
+    cfg: &CellularConfig,
+) -> Raw<N> {
     let base: [i32; N] = std::array::from_fn(|a| floor_to_int(p[a]));
     let jitter = cfg.jitter.clamp(0.0, 1.0);
     let mut sites = [[0.0f32; N]; CELLS];
-    let mut best = (f32::INFINITY, [0.0; N], 0usize, 0u32);
-    let mut second = (f32::INFINITY, [0.0; N]);
-    for (n, site_slot) in sites.iter_mut().enumerate() {
+    let mut nearness_of = [0.0f32; CELLS];
+    let mut hashes = [0i32; CELLS];
+    // Nearness (squared distance for Euclidean) and index of the two nearest,
+    // updated with selects rather than branches that would mispredict.
+    let (mut near1, mut near2, mut which1, mut which2) = (f32::INFINITY, f32::INFINITY, 0usize, 0usize);
+    for n in 0..CELLS {
         let off = offsets::<N>(n);
         let (site, h) = site::<N>(seed, std::array::from_fn(|a| base[a] + off[a]), jitter);
-        *site_slot = site;
-        let d: [f32; N] = std::array::from_fn(|a| p[a] - site[a]);
-        let (dist, grad) = distance(cfg.metric, d);
-        if dist < best.0 {
-            second = (best.0, best.1);
-            best = (dist, grad, n, h as u32);
-        } else if dist < second.0 {
-            second = (dist, grad);
-        }
+        let d = nearness::<N, M>(std::array::from_fn(|a| p[a] - site[a]));
+        (sites[n], nearness_of[n], hashes[n]) = (site, d, h);
+        let (closest, second) = (d < near1, d < near2);
+        near2 = if closest {
+            near1
+        } else if second {
+            d
+        } else {
+            near2
+        };
+        which2 = if closest {
+            which1
+        } else if second {
+            n
+        } else {
+            which2
+        };
+        near1 = if closest { d } else { near1 };
+        which1 = if closest { n } else { which1 };
     }
-    let nearest = sites[best.2];
-    let (border, border_grad) = if cfg.metric == Metric::Euclidean {
+    // Distances and gradients for the two winners only; none found (NaN
+    // input) reads as infinitely far.
+    let winner = |which: usize, near: f32| {
+        if near < f32::INFINITY {
+            distance(cfg.metric, std::array::from_fn(|a| p[a] - sites[which][a]))
+        } else {
+            (f32::INFINITY, [0.0; N])
+        }
+    };
+    let ((f1, grad_f1), (f2, grad_f2)) = (winner(which1, near1), winner(which2, near2));
+    let nearest = sites[which1];
+    let (border, border_grad) = if M == EUCLIDEAN {
         // Distance to the cell's boundary = distance to the nearest bisector
         // plane with any other site (the cell is their intersection). Its
         // gradient is that plane's unit normal, from the other site toward
         // the nearest one.
-        let d1: f32 = (0..N).map(|a| (p[a] - nearest[a]).powi(2)).sum();
         let (mut border, mut grad) = (f32::INFINITY, [0.0; N]);
-        for (n, s) in sites.iter().enumerate() {
-            if n == best.2 {
-                continue;
-            }
-            let dj: f32 = (0..N).map(|a| (p[a] - s[a]).powi(2)).sum();
+        let plane_to = |j: usize, border: &mut f32, grad: &mut [f32; N]| {
+            let s = sites[j];
             let sep: f32 = (0..N).map(|a| (s[a] - nearest[a]).powi(2)).sum::<f32>().sqrt();
             if sep > 0.0 {
-                let plane = (dj - d1) / (2.0 * sep);
-                if plane < border {
-                    border = plane;
-                    grad = std::array::from_fn(|a| (nearest[a] - s[a]) / sep);
+                let plane = (nearness_of[j] - near1) / (2.0 * sep);
+                if plane < *border {
+                    *border = plane;
+                    *grad = std::array::from_fn(|a| (nearest[a] - s[a]) / sep);
                 }
             }
+        };
+        // The second nearest site usually owns the nearest bisector; after
+        // it, a site at distance b can only be nearer if its plane, which is
+        // at least (b − F1) / 2 away (the triangle inequality bounds the
+        // sites' separation by b + F1), beats the border found so far: most
+        // are skipped without a square root.
+        plane_to(which2, &mut border, &mut grad);
+        for j in 0..CELLS {
+            let reach = 2.0 * border + f1;
+            if j == which1 || j == which2 || nearness_of[j] >= reach * reach {
+                continue;
+            }
+            plane_to(j, &mut border, &mut grad);
         }
         (border, grad)
     } else {
-        (0.5 * (second.0 - best.0), std::array::from_fn(|a| 0.5 * (second.1[a] - best.1[a])))
+        (0.5 * (f2 - f1), std::array::from_fn(|a| 0.5 * (grad_f2[a] - grad_f1[a])))
     };
-    Raw {
-        f1: best.0,
-        f2: second.0,
-        grad_f1: best.1,
-        grad_f2: second.1,
-        site: nearest,
-        cell_id: best.3,
-        border,
-        border_grad,
-    }
+    Raw { f1, f2, grad_f1, grad_f2, site: nearest, cell_id: hashes[which1] as u32, border, border_grad }
 }
 
 /// Cellular noise at a 3D point.
