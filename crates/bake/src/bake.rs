@@ -239,19 +239,18 @@ impl BakeSpec {
         }
     }
 
-    /// Bakes one row, a block of texels at a time: each block's subsamples
+    /// Bakes row `y` into `out`, a block of texels at a time: each block's subsamples
     /// shade as one batch, long enough for the vectorized fractal sums and
     /// small enough that its buffers stay in cache (a whole 2048-texel row
     /// of 4 subsamples would allocate and fault in megabytes per row).
-    fn row(&self, material: &PreparedMaterial, y: usize) -> Vec<Texel> {
-        let mut texels = Vec::with_capacity(self.width);
-        let mut block = Block::default();
-        for start in (0..self.width).step_by(BLOCK_TEXELS) {
-            let end = (start + BLOCK_TEXELS).min(self.width);
-            self.bake_block(material, y, start..end, &mut block);
-            texels.extend(block.sums.iter().map(|&(sum, weight)| self.texel(sum, weight)));
+    fn row(&self, material: &PreparedMaterial, y: usize, out: &mut [Texel], block: &mut Block) {
+        for (k, texels) in out.chunks_mut(BLOCK_TEXELS).enumerate() {
+            let start = k * BLOCK_TEXELS;
+            self.bake_block(material, y, start..start + texels.len(), block);
+            for (t, &(sum, weight)) in texels.iter_mut().zip(&block.sums) {
+                *t = self.texel(sum, weight);
+            }
         }
-        texels
     }
 
     /// Shades the subsamples of texels `xs` of row `y` into `block.sums`.
@@ -317,6 +316,12 @@ impl BakeSpec {
     /// Bakes the rows `rows`, in parallel; texels row-major.
     #[must_use]
     pub fn rows(&self, material: &PreparedMaterial, rows: Range<usize>) -> Vec<Texel> {
-        rows.into_par_iter().flat_map_iter(|y| self.row(material, y)).collect()
+        // One allocation for the band, filled in place row by row; each
+        // worker reuses its block buffers.
+        let mut texels = vec![([0.0; 4], false); rows.len() * self.width];
+        texels.par_chunks_mut(self.width.max(1)).zip(rows).for_each_init(Block::default, |block, (out, y)| {
+            self.row(material, y, out, block);
+        });
+        texels
     }
 }

@@ -1,5 +1,7 @@
 //! Preview rendering of every shipped preset at 512×512: time to the first
-//! pass on screen and to full refinement (targets: 16 ms and 100 ms).
+//! pass on screen and to full refinement (targets: 16 ms and 100 ms), and
+//! the provisional equalization tables a changed noise renders from first
+//! (target: no longer than the first pass).
 //!
 //! cargo bench -p texcore --bench render
 
@@ -8,6 +10,7 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use texcore::render::{RenderSettings, Scene, render};
+use texcore::{Equalizer, PROVISIONAL_SAMPLES};
 
 fn presets(c: &mut Criterion) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets");
@@ -37,6 +40,19 @@ fn presets(c: &mut Criterion) {
                 total
             });
         });
+        // A changed noise configuration first renders from provisional
+        // tables: their cost comes before the first pass (target: no more
+        // than the pass itself).
+        let fractals: Vec<_> = material.layers.iter().filter_map(texcore::Layer::fractal).collect();
+        if !fractals.is_empty() {
+            group.bench_function(format!("{name}/provisional tables"), |b| {
+                b.iter(|| {
+                    for f in &fractals {
+                        std::hint::black_box(Equalizer::build(f, PROVISIONAL_SAMPLES, u64::from(f.seed)));
+                    }
+                });
+            });
+        }
         group.bench_function(format!("{name}/full"), |b| {
             b.iter(|| render(&prepared, &scene, &settings, None, &mut |_, _| {}).expect("not cancelled"));
         });

@@ -33,11 +33,19 @@ fn main() -> ExitCode {
     let settings = RenderSettings { width: size, height: size, ..RenderSettings::default() };
     // What the previewer does after a change to the noise: a first pass from
     // provisional tables while the real ones are measured.
+    // The previewer's worker threads are running already: start the pool
+    // first so its start-up is not counted.
+    rayon::broadcast(|_| ());
     let start = std::time::Instant::now();
     if let Some(quick) = parsed.material.prepare_provisional() {
+        let tables = start.elapsed();
         let coarse = RenderSettings { max_passes: Some(1), ..settings };
         render(&quick, &scene, &coarse, None, &mut |_, _| {}).expect("nothing cancels this render");
-        println!("first pass from provisional tables after {:.1} ms", start.elapsed().as_secs_f64() * 1e3);
+        println!(
+            "first pass from provisional tables after {:.1} ms ({:.1} ms of them building the tables)",
+            start.elapsed().as_secs_f64() * 1e3,
+            tables.as_secs_f64() * 1e3
+        );
     }
     let prepare_start = std::time::Instant::now();
     let material = parsed.material.prepare();

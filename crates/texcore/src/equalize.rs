@@ -15,7 +15,6 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use crate::fractal::Fractal;
 use crate::noise::Basis;
-use crate::simd::multiversion;
 use crate::{Footprint, SplitMix64};
 
 /// Samples a table is measured from by default.
@@ -225,43 +224,116 @@ impl Gaussian {
     }
 }
 
-multiversion! {
-    /// The branch-free part of [`Equalizer::fractions_below`]: the same
-    /// steps as `fraction_below`, with NaN where they did not settle.
-    fn fractions_kernel<>(
-        q: &[f32; TABLE_INTERVALS + 1],
-        buckets: &[u32; BUCKETS],
-        bucket_scale: f32,
-        values: &[f32],
-        out: &mut [f32],
-    ) {
-        let (lo, hi) = (q[0], q[TABLE_INTERVALS]);
-        for (o, &v) in out.iter_mut().zip(values) {
-            let inside = v > lo && v < hi; // false for NaN
-            let x = if inside { v } else { lo };
-            // Clamped, so the unchecked conversion is sound and vectorizes.
-            let slot = ((x - lo) * bucket_scale).clamp(0.0, (BUCKETS - 1) as f32);
-            // SAFETY: `slot` is finite and within [0, BUCKETS - 1].
-            let b: usize = unsafe { slot.to_int_unchecked::<u32>() } as usize;
-            // Every index is clamped into the table, so no bounds checks
-            // remain in the loop (and none can fail).
-            let mut j = (buckets[b.min(BUCKETS - 1)] as usize).clamp(1, TABLE_INTERVALS);
-            j = (j + usize::from(q[j] < x)).min(TABLE_INTERVALS);
-            j = (j + usize::from(q[j] < x)).min(TABLE_INTERVALS);
-            let (above, below) = (q[j], q[j - 1]);
-            let settled = above >= x && below < x;
-            let span = above - below;
-            let t = if span > 0.0 { (x - below) / span } else { 1.0 };
-            let fraction = ((j - 1) as f32 + t) / TABLE_INTERVALS as f32;
-            *o = if !inside {
-                if v >= hi { 1.0 } else { 0.0 }
-            } else if settled {
-                fraction
-            } else {
-                f32::NAN
-            };
+/// The branch-free part of [`Equalizer::fractions_below`]: the same steps
+/// as `fraction_below`, with NaN where they did not settle. Compilers do
+/// not vectorize it on their own (they avoid gathers when tuning for any
+/// x86-64), so AVX-512 processors run [`fractions_avx512`], which performs
+/// the same operations 16 lanes at a time.
+fn fractions_kernel(
+    q: &[f32; TABLE_INTERVALS + 1],
+    buckets: &[u32; BUCKETS],
+    bucket_scale: f32,
+    values: &[f32],
+    out: &mut [f32],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::current_level() == crate::simd::SimdLevel::Avx512 {
+        // SAFETY: the level is only Avx512 when the processor has AVX-512F.
+        let done = unsafe { fractions_avx512(q, buckets, bucket_scale, values, out) };
+        fractions_scalar(q, buckets, bucket_scale, &values[done..], &mut out[done..]);
+        return;
+    }
+    fractions_scalar(q, buckets, bucket_scale, values, out);
+}
+
+fn fractions_scalar(
+    q: &[f32; TABLE_INTERVALS + 1],
+    buckets: &[u32; BUCKETS],
+    bucket_scale: f32,
+    values: &[f32],
+    out: &mut [f32],
+) {
+    let (lo, hi) = (q[0], q[TABLE_INTERVALS]);
+    for (o, &v) in out.iter_mut().zip(values) {
+        let inside = v > lo && v < hi; // false for NaN
+        let x = if inside { v } else { lo };
+        let slot = ((x - lo) * bucket_scale).clamp(0.0, (BUCKETS - 1) as f32);
+        let b = slot as usize;
+        // Indices are clamped into the table: none of these loads can fail.
+        let mut j = (buckets[b.min(BUCKETS - 1)] as usize).clamp(1, TABLE_INTERVALS);
+        j = (j + usize::from(q[j] < x)).min(TABLE_INTERVALS);
+        j = (j + usize::from(q[j] < x)).min(TABLE_INTERVALS);
+        let (above, below) = (q[j], q[j - 1]);
+        let settled = above >= x && below < x;
+        let span = above - below;
+        let t = if span > 0.0 { (x - below) / span } else { 1.0 };
+        let fraction = ((j - 1) as f32 + t) / TABLE_INTERVALS as f32;
+        *o = if !inside {
+            if v >= hi { 1.0 } else { 0.0 }
+        } else if settled {
+            fraction
+        } else {
+            f32::NAN
+        };
+    }
+}
+
+/// [`fractions_scalar`] 16 lanes at a time with gathers, operation for
+/// operation (so bit for bit); returns how many leading values it did (a
+/// multiple of 16).
+///
+/// # Safety
+/// The processor must support AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn fractions_avx512(
+    q: &[f32; TABLE_INTERVALS + 1],
+    buckets: &[u32; BUCKETS],
+    bucket_scale: f32,
+    values: &[f32],
+    out: &mut [f32],
+) -> usize {
+    use std::arch::x86_64::*;
+    let lanes = values.len().min(out.len()) / 16 * 16;
+    let (lo, hi) = (_mm512_set1_ps(q[0]), _mm512_set1_ps(q[TABLE_INTERVALS]));
+    let (zero, one) = (_mm512_setzero_ps(), _mm512_set1_ps(1.0));
+    let last_bucket = _mm512_set1_ps((BUCKETS - 1) as f32);
+    let (first, top) = (_mm512_set1_epi32(1), _mm512_set1_epi32(TABLE_INTERVALS as i32));
+    let qp = q.as_ptr();
+    let bp = buckets.as_ptr().cast::<i32>();
+    for start in (0..lanes).step_by(16) {
+        // SAFETY: start + 16 <= lanes <= both lengths; every gathered index
+        // is clamped into its table below, as in the scalar loop.
+        unsafe {
+            let v = _mm512_loadu_ps(values.as_ptr().add(start));
+            let inside = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(v, lo) & _mm512_cmp_ps_mask::<_CMP_LT_OQ>(v, hi);
+            let x = _mm512_mask_blend_ps(inside, lo, v);
+            let slot = _mm512_min_ps(
+                _mm512_max_ps(_mm512_mul_ps(_mm512_sub_ps(x, lo), _mm512_set1_ps(bucket_scale)), zero),
+                last_bucket,
+            );
+            let b = _mm512_min_epu32(_mm512_cvttps_epu32(slot), _mm512_set1_epi32(BUCKETS as i32 - 1));
+            let mut j = _mm512_i32gather_epi32::<4>(b, bp);
+            j = _mm512_min_epu32(_mm512_max_epu32(j, first), top);
+            for _ in 0..2 {
+                let below_x = _mm512_cmp_ps_mask::<_CMP_LT_OQ>(_mm512_i32gather_ps::<4>(j, qp), x);
+                j = _mm512_min_epu32(_mm512_mask_add_epi32(j, below_x, j, first), top);
+            }
+            let i = _mm512_sub_epi32(j, first);
+            let above = _mm512_i32gather_ps::<4>(j, qp);
+            let below = _mm512_i32gather_ps::<4>(i, qp);
+            let settled = _mm512_cmp_ps_mask::<_CMP_GE_OQ>(above, x) & _mm512_cmp_ps_mask::<_CMP_LT_OQ>(below, x);
+            let span = _mm512_sub_ps(above, below);
+            let spread = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(span, zero);
+            let t = _mm512_mask_div_ps(one, spread, _mm512_sub_ps(x, below), span);
+            let fraction =
+                _mm512_div_ps(_mm512_add_ps(_mm512_cvtepi32_ps(i), t), _mm512_set1_ps(TABLE_INTERVALS as f32));
+            let outside = _mm512_mask_blend_ps(_mm512_cmp_ps_mask::<_CMP_GE_OQ>(v, hi), zero, one);
+            let unsettled = _mm512_mask_blend_ps(settled, _mm512_set1_ps(f32::NAN), fraction);
+            _mm512_storeu_ps(out.as_mut_ptr().add(start), _mm512_mask_blend_ps(inside, outside, unsettled));
         }
     }
+    lanes
 }
 
 /// The error function in f64, to about 1e-13: its Taylor series below

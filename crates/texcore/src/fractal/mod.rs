@@ -166,8 +166,21 @@ impl Fractal {
 /// at one. A zero footprint keeps every octave.
 #[inline(always)]
 fn footprint_fade(wavelength: f32, footprint: f32) -> f32 {
-    // footprint 0 gives +inf, which clamps to 1; NaN footprints count as 0.
-    (wavelength / footprint.max(0.0) - 1.0).clamp(0.0, 1.0)
+    fade_per_inverse(wavelength, inverse_footprint(footprint))
+}
+
+/// 1 / footprint, taken once per point so the octave loops multiply rather
+/// than divide; footprint 0 (and NaN, which counts as 0) gives +inf, which
+/// keeps every octave.
+#[inline(always)]
+fn inverse_footprint(footprint: f32) -> f32 {
+    1.0 / footprint.max(0.0)
+}
+
+/// [`footprint_fade`] from the inverse footprint.
+#[inline(always)]
+fn fade_per_inverse(wavelength: f32, inverse_footprint: f32) -> f32 {
+    (wavelength * inverse_footprint - 1.0).clamp(0.0, 1.0)
 }
 
 /// Kernels evaluated in D dimensions (3 or 4), so one fractal loop serves both.
@@ -269,12 +282,13 @@ fn sum_chunk<K: EvalD<D>, const D: usize, const G: bool, const C: usize>(
 ) {
     let m = value.len().min(C);
     let p: [&[f32]; D] = chunk.p.map(|c| &c[..m]);
-    let mut footprints = [0.0f32; C];
-    for (l, slot) in footprints[..m].iter_mut().enumerate() {
-        *slot = chunk.footprint(l).max(0.0);
+    let mut inverse_footprints = [0.0f32; C];
+    for (l, slot) in inverse_footprints[..m].iter_mut().enumerate() {
+        *slot = inverse_footprint(chunk.footprint(l));
     }
-    let fp = &footprints[..m];
-    let min_footprint = fp.iter().copied().fold(f32::INFINITY, f32::min);
+    let fp = &inverse_footprints[..m];
+    // The finest detail any point of the chunk keeps.
+    let largest_inverse = fp.iter().copied().fold(0.0, f32::max);
     let mut acc_store = [0.0f32; C];
     let mut acc_g_store = [[0.0f32; C]; D];
     // Ridged: the weight the previous octave passes to the next, and its gradient.
@@ -292,7 +306,7 @@ fn sum_chunk<K: EvalD<D>, const D: usize, const G: bool, const C: usize>(
     for &o in &f.octaves {
         // `o` is a local copy: stores to the buffers cannot alias it, so its
         // fields stay in registers across the lane loops.
-        if footprint_fade(o.wavelength, min_footprint) <= 0.0 {
+        if fade_per_inverse(o.wavelength, largest_inverse) <= 0.0 {
             break; // this and every finer octave is below the pixel size
         }
         let ko = k.reseed(o.seed);
@@ -315,7 +329,7 @@ fn sum_chunk<K: EvalD<D>, const D: usize, const G: bool, const C: usize>(
         match f.kind {
             FractalKind::Fbm => {
                 for l in 0..m {
-                    let w = o.weight * footprint_fade(o.wavelength, fp[l]);
+                    let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
                     acc[l] += w * nv[l];
                     if G {
                         for a in 0..D {
@@ -326,7 +340,7 @@ fn sum_chunk<K: EvalD<D>, const D: usize, const G: bool, const C: usize>(
             }
             FractalKind::Turbulence => {
                 for l in 0..m {
-                    let w = o.weight * footprint_fade(o.wavelength, fp[l]);
+                    let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
                     acc[l] += w * nv[l].abs();
                     if G {
                         let ws = w * nv[l].signum();
@@ -338,7 +352,7 @@ fn sum_chunk<K: EvalD<D>, const D: usize, const G: bool, const C: usize>(
             }
             FractalKind::Ridged { offset, gain } => {
                 for l in 0..m {
-                    let w = o.weight * footprint_fade(o.wavelength, fp[l]);
+                    let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
                     let ridge = offset - nv[l].abs();
                     let raw = ridge * ridge;
                     let signal = raw * weight[l];
