@@ -169,3 +169,44 @@ fn the_gallery_takes_picks_and_advances_a_generation() {
     assert!(h.state().gallery().is_none(), "opening a variant returns to the editor");
     assert_ne!(h.state().material(), &before);
 }
+
+#[test]
+fn polish_offers_each_parameter_up_and_down_and_keeps_the_pick() {
+    let mut h = harness_for(one_layer("checker_tiles"));
+    h.run_steps(2);
+    let original = h.state().material().clone();
+    let number = |m: &Material, id: &str| match m.layers[0].params.get(id) {
+        Some(ParamValue::Float(v)) => f64::from(*v),
+        Some(ParamValue::Int(v)) => *v as f64,
+        other => panic!("{id} is {other:?}"),
+    };
+    let specs = registry().iter().find(|t| t.id() == "checker_tiles").unwrap().params();
+    let numeric: Vec<&str> =
+        specs.iter().filter(|s| matches!(s.kind, ParamKind::Float | ParamKind::Int)).map(|s| s.id).collect();
+    assert!(numeric.len() >= 2);
+    h.get_by_role_and_label(Role::Button, "Polish").click();
+    h.run_steps(2);
+    // Keeping the higher variant raises the first parameter and nothing else.
+    h.get_by_role_and_label(Role::Button, "Keep higher").click();
+    h.run_steps(2);
+    let polished = h.state().material().clone();
+    assert!(number(&polished, numeric[0]) > number(&original, numeric[0]), "{} went up", numeric[0]);
+    for spec in specs.iter().filter(|s| s.id != numeric[0]) {
+        assert_eq!(polished.layers[0].params.get(spec.id), original.layers[0].params.get(spec.id), "{}", spec.id);
+    }
+    // Polish moves on to the second parameter; keeping its lower variant
+    // lowers it, and each pick is one undo step.
+    h.get_by_role_and_label(Role::Button, "Keep lower").click();
+    h.run_steps(2);
+    let twice = h.state().material().clone();
+    assert!(number(&twice, numeric[1]) < number(&polished, numeric[1]), "{} went down", numeric[1]);
+    assert_eq!(number(&twice, numeric[0]), number(&polished, numeric[0]));
+    // Keeping the current value changes nothing.
+    h.get_by_role_and_label(Role::Button, "Keep current").click();
+    h.run_steps(2);
+    assert_eq!(h.state().material(), &twice);
+    h.state_mut().undo();
+    assert_eq!(h.state().material(), &polished, "undo takes the last pick back");
+    h.state_mut().undo();
+    assert_eq!(h.state().material(), &original, "and the first");
+}

@@ -2,8 +2,8 @@
 //! space: each number's suggested range maps to [0, 1]; choices and
 //! switches are discrete genes (the index by which band of [0, 1] the gene
 //! falls in); colors are three genes in Oklab, a perceptual space, so equal
-//! steps look equally different; levels are four genes. Color splines stay
-//! as they are.
+//! steps look equally different; levels are four genes; a color spline is
+//! three Oklab genes per knot (the knots keep their positions and count).
 
 use std::collections::BTreeSet;
 
@@ -20,6 +20,8 @@ enum Kind {
     Discrete(usize),
     Color,
     Levels,
+    /// A color spline with this many knots.
+    Spline(usize),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -59,11 +61,15 @@ impl Genome {
                     ParamKind::Choice(o) => Kind::Discrete(o.len().max(1)),
                     ParamKind::Color => Kind::Color,
                     ParamKind::Levels => Kind::Levels,
-                    ParamKind::ColorSpline => continue,
+                    ParamKind::ColorSpline => match layer.params.get(spec.id).unwrap_or(&spec.default) {
+                        ParamValue::Spline(c) if !c.spline.knots().is_empty() => Kind::Spline(c.spline.knots().len()),
+                        _ => continue,
+                    },
                 };
                 len += match kind {
                     Kind::Color => 3,
                     Kind::Levels => 4,
+                    Kind::Spline(knots) => 3 * knots,
                     _ => 1,
                 };
                 genes.push(Gene { layer: i, param: spec.id, kind });
@@ -99,17 +105,16 @@ impl Genome {
                 (Kind::Number, v) => out.push(f64::from(spec.to_unit(&v).unwrap_or(0.5))),
                 (Kind::Discrete(n), ParamValue::Choice(i)) => out.push((i as f64 + 0.5) / *n as f64),
                 (Kind::Discrete(_), ParamValue::Bool(b)) => out.push(if b { 0.75 } else { 0.25 }),
-                (Kind::Color, ParamValue::Color(c)) => {
-                    let lab = linear_to_oklab(c.max(Vec3::ZERO));
-                    out.extend([
-                        f64::from(lab.x),
-                        (f64::from(lab.y) + AB) / (2.0 * AB),
-                        (f64::from(lab.z) + AB) / (2.0 * AB),
-                    ]);
-                }
+                (Kind::Color, ParamValue::Color(c)) => out.extend(color_genes(c)),
                 (Kind::Levels, ParamValue::Levels(l)) => out.extend(l.map(f64::from)),
+                (Kind::Spline(knots), ParamValue::Spline(c)) => {
+                    let colors = c.spline.knots().iter().map(|k| color_genes(Vec3::from_array(k.value)));
+                    // A spline edited to another knot count pads or drops.
+                    out.extend(colors.chain(std::iter::repeat([0.5; 3])).take(*knots).flatten());
+                }
                 (Kind::Color, _) => out.extend([0.5; 3]),
                 (Kind::Levels, _) => out.extend([0.25, 0.5, 0.75, 1.0]),
+                (Kind::Spline(knots), _) => out.extend(std::iter::repeat_n(0.5, 3 * knots)),
                 _ => out.push(0.5),
             }
         }
@@ -136,14 +141,20 @@ impl Genome {
                 }),
                 Kind::Color => {
                     let v = next(3);
-                    (v.len() == 3).then(|| {
-                        let lab = Vec3::new(
-                            v[0].clamp(0.0, 1.0) as f32,
-                            (v[1] * 2.0 * AB - AB) as f32,
-                            (v[2] * 2.0 * AB - AB) as f32,
-                        );
-                        ParamValue::Color(oklab_to_linear(lab).clamp(Vec3::ZERO, Vec3::ONE))
-                    })
+                    (v.len() == 3).then(|| ParamValue::Color(genes_color(&v)))
+                }
+                Kind::Spline(knots) => {
+                    let v = next(3 * knots);
+                    match m.layers[g.layer].params.get(g.param).unwrap_or(&spec.default) {
+                        ParamValue::Spline(c) if v.len() == 3 * knots => {
+                            let mut c = c.clone();
+                            for (i, genes) in v.chunks(3).enumerate() {
+                                c.spline.set_value(i, genes_color(genes).to_array());
+                            }
+                            Some(ParamValue::Spline(c))
+                        }
+                        _ => None,
+                    }
                 }
                 Kind::Levels => {
                     let v = next(4);
@@ -160,4 +171,16 @@ impl Genome {
         }
         m
     }
+}
+
+/// A color's three genes: Oklab lightness, and a and b spread over [0, 1].
+fn color_genes(c: Vec3) -> [f64; 3] {
+    let lab = linear_to_oklab(c.max(Vec3::ZERO));
+    [f64::from(lab.x), (f64::from(lab.y) + AB) / (2.0 * AB), (f64::from(lab.z) + AB) / (2.0 * AB)]
+}
+
+/// The displayable color of three genes.
+fn genes_color(v: &[f64]) -> Vec3 {
+    let lab = Vec3::new(v[0].clamp(0.0, 1.0) as f32, (v[1] * 2.0 * AB - AB) as f32, (v[2] * 2.0 * AB - AB) as f32);
+    oklab_to_linear(lab).clamp(Vec3::ZERO, Vec3::ONE)
 }

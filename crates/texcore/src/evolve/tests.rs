@@ -188,6 +188,27 @@ fn locked_parameters_never_change_and_degenerate_candidates_are_never_shown() {
 }
 
 #[test]
+fn color_spline_knots_are_genes() {
+    let m = material();
+    let spline = |m: &Material| match m.layers[0].params.get("colors") {
+        Some(ParamValue::Spline(c)) => c.clone(),
+        other => panic!("colors is {other:?}"),
+    };
+    let knots = spline(&m).spline.knots().len();
+    let genome = Genome::new(&m, &BTreeSet::new());
+    let locked = Genome::new(&m, &[(0, "colors".to_string())].into());
+    assert_eq!(genome.len() - locked.len(), 3 * knots, "three Oklab genes per knot");
+    // Moving every gene moves every knot's color; positions and count stay.
+    let genes: Vec<f64> = genome.encode(&m).iter().map(|g| (g + 0.1).min(1.0)).collect();
+    let (before, after) = (spline(&m), spline(&genome.decode(&genes)));
+    assert_eq!(after.spline.knots().len(), knots);
+    for (a, b) in before.spline.knots().iter().zip(after.spline.knots()) {
+        assert_eq!(a.position, b.position);
+        assert_ne!(a.value, b.value);
+    }
+}
+
+#[test]
 fn genomes_round_trip() {
     let m = material();
     let genome = Genome::new(&m, &BTreeSet::new());

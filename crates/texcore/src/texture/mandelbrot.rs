@@ -8,6 +8,7 @@ use super::{Shader, Texture, texture_info};
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+use crate::simd::multiversion;
 
 pub(crate) struct Mandelbrot {
     specs: Vec<ParamSpec>,
@@ -106,43 +107,23 @@ impl Prepared {
 }
 
 impl Prepared {
-    /// Smooth iteration counts of many points at once: eight orbits
-    /// interleaved, so the processor overlaps their dependent multiplies.
-    /// Each orbit follows exactly the arithmetic of [`Prepared::smooth_count`].
+    /// Smooth iteration counts of many points at once, equal to
+    /// [`Prepared::smooth_count`] at each.
     fn smooth_counts(&self, points: &[(f64, f64)]) -> Vec<Option<f32>> {
-        const LANES: usize = 8;
-        let mut out = Vec::with_capacity(points.len());
-        for chunk in points.chunks(LANES) {
-            let m = chunk.len();
-            let (mut x, mut y) = ([0.0f64; LANES], [0.0f64; LANES]);
-            let mut escaped: [Option<(u32, f64)>; LANES] = [None; LANES];
-            for n in 0..self.iterations {
-                let mut all = true;
-                for l in 0..m {
-                    if escaped[l].is_some() {
-                        continue;
-                    }
-                    let (x2, y2) = (x[l] * x[l], y[l] * y[l]);
-                    if x2 + y2 > 256.0 {
-                        escaped[l] = Some((n, x2 + y2));
-                        continue;
-                    }
-                    all = false;
-                    y[l] = 2.0 * x[l] * y[l] + chunk[l].1;
-                    x[l] = x2 - y2 + chunk[l].0;
-                }
-                if all {
-                    break;
-                }
-            }
-            out.extend(escaped[..m].iter().map(|e| {
-                e.map(|(n, r2)| {
+        let (cx, cy): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
+        let mut escape = vec![0u32; points.len()];
+        let mut radius2 = vec![0.0f64; points.len()];
+        escapes(self.iterations, &cx, &cy, &mut escape, &mut radius2);
+        escape
+            .iter()
+            .zip(&radius2)
+            .map(|(&n, &r2)| {
+                (n != u32::MAX).then(|| {
                     let log_z = 0.5 * r2.ln();
                     (f64::from(n) + 1.0 - log_z.log2()) as f32
                 })
-            }));
-        }
-        out
+            })
+            .collect()
     }
 
     fn color(&self, count: Option<f32>) -> Vec3 {
@@ -154,6 +135,50 @@ impl Prepared {
 
     fn point(&self, ctx: &ShadingContext) -> (f64, f64) {
         (self.center.0 + f64::from(ctx.p.x) / self.zoom, self.center.1 + f64::from(ctx.p.y) / self.zoom)
+    }
+}
+
+/// Orbits iterated together: four AVX-512 vectors of f64, enough to hide
+/// the latency of each orbit's dependent multiplies.
+const LANES: usize = 32;
+
+multiversion! {
+    /// The iteration at which each orbit of c = (cx[i], cy[i]) escapes
+    /// (|z|² > 256) and |z|² then; u32::MAX for orbits still bounded after
+    /// `iterations`. All lanes iterate in lock step, branch-free (an escaped
+    /// orbit is frozen), so the loop vectorizes; each orbit follows exactly
+    /// the arithmetic of [`Prepared::smooth_count`].
+    fn escapes<>(iterations: u32, cx: &[f64], cy: &[f64], escape: &mut [u32], radius2: &mut [f64]) {
+        let n = cx.len().min(cy.len()).min(escape.len()).min(radius2.len());
+        for start in (0..n).step_by(LANES) {
+            let m = (n - start).min(LANES);
+            let (mut ax, mut ay) = ([0.0f64; LANES], [0.0f64; LANES]);
+            ax[..m].copy_from_slice(&cx[start..start + m]);
+            ay[..m].copy_from_slice(&cy[start..start + m]);
+            let (mut x, mut y) = ([0.0f64; LANES], [0.0f64; LANES]);
+            // Lanes past the end start out escaped.
+            let mut done: [bool; LANES] = std::array::from_fn(|l| l >= m);
+            let (mut at, mut r2_at) = ([u32::MAX; LANES], [0.0f64; LANES]);
+            for it in 0..iterations {
+                for l in 0..LANES {
+                    let (x2, y2) = (x[l] * x[l], y[l] * y[l]);
+                    let r2 = x2 + y2;
+                    let escapes_now = !done[l] && r2 > 256.0;
+                    at[l] = if escapes_now { it } else { at[l] };
+                    r2_at[l] = if escapes_now { r2 } else { r2_at[l] };
+                    done[l] = done[l] || r2 > 256.0;
+                    let next_y = 2.0 * x[l] * y[l] + ay[l];
+                    let next_x = x2 - y2 + ax[l];
+                    x[l] = if done[l] { x[l] } else { next_x };
+                    y[l] = if done[l] { y[l] } else { next_y };
+                }
+                if done.iter().all(|&d| d) {
+                    break;
+                }
+            }
+            escape[start..start + m].copy_from_slice(&at[..m]);
+            radius2[start..start + m].copy_from_slice(&r2_at[..m]);
+        }
     }
 }
 
