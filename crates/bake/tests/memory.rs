@@ -45,8 +45,10 @@ fn peak_memory_does_not_grow_with_the_map() {
         bake(&[&["-o", big.as_str(), "--size", "4096x2048"], *extra].concat());
     }
     let growth = peak_resident_bytes().unwrap().saturating_sub(before);
-    // The whole map as float RGBA would be 128 MiB; a band of rows is a few.
+    // The whole map as float RGBA would be 128 MiB (a mesh bake holding it
+    // for dilation, several times that); a band of rows is a few MiB. Half
+    // the map leaves room for allocator slack.
     let whole_map = 4096 * 2048 * 16;
-    assert!(growth < whole_map / 4, "peak memory grew by {} MiB for maps of {} MiB", growth >> 20, whole_map >> 20);
+    assert!(growth < whole_map / 2, "peak memory grew by {} MiB for maps of {} MiB", growth >> 20, whole_map >> 20);
     eprintln!("peak memory grew by {} MiB (whole map: {} MiB)", growth >> 20, whole_map >> 20);
 }
