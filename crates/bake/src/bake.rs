@@ -256,28 +256,34 @@ impl BakeSpec {
     /// Shades the subsamples of texels `xs` of row `y` into `block.sums`.
     fn bake_block(&self, material: &PreparedMaterial, y: usize, xs: Range<usize>, block: &mut Block) {
         let Block { texel, weight, u, v, points, found, ctxs, sums } = block;
+        // Stratified: subsample (i, j) of an n × n grid jitters within its
+        // cell. The arrays are sized first and written by index, and
+        // reciprocals replace divides, in this per-subsample loop.
+        let n = self.samples.max(1);
+        let count = xs.len() * n * n;
         for buffer in [&mut *weight, &mut *u, &mut *v] {
             buffer.clear();
+            buffer.resize(count, 0.0);
         }
         texel.clear();
-        // Stratified: subsample (i, j) of an n × n grid jitters within its
-        // cell. Reciprocals, not divides, in this per-subsample loop.
-        let n = self.samples.max(1);
+        texel.resize(count, 0);
         let cell = 1.0 / n as f32;
         let inv_width = 1.0 / self.width as f32;
         let (v_scale, v_offset) = self.row_v();
+        let mut k = 0;
         for x in xs.clone() {
             for j in 0..n {
                 for i in 0..n {
                     let (jx, jy) = if n == 1 { (0.5, 0.5) } else { jitter(x, y, j * n + i) };
                     let (sx, sy) = ((i as f32 + jx) * cell, (j as f32 + jy) * cell);
-                    texel.push((x - xs.start) as u32);
-                    u.push((x as f32 + sx) * inv_width);
-                    v.push(((y as f32 + sy) * v_scale + v_offset).clamp(0.0, 1.0));
-                    weight.push(match self.filter {
+                    texel[k] = (x - xs.start) as u32;
+                    u[k] = (x as f32 + sx) * inv_width;
+                    v[k] = ((y as f32 + sy) * v_scale + v_offset).clamp(0.0, 1.0);
+                    weight[k] = match self.filter {
                         Filter::Box => 1.0,
                         Filter::Gaussian => (-((sx - 0.5).powi(2) + (sy - 0.5).powi(2)) / (2.0 * 0.4 * 0.4)).exp(),
-                    });
+                    };
+                    k += 1;
                 }
             }
         }
