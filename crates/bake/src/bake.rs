@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 use texcore::glam::{Vec2, Vec3};
-use texcore::{BumpMethod, PreparedMaterial, ShadingContext, SplitMix64, Surface};
+use texcore::{BumpMethod, PreparedMaterial, ShadingContext, Surface, pixel_jitter};
 
 use crate::mapping::{self, SurfacePoint};
 use crate::mesh::UvMesh;
@@ -160,11 +160,6 @@ pub struct BakeSpec {
 /// One texel's value (up to 4 components) and whether the surface covers it.
 pub type Texel = ([f32; 4], bool);
 
-fn jitter(x: usize, y: usize, s: usize) -> (f32, f32) {
-    let mut rng = SplitMix64::new((y as u64) << 32 ^ x as u64 ^ (s as u64).wrapping_mul(0xa076_1d64_78bd_642f));
-    (rng.next_f32(), rng.next_f32())
-}
-
 /// Texels per shading batch.
 const BLOCK_TEXELS: usize = 128;
 
@@ -274,7 +269,7 @@ impl BakeSpec {
         for x in xs.clone() {
             for j in 0..n {
                 for i in 0..n {
-                    let (jx, jy) = if n == 1 { (0.5, 0.5) } else { jitter(x, y, j * n + i) };
+                    let (jx, jy) = if n == 1 { (0.5, 0.5) } else { pixel_jitter(x, y, j * n + i) };
                     let (sx, sy) = ((i as f32 + jx) * cell, (j as f32 + jy) * cell);
                     texel[k] = (x - xs.start) as u32;
                     u[k] = (x as f32 + sx) * inv_width;

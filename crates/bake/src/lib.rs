@@ -92,9 +92,10 @@ pub fn bake_to_file(
 /// `margin` texels; the dilation of a row depends on the `margin` rows on
 /// each side, so those are baked too and dropped after: any split into
 /// bands or tiles gives exactly the whole-map result, in memory bounded by
-/// the band.
+/// the band. Rows past the map's last are left out.
 #[must_use]
 pub fn finished_rows(material: &PreparedMaterial, spec: &BakeSpec, rows: Range<usize>, margin: usize) -> Vec<Texel> {
+    let rows = rows.start.min(spec.height)..rows.end.min(spec.height);
     if !matches!(spec.mapping, Mapping::Mesh(_)) || margin == 0 {
         return spec.rows(material, rows);
     }

@@ -149,7 +149,17 @@ impl Equalizer {
         assert_eq!(values.len(), out.len(), "one output per value");
         let q: &[f32; TABLE_INTERVALS + 1] = self.quantiles[..].try_into().expect("table size");
         let buckets: &[u32; BUCKETS] = self.buckets[..].try_into().expect("index size");
-        fractions_kernel(q, buckets, self.bucket_scale, values, out);
+        // AVX-512 processors take the leading multiple of 16 lanes.
+        #[cfg(target_arch = "x86_64")]
+        let done = if crate::simd::current_level() == crate::simd::SimdLevel::Avx512 {
+            // SAFETY: the level is only Avx512 when the processor has AVX-512F.
+            unsafe { fractions_avx512(q, buckets, self.bucket_scale, values, out) }
+        } else {
+            0
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let done = 0;
+        fractions_scalar(q, buckets, self.bucket_scale, &values[done..], &mut out[done..]);
         for (o, &v) in out.iter_mut().zip(values) {
             if o.is_nan() {
                 *o = self.fraction_below(v);
@@ -229,23 +239,6 @@ impl Gaussian {
 /// not vectorize it on their own (they avoid gathers when tuning for any
 /// x86-64), so AVX-512 processors run [`fractions_avx512`], which performs
 /// the same operations 16 lanes at a time.
-fn fractions_kernel(
-    q: &[f32; TABLE_INTERVALS + 1],
-    buckets: &[u32; BUCKETS],
-    bucket_scale: f32,
-    values: &[f32],
-    out: &mut [f32],
-) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::simd::current_level() == crate::simd::SimdLevel::Avx512 {
-        // SAFETY: the level is only Avx512 when the processor has AVX-512F.
-        let done = unsafe { fractions_avx512(q, buckets, bucket_scale, values, out) };
-        fractions_scalar(q, buckets, bucket_scale, &values[done..], &mut out[done..]);
-        return;
-    }
-    fractions_scalar(q, buckets, bucket_scale, values, out);
-}
-
 fn fractions_scalar(
     q: &[f32; TABLE_INTERVALS + 1],
     buckets: &[u32; BUCKETS],

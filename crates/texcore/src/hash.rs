@@ -75,8 +75,17 @@ pub(crate) fn spread_seed(seed: u32) -> i32 {
     (seed.wrapping_mul(0x9e37_79b9) ^ 0x5bd1_e995) as i32
 }
 
+/// The jitter of subsample `k` of pixel or texel (x, y), in [0, 1)²: the
+/// same for the same arguments, independent between pixels and
+/// subsamples. Preview antialiasing and bake filtering both use it.
+#[must_use]
+pub fn pixel_jitter(x: usize, y: usize, k: usize) -> (f32, f32) {
+    let mut rng = SplitMix64::new(((y as u64) << 32 | x as u64) ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
+    (rng.next_f32(), rng.next_f32())
+}
+
 /// SplitMix64: a tiny, high-quality, seedable generator for one-time tables
-/// (rotations, sample points, pip positions). Not used per sample.
+/// (rotations, sample points, pip positions) and subsample jitter.
 #[derive(Clone, Debug)]
 pub struct SplitMix64 {
     state: u64,

@@ -183,43 +183,6 @@ fn fade_per_inverse(wavelength: f32, inverse_footprint: f32) -> f32 {
     (wavelength * inverse_footprint - 1.0).clamp(0.0, 1.0)
 }
 
-/// Kernels evaluated in D dimensions (3 or 4), so one fractal loop serves both.
-pub(crate) trait EvalD<const D: usize>: Kernel {
-    fn eval_lanes<const G: bool>(
-        &self,
-        q: [&[f32]; D],
-        value: &mut [f32],
-        grad: [&mut [f32]; D],
-        back: impl Fn([f32; D]) -> [f32; D],
-    );
-}
-
-impl<K: Kernel> EvalD<3> for K {
-    #[inline(always)]
-    fn eval_lanes<const G: bool>(
-        &self,
-        q: [&[f32]; 3],
-        value: &mut [f32],
-        grad: [&mut [f32]; 3],
-        back: impl Fn([f32; 3]) -> [f32; 3],
-    ) {
-        self.eval3_lanes::<G>(q, value, grad, back);
-    }
-}
-
-impl<K: Kernel> EvalD<4> for K {
-    #[inline(always)]
-    fn eval_lanes<const G: bool>(
-        &self,
-        q: [&[f32]; 4],
-        value: &mut [f32],
-        grad: [&mut [f32]; 4],
-        back: impl Fn([f32; 4]) -> [f32; 4],
-    ) {
-        self.eval4_lanes::<G>(q, value, grad, back);
-    }
-}
-
 impl Octave {
     /// The octave's lattice coordinates of world point `p`.
     #[inline(always)]
@@ -273,7 +236,7 @@ impl<const D: usize> Chunk<'_, D> {
 /// any point's footprint lets through. Every slice is cut to the chunk's
 /// length first so the lane loops carry no bounds checks.
 #[inline(always)]
-fn sum_chunk<K: EvalD<D>, const D: usize, const G: bool, const C: usize>(
+fn sum_chunk<K: Kernel, const D: usize, const G: bool, const C: usize>(
     k: &K,
     f: &PreparedFractal,
     chunk: &Chunk<'_, D>,
@@ -322,7 +285,7 @@ fn sum_chunk<K: EvalD<D>, const D: usize, const G: bool, const C: usize>(
         {
             let q = q_store.each_ref().map(|c| &c[..m]);
             let ng = ng_store.each_mut().map(|c| &mut c[..m]);
-            ko.eval_lanes::<G>(q, &mut n_store[..m], ng, |g| o.back(g));
+            ko.eval_lanes::<D, G>(q, &mut n_store[..m], ng, |g| o.back(g));
         }
         let nv = &n_store[..m];
         let ng = ng_store.each_ref().map(|c| &c[..m]);
@@ -386,7 +349,7 @@ fn sum_chunk<K: EvalD<D>, const D: usize, const G: bool, const C: usize>(
 const CHUNK: usize = 512;
 
 #[inline(always)]
-fn batch<K: EvalD<D>, const D: usize, const G: bool>(
+fn batch<K: Kernel, const D: usize, const G: bool>(
     k: &K,
     f: &PreparedFractal,
     p: [&[f32]; D],
@@ -417,26 +380,26 @@ fn batch<K: EvalD<D>, const D: usize, const G: bool>(
 }
 
 multiversion! {
-    fn values3_kernel<K: EvalD<3>>(k: &K, f: &PreparedFractal, p: [&[f32]; 3], fp: Footprint<'_>, out: &mut [f32]) {
+    fn values3_kernel<K: Kernel>(k: &K, f: &PreparedFractal, p: [&[f32]; 3], fp: Footprint<'_>, out: &mut [f32]) {
         batch::<K, 3, false>(k, f, p, fp, out, &mut [&mut [], &mut [], &mut []]);
     }
 }
 
 multiversion! {
-    fn samples3_kernel<K: EvalD<3>>(k: &K, f: &PreparedFractal, p: [&[f32]; 3], fp: Footprint<'_>, value: &mut [f32], grad: [&mut [f32]; 3]) {
+    fn samples3_kernel<K: Kernel>(k: &K, f: &PreparedFractal, p: [&[f32]; 3], fp: Footprint<'_>, value: &mut [f32], grad: [&mut [f32]; 3]) {
         let mut grad = grad;
         batch::<K, 3, true>(k, f, p, fp, value, &mut grad);
     }
 }
 
 multiversion! {
-    fn values4_kernel<K: EvalD<4>>(k: &K, f: &PreparedFractal, p: [&[f32]; 4], fp: Footprint<'_>, out: &mut [f32]) {
+    fn values4_kernel<K: Kernel>(k: &K, f: &PreparedFractal, p: [&[f32]; 4], fp: Footprint<'_>, out: &mut [f32]) {
         batch::<K, 4, false>(k, f, p, fp, out, &mut [&mut [], &mut [], &mut [], &mut []]);
     }
 }
 
 multiversion! {
-    fn samples4_kernel<K: EvalD<4>>(k: &K, f: &PreparedFractal, p: [&[f32]; 4], fp: Footprint<'_>, value: &mut [f32], grad: [&mut [f32]; 4]) {
+    fn samples4_kernel<K: Kernel>(k: &K, f: &PreparedFractal, p: [&[f32]; 4], fp: Footprint<'_>, value: &mut [f32], grad: [&mut [f32]; 4]) {
         let mut grad = grad;
         batch::<K, 4, true>(k, f, p, fp, value, &mut grad);
     }
@@ -545,7 +508,7 @@ impl PreparedFractal {
 /// One point through the same octave loop as the batches, so results agree
 /// bit for bit.
 #[inline(always)]
-fn one_point<K: EvalD<D>, const D: usize, const G: bool>(
+fn one_point<K: Kernel, const D: usize, const G: bool>(
     k: &K,
     f: &PreparedFractal,
     p: [f32; D],

@@ -102,56 +102,49 @@ pub(crate) trait Kernel: Sync {
     fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3>;
     fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4>;
 
-    /// [`Kernel::eval3`] at every lane `l` of `q` into `value[l]` and, when
-    /// `G`, `back(gradient)` into `grad[..][l]`. Kernels whose per-point work
-    /// is itself a loop (cellular) override it to loop over lanes innermost.
+    /// [`Kernel::eval3`] or [`Kernel::eval4`], for D = 3 or 4, so one
+    /// fractal loop serves both (the branch is resolved at compile time).
     #[inline(always)]
-    fn eval3_lanes<const G: bool>(
-        &self,
-        q: [&[f32]; 3],
-        value: &mut [f32],
-        grad: [&mut [f32]; 3],
-        back: impl Fn([f32; 3]) -> [f32; 3],
-    ) {
-        each_lane!(self, eval3, G, q, value, grad, back);
+    fn eval_d<const D: usize, const G: bool>(&self, p: [f32; D]) -> Dual<D> {
+        if D == 3 {
+            let d = self.eval3::<G>([p[0], p[1], p[2]]);
+            Dual::new(d.value, std::array::from_fn(|a| d.grad[a.min(2)]))
+        } else {
+            let d = self.eval4::<G>([p[0], p[1], p[2], p[D - 1]]);
+            Dual::new(d.value, std::array::from_fn(|a| d.grad[a.min(3)]))
+        }
     }
 
-    /// [`Kernel::eval3_lanes`] in 4D.
+    /// [`Kernel::eval_d`] at every lane `l` of `q` into `value[l]` and, when
+    /// `G`, `back(gradient)` into `grad[..][l]`, one point at a time (the
+    /// loop vectorizes when the kernel is branch-free). Kernels whose
+    /// per-point work is itself a loop (cellular) override it to loop over
+    /// lanes innermost.
     #[inline(always)]
-    fn eval4_lanes<const G: bool>(
+    fn eval_lanes<const D: usize, const G: bool>(
         &self,
-        q: [&[f32]; 4],
+        q: [&[f32]; D],
         value: &mut [f32],
-        grad: [&mut [f32]; 4],
-        back: impl Fn([f32; 4]) -> [f32; 4],
+        grad: [&mut [f32]; D],
+        back: impl Fn([f32; D]) -> [f32; D],
     ) {
-        each_lane!(self, eval4, G, q, value, grad, back);
-    }
-}
-
-/// `$kernel.$eval` at every lane, one point at a time (the loop vectorizes
-/// when the kernel is branch-free). A macro, not a function taking a
-/// closure: LLVM declined to inline such a closure once the kernel was
-/// inlined into it, and the loop stopped vectorizing. Every slice is cut to
-/// `value`'s length first so the loop carries no bounds checks.
-macro_rules! each_lane {
-    ($kernel:ident, $eval:ident, $g:ident, $q:ident, $value:ident, $grad:ident, $back:ident) => {{
-        let m = $value.len();
-        let q = $q.map(|c| &c[..m]);
-        let grad = if $g { $grad.map(|g| &mut g[..m]) } else { $grad };
+        // Every slice is cut to `value`'s length first so the loop carries
+        // no bounds checks.
+        let m = value.len();
+        let q = q.map(|c| &c[..m]);
+        let grad = if G { grad.map(|g| &mut g[..m]) } else { grad };
         for l in 0..m {
-            let d = $kernel.$eval::<$g>(lane(&q, l));
-            $value[l] = d.value;
-            if $g {
-                let g = $back(d.grad);
+            let d = self.eval_d::<D, G>(lane(&q, l));
+            value[l] = d.value;
+            if G {
+                let g = back(d.grad);
                 for (a, component) in g.into_iter().enumerate() {
                     grad[a][l] = component;
                 }
             }
         }
-    }};
+    }
 }
-use each_lane;
 
 /// Point `l` of a chunk, gathered without a loop (a loop here would stop
 /// the lane loop from vectorizing).
@@ -211,24 +204,19 @@ impl Kernel for CellularKernel {
         Dual::new(v, g)
     }
     #[inline(always)]
-    fn eval3_lanes<const G: bool>(
+    fn eval_lanes<const D: usize, const G: bool>(
         &self,
-        q: [&[f32]; 3],
+        q: [&[f32]; D],
         value: &mut [f32],
-        grad: [&mut [f32]; 3],
-        back: impl Fn([f32; 3]) -> [f32; 3],
+        grad: [&mut [f32]; D],
+        back: impl Fn([f32; D]) -> [f32; D],
     ) {
-        cellular::cellular_lanes::<3, 27, G>(self.0, &self.1, q, value, grad, back);
-    }
-    #[inline(always)]
-    fn eval4_lanes<const G: bool>(
-        &self,
-        q: [&[f32]; 4],
-        value: &mut [f32],
-        grad: [&mut [f32]; 4],
-        back: impl Fn([f32; 4]) -> [f32; 4],
-    ) {
-        cellular::cellular_lanes::<4, 81, G>(self.0, &self.1, q, value, grad, back);
+        // 3^D neighbour cells.
+        if D == 3 {
+            cellular::cellular_lanes::<D, 27, G>(self.0, &self.1, q, value, grad, back);
+        } else {
+            cellular::cellular_lanes::<D, 81, G>(self.0, &self.1, q, value, grad, back);
+        }
     }
 }
 

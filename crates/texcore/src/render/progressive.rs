@@ -171,14 +171,6 @@ impl Frame<'_> {
         }
         out
     }
-
-    /// Jitter of antialiasing subsample `k` of pixel (x, y), in [0, 1)²;
-    /// deterministic.
-    fn jitter(x: usize, y: usize, k: usize) -> (f32, f32) {
-        let mut rng =
-            crate::SplitMix64::new(((y as u64) << 32 | x as u64) ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
-        (rng.next_f32(), rng.next_f32())
-    }
 }
 
 /// Tiles covering the image.
@@ -285,7 +277,7 @@ pub fn render(
     for k in 1..=settings.antialias_passes {
         pass += 1;
         let results = shade_tiles(&|x, y| {
-            let (jx, jy) = Frame::jitter(x, y, k);
+            let (jx, jy) = crate::pixel_jitter(x, y, k);
             Some((x as f32 + jx, y as f32 + jy))
         })?;
         for tile in results {
