@@ -13,10 +13,13 @@ pub(crate) const PRIME_Y: i32 = 1_136_930_381;
 pub(crate) const PRIME_Z: i32 = 1_720_413_743;
 pub(crate) const PRIME_W: i32 = 1_066_037_191;
 
+/// The odd multiplier [`mix`] spreads the bits with.
+pub(crate) const MIX_MULTIPLIER: i32 = 0x27d4_eb2d;
+
 /// Mixes pre-multiplied lattice coordinates with the seed into 32 random bits.
 #[inline(always)]
 pub(crate) fn mix(seed: i32, hashed_coords: i32) -> i32 {
-    let h = (seed ^ hashed_coords).wrapping_mul(0x27d4_eb2d);
+    let h = (seed ^ hashed_coords).wrapping_mul(MIX_MULTIPLIER);
     // Logical shift: an arithmetic one would copy the sign bit and the xor
     // would then always clear it.
     h ^ ((h as u32) >> 15) as i32
@@ -51,7 +54,7 @@ pub(crate) fn bits_to_unit(h: i32, shift: u32) -> f32 {
 
 /// Lattice coordinates are clamped to ±2^30; beyond that an f32 has no
 /// fractional bits left anyway.
-const COORD_LIMIT: f32 = 1_073_741_824.0;
+pub(crate) const COORD_LIMIT: f32 = 1_073_741_824.0;
 
 /// `floor(x)` as an integer, without a libm call (the baseline x86-64 target
 /// has no rounding instruction) and branch-free so loops vectorize. NaN maps

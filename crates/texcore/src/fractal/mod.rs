@@ -10,7 +10,7 @@
 use glam::{Vec3, Vec4};
 
 use crate::noise::lattice::Dual;
-use crate::noise::{Basis, Kernel, Sample3, Sample4, lane, with_kernel};
+use crate::noise::{Basis, Kernel, LANES, Sample3, Sample4, lane, with_kernel};
 use crate::rotation::RotationTable;
 use crate::simd::multiversion;
 
@@ -231,36 +231,45 @@ impl<const D: usize> Chunk<'_, D> {
     }
 }
 
-/// Sums the octaves for up to `C` points. The lane loop is innermost and
-/// branch-free, so it vectorizes; the octave loop stops at the last octave
-/// any point's footprint lets through. Every slice is cut to the chunk's
-/// length first so the lane loops carry no bounds checks.
+/// Sums the octaves for up to `C` points, in blocks of `B` lanes (`C` a
+/// multiple of `B`): the chunk is padded to whole blocks so every lane loop
+/// runs over fixed-size blocks, which vectorize without a scalar epilogue.
+/// The loops are branch-free; the octave loop stops at the last octave any
+/// point's footprint lets through.
 #[inline(always)]
-fn sum_chunk<K: Kernel, const D: usize, const G: bool, const C: usize>(
+fn sum_chunk<K: Kernel, const D: usize, const G: bool, const C: usize, const B: usize>(
     k: &K,
     f: &PreparedFractal,
     chunk: &Chunk<'_, D>,
     value: &mut [f32],
     grad: &mut [&mut [f32]; D],
 ) {
+    const { assert!(C.is_multiple_of(B)) };
     let m = value.len().min(C);
-    let p: [&[f32]; D] = chunk.p.map(|c| &c[..m]);
+    let padded = m.next_multiple_of(B);
+    // Padding lanes sit at the origin with an infinite footprint (inverse
+    // 0): they keep no octave, so they never hold the octave loop open.
+    let mut p_store = [[0.0f32; C]; D];
+    for (store, c) in p_store.iter_mut().zip(chunk.p) {
+        store[..m].copy_from_slice(&c[..m]);
+    }
     let mut inverse_footprints = [0.0f32; C];
     for (l, slot) in inverse_footprints[..m].iter_mut().enumerate() {
         *slot = inverse_footprint(chunk.footprint(l));
     }
-    let fp = &inverse_footprints[..m];
+    let fp = inverse_footprints[..padded].as_chunks::<B>().0;
     // The finest detail any point of the chunk keeps.
-    let largest_inverse = fp.iter().copied().fold(0.0, f32::max);
+    let largest_inverse = inverse_footprints[..m].iter().copied().fold(0.0, f32::max);
+    let p = p_store.each_ref().map(|c| c[..padded].as_chunks::<B>().0);
     let mut acc_store = [0.0f32; C];
     let mut acc_g_store = [[0.0f32; C]; D];
     // Ridged: the weight the previous octave passes to the next, and its gradient.
     let mut weight_store = [1.0f32; C];
     let mut weight_g_store = [[0.0f32; C]; D];
-    let acc = &mut acc_store[..m];
-    let acc_g = acc_g_store.each_mut().map(|c| &mut c[..m]);
-    let weight = &mut weight_store[..m];
-    let weight_g = weight_g_store.each_mut().map(|c| &mut c[..m]);
+    let acc = acc_store[..padded].as_chunks_mut::<B>().0;
+    let mut acc_g = acc_g_store.each_mut().map(|c| c[..padded].as_chunks_mut::<B>().0);
+    let weight = weight_store[..padded].as_chunks_mut::<B>().0;
+    let mut weight_g = weight_g_store.each_mut().map(|c| c[..padded].as_chunks_mut::<B>().0);
     // Per octave, three simple loops rather than one fused one: LLVM
     // vectorizes each fully (the fused loop defeated its cost model).
     let mut q_store = [[0.0f32; C]; D];
@@ -274,71 +283,81 @@ fn sum_chunk<K: Kernel, const D: usize, const G: bool, const C: usize>(
         }
         let ko = k.reseed(o.seed);
         {
-            let q = q_store.each_mut().map(|c| &mut c[..m]);
-            for l in 0..m {
-                let t = o.transform(lane(&p, l));
-                for a in 0..D {
-                    q[a][l] = t[a];
+            let mut q = q_store.each_mut().map(|c| c[..padded].as_chunks_mut::<B>().0);
+            for b in 0..padded / B {
+                let pb: [&[f32]; D] = p.map(|c| &c[b][..]);
+                let qb: [&mut [f32; B]; D] = q.each_mut().map(|c| &mut c[b]);
+                for j in 0..B {
+                    let t = o.transform(lane(&pb, j));
+                    for a in 0..D {
+                        qb[a][j] = t[a];
+                    }
                 }
             }
         }
         {
-            let q = q_store.each_ref().map(|c| &c[..m]);
-            let ng = ng_store.each_mut().map(|c| &mut c[..m]);
-            ko.eval_lanes::<D, G>(q, &mut n_store[..m], ng, |g| o.back(g));
+            let q = q_store.each_ref().map(|c| &c[..padded]);
+            let ng = ng_store.each_mut().map(|c| &mut c[..padded]);
+            ko.eval_lanes::<D, G>(q, &mut n_store[..padded], ng, |g| o.back(g));
         }
-        let nv = &n_store[..m];
-        let ng = ng_store.each_ref().map(|c| &c[..m]);
-        match f.kind {
-            FractalKind::Fbm => {
-                for l in 0..m {
-                    let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
-                    acc[l] += w * nv[l];
-                    if G {
-                        for a in 0..D {
-                            acc_g[a][l] += w * ng[a][l];
+        let nv = n_store[..padded].as_chunks::<B>().0;
+        let ng = ng_store.each_ref().map(|c| c[..padded].as_chunks::<B>().0);
+        for b in 0..padded / B {
+            let (acc, weight, fp, nv) = (&mut acc[b], &mut weight[b], &fp[b], &nv[b]);
+            let acc_g: [&mut [f32; B]; D] = acc_g.each_mut().map(|c| &mut c[b]);
+            let weight_g: [&mut [f32; B]; D] = weight_g.each_mut().map(|c| &mut c[b]);
+            let ng: [&[f32; B]; D] = ng.map(|c| &c[b]);
+            match f.kind {
+                FractalKind::Fbm => {
+                    for l in 0..B {
+                        let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
+                        acc[l] += w * nv[l];
+                        if G {
+                            for a in 0..D {
+                                acc_g[a][l] += w * ng[a][l];
+                            }
                         }
                     }
                 }
-            }
-            FractalKind::Turbulence => {
-                for l in 0..m {
-                    let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
-                    acc[l] += w * nv[l].abs();
-                    if G {
-                        let ws = w * nv[l].signum();
-                        for a in 0..D {
-                            acc_g[a][l] += ws * ng[a][l];
+                FractalKind::Turbulence => {
+                    for l in 0..B {
+                        let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
+                        acc[l] += w * nv[l].abs();
+                        if G {
+                            let ws = w * nv[l].signum();
+                            for a in 0..D {
+                                acc_g[a][l] += ws * ng[a][l];
+                            }
                         }
                     }
                 }
-            }
-            FractalKind::Ridged { offset, gain } => {
-                for l in 0..m {
-                    let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
-                    let ridge = offset - nv[l].abs();
-                    let raw = ridge * ridge;
-                    let signal = raw * weight[l];
-                    acc[l] += w * signal;
-                    let next = signal * gain;
-                    if G {
-                        let passes = next > 0.0 && next < 1.0;
-                        let k_raw = -2.0 * ridge * nv[l].signum();
-                        for a in 0..D {
-                            let signal_g = k_raw * ng[a][l] * weight[l] + raw * weight_g[a][l];
-                            acc_g[a][l] += w * signal_g;
-                            weight_g[a][l] = if passes { gain * signal_g } else { 0.0 };
+                FractalKind::Ridged { offset, gain } => {
+                    for l in 0..B {
+                        let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
+                        let ridge = offset - nv[l].abs();
+                        let raw = ridge * ridge;
+                        let signal = raw * weight[l];
+                        acc[l] += w * signal;
+                        let next = signal * gain;
+                        if G {
+                            let passes = next > 0.0 && next < 1.0;
+                            let k_raw = -2.0 * ridge * nv[l].signum();
+                            for a in 0..D {
+                                let signal_g = k_raw * ng[a][l] * weight[l] + raw * weight_g[a][l];
+                                acc_g[a][l] += w * signal_g;
+                                weight_g[a][l] = if passes { gain * signal_g } else { 0.0 };
+                            }
                         }
+                        weight[l] = next.clamp(0.0, 1.0);
                     }
-                    weight[l] = next.clamp(0.0, 1.0);
                 }
             }
         }
     }
-    value[..m].copy_from_slice(acc);
+    value[..m].copy_from_slice(&acc_store[..m]);
     if G {
         for a in 0..D {
-            grad[a][..m].copy_from_slice(acc_g[a]);
+            grad[a][..m].copy_from_slice(&acc_g_store[a][..m]);
         }
     }
 }
@@ -370,10 +389,10 @@ fn batch<K: Kernel, const D: usize, const G: bool>(
         };
         if G {
             let mut parts = grad.each_mut().map(|g| &mut g[start..end]);
-            sum_chunk::<K, D, G, CHUNK>(k, f, &chunk, &mut value[start..end], &mut parts);
+            sum_chunk::<K, D, G, CHUNK, LANES>(k, f, &chunk, &mut value[start..end], &mut parts);
         } else {
             let mut none: [&mut [f32]; D] = std::array::from_fn(|_| &mut [][..]);
-            sum_chunk::<K, D, G, CHUNK>(k, f, &chunk, &mut value[start..end], &mut none);
+            sum_chunk::<K, D, G, CHUNK, LANES>(k, f, &chunk, &mut value[start..end], &mut none);
         }
         start = end;
     }
@@ -520,7 +539,7 @@ fn one_point<K: Kernel, const D: usize, const G: bool>(
     let mut g = [[0.0f32; 1]; D];
     {
         let mut grad: [&mut [f32]; D] = g.each_mut().map(|c| &mut c[..]);
-        sum_chunk::<K, D, G, 1>(k, f, &chunk, &mut value, &mut grad);
+        sum_chunk::<K, D, G, 1, 1>(k, f, &chunk, &mut value, &mut grad);
     }
     Dual::new(value[0], g.map(|c| c[0]))
 }

@@ -14,6 +14,8 @@
 
 mod cellular;
 mod gradient;
+#[cfg(target_arch = "x86_64")]
+mod gradient_avx512;
 pub(crate) mod lattice;
 mod simplex;
 mod value;
@@ -116,10 +118,11 @@ pub(crate) trait Kernel: Sync {
     }
 
     /// [`Kernel::eval_d`] at every lane `l` of `q` into `value[l]` and, when
-    /// `G`, `back(gradient)` into `grad[..][l]`, one point at a time (the
-    /// loop vectorizes when the kernel is branch-free). Kernels whose
-    /// per-point work is itself a loop (cellular) override it to loop over
-    /// lanes innermost.
+    /// `G`, `back(gradient)` into `grad[..][l]`: whole blocks of [`LANES`]
+    /// points first, then any lanes left one at a time (the block loop
+    /// vectorizes when the kernel is branch-free). Kernels whose per-point
+    /// work is itself a loop (cellular) override it to loop over lanes
+    /// innermost.
     #[inline(always)]
     fn eval_lanes<const D: usize, const G: bool>(
         &self,
@@ -128,18 +131,72 @@ pub(crate) trait Kernel: Sync {
         grad: [&mut [f32]; D],
         back: impl Fn([f32; D]) -> [f32; D],
     ) {
-        // Every slice is cut to `value`'s length first so the loop carries
-        // no bounds checks.
-        let m = value.len();
-        let q = q.map(|c| &c[..m]);
-        let grad = if G { grad.map(|g| &mut g[..m]) } else { grad };
-        for l in 0..m {
-            let d = self.eval_d::<D, G>(lane(&q, l));
-            value[l] = d.value;
+        eval_lanes_portable::<Self, D, G>(self, q, value, grad, back);
+    }
+}
+
+/// Points per block in the lane loops: one AVX-512 register of f32. A loop
+/// over fixed-size blocks vectorizes completely; a loop over a slice's whole
+/// length kept a scalar epilogue of up to 16 lanes, a quarter of its time.
+pub(crate) const LANES: usize = 16;
+
+/// The portable [`Kernel::eval_lanes`]: whole blocks of [`LANES`] points
+/// first, then any lanes left one at a time.
+#[inline(always)]
+fn eval_lanes_portable<K: Kernel + ?Sized, const D: usize, const G: bool>(
+    k: &K,
+    q: [&[f32]; D],
+    value: &mut [f32],
+    grad: [&mut [f32]; D],
+    back: impl Fn([f32; D]) -> [f32; D],
+) {
+    let m = value.len();
+    let full = m - m % LANES;
+    let (q_blocks, q_rest) = (q.map(|c| &c[..full]), q.map(|c| &c[full..m]));
+    let (value_blocks, value_rest) = value.split_at_mut(full);
+    // Without gradients the grad slices are empty and stay so.
+    let (grad_blocks, grad_rest) =
+        if G { split_each(grad, full) } else { (grad, std::array::from_fn(|_| &mut [][..])) };
+    eval_blocks::<K, D, G, LANES>(k, q_blocks, value_blocks, grad_blocks, &back);
+    eval_blocks::<K, D, G, 1>(k, q_rest, value_rest, grad_rest, &back);
+}
+
+/// Each slice split at `at`: the first parts and the second parts.
+#[inline(always)]
+fn split_each<const D: usize>(slices: [&mut [f32]; D], at: usize) -> ([&mut [f32]; D], [&mut [f32]; D]) {
+    let mut first: [&mut [f32]; D] = std::array::from_fn(|_| &mut [][..]);
+    let mut second: [&mut [f32]; D] = std::array::from_fn(|_| &mut [][..]);
+    for (a, slice) in slices.into_iter().enumerate() {
+        (first[a], second[a]) = slice.split_at_mut(at);
+    }
+    (first, second)
+}
+
+/// The lane loop of [`Kernel::eval_lanes`] over blocks of `B` points; every
+/// slice's length is a multiple of `B` (the rest is ignored).
+#[inline(always)]
+fn eval_blocks<K: Kernel + ?Sized, const D: usize, const G: bool, const B: usize>(
+    k: &K,
+    q: [&[f32]; D],
+    value: &mut [f32],
+    grad: [&mut [f32]; D],
+    back: &impl Fn([f32; D]) -> [f32; D],
+) {
+    let q = q.map(|c| c.as_chunks::<B>().0);
+    let mut grad = grad.map(|g| g.as_chunks_mut::<B>().0);
+    for (b, out) in value.as_chunks_mut::<B>().0.iter_mut().enumerate() {
+        let qb: [&[f32]; D] = q.map(|c| &c[b][..]);
+        let mut gb: [&mut [f32]; D] = std::array::from_fn(|_| &mut [][..]);
+        if G {
+            gb = grad.each_mut().map(|g| &mut g[b][..]);
+        }
+        for j in 0..B {
+            let d = k.eval_d::<D, G>(lane(&qb, j));
+            out[j] = d.value;
             if G {
                 let g = back(d.grad);
                 for (a, component) in g.into_iter().enumerate() {
-                    grad[a][l] = component;
+                    gb[a][j] = component;
                 }
             }
         }
@@ -181,7 +238,44 @@ macro_rules! lattice_kernel {
     };
 }
 
-lattice_kernel!(GradientKernel, gradient, gradient3, gradient4);
+#[derive(Clone, Copy)]
+pub(crate) struct GradientKernel(pub i32);
+
+impl Kernel for GradientKernel {
+    #[inline(always)]
+    fn reseed(&self, seed: i32) -> Self {
+        Self(seed)
+    }
+    #[inline(always)]
+    fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3> {
+        gradient::gradient3::<G>(self.0, p[0], p[1], p[2])
+    }
+    #[inline(always)]
+    fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4> {
+        gradient::gradient4::<G>(self.0, p[0], p[1], p[2], p[3])
+    }
+    /// 3D values, the fractal sums' commonest case, run the AVX-512 kernel
+    /// where the processor has it (same bits as the portable loop).
+    #[inline(always)]
+    fn eval_lanes<const D: usize, const G: bool>(
+        &self,
+        q: [&[f32]; D],
+        value: &mut [f32],
+        grad: [&mut [f32]; D],
+        back: impl Fn([f32; D]) -> [f32; D],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if D == 3 && !G && crate::simd::current_level() == crate::simd::SimdLevel::Avx512 {
+            // SAFETY: the level is only Avx512 when the processor has AVX-512F.
+            let done = unsafe { gradient_avx512::values3(self.0, [q[0], q[1], q[2]], value) };
+            let rest = value.len().min(q[0].len());
+            let (value, grad) = (&mut value[done..rest], grad);
+            eval_lanes_portable::<Self, D, G>(self, q.map(|c| &c[done..rest]), value, grad, back);
+            return;
+        }
+        eval_lanes_portable::<Self, D, G>(self, q, value, grad, back);
+    }
+}
 lattice_kernel!(ValueKernel, value, value3, value4);
 lattice_kernel!(SimplexKernel, simplex, simplex3, simplex4);
 

@@ -1,0 +1,184 @@
+//! 3D gradient noise values 16 points at a time with AVX-512, for the
+//! fractal sums' hottest loop.
+//!
+//! The portable kernel ([`super::gradient::corner3`]) picks each corner's
+//! gradient with compares, selects and sign flips, about a dozen vector
+//! operations per corner. Here the low four hash bits index the gradient's
+//! components directly with three register permutes (no memory), and the
+//! dot product is a multiply and two fused multiply-adds. Every product is
+//! by 0 or ±1, so exact: the sum rounds once, like the portable `±u ± v`,
+//! and the values are the same bits (only the sign of an exact zero can
+//! differ, which every fractal sum's first addition erases). The fades and
+//! blends repeat the portable arithmetic operation for operation, with no
+//! fused operations, so they round identically too.
+
+use std::arch::x86_64::{
+    __m512, __m512i, _MM_FROUND_NO_EXC, _MM_FROUND_TO_NEG_INF, _mm512_add_epi32, _mm512_add_ps, _mm512_cvtepi32_ps,
+    _mm512_cvttps_epi32, _mm512_fmadd_ps, _mm512_loadu_ps, _mm512_max_ps, _mm512_min_ps, _mm512_mul_ps,
+    _mm512_mullo_epi32, _mm512_permutexvar_ps, _mm512_roundscale_ps, _mm512_set1_epi32, _mm512_set1_ps,
+    _mm512_srli_epi32, _mm512_storeu_ps, _mm512_sub_ps, _mm512_xor_si512,
+};
+
+use crate::hash::{COORD_LIMIT, MIX_MULTIPLIER, PRIME_X, PRIME_Y, PRIME_Z};
+
+/// Lanes per vector.
+pub(crate) const WIDTH: usize = 16;
+
+/// Perlin's 16 gradients (the 12 cube edges, 4 of them twice) by the low
+/// four hash bits, one table per axis, in the order `corner3` selects them.
+pub(crate) const GRADIENT_X: [f32; 16] = [1., -1., 1., -1., 1., -1., 1., -1., 0., 0., 0., 0., 1., 0., -1., 0.];
+pub(crate) const GRADIENT_Y: [f32; 16] = [1., 1., -1., -1., 0., 0., 0., 0., 1., -1., 1., -1., 1., -1., 1., -1.];
+pub(crate) const GRADIENT_Z: [f32; 16] = [0., 0., 0., 0., 1., 1., -1., -1., 1., 1., -1., -1., 0., 1., 0., -1.];
+
+/// Gradient noise values at the points `(x[l], y[l], z[l])` into `out[l]`
+/// for every whole vector of lanes; returns how many lanes it did (the
+/// rest, fewer than [`WIDTH`], is the caller's). Equal to
+/// `gradient3::<false>` per point.
+///
+/// # Safety
+/// The processor must support AVX-512F.
+#[target_feature(enable = "avx512f")]
+pub(crate) unsafe fn values3(seed: i32, [x, y, z]: [&[f32]; 3], out: &mut [f32]) -> usize {
+    let n = out.len().min(x.len()).min(y.len()).min(z.len());
+    let full = n - n % WIDTH;
+    // SAFETY (loads): the tables are 16 floats.
+    let tables = unsafe { [GRADIENT_X, GRADIENT_Y, GRADIENT_Z].map(|t| _mm512_loadu_ps(t.as_ptr())) };
+    let mut start = 0;
+    while start < full {
+        // SAFETY: start + 16 <= full <= every slice's length.
+        unsafe {
+            let p = [x, y, z].map(|c| _mm512_loadu_ps(c.as_ptr().add(start)));
+            let v = block(seed, p, tables);
+            _mm512_storeu_ps(out.as_mut_ptr().add(start), v);
+        }
+        start += WIDTH;
+    }
+    full
+}
+
+/// One vector of points: locate the cell, hash its corners, blend.
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn block(seed: i32, [x, y, z]: [__m512; 3], tables: [__m512; 3]) -> __m512 {
+    let (ix, fx) = floor_and_fraction(x);
+    let (iy, fy) = floor_and_fraction(y);
+    let (iz, fz) = floor_and_fraction(z);
+    let hx0 = _mm512_mullo_epi32(ix, _mm512_set1_epi32(PRIME_X));
+    let hy0 = _mm512_mullo_epi32(iy, _mm512_set1_epi32(PRIME_Y));
+    let hz = _mm512_mullo_epi32(iz, _mm512_set1_epi32(PRIME_Z));
+    let hx1 = _mm512_add_epi32(hx0, _mm512_set1_epi32(PRIME_X));
+    let hy1 = _mm512_add_epi32(hy0, _mm512_set1_epi32(PRIME_Y));
+    // Every corner's hash xors in the seed: fold it into the two z planes.
+    let seed = _mm512_set1_epi32(seed);
+    let hz0 = _mm512_xor_si512(hz, seed);
+    let hz1 = _mm512_xor_si512(_mm512_add_epi32(hz, _mm512_set1_epi32(PRIME_Z)), seed);
+    let one = _mm512_set1_ps(1.0);
+    let (gx0, gx1) = (fx, _mm512_sub_ps(fx, one));
+    let (gy0, gy1) = (fy, _mm512_sub_ps(fy, one));
+    let (gz0, gz1) = (fz, _mm512_sub_ps(fz, one));
+    let h00 = _mm512_xor_si512(hx0, hy0);
+    let h10 = _mm512_xor_si512(hx1, hy0);
+    let h01 = _mm512_xor_si512(hx0, hy1);
+    let h11 = _mm512_xor_si512(hx1, hy1);
+    let c = |hxy: __m512i, hz: __m512i, dx: __m512, dy: __m512, dz: __m512| {
+        corner(_mm512_xor_si512(hxy, hz), dx, dy, dz, tables)
+    };
+    let u = quintic(fx);
+    let v = quintic(fy);
+    let w = quintic(fz);
+    let x00 = lerp(c(h00, hz0, gx0, gy0, gz0), c(h10, hz0, gx1, gy0, gz0), u);
+    let x10 = lerp(c(h01, hz0, gx0, gy1, gz0), c(h11, hz0, gx1, gy1, gz0), u);
+    let x01 = lerp(c(h00, hz1, gx0, gy0, gz1), c(h10, hz1, gx1, gy0, gz1), u);
+    let x11 = lerp(c(h01, hz1, gx0, gy1, gz1), c(h11, hz1, gx1, gy1, gz1), u);
+    let y0 = lerp(x00, x10, v);
+    let y1 = lerp(x01, x11, v);
+    lerp(y0, y1, w)
+}
+
+/// `floor(x)` as integers and `x - floor(x)`, as `Cell3::locate` computes
+/// them: clamped to ±2^30 first (NaN to -2^30, as `f32::max` does).
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn floor_and_fraction(x: __m512) -> (__m512i, __m512) {
+    // maxps returns its second operand when the first is NaN.
+    let clamped = _mm512_min_ps(_mm512_max_ps(x, _mm512_set1_ps(-COORD_LIMIT)), _mm512_set1_ps(COORD_LIMIT));
+    let floor = _mm512_roundscale_ps::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(clamped);
+    let ints = _mm512_cvttps_epi32(floor);
+    // Back from the integers, as the portable `x - i as f32`: floor(-0) is
+    // -0, the integer 0 is +0, and the fraction's zero keeps x's sign.
+    (ints, _mm512_sub_ps(x, _mm512_cvtepi32_ps(ints)))
+}
+
+/// One corner: the hash mixed as `hash::mix` does, its gradient looked up
+/// by the low four bits, dotted with the offset (exact products, one
+/// rounding).
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn corner(hashed: __m512i, dx: __m512, dy: __m512, dz: __m512, [tx, ty, tz]: [__m512; 3]) -> __m512 {
+    let h = _mm512_mullo_epi32(hashed, _mm512_set1_epi32(MIX_MULTIPLIER));
+    let h = _mm512_xor_si512(h, _mm512_srli_epi32::<15>(h));
+    // permutexvar reads only the low four bits of each index: h & 15.
+    let (gx, gy, gz) = (_mm512_permutexvar_ps(h, tx), _mm512_permutexvar_ps(h, ty), _mm512_permutexvar_ps(h, tz));
+    _mm512_fmadd_ps(gz, dz, _mm512_fmadd_ps(gy, dy, _mm512_mul_ps(gx, dx)))
+}
+
+/// The quintic fade 6t^5 - 15t^4 + 10t^3, in `lattice::quintic`'s order.
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn quintic(t: __m512) -> __m512 {
+    let t2 = _mm512_mul_ps(t, t);
+    let inner = _mm512_sub_ps(_mm512_mul_ps(t, _mm512_set1_ps(6.0)), _mm512_set1_ps(15.0));
+    let inner = _mm512_add_ps(_mm512_mul_ps(t, inner), _mm512_set1_ps(10.0));
+    _mm512_mul_ps(_mm512_mul_ps(t2, t), inner)
+}
+
+/// a + t (b - a), unfused, as `lattice::lerp`.
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn lerp(a: __m512, b: __m512, t: __m512) -> __m512 {
+    _mm512_add_ps(a, _mm512_mul_ps(t, _mm512_sub_ps(b, a)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::noise::gradient::{corner3, gradient3};
+
+    #[test]
+    fn tables_hold_the_portable_gradients() {
+        for h in 0..16 {
+            let g = corner3::<true>(h, 0.0, 0.0, 0.0).grad;
+            assert_eq!(g, [GRADIENT_X[h as usize], GRADIENT_Y[h as usize], GRADIENT_Z[h as usize]], "h = {h}");
+        }
+    }
+
+    #[test]
+    fn values_equal_the_portable_kernel_bit_for_bit() {
+        if !is_x86_feature_detected!("avx512f") {
+            return;
+        }
+        let mut rng = crate::hash::SplitMix64::new(17);
+        let n = 16 * 64 + 5;
+        // Ordinary points, points on lattice planes and far, huge and
+        // non-finite coordinates.
+        let mut p: [Vec<f32>; 3] = std::array::from_fn(|_| (0..n).map(|_| rng.range(-40.0, 40.0)).collect());
+        let specials = [0.0, -0.0, 1.0, -3.0, 1.0e9, -1.0e12, f32::INFINITY, f32::NEG_INFINITY, f32::NAN, 0.5];
+        for (i, &s) in specials.iter().enumerate() {
+            p[i % 3][i * 7] = s;
+            p[0][200 + i] = (i as f32).floor();
+            p[1][200 + i] = -(i as f32);
+            p[2][200 + i] = 2.0;
+        }
+        for seed in [0, 1, -7, 0x5bd1_e995] {
+            let mut out = vec![0.0; n];
+            // SAFETY: checked above.
+            let done = unsafe { values3(seed, [&p[0], &p[1], &p[2]], &mut out) };
+            assert_eq!(done, n - n % WIDTH);
+            for l in 0..done {
+                let expected = gradient3::<false>(seed, p[0][l], p[1][l], p[2][l]).value;
+                let same = expected.to_bits() == out[l].to_bits() || (expected == 0.0 && out[l] == 0.0);
+                assert!(same || (expected.is_nan() && out[l].is_nan()), "lane {l}: {} vs {expected}", out[l]);
+            }
+        }
+    }
+}
