@@ -41,42 +41,54 @@ impl Mapping {
     /// [`Mapping::point`] at each; the analytic mappings run as simple loops
     /// over the arrays, which the compiler vectorizes.
     pub fn points(&self, u: &[f32], v: &[f32], points: &mut Vec<SurfacePoint>, found: &mut Vec<u32>) {
+        self.points_inline(u, v, points, found);
+    }
+
+    /// [`Mapping::points`], inlined into the caller so it is compiled for the
+    /// caller's instruction set.
+    #[inline(always)]
+    fn points_inline(&self, u: &[f32], v: &[f32], points: &mut Vec<SurfacePoint>, found: &mut Vec<u32>) {
         let n = u.len().min(v.len());
-        match self {
-            Mapping::Sphere => {
-                let (sin_lon, cos_lon) = sin_cos_all(u.iter().map(|&u| (u - 0.5) * std::f32::consts::TAU));
-                let (sin_lat, cos_lat) = sin_cos_all(v.iter().map(|&v| (0.5 - v) * std::f32::consts::PI));
-                points.extend((0..n).map(|i| mapping::sphere_frame(sin_lon[i], cos_lon[i], sin_lat[i], cos_lat[i])));
-                found.extend(0..n as u32);
-            }
-            Mapping::Cylinder => {
-                let (sin, cos) = sin_cos_all(u.iter().map(|&u| (u - 0.5) * std::f32::consts::TAU));
-                points.extend((0..n).map(|i| mapping::cylinder_frame(sin[i], cos[i], v[i])));
-                found.extend(0..n as u32);
-            }
-            Mapping::Plane => {
-                points.extend((0..n).map(|i| mapping::plane(Vec2::new(u[i], v[i]))));
-                found.extend(0..n as u32);
-            }
-            Mapping::Mesh(m) => {
-                for i in 0..n {
-                    if let Some(sp) = m.point(Vec2::new(u[i], v[i])) {
-                        points.push(sp);
-                        found.push(i as u32);
-                    }
+        let (u, v) = (&u[..n], &v[..n]);
+        if let Mapping::Mesh(m) = self {
+            for i in 0..n {
+                if let Some(sp) = m.point(Vec2::new(u[i], v[i])) {
+                    points.push(sp);
+                    found.push(i as u32);
                 }
+            }
+            return;
+        }
+        found.extend(0..n as u32);
+        // Sines and cosines a short run at a time, in buffers on the stack.
+        const RUN: usize = 64;
+        for (us, vs) in u.chunks(RUN).zip(v.chunks(RUN)) {
+            let k = us.len();
+            match self {
+                Mapping::Sphere => {
+                    let (sin_lon, cos_lon) = sin_cos_run::<RUN>(us, |u| (u - 0.5) * std::f32::consts::TAU);
+                    let (sin_lat, cos_lat) = sin_cos_run::<RUN>(vs, |v| (0.5 - v) * std::f32::consts::PI);
+                    points
+                        .extend((0..k).map(|i| mapping::sphere_frame(sin_lon[i], cos_lon[i], sin_lat[i], cos_lat[i])));
+                }
+                Mapping::Cylinder => {
+                    let (sin, cos) = sin_cos_run::<RUN>(us, |u| (u - 0.5) * std::f32::consts::TAU);
+                    points.extend((0..k).map(|i| mapping::cylinder_frame(sin[i], cos[i], vs[i])));
+                }
+                Mapping::Plane => points.extend((0..k).map(|i| mapping::plane(Vec2::new(us[i], vs[i])))),
+                Mapping::Mesh(_) => {} // returned above
             }
         }
     }
 }
 
-/// Sines and cosines of many angles, in one vectorizable loop.
-fn sin_cos_all(angles: impl Iterator<Item = f32>) -> (Vec<f32>, Vec<f32>) {
-    let angles: Vec<f32> = angles.collect();
-    let mut sin = vec![0.0; angles.len()];
-    let mut cos = vec![0.0; angles.len()];
-    for ((&a, s), c) in angles.iter().zip(&mut sin).zip(&mut cos) {
-        (*s, *c) = mapping::sin_cos(a);
+/// Sines and cosines of `angle(x)` for up to `N` values, in one
+/// vectorizable loop.
+#[inline(always)]
+fn sin_cos_run<const N: usize>(xs: &[f32], angle: impl Fn(f32) -> f32) -> ([f32; N], [f32; N]) {
+    let (mut sin, mut cos) = ([0.0; N], [0.0; N]);
+    for ((&x, s), c) in xs.iter().zip(&mut sin).zip(&mut cos) {
+        (*s, *c) = mapping::sin_cos(angle(x));
     }
     (sin, cos)
 }
@@ -198,8 +210,10 @@ impl BakeSpec {
     }
 
     /// The shading context of a surface point, seen along its normal (every
-    /// mapping's normal is already unit length).
-    fn context(&self, sp: &SurfacePoint) -> ShadingContext {
+    /// mapping's normal is already unit length); `inverse_size` is
+    /// (1 / width, 1 / height).
+    #[inline(always)]
+    fn context(&self, sp: &SurfacePoint, inverse_size: Vec2) -> ShadingContext {
         ShadingContext {
             p: sp.p,
             n: sp.n,
@@ -208,13 +222,14 @@ impl BakeSpec {
             uv: Vec2::ZERO,
             time: self.time,
             // One texel's world size: the mapping's stretch over the resolution.
-            footprint: (sp.scale.x / self.width as f32).max(sp.scale.y / self.height as f32),
+            footprint: (sp.scale.x * inverse_size.x).max(sp.scale.y * inverse_size.y),
             curvature: sp.curvature,
             bump: BumpMethod::SurfaceGradient,
         }
     }
 
     /// The channel's value of a shaded surface.
+    #[inline(always)]
     fn value(&self, s: &Surface, sp: &SurfacePoint) -> [f32; 4] {
         match self.channel {
             Channel::Color => [s.color.x, s.color.y, s.color.z, s.opacity],
@@ -250,43 +265,11 @@ impl BakeSpec {
 
     /// Shades the subsamples of texels `xs` of row `y` into `block.sums`.
     fn bake_block(&self, material: &PreparedMaterial, y: usize, xs: Range<usize>, block: &mut Block) {
-        let Block { texel, weight, u, v, points, found, ctxs, sums } = block;
-        // Stratified: subsample (i, j) of an n × n grid jitters within its
-        // cell. The arrays are sized first and written by index, and
-        // reciprocals replace divides, in this per-subsample loop.
-        let n = self.samples.max(1);
-        let count = xs.len() * n * n;
-        for buffer in [&mut *weight, &mut *u, &mut *v] {
-            buffer.clear();
-            buffer.resize(count, 0.0);
-        }
-        texel.clear();
-        texel.resize(count, 0);
-        let cell = 1.0 / n as f32;
-        let inv_width = 1.0 / self.width as f32;
-        let (v_scale, v_offset) = self.row_v();
-        let mut k = 0;
-        for x in xs.clone() {
-            for j in 0..n {
-                for i in 0..n {
-                    let (jx, jy) = if n == 1 { (0.5, 0.5) } else { pixel_jitter(x, y, j * n + i) };
-                    let (sx, sy) = ((i as f32 + jx) * cell, (j as f32 + jy) * cell);
-                    texel[k] = (x - xs.start) as u32;
-                    u[k] = (x as f32 + sx) * inv_width;
-                    v[k] = ((y as f32 + sy) * v_scale + v_offset).clamp(0.0, 1.0);
-                    weight[k] = match self.filter {
-                        Filter::Box => 1.0,
-                        Filter::Gaussian => (-((sx - 0.5).powi(2) + (sy - 0.5).powi(2)) / (2.0 * 0.4 * 0.4)).exp(),
-                    };
-                    k += 1;
-                }
-            }
-        }
-        points.clear();
-        found.clear();
-        self.mapping.points(u, v, points, found);
+        self.locate(y, xs.clone(), block);
+        let Block { texel, weight, points, found, ctxs, sums, .. } = block;
+        let inverse_size = Vec2::new(1.0 / self.width as f32, 1.0 / self.height as f32);
         ctxs.clear();
-        ctxs.extend(points.iter().map(|sp| self.context(sp)));
+        ctxs.extend(points.iter().map(|sp| self.context(sp, inverse_size)));
         let surfaces = material.shade_batch(ctxs);
         sums.clear();
         sums.resize(xs.len(), ([0.0; 4], 0.0));
@@ -298,6 +281,78 @@ impl BakeSpec {
             }
             *total += w;
         }
+    }
+
+    /// Places the subsamples of texels `xs` of row `y` (texel, weight, map
+    /// position) and finds their surface points, in simple loops compiled
+    /// for AVX-512 where the processor has it. Rust never fuses
+    /// multiply-adds, so every build gives the same bits.
+    fn locate(&self, y: usize, xs: Range<usize>, block: &mut Block) {
+        #[cfg(target_arch = "x86_64")]
+        if texcore::simd_level() == texcore::SimdLevel::Avx512 {
+            // SAFETY: simd_level reports Avx512 only on processors with these features.
+            unsafe { self.locate_avx512(y, xs, block) };
+            return;
+        }
+        self.locate_inline(y, xs, block);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq,avx2,fma,bmi1,bmi2")]
+    fn locate_avx512(&self, y: usize, xs: Range<usize>, block: &mut Block) {
+        self.locate_inline(y, xs, block);
+    }
+
+    #[inline(always)]
+    fn locate_inline(&self, y: usize, xs: Range<usize>, block: &mut Block) {
+        let Block { texel, weight, u, v, points, found, .. } = block;
+        // Stratified: subsample (i, j) of an n × n grid jitters within its
+        // cell. The arrays are sized first and written by index, and
+        // reciprocals replace divides.
+        let n = self.samples.max(1);
+        let per_texel = n * n;
+        let count = xs.len() * per_texel;
+        for buffer in [&mut *weight, &mut *u, &mut *v] {
+            buffer.clear();
+            buffer.resize(count, 0.5);
+        }
+        texel.clear();
+        texel.extend((0..xs.len() as u32).flat_map(|t| std::iter::repeat_n(t, per_texel)));
+        // The jitters first, in a loop of their own (u and v hold them).
+        if n > 1 {
+            for (t, (ju, jv)) in u.chunks_exact_mut(per_texel).zip(v.chunks_exact_mut(per_texel)).enumerate() {
+                for (s, (ju, jv)) in ju.iter_mut().zip(jv.iter_mut()).enumerate() {
+                    (*ju, *jv) = pixel_jitter(xs.start + t, y, s);
+                }
+            }
+        }
+        let cell = 1.0 / n as f32;
+        let inv_width = 1.0 / self.width as f32;
+        let (v_scale, v_offset) = self.row_v();
+        // Each subsample's cell in the texel's n × n grid, worked out once
+        // (a division per subsample would stop the loop vectorizing).
+        let grid: Vec<(f32, f32)> = (0..per_texel).map(|s| ((s % n) as f32, (s / n) as f32)).collect();
+        let row = y as f32;
+        for (t, ((us, vs), ws)) in u
+            .chunks_exact_mut(per_texel)
+            .zip(v.chunks_exact_mut(per_texel))
+            .zip(weight.chunks_exact_mut(per_texel))
+            .enumerate()
+        {
+            let x = (xs.start + t) as f32;
+            for (((u, v), w), &(i, j)) in us.iter_mut().zip(vs.iter_mut()).zip(ws.iter_mut()).zip(&grid) {
+                let (sx, sy) = ((i + *u) * cell, (j + *v) * cell);
+                *u = (x + sx) * inv_width;
+                *v = ((row + sy) * v_scale + v_offset).clamp(0.0, 1.0);
+                *w = match self.filter {
+                    Filter::Box => 1.0,
+                    Filter::Gaussian => (-((sx - 0.5).powi(2) + (sy - 0.5).powi(2)) / (2.0 * 0.4 * 0.4)).exp(),
+                };
+            }
+        }
+        points.clear();
+        found.clear();
+        self.mapping.points_inline(u, v, points, found);
     }
 
     /// A texel from its weighted subsample sum.

@@ -76,8 +76,14 @@ pub fn sphere_frame(sin_lon: f32, cos_lon: f32, sin_lat: f32, cos_lat: f32) -> S
 #[must_use]
 pub fn sin_cos(x: f32) -> (f32, f32) {
     // Nearest quarter turn, rounded half away from zero by truncation
-    // (`round` is a libm call on baseline x86-64).
-    let quadrant = (x * std::f32::consts::FRAC_2_PI + 0.5f32.copysign(x)) as i32;
+    // (`round` is a libm call on baseline x86-64). `as i32` saturates and
+    // so compiles to compares and branches per value; clamping first
+    // (f32::max drops NaN) makes the plain conversion sound and one vector
+    // instruction.
+    #[allow(clippy::manual_clamp)] // clamp would pass NaN through
+    let turns = (x * std::f32::consts::FRAC_2_PI + 0.5f32.copysign(x)).max(-1.0e9).min(1.0e9);
+    // SAFETY: `turns` is finite and within i32's range.
+    let quadrant: i32 = unsafe { turns.to_int_unchecked() };
     let q = quadrant as f32;
     // π/2 split in three so that q × each part is exact in f32.
     let r = ((x - q * 1.570_312_5) - q * 4.837_513e-4) - q * 7.549_79e-8;

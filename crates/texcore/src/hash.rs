@@ -82,6 +82,7 @@ pub(crate) fn spread_seed(seed: u32) -> i32 {
 /// same for the same arguments, independent between pixels and
 /// subsamples. Preview antialiasing and bake filtering both use it.
 #[must_use]
+#[inline]
 pub fn pixel_jitter(x: usize, y: usize, k: usize) -> (f32, f32) {
     let mut rng = SplitMix64::new(((y as u64) << 32 | x as u64) ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
     (rng.next_f32(), rng.next_f32())
@@ -97,11 +98,13 @@ pub struct SplitMix64 {
 impl SplitMix64 {
     /// A generator whose whole sequence is fixed by `seed`.
     #[must_use]
+    #[inline]
     pub const fn new(seed: u64) -> Self {
         Self { state: seed }
     }
 
     /// The next 64 random bits.
+    #[inline]
     pub fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.state;
@@ -111,6 +114,7 @@ impl SplitMix64 {
     }
 
     /// A uniform float in [0, 1).
+    #[inline]
     pub fn next_f32(&mut self) -> f32 {
         (self.next_u64() >> 40) as f32 * (1.0 / 16_777_216.0)
     }

@@ -491,6 +491,14 @@ impl PreparedFractal {
     /// When the slices differ in length.
     pub fn values3_batch(&self, p: [&[f32]; 3], footprint: Footprint<'_>, out: &mut [f32]) {
         check_batch(&p.map(<[f32]>::len), footprint, &[out.len()]);
+        #[cfg(target_arch = "x86_64")]
+        if self.basis == Basis::Gradient
+            && self.kind == FractalKind::Fbm
+            && crate::simd::current_level() == crate::simd::SimdLevel::Avx512
+        {
+            self.gradient_fbm3_avx512(p, footprint, out);
+            return;
+        }
         with_kernel!(&self.basis, 0, |k| values3_kernel(&k, self, p, footprint, out));
     }
 
@@ -521,6 +529,65 @@ impl PreparedFractal {
         let lens = grad.each_ref().map(|g| g.len());
         check_batch(&p.map(<[f32]>::len), footprint, &[value.len(), lens[0], lens[1], lens[2], lens[3]]);
         with_kernel!(&self.basis, 0, |k| samples4_kernel(&k, self, p, footprint, value, grad));
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl PreparedFractal {
+    /// [`PreparedFractal::values3_batch`] of gradient-noise fBm, the commonest
+    /// fractal, with the whole octave sum in AVX-512 registers. Chunks and
+    /// octave counts as in [`sum_chunk`] (a short chunk is padded to a
+    /// whole vector), so the results are its bits.
+    fn gradient_fbm3_avx512(&self, p: [&[f32]; 3], footprint: Footprint<'_>, out: &mut [f32]) {
+        use crate::noise::gradient_avx512::{FbmOctave, WIDTH, fbm_values3};
+        let mut octaves = [FbmOctave::default(); MAX_OCTAVES];
+        for (slot, o) in octaves.iter_mut().zip(&self.octaves) {
+            *slot = FbmOctave {
+                m: o.m,
+                offset: [o.offset[0], o.offset[1], o.offset[2]],
+                seed: o.seed,
+                weight: o.weight,
+                wavelength: o.wavelength,
+            };
+        }
+        let n = out.len();
+        let mut start = 0;
+        while start < n {
+            let end = (start + CHUNK).min(n);
+            let m = end - start;
+            let mut inverse = [0.0f32; CHUNK];
+            for (l, slot) in inverse[..m].iter_mut().enumerate() {
+                *slot = inverse_footprint(match footprint {
+                    Footprint::None => 0.0,
+                    Footprint::Uniform(f) => f,
+                    Footprint::PerPoint(fp) => fp[start + l],
+                });
+            }
+            let largest = inverse[..m].iter().copied().fold(0.0, f32::max);
+            let count = self.octaves.iter().take_while(|o| fade_per_inverse(o.wavelength, largest) > 0.0).count();
+            // Whole vectors in place; the last few lanes padded to one (at
+            // the origin, inverse footprint 0: they keep nothing).
+            let full = m - m % WIDTH;
+            let mut padded = [[0.0f32; WIDTH]; 3];
+            for (pad, c) in padded.iter_mut().zip(p) {
+                pad[..m - full].copy_from_slice(&c[start + full..end]);
+            }
+            let mut padded_inverse = [0.0f32; WIDTH];
+            padded_inverse[..m - full].copy_from_slice(&inverse[full..m]);
+            let mut padded_out = [0.0f32; WIDTH];
+            // SAFETY: the level is only Avx512 when the processor has AVX-512F.
+            unsafe {
+                fbm_values3(
+                    &octaves[..count],
+                    p.map(|c| &c[start..start + full]),
+                    &inverse[..full],
+                    &mut out[start..start + full],
+                );
+                fbm_values3(&octaves[..count], padded.each_ref().map(|c| &c[..]), &padded_inverse, &mut padded_out);
+            }
+            out[start + full..end].copy_from_slice(&padded_out[..m - full]);
+            start = end;
+        }
     }
 }
 

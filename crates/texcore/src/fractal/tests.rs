@@ -189,3 +189,32 @@ fn bad_settings_are_clamped_not_panicking() {
     let f = Fractal { octaves: 100.0, ..Fractal::default() }.prepare();
     assert_eq!(f.octave_count(), MAX_OCTAVES);
 }
+
+#[test]
+fn every_level_gives_the_same_bits_over_many_chunks() {
+    // Several 512-point chunks and a ragged tail, footprints from none to
+    // coarser than every octave: the AVX-512 fBm kernel, the AVX2 and the
+    // scalar loops must agree bit for bit.
+    let mut rng = SplitMix64::new(41);
+    let n = 3 * 512 + 37;
+    let pts: Vec<Vec3> = (0..n).map(|_| random_point(&mut rng) * 7.0).collect();
+    let fps: Vec<f32> = (0..n).map(|i| if i % 5 == 0 { 0.0 } else { rng.range(0.0, 0.5) }).collect();
+    let axis = |k: usize| pts.iter().map(|p| p[k]).collect::<Vec<f32>>();
+    let (x, y, z) = (axis(0), axis(1), axis(2));
+    for kind in kinds() {
+        let f = Fractal { octaves: 7.5, kind, ..Fractal::default() }.prepare();
+        let at = |level, footprint: Footprint<'_>| {
+            with_forced_level(level, || {
+                let mut v = vec![0.0; n];
+                f.values3_batch([&x, &y, &z], footprint, &mut v);
+                v.iter().map(|v| v.to_bits()).collect::<Vec<u32>>()
+            })
+        };
+        for footprint in [Footprint::PerPoint(&fps), Footprint::Uniform(0.02), Footprint::None] {
+            let reference = at(crate::SimdLevel::Scalar, footprint);
+            for level in available_levels() {
+                assert_eq!(at(level, footprint), reference, "{kind:?} at {level:?}");
+            }
+        }
+    }
+}

@@ -37,6 +37,30 @@ impl Default for Transition {
     }
 }
 
+/// 0 below `lo`, 1 from `hi` on, the ramp between; with its derivative.
+/// Everything is computed and then selected, so loops over it have no
+/// branches (a zero span divides to inf or NaN, which is never selected).
+#[inline(always)]
+fn ramp_at(ramp: Ramp, x: f32, lo: f32, hi: f32) -> (f32, f32) {
+    let span = hi - lo;
+    let t = (x - lo) / span;
+    let inside = match ramp {
+        Ramp::Linear => (t, 1.0 / span),
+        Ramp::Smooth => (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t) / span),
+    };
+    let below = x < lo;
+    let above = x >= hi;
+    let value = if below {
+        0.0
+    } else if above {
+        1.0
+    } else {
+        inside.0
+    };
+    let slope = if below || above { 0.0 } else { inside.1 };
+    (value, slope)
+}
+
 impl Transition {
     /// The levels in order (each at least the previous).
     #[must_use]
@@ -61,24 +85,32 @@ impl Transition {
     #[must_use]
     pub fn eval(&self, x: f32) -> (f32, f32) {
         let [a, b, c, d] = self.ordered_levels();
-        let rise = self.ramp_at(x, a, b);
-        let fall = self.ramp_at(x, c, d);
+        let rise = ramp_at(self.ramp, x, a, b);
+        let fall = ramp_at(self.ramp, x, c, d);
         (rise.0 - fall.0, rise.1 - fall.1)
     }
 
-    /// 0 below `lo`, 1 above `hi`, the ramp between; with its derivative.
-    fn ramp_at(&self, x: f32, lo: f32, hi: f32) -> (f32, f32) {
-        if x < lo {
-            return (0.0, 0.0);
-        }
-        if x >= hi {
-            return (1.0, 0.0);
-        }
-        let span = hi - lo;
-        let t = (x - lo) / span;
+    /// [`Transition::eval`]'s output (not its derivative) at every `x[i]`
+    /// into `out[i]`, the same bits, in one branch-free loop (noise makes
+    /// the branches of per-value calls unpredictable).
+    ///
+    /// # Panics
+    /// When the slices differ in length.
+    pub fn eval_batch(&self, x: &[f32], out: &mut [f32]) {
+        assert_eq!(x.len(), out.len(), "one output per value");
+        let [a, b, c, d] = self.ordered_levels();
+        // One loop per ramp shape, so the loop body has no match.
         match self.ramp {
-            Ramp::Linear => (t, 1.0 / span),
-            Ramp::Smooth => (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t) / span),
+            Ramp::Linear => {
+                for (o, &x) in out.iter_mut().zip(x) {
+                    *o = ramp_at(Ramp::Linear, x, a, b).0 - ramp_at(Ramp::Linear, x, c, d).0;
+                }
+            }
+            Ramp::Smooth => {
+                for (o, &x) in out.iter_mut().zip(x) {
+                    *o = ramp_at(Ramp::Smooth, x, a, b).0 - ramp_at(Ramp::Smooth, x, c, d).0;
+                }
+            }
         }
     }
 
@@ -127,6 +159,25 @@ mod tests {
         assert!((lin.eval(0.25).0 - 0.25).abs() < 1e-6);
         let smooth = levels(0.0, 1.0, 2.0, 3.0, Ramp::Smooth);
         assert!((smooth.eval(0.25).0 - 0.15625).abs() < 1e-6);
+    }
+
+    #[test]
+    fn batch_gives_the_per_value_bits() {
+        let xs: Vec<f32> = (-10..=110).map(|i| i as f32 / 100.0).chain([f32::NAN, 0.5, 0.25, 0.75]).collect();
+        for ramp in [Ramp::Linear, Ramp::Smooth] {
+            // Ordinary levels, steps (zero spans) and levels out of order.
+            for t in [
+                levels(0.2, 0.4, 0.6, 0.9, ramp),
+                levels(0.5, 0.5, 0.75, 0.75, ramp),
+                levels(0.7, 0.3, 0.25, 1.0, ramp),
+            ] {
+                let mut out = vec![0.0; xs.len()];
+                t.eval_batch(&xs, &mut out);
+                for (&x, o) in xs.iter().zip(out) {
+                    assert_eq!(o.to_bits(), t.eval(x).0.to_bits(), "{t:?} at {x}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -56,6 +56,68 @@ pub(crate) unsafe fn values3(seed: i32, [x, y, z]: [&[f32]; 3], out: &mut [f32])
     full
 }
 
+/// One octave of an fBm sum, as [`fbm_values3`] needs it.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct FbmOctave {
+    /// Row-major rotation over wavelength, and the offset: q = m p + offset.
+    pub m: [[f32; 3]; 3],
+    pub offset: [f32; 3],
+    pub seed: i32,
+    /// Amplitude with normalization, and the wavelength for the footprint fade.
+    pub weight: f32,
+    pub wavelength: f32,
+}
+
+/// A whole fBm sum of 3D gradient noise, 16 points at a time with every
+/// octave in registers: Σ weight · fade · noise(m p + offset), the fade
+/// being `(wavelength · inverse_footprint − 1)` clamped to [0, 1]. Does every
+/// whole vector of lanes and returns how many; the operations are the
+/// portable fractal loop's, in its order, so the bits are the same.
+///
+/// # Safety
+/// The processor must support AVX-512F.
+#[target_feature(enable = "avx512f")]
+pub(crate) unsafe fn fbm_values3(
+    octaves: &[FbmOctave],
+    [x, y, z]: [&[f32]; 3],
+    inverse_footprints: &[f32],
+    out: &mut [f32],
+) -> usize {
+    let n = out.len().min(x.len()).min(y.len()).min(z.len()).min(inverse_footprints.len());
+    let full = n - n % WIDTH;
+    // SAFETY (loads): the tables are 16 floats.
+    let tables = unsafe { [GRADIENT_X, GRADIENT_Y, GRADIENT_Z].map(|t| _mm512_loadu_ps(t.as_ptr())) };
+    let (zero, one) = (_mm512_set1_ps(0.0), _mm512_set1_ps(1.0));
+    let mut start = 0;
+    while start < full {
+        // SAFETY: start + 16 <= full <= every slice's length.
+        let (p, inverse) = unsafe {
+            (
+                [x, y, z].map(|c| _mm512_loadu_ps(c.as_ptr().add(start))),
+                _mm512_loadu_ps(inverse_footprints.as_ptr().add(start)),
+            )
+        };
+        let mut acc = zero;
+        for o in octaves {
+            let q: [__m512; 3] = std::array::from_fn(|r| {
+                let [a, b, c] = o.m[r].map(|v| _mm512_set1_ps(v));
+                let sum = _mm512_add_ps(_mm512_mul_ps(a, p[0]), _mm512_mul_ps(b, p[1]));
+                let sum = _mm512_add_ps(sum, _mm512_mul_ps(c, p[2]));
+                _mm512_add_ps(sum, _mm512_set1_ps(o.offset[r]))
+            });
+            let noise = block(o.seed, q, tables);
+            let fade = _mm512_sub_ps(_mm512_mul_ps(_mm512_set1_ps(o.wavelength), inverse), one);
+            let fade = _mm512_min_ps(_mm512_max_ps(fade, zero), one);
+            let w = _mm512_mul_ps(_mm512_set1_ps(o.weight), fade);
+            acc = _mm512_add_ps(acc, _mm512_mul_ps(w, noise));
+        }
+        // SAFETY: as for the loads.
+        unsafe { _mm512_storeu_ps(out.as_mut_ptr().add(start), acc) };
+        start += WIDTH;
+    }
+    full
+}
+
 /// One vector of points: locate the cell, hash its corners, blend.
 #[inline]
 #[target_feature(enable = "avx512f")]

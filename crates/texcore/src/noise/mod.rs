@@ -15,7 +15,7 @@
 mod cellular;
 mod gradient;
 #[cfg(target_arch = "x86_64")]
-mod gradient_avx512;
+pub(crate) mod gradient_avx512;
 pub(crate) mod lattice;
 mod simplex;
 mod value;

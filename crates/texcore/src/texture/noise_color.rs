@@ -124,8 +124,19 @@ impl FieldShader for Prepared {
         let values: Vec<f32> = noise.iter().map(|n| n.value).collect();
         let mut percents = vec![0.0; values.len()];
         self.table.fractions_below(&values, &mut percents);
-        for (((ctx, s), n), percent) in ctxs.iter().zip(surfaces).zip(noise).zip(percents) {
-            self.finish(ctx, s, *n, percent);
+        if self.spline.is_some() {
+            for (((ctx, s), n), percent) in ctxs.iter().zip(surfaces).zip(noise).zip(percents) {
+                self.finish(ctx, s, *n, percent);
+            }
+            return;
+        }
+        // The levels mapping: every coverage in one loop, then the blends
+        // (the same arithmetic as `finish`).
+        let mut cover = values;
+        self.transition.eval_batch(&percents, &mut cover);
+        for (((ctx, s), n), cover) in ctxs.iter().zip(surfaces).zip(noise).zip(cover) {
+            s.color = s.color.lerp(self.color, cover * self.blend);
+            s.bump(ctx, n.value, n.grad, self.bump);
         }
     }
 }
