@@ -1,12 +1,22 @@
 //! Bake throughput: a 2048×1024 color map of an 8-octave preset (the sky
-//! with its clouds at 8 octaves) with 4 samples per texel, in million
-//! samples per second (criterion's throughput line).
+//! with its clouds at 8 octaves) with 4 samples per texel, baked in the
+//! 64-row bands the bake command streams, in million samples per second
+//! (criterion's throughput line).
 //!
 //! cargo bench -p bake --bench bake
 
 use std::path::Path;
 
 use bake::bake::{BakeSpec, Channel, Filter, Green, Mapping, NormalSpace};
+use texcore::PreparedMaterial;
+
+/// The whole map in the streaming bands the bake command writes.
+fn bake_in_bands(spec: &BakeSpec, material: &PreparedMaterial) {
+    for start in (0..spec.height).step_by(bake::BAND) {
+        let rows = start..(start + bake::BAND).min(spec.height);
+        std::hint::black_box(bake::finished_rows(material, spec, rows, 0));
+    }
+}
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 fn bake_color(c: &mut Criterion) {
@@ -29,7 +39,7 @@ fn bake_color(c: &mut Criterion) {
     group.sample_size(10);
     group.throughput(Throughput::Elements((2048 * 1024 * 4) as u64));
     group.bench_function("2048x1024 color, 8-octave sky, 4 samples per texel", |b| {
-        b.iter(|| std::hint::black_box(spec.rows(&prepared, 0..1024)));
+        b.iter(|| bake_in_bands(&spec, &prepared));
     });
     group.finish();
 }

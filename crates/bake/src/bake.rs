@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 use texcore::glam::{Vec2, Vec3};
-use texcore::{BumpMethod, PreparedMaterial, ShadingContext, Surface, pixel_jitter};
+use texcore::{BumpMethod, PreparedMaterial, ShadingContext, Surface, jitter_from_seed, jitter_seed};
 
 use crate::mapping::{self, SurfacePoint};
 use crate::mesh::UvMesh;
@@ -59,38 +59,99 @@ impl Mapping {
             }
             return;
         }
+        let mut trig = Trig::default();
+        self.trig_inline(u, v, &mut trig);
         found.extend(0..n as u32);
-        // Sines and cosines a short run at a time, in buffers on the stack.
-        const RUN: usize = 64;
-        for (us, vs) in u.chunks(RUN).zip(v.chunks(RUN)) {
-            let k = us.len();
-            match self {
-                Mapping::Sphere => {
-                    let (sin_lon, cos_lon) = sin_cos_run::<RUN>(us, |u| (u - 0.5) * std::f32::consts::TAU);
-                    let (sin_lat, cos_lat) = sin_cos_run::<RUN>(vs, |v| (0.5 - v) * std::f32::consts::PI);
-                    points
-                        .extend((0..k).map(|i| mapping::sphere_frame(sin_lon[i], cos_lon[i], sin_lat[i], cos_lat[i])));
+        points.reserve(n);
+        self.each_analytic_frame(u, v, &trig, |sp| points.push(sp));
+    }
+
+    /// The sines and cosines the analytic mappings need at `(u[i], v[i])`
+    /// (none for the plane and meshes), as arrays: one loop per array,
+    /// which vectorizes.
+    #[inline(always)]
+    fn trig_inline(&self, u: &[f32], v: &[f32], trig: &mut Trig) {
+        let [(sin_a, cos_a), (sin_b, cos_b)] = trig.pairs();
+        let (first, second): (&[f32], &[f32]) = match self {
+            Mapping::Sphere => (u, v),
+            Mapping::Cylinder => (u, &[]),
+            Mapping::Plane | Mapping::Mesh(_) => (&[], &[]),
+        };
+        sin_cos_all(first, longitude, sin_a, cos_a);
+        sin_cos_all(second, latitude, sin_b, cos_b);
+    }
+
+    /// Calls `f` with the analytic mapping's point and frame at every
+    /// `(u[i], v[i])` in order, from the arrays [`Mapping::trig_inline`]
+    /// filled (meshes, not analytic, give none).
+    #[inline(always)]
+    fn each_analytic_frame(&self, u: &[f32], v: &[f32], trig: &Trig, mut f: impl FnMut(SurfacePoint)) {
+        let [sin_a, cos_a, sin_b, cos_b] = &trig.0;
+        match self {
+            Mapping::Sphere => {
+                for ((&sl, &cl), (&sb, &cb)) in sin_a.iter().zip(cos_a).zip(sin_b.iter().zip(cos_b)) {
+                    f(mapping::sphere_frame(sl, cl, sb, cb));
                 }
-                Mapping::Cylinder => {
-                    let (sin, cos) = sin_cos_run::<RUN>(us, |u| (u - 0.5) * std::f32::consts::TAU);
-                    points.extend((0..k).map(|i| mapping::cylinder_frame(sin[i], cos[i], vs[i])));
-                }
-                Mapping::Plane => points.extend((0..k).map(|i| mapping::plane(Vec2::new(us[i], vs[i])))),
-                Mapping::Mesh(_) => {} // returned above
             }
+            Mapping::Cylinder => {
+                for ((&s, &c), &v) in sin_a.iter().zip(cos_a).zip(v) {
+                    f(mapping::cylinder_frame(s, c, v));
+                }
+            }
+            Mapping::Plane => {
+                for (&u, &v) in u.iter().zip(v) {
+                    f(mapping::plane(Vec2::new(u, v)));
+                }
+            }
+            Mapping::Mesh(_) => {}
         }
     }
 }
 
-/// Sines and cosines of `angle(x)` for up to `N` values, in one
-/// vectorizable loop.
+/// `sin` and `cos` of `angle(x)` for every `x`, in one loop that
+/// vectorizes.
 #[inline(always)]
-fn sin_cos_run<const N: usize>(xs: &[f32], angle: impl Fn(f32) -> f32) -> ([f32; N], [f32; N]) {
-    let (mut sin, mut cos) = ([0.0; N], [0.0; N]);
-    for ((&x, s), c) in xs.iter().zip(&mut sin).zip(&mut cos) {
+fn sin_cos_all(xs: &[f32], angle: impl Fn(f32) -> f32, sin: &mut Vec<f32>, cos: &mut Vec<f32>) {
+    sin.clear();
+    sin.resize(xs.len(), 0.0);
+    cos.clear();
+    cos.resize(xs.len(), 0.0);
+    for ((&x, s), c) in xs.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
         (*s, *c) = mapping::sin_cos(angle(x));
     }
-    (sin, cos)
+}
+
+/// Adds `value` with weight `w` to a texel's weighted sum and weight total.
+#[inline(always)]
+fn add_weighted((sum, total): &mut ([f32; 4], f32), value: [f32; 4], w: f32) {
+    for (acc, c) in sum.iter_mut().zip(value) {
+        *acc += c * w;
+    }
+    *total += w;
+}
+
+/// The longitude (cylinder angle) of map coordinate u; both start at −X.
+#[inline(always)]
+fn longitude(u: f32) -> f32 {
+    (u - 0.5) * std::f32::consts::TAU
+}
+
+/// The latitude of map coordinate v (row 0 is the north pole).
+#[inline(always)]
+fn latitude(v: f32) -> f32 {
+    (0.5 - v) * std::f32::consts::PI
+}
+
+/// Sines and cosines of the first and second angles of many map positions.
+#[derive(Default)]
+struct Trig([Vec<f32>; 4]);
+
+impl Trig {
+    /// (sine, cosine) of the first angle, then of the second.
+    fn pairs(&mut self) -> [(&mut Vec<f32>, &mut Vec<f32>); 2] {
+        let [a, b, c, d] = &mut self.0;
+        [(a, b), (c, d)]
+    }
 }
 
 /// What a map stores.
@@ -185,6 +246,10 @@ struct Block {
     weight: Vec<f32>,
     u: Vec<f32>,
     v: Vec<f32>,
+    /// Jitter generator seeds.
+    seeds: Vec<u64>,
+    /// The analytic mappings' sines and cosines.
+    trig: Trig,
     /// The surface points the mapping found and the subsample of each.
     points: Vec<SurfacePoint>,
     found: Vec<u32>,
@@ -228,18 +293,20 @@ impl BakeSpec {
         }
     }
 
-    /// The channel's value of a shaded surface.
+    /// The channel's value of a shaded surface; normal maps get the
+    /// surface point's frame (without one, a tangent-space normal map
+    /// stores the object-space normal).
     #[inline(always)]
-    fn value(&self, s: &Surface, sp: &SurfacePoint) -> [f32; 4] {
+    fn value(&self, s: &Surface, sp: Option<&SurfacePoint>) -> [f32; 4] {
         match self.channel {
             Channel::Color => [s.color.x, s.color.y, s.color.z, s.opacity],
             Channel::Height => [s.height, 0.0, 0.0, 1.0],
             Channel::Emission => [s.emission.x, s.emission.y, s.emission.z, 1.0],
             Channel::Opacity => [s.opacity, 0.0, 0.0, 1.0],
             Channel::Normal => {
-                let n = match self.normal_space {
-                    NormalSpace::Object => s.normal,
-                    NormalSpace::Tangent => {
+                let n = match (self.normal_space, sp) {
+                    (NormalSpace::Object, _) | (NormalSpace::Tangent, None) => s.normal,
+                    (NormalSpace::Tangent, Some(sp)) => {
                         let green = if self.green == Green::Directx { -1.0 } else { 1.0 };
                         Vec3::new(s.normal.dot(sp.tangent), green * s.normal.dot(sp.bitangent), s.normal.dot(sp.n))
                     }
@@ -266,25 +333,55 @@ impl BakeSpec {
     /// Shades the subsamples of texels `xs` of row `y` into `block.sums`.
     fn bake_block(&self, material: &PreparedMaterial, y: usize, xs: Range<usize>, block: &mut Block) {
         self.locate(y, xs.clone(), block);
-        let Block { texel, weight, points, found, ctxs, sums, .. } = block;
+        self.shade_located(material, xs, block);
+    }
+
+    /// Shades the subsamples [`BakeSpec::locate`] placed and sums them per texel.
+    fn shade_located(&self, material: &PreparedMaterial, xs: Range<usize>, block: &mut Block) {
+        let Block { texel, weight, u, v, points, found, ctxs, sums, trig, .. } = block;
         let inverse_size = Vec2::new(1.0 / self.width as f32, 1.0 / self.height as f32);
+        // Analytic mappings build each context straight from its sines and
+        // cosines; only normal maps keep the frames.
         ctxs.clear();
-        ctxs.extend(points.iter().map(|sp| self.context(sp, inverse_size)));
+        if matches!(self.mapping, Mapping::Mesh(_)) {
+            ctxs.extend(points.iter().map(|sp| self.context(sp, inverse_size)));
+        } else {
+            found.clear();
+            found.extend(0..u.len() as u32);
+            points.clear();
+            ctxs.reserve(u.len());
+            let keep_frames = self.channel == Channel::Normal;
+            self.mapping.each_analytic_frame(u, v, trig, |sp| {
+                ctxs.push(self.context(&sp, inverse_size));
+                if keep_frames {
+                    points.push(sp);
+                }
+            });
+        }
         let surfaces = material.shade_batch(ctxs);
         sums.clear();
         sums.resize(xs.len(), ([0.0; 4], 0.0));
-        for ((s, sp), &i) in surfaces.iter().zip(points.iter()).zip(found.iter()) {
-            let (value, w) = (self.value(s, sp), weight[i as usize]);
-            let (sum, total) = &mut sums[texel[i as usize] as usize];
-            for (acc, c) in sum.iter_mut().zip(value) {
-                *acc += c * w;
+        let per_texel = weight.len() / xs.len().max(1);
+        if surfaces.len() == weight.len() && per_texel > 0 {
+            // Every subsample found its surface (analytic mappings): texel
+            // t's are the t-th run, summed in the same order as below.
+            let runs = surfaces.chunks_exact(per_texel).zip(weight.chunks_exact(per_texel));
+            for (t, (slot, (run, weights))) in sums.iter_mut().zip(runs).enumerate() {
+                for (j, (s, &w)) in run.iter().zip(weights).enumerate() {
+                    add_weighted(slot, self.value(s, points.get(t * per_texel + j)), w);
+                }
             }
-            *total += w;
+        } else {
+            for (k, (s, &i)) in surfaces.iter().zip(found.iter()).enumerate() {
+                let slot = &mut sums[texel[i as usize] as usize];
+                add_weighted(slot, self.value(s, points.get(k)), weight[i as usize]);
+            }
         }
     }
 
     /// Places the subsamples of texels `xs` of row `y` (texel, weight, map
-    /// position) and finds their surface points, in simple loops compiled
+    /// position) and finds mesh points or the analytic mappings' sines and
+    /// cosines, in simple loops compiled
     /// for AVX-512 where the processor has it. Rust never fuses
     /// multiply-adds, so every build gives the same bits.
     fn locate(&self, y: usize, xs: Range<usize>, block: &mut Block) {
@@ -305,7 +402,7 @@ impl BakeSpec {
 
     #[inline(always)]
     fn locate_inline(&self, y: usize, xs: Range<usize>, block: &mut Block) {
-        let Block { texel, weight, u, v, points, found, .. } = block;
+        let Block { texel, weight, u, v, seeds, points, found, trig, .. } = block;
         // Stratified: subsample (i, j) of an n × n grid jitters within its
         // cell. The arrays are sized first and written by index, and
         // reciprocals replace divides.
@@ -317,13 +414,22 @@ impl BakeSpec {
             buffer.resize(count, 0.5);
         }
         texel.clear();
-        texel.extend((0..xs.len() as u32).flat_map(|t| std::iter::repeat_n(t, per_texel)));
-        // The jitters first, in a loop of their own (u and v hold them).
+        texel.resize(count, 0);
+        for (t, subsamples) in texel.chunks_exact_mut(per_texel).enumerate() {
+            subsamples.fill(t as u32);
+        }
+        // The jitters first (u and v hold them): seeds per subsample, then
+        // the generator over all of them in one loop, which vectorizes.
         if n > 1 {
-            for (t, (ju, jv)) in u.chunks_exact_mut(per_texel).zip(v.chunks_exact_mut(per_texel)).enumerate() {
-                for (s, (ju, jv)) in ju.iter_mut().zip(jv.iter_mut()).enumerate() {
-                    (*ju, *jv) = pixel_jitter(xs.start + t, y, s);
+            seeds.clear();
+            seeds.resize(count, 0);
+            for (t, texel_seeds) in seeds.chunks_exact_mut(per_texel).enumerate() {
+                for (s, seed) in texel_seeds.iter_mut().enumerate() {
+                    *seed = jitter_seed(xs.start + t, y, s);
                 }
+            }
+            for ((ju, jv), &seed) in u.iter_mut().zip(v.iter_mut()).zip(seeds.iter()) {
+                (*ju, *jv) = jitter_from_seed(seed);
             }
         }
         let cell = 1.0 / n as f32;
@@ -350,9 +456,14 @@ impl BakeSpec {
                 };
             }
         }
-        points.clear();
-        found.clear();
-        self.mapping.points_inline(u, v, points, found);
+        match &self.mapping {
+            Mapping::Mesh(_) => {
+                points.clear();
+                found.clear();
+                self.mapping.points_inline(u, v, points, found);
+            }
+            analytic => analytic.trig_inline(u, v, trig),
+        }
     }
 
     /// A texel from its weighted subsample sum.
@@ -379,5 +490,65 @@ impl BakeSpec {
             self.row(material, y, out, block);
         });
         texels
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn batch_points_equal_single_points() {
+        let mut rng = texcore::SplitMix64::new(9);
+        let n = 300;
+        let u: Vec<f32> = (0..n).map(|_| rng.next_f32()).collect();
+        let mut v: Vec<f32> = (0..n).map(|_| rng.next_f32()).collect();
+        (v[0], v[1]) = (0.0, 1.0);
+        for mapping in [Mapping::Sphere, Mapping::Cylinder, Mapping::Plane] {
+            let (mut points, mut found) = (Vec::new(), Vec::new());
+            mapping.points(&u, &v, &mut points, &mut found);
+            assert_eq!(found, (0..n as u32).collect::<Vec<_>>());
+            for i in 0..n {
+                assert_eq!(Some(points[i]), mapping.point(Vec2::new(u[i], v[i])), "texel {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn every_instruction_set_bakes_the_same_texels() {
+        // The block loops run compiled for AVX-512 where the processor has
+        // it; the baseline build must give the same bits.
+        let mut material = texcore::Material::default();
+        material.layers.push(texcore::Layer::new("noise_color").expect("registered"));
+        let material = material.prepare();
+        for (mapping, channel) in [(Mapping::Sphere, Channel::Color), (Mapping::Cylinder, Channel::Normal)] {
+            let spec = BakeSpec {
+                mapping,
+                channel,
+                width: 96,
+                height: 40,
+                samples: 3,
+                time: 0.0,
+                filter: Filter::Gaussian,
+                normal_space: NormalSpace::Tangent,
+                green: Green::Opengl,
+            };
+            let fast = spec.rows(&material, 0..40);
+            // The same steps as `rows`, with `locate` in its baseline build.
+            let mut block = Block::default();
+            let mut baseline = vec![([0.0; 4], false); 96 * 40];
+            for (y, row) in baseline.chunks_mut(96).enumerate() {
+                for (k, texels) in row.chunks_mut(BLOCK_TEXELS).enumerate() {
+                    let xs = k * BLOCK_TEXELS..k * BLOCK_TEXELS + texels.len();
+                    spec.locate_inline(y, xs.clone(), &mut block);
+                    spec.shade_located(&material, xs, &mut block);
+                    for (t, &(sum, weight)) in texels.iter_mut().zip(&block.sums) {
+                        *t = spec.texel(sum, weight);
+                    }
+                }
+            }
+            let bits = |t: &[Texel]| t.iter().map(|(v, c)| (v.map(f32::to_bits), *c)).collect::<Vec<_>>();
+            assert_eq!(bits(&fast), bits(&baseline));
+        }
     }
 }

@@ -36,7 +36,7 @@ pub struct Output<'a> {
 }
 
 /// Rows baked and written at a time when streaming.
-const BAND: usize = 64;
+pub const BAND: usize = 64;
 
 /// Bakes rows `rows` of `spec` and writes them to `out` atomically. With
 /// `progress`, shows a progress bar when stderr is a terminal.

@@ -84,7 +84,24 @@ pub(crate) fn spread_seed(seed: u32) -> i32 {
 #[must_use]
 #[inline]
 pub fn pixel_jitter(x: usize, y: usize, k: usize) -> (f32, f32) {
-    let mut rng = SplitMix64::new(((y as u64) << 32 | x as u64) ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
+    jitter_from_seed(jitter_seed(x, y, k))
+}
+
+/// The generator seed [`pixel_jitter`] starts from; with
+/// [`jitter_from_seed`], batches can compute seeds and jitters in separate
+/// loops, the second of which vectorizes.
+#[must_use]
+#[inline]
+pub fn jitter_seed(x: usize, y: usize, k: usize) -> u64 {
+    ((y as u64) << 32 | x as u64) ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)
+}
+
+/// The jitter of a [`jitter_seed`]: the first two floats of its SplitMix64
+/// sequence.
+#[must_use]
+#[inline]
+pub fn jitter_from_seed(seed: u64) -> (f32, f32) {
+    let mut rng = SplitMix64::new(seed);
     (rng.next_f32(), rng.next_f32())
 }
 

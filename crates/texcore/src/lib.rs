@@ -77,7 +77,7 @@ pub use equalize::{
 };
 pub use fractal::{DEFAULT_SIZE_RATIO, Footprint, Fractal, FractalKind, MAX_OCTAVES, PreparedFractal};
 pub use glam;
-pub use hash::{SplitMix64, pixel_jitter};
+pub use hash::{SplitMix64, jitter_from_seed, jitter_seed, pixel_jitter};
 pub use mapping::{ColorSpace, ColorSpline, Interpolation, Knot, PreparedColorSpline, Ramp, Remap, Spline, Transition};
 pub use material::{Layer, Material, PreparedMaterial};
 pub use noise::{

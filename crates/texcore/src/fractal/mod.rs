@@ -556,12 +556,14 @@ impl PreparedFractal {
             let end = (start + CHUNK).min(n);
             let m = end - start;
             let mut inverse = [0.0f32; CHUNK];
-            for (l, slot) in inverse[..m].iter_mut().enumerate() {
-                *slot = inverse_footprint(match footprint {
-                    Footprint::None => 0.0,
-                    Footprint::Uniform(f) => f,
-                    Footprint::PerPoint(fp) => fp[start + l],
-                });
+            match footprint {
+                Footprint::None => inverse[..m].fill(inverse_footprint(0.0)),
+                Footprint::Uniform(f) => inverse[..m].fill(inverse_footprint(f)),
+                Footprint::PerPoint(fp) => {
+                    for (slot, &f) in inverse[..m].iter_mut().zip(&fp[start..end]) {
+                        *slot = inverse_footprint(f);
+                    }
+                }
             }
             let largest = inverse[..m].iter().copied().fold(0.0, f32::max);
             let count = self.octaves.iter().take_while(|o| fade_per_inverse(o.wavelength, largest) > 0.0).count();

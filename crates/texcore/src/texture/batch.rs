@@ -12,9 +12,28 @@ use crate::texture::Shader;
 /// The fractal at every context's point and footprint: values and, when
 /// `gradients`, gradients (zero otherwise). Equal to the per-point calls.
 pub(crate) fn fractal3(noise: &PreparedFractal, ctxs: &[ShadingContext], gradients: bool) -> Vec<Sample3> {
-    let axis = |k: usize| ctxs.iter().map(|c| c.p[k]).collect::<Vec<f32>>();
-    let footprints: Vec<f32> = ctxs.iter().map(|c| c.footprint).collect();
-    fractal3_soa(noise, [axis(0), axis(1), axis(2)], &footprints, gradients)
+    let (p, footprints) = points_of(ctxs);
+    fractal3_soa(noise, p, &footprints, gradients)
+}
+
+/// The fractal's values alone at every context (no gradients, no
+/// per-sample structs). Equal to the per-point calls.
+pub(crate) fn fractal3_values(noise: &PreparedFractal, ctxs: &[ShadingContext]) -> Vec<f32> {
+    let ([x, y, z], footprints) = points_of(ctxs);
+    let mut value = vec![0.0; ctxs.len()];
+    noise.values3_batch([&x, &y, &z], Footprint::PerPoint(&footprints), &mut value);
+    value
+}
+
+/// The contexts' points as coordinate arrays, and their footprints, in one
+/// pass over the contexts.
+fn points_of(ctxs: &[ShadingContext]) -> ([Vec<f32>; 3], Vec<f32>) {
+    let n = ctxs.len();
+    let (mut x, mut y, mut z, mut footprints) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for (i, c) in ctxs.iter().enumerate() {
+        (x[i], y[i], z[i], footprints[i]) = (c.p.x, c.p.y, c.p.z, c.footprint);
+    }
+    ([x, y, z], footprints)
 }
 
 /// The fractal at arbitrary points with their footprints.
@@ -91,6 +110,13 @@ pub(crate) trait FieldShader: Send + Sync {
             self.apply(ctx, s, *n);
         }
     }
+    /// [`FieldShader::apply_batch`] when the shader needs no gradient, from
+    /// the noise values alone; shaders override it to skip building the
+    /// samples, with the same results.
+    fn apply_values_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface], values: Vec<f32>) {
+        let noise: Vec<Sample3> = values.into_iter().map(|value| Sample3 { value, grad: Vec3::ZERO }).collect();
+        self.apply_batch(ctxs, surfaces, &noise);
+    }
 }
 
 impl<T: FieldShader> Shader for T {
@@ -104,7 +130,11 @@ impl<T: FieldShader> Shader for T {
     }
 
     fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
-        let noise = fractal3(self.field(), ctxs, self.needs_gradient());
-        self.apply_batch(ctxs, surfaces, &noise);
+        if self.needs_gradient() {
+            let noise = fractal3(self.field(), ctxs, true);
+            self.apply_batch(ctxs, surfaces, &noise);
+        } else {
+            self.apply_values_batch(ctxs, surfaces, fractal3_values(self.field(), ctxs));
+        }
     }
 }

@@ -122,26 +122,39 @@ impl FieldShader for Prepared {
     /// The equalization lookups of a batch run as one vectorized pass.
     fn apply_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface], noise: &[Sample3]) {
         let values: Vec<f32> = noise.iter().map(|n| n.value).collect();
-        let mut percents = vec![0.0; values.len()];
-        self.table.fractions_below(&values, &mut percents);
+        let percents = self.percents(&values);
+        for (((ctx, s), n), percent) in ctxs.iter().zip(surfaces).zip(noise).zip(percents) {
+            self.finish(ctx, s, *n, percent);
+        }
+    }
+
+    /// Without a bump: the lookups and, for the levels mapping, the
+    /// coverage in whole-batch loops, then the blends (`finish`'s
+    /// arithmetic; its bump would be a no-op).
+    fn apply_values_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface], values: Vec<f32>) {
+        let percents = self.percents(&values);
         if self.spline.is_some() {
-            for (((ctx, s), n), percent) in ctxs.iter().zip(surfaces).zip(noise).zip(percents) {
-                self.finish(ctx, s, *n, percent);
+            for (((ctx, s), value), percent) in ctxs.iter().zip(surfaces).zip(values).zip(percents) {
+                self.finish(ctx, s, Sample3 { value, grad: Vec3::ZERO }, percent);
             }
             return;
         }
-        // The levels mapping: every coverage in one loop, then the blends
-        // (the same arithmetic as `finish`).
         let mut cover = values;
         self.transition.eval_batch(&percents, &mut cover);
-        for (((ctx, s), n), cover) in ctxs.iter().zip(surfaces).zip(noise).zip(cover) {
+        for (s, cover) in surfaces.iter_mut().zip(cover) {
             s.color = s.color.lerp(self.color, cover * self.blend);
-            s.bump(ctx, n.value, n.grad, self.bump);
         }
     }
 }
 
 impl Prepared {
+    /// The percentile of every noise value (one batch of lookups).
+    fn percents(&self, values: &[f32]) -> Vec<f32> {
+        let mut percents = vec![0.0; values.len()];
+        self.table.fractions_below(values, &mut percents);
+        percents
+    }
+
     /// Mapping, blend and bump, given the noise and its percentile.
     fn finish(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3, percent: f32) {
         s.color = match &self.spline {
