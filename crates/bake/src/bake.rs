@@ -62,8 +62,7 @@ impl Mapping {
         let mut trig = Trig::default();
         self.trig_inline(u, v, &mut trig);
         found.extend(0..n as u32);
-        points.reserve(n);
-        self.each_analytic_frame(u, v, &trig, |sp| points.push(sp));
+        self.extend_analytic(u, v, &trig, points, |sp| sp);
     }
 
     /// The sines and cosines the analytic mappings need at `(u[i], v[i])`
@@ -81,28 +80,25 @@ impl Mapping {
         sin_cos_all(second, latitude, sin_b, cos_b);
     }
 
-    /// Calls `f` with the analytic mapping's point and frame at every
-    /// `(u[i], v[i])` in order, from the arrays [`Mapping::trig_inline`]
-    /// filled (meshes, not analytic, give none).
+    /// Appends `f(frame)` to `out` for the analytic mapping's point and
+    /// frame at every `(u[i]`, `v[i])` in order, from the arrays
+    /// [`Mapping::trig_inline`] filled (meshes, not analytic, add none).
+    /// Each arm is one `extend` over zipped arrays, which writes in place.
     #[inline(always)]
-    fn each_analytic_frame(&self, u: &[f32], v: &[f32], trig: &Trig, mut f: impl FnMut(SurfacePoint)) {
+    fn extend_analytic<T>(&self, u: &[f32], v: &[f32], trig: &Trig, out: &mut Vec<T>, f: impl Fn(SurfacePoint) -> T) {
         let [sin_a, cos_a, sin_b, cos_b] = &trig.0;
         match self {
-            Mapping::Sphere => {
-                for ((&sl, &cl), (&sb, &cb)) in sin_a.iter().zip(cos_a).zip(sin_b.iter().zip(cos_b)) {
-                    f(mapping::sphere_frame(sl, cl, sb, cb));
-                }
-            }
+            Mapping::Sphere => out.extend(
+                sin_a
+                    .iter()
+                    .zip(cos_a)
+                    .zip(sin_b.iter().zip(cos_b))
+                    .map(|((&sl, &cl), (&sb, &cb))| f(mapping::sphere_frame(sl, cl, sb, cb))),
+            ),
             Mapping::Cylinder => {
-                for ((&s, &c), &v) in sin_a.iter().zip(cos_a).zip(v) {
-                    f(mapping::cylinder_frame(s, c, v));
-                }
+                out.extend(sin_a.iter().zip(cos_a).zip(v).map(|((&s, &c), &v)| f(mapping::cylinder_frame(s, c, v))));
             }
-            Mapping::Plane => {
-                for (&u, &v) in u.iter().zip(v) {
-                    f(mapping::plane(Vec2::new(u, v)));
-                }
-            }
+            Mapping::Plane => out.extend(u.iter().zip(v).map(|(&u, &v)| f(mapping::plane(Vec2::new(u, v))))),
             Mapping::Mesh(_) => {}
         }
     }
@@ -248,6 +244,11 @@ struct Block {
     v: Vec<f32>,
     /// Jitter generator seeds.
     seeds: Vec<u64>,
+    /// Each subsample's column and row in its texel's grid, for blocks of
+    /// `grid.0` subsamples in `grid.1` × `grid.1` grids.
+    grid: (usize, usize),
+    cell_i: Vec<f32>,
+    cell_j: Vec<f32>,
     /// The analytic mappings' sines and cosines.
     trig: Trig,
     /// The surface points the mapping found and the subsample of each.
@@ -348,15 +349,11 @@ impl BakeSpec {
         } else {
             found.clear();
             found.extend(0..u.len() as u32);
+            self.mapping.extend_analytic(u, v, trig, ctxs, |sp| self.context(&sp, inverse_size));
             points.clear();
-            ctxs.reserve(u.len());
-            let keep_frames = self.channel == Channel::Normal;
-            self.mapping.each_analytic_frame(u, v, trig, |sp| {
-                ctxs.push(self.context(&sp, inverse_size));
-                if keep_frames {
-                    points.push(sp);
-                }
-            });
+            if self.channel == Channel::Normal {
+                self.mapping.extend_analytic(u, v, trig, points, |sp| sp);
+            }
         }
         let surfaces = material.shade_batch(ctxs);
         sums.clear();
@@ -402,7 +399,7 @@ impl BakeSpec {
 
     #[inline(always)]
     fn locate_inline(&self, y: usize, xs: Range<usize>, block: &mut Block) {
-        let Block { texel, weight, u, v, seeds, points, found, trig, .. } = block;
+        let Block { texel, weight, u, v, seeds, grid, cell_i, cell_j, points, found, trig, .. } = block;
         // Stratified: subsample (i, j) of an n × n grid jitters within its
         // cell. The arrays are sized first and written by index, and
         // reciprocals replace divides.
@@ -435,26 +432,34 @@ impl BakeSpec {
         let cell = 1.0 / n as f32;
         let inv_width = 1.0 / self.width as f32;
         let (v_scale, v_offset) = self.row_v();
-        // Each subsample's cell in the texel's n × n grid, worked out once
-        // (a division per subsample would stop the loop vectorizing).
-        let grid: Vec<(f32, f32)> = (0..per_texel).map(|s| ((s % n) as f32, (s / n) as f32)).collect();
-        let row = y as f32;
-        for (t, ((us, vs), ws)) in u
-            .chunks_exact_mut(per_texel)
-            .zip(v.chunks_exact_mut(per_texel))
-            .zip(weight.chunks_exact_mut(per_texel))
-            .enumerate()
-        {
-            let x = (xs.start + t) as f32;
-            for (((u, v), w), &(i, j)) in us.iter_mut().zip(vs.iter_mut()).zip(ws.iter_mut()).zip(&grid) {
-                let (sx, sy) = ((i + *u) * cell, (j + *v) * cell);
-                *u = (x + sx) * inv_width;
-                *v = ((row + sy) * v_scale + v_offset).clamp(0.0, 1.0);
-                *w = match self.filter {
-                    Filter::Box => 1.0,
-                    Filter::Gaussian => (-((sx - 0.5).powi(2) + (sy - 0.5).powi(2)) / (2.0 * 0.4 * 0.4)).exp(),
-                };
+        // Each subsample's cell (i, j) in its texel's n × n grid, repeated
+        // per texel, so the loop below is flat and vectorizes.
+        // They are the same for every block of a row, so they are kept.
+        if *grid != (count, n) {
+            *grid = (count, n);
+            for (buffer, of) in [(&mut *cell_i, 0), (&mut *cell_j, 1)] {
+                buffer.clear();
+                buffer.extend((0..count).map(|k| if of == 0 { k % n } else { k % per_texel / n } as f32));
             }
+        }
+        // Offsets in the texel, then the filter weights from them, then map
+        // positions: flat loops, which vectorize.
+        for (((u, v), &i), &j) in u.iter_mut().zip(v.iter_mut()).zip(cell_i.iter()).zip(cell_j.iter()) {
+            (*u, *v) = ((i + *u) * cell, (j + *v) * cell);
+        }
+        match self.filter {
+            Filter::Box => weight.fill(1.0),
+            Filter::Gaussian => {
+                for ((w, &sx), &sy) in weight.iter_mut().zip(u.iter()).zip(v.iter()) {
+                    *w = (-((sx - 0.5).powi(2) + (sy - 0.5).powi(2)) / (2.0 * 0.4 * 0.4)).exp();
+                }
+            }
+        }
+        let row = y as f32;
+        let first = xs.start as u32;
+        for ((u, v), &t) in u.iter_mut().zip(v.iter_mut()).zip(texel.iter()) {
+            *u = ((first + t) as f32 + *u) * inv_width;
+            *v = ((row + *v) * v_scale + v_offset).clamp(0.0, 1.0);
         }
         match &self.mapping {
             Mapping::Mesh(_) => {

@@ -25,15 +25,11 @@ pub(crate) fn fractal3_values(noise: &PreparedFractal, ctxs: &[ShadingContext]) 
     value
 }
 
-/// The contexts' points as coordinate arrays, and their footprints, in one
-/// pass over the contexts.
+/// The contexts' points as coordinate arrays, and their footprints.
 fn points_of(ctxs: &[ShadingContext]) -> ([Vec<f32>; 3], Vec<f32>) {
-    let n = ctxs.len();
-    let (mut x, mut y, mut z, mut footprints) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    for (i, c) in ctxs.iter().enumerate() {
-        (x[i], y[i], z[i], footprints[i]) = (c.p.x, c.p.y, c.p.z, c.footprint);
-    }
-    ([x, y, z], footprints)
+    // Collected from exact-size iterators: written once, never zeroed first.
+    let axis = |k: usize| ctxs.iter().map(|c| c.p[k]).collect::<Vec<f32>>();
+    ([axis(0), axis(1), axis(2)], ctxs.iter().map(|c| c.footprint).collect())
 }
 
 /// The fractal at arbitrary points with their footprints.
