@@ -15,8 +15,8 @@
 use std::arch::x86_64::{
     __m512, __m512i, _MM_FROUND_NO_EXC, _MM_FROUND_TO_NEG_INF, _mm512_add_epi32, _mm512_add_ps, _mm512_cvtepi32_ps,
     _mm512_cvttps_epi32, _mm512_fmadd_ps, _mm512_loadu_ps, _mm512_max_ps, _mm512_min_ps, _mm512_mul_ps,
-    _mm512_mullo_epi32, _mm512_permutexvar_ps, _mm512_roundscale_ps, _mm512_set1_epi32, _mm512_set1_ps,
-    _mm512_srli_epi32, _mm512_storeu_ps, _mm512_sub_ps, _mm512_xor_si512,
+    _mm512_mullo_epi32, _mm512_permutexvar_ps, _mm512_reduce_min_ps, _mm512_roundscale_ps, _mm512_set1_epi32,
+    _mm512_set1_ps, _mm512_srli_epi32, _mm512_storeu_ps, _mm512_sub_ps, _mm512_xor_si512,
 };
 
 use crate::hash::{COORD_LIMIT, MIX_MULTIPLIER, PRIME_X, PRIME_Y, PRIME_Z};
@@ -97,6 +97,9 @@ pub(crate) unsafe fn fbm_values3(
                 _mm512_loadu_ps(inverse_footprints.as_ptr().add(start)),
             )
         };
+        // Where even the finest-featured lane keeps an octave whole, its
+        // fade is 1 in every lane and the weight needs no per-lane work.
+        let least_inverse = _mm512_reduce_min_ps(inverse);
         let mut acc = zero;
         for o in octaves {
             let q: [__m512; 3] = std::array::from_fn(|r| {
@@ -106,9 +109,13 @@ pub(crate) unsafe fn fbm_values3(
                 _mm512_add_ps(sum, _mm512_set1_ps(o.offset[r]))
             });
             let noise = block(o.seed, q, tables);
-            let fade = _mm512_sub_ps(_mm512_mul_ps(_mm512_set1_ps(o.wavelength), inverse), one);
-            let fade = _mm512_min_ps(_mm512_max_ps(fade, zero), one);
-            let w = _mm512_mul_ps(_mm512_set1_ps(o.weight), fade);
+            let w = if o.wavelength * least_inverse - 1.0 >= 1.0 {
+                _mm512_set1_ps(o.weight)
+            } else {
+                let fade = _mm512_sub_ps(_mm512_mul_ps(_mm512_set1_ps(o.wavelength), inverse), one);
+                let fade = _mm512_min_ps(_mm512_max_ps(fade, zero), one);
+                _mm512_mul_ps(_mm512_set1_ps(o.weight), fade)
+            };
             acc = _mm512_add_ps(acc, _mm512_mul_ps(w, noise));
         }
         // SAFETY: as for the loads.
