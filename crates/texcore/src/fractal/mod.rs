@@ -304,51 +304,50 @@ fn sum_chunk<K: Kernel, const D: usize, const G: bool, const C: usize, const B: 
         let ng = ng_store.each_ref().map(|c| c[..padded].as_chunks::<B>().0);
         for b in 0..padded / B {
             let (acc, weight, fp, nv) = (&mut acc[b], &mut weight[b], &fp[b], &nv[b]);
-            let acc_g: [&mut [f32; B]; D] = acc_g.each_mut().map(|c| &mut c[b]);
-            let weight_g: [&mut [f32; B]; D] = weight_g.each_mut().map(|c| &mut c[b]);
+            let mut acc_g: [&mut [f32; B]; D] = acc_g.each_mut().map(|c| &mut c[b]);
+            let mut weight_g: [&mut [f32; B]; D] = weight_g.each_mut().map(|c| &mut c[b]);
             let ng: [&[f32; B]; D] = ng.map(|c| &c[b]);
+            // One loop per kind, so the lane loop has no match.
             match f.kind {
                 FractalKind::Fbm => {
                     for l in 0..B {
                         let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
-                        acc[l] += w * nv[l];
+                        let mut g = [0.0; D];
                         if G {
-                            for a in 0..D {
-                                acc_g[a][l] += w * ng[a][l];
-                            }
+                            g = lane_of(&acc_g, l);
+                        }
+                        fbm_step::<D, G>(w, nv[l], lane_of(&ng, l), &mut acc[l], &mut g);
+                        if G {
+                            set_lane(&mut acc_g, l, g);
                         }
                     }
                 }
                 FractalKind::Turbulence => {
                     for l in 0..B {
                         let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
-                        acc[l] += w * nv[l].abs();
+                        let mut g = [0.0; D];
                         if G {
-                            let ws = w * nv[l].signum();
-                            for a in 0..D {
-                                acc_g[a][l] += ws * ng[a][l];
-                            }
+                            g = lane_of(&acc_g, l);
+                        }
+                        turbulence_step::<D, G>(w, nv[l], lane_of(&ng, l), &mut acc[l], &mut g);
+                        if G {
+                            set_lane(&mut acc_g, l, g);
                         }
                     }
                 }
                 FractalKind::Ridged { offset, gain } => {
                     for l in 0..B {
                         let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
-                        let ridge = offset - nv[l].abs();
-                        let raw = ridge * ridge;
-                        let signal = raw * weight[l];
-                        acc[l] += w * signal;
-                        let next = signal * gain;
+                        let (mut g, mut wg) = ([0.0; D], [0.0; D]);
                         if G {
-                            let passes = next > 0.0 && next < 1.0;
-                            let k_raw = -2.0 * ridge * nv[l].signum();
-                            for a in 0..D {
-                                let signal_g = k_raw * ng[a][l] * weight[l] + raw * weight_g[a][l];
-                                acc_g[a][l] += w * signal_g;
-                                weight_g[a][l] = if passes { gain * signal_g } else { 0.0 };
-                            }
+                            (g, wg) = (lane_of(&acc_g, l), lane_of(&weight_g, l));
                         }
-                        weight[l] = next.clamp(0.0, 1.0);
+                        let ridge = Ridge { offset, gain };
+                        ridge.step::<D, G>(w, nv[l], lane_of(&ng, l), &mut acc[l], &mut g, &mut weight[l], &mut wg);
+                        if G {
+                            set_lane(&mut acc_g, l, g);
+                            set_lane(&mut weight_g, l, wg);
+                        }
                     }
                 }
             }
@@ -359,6 +358,88 @@ fn sum_chunk<K: Kernel, const D: usize, const G: bool, const C: usize, const B: 
         for a in 0..D {
             grad[a][..m].copy_from_slice(&acc_g_store[a][..m]);
         }
+    }
+}
+
+/// Lane `l` of per-axis blocks.
+#[inline(always)]
+fn lane_of<T: std::borrow::Borrow<[f32; B]>, const D: usize, const B: usize>(blocks: &[T; D], l: usize) -> [f32; D] {
+    let mut out = [0.0; D];
+    for a in 0..D {
+        out[a] = blocks[a].borrow()[l];
+    }
+    out
+}
+
+/// Sets lane `l` of per-axis blocks.
+#[inline(always)]
+fn set_lane<const D: usize, const B: usize>(blocks: &mut [&mut [f32; B]; D], l: usize, values: [f32; D]) {
+    for a in 0..D {
+        blocks[a][l] = values[a];
+    }
+}
+
+/// One octave of fBm at one point: the noise `n` (gradient `ng`) weighted
+/// by `w` into the sums.
+#[inline(always)]
+fn fbm_step<const D: usize, const G: bool>(w: f32, n: f32, ng: [f32; D], acc: &mut f32, acc_g: &mut [f32; D]) {
+    *acc += w * n;
+    if G {
+        for a in 0..D {
+            acc_g[a] += w * ng[a];
+        }
+    }
+}
+
+/// One octave of turbulence (Σ |N|) at one point.
+#[inline(always)]
+fn turbulence_step<const D: usize, const G: bool>(w: f32, n: f32, ng: [f32; D], acc: &mut f32, acc_g: &mut [f32; D]) {
+    *acc += w * n.abs();
+    if G {
+        let ws = w * n.signum();
+        for a in 0..D {
+            acc_g[a] += ws * ng[a];
+        }
+    }
+}
+
+/// The ridged multifractal's parameters.
+#[derive(Clone, Copy)]
+struct Ridge {
+    offset: f32,
+    gain: f32,
+}
+
+impl Ridge {
+    /// One octave at one point: (offset − |N|)² times the weight the
+    /// previous octave passed on, which this octave then updates.
+    #[allow(clippy::too_many_arguments)] // the point's whole state, by reference
+    #[inline(always)]
+    fn step<const D: usize, const G: bool>(
+        self,
+        w: f32,
+        n: f32,
+        ng: [f32; D],
+        acc: &mut f32,
+        acc_g: &mut [f32; D],
+        weight: &mut f32,
+        weight_g: &mut [f32; D],
+    ) {
+        let ridge = self.offset - n.abs();
+        let raw = ridge * ridge;
+        let signal = raw * *weight;
+        *acc += w * signal;
+        let next = signal * self.gain;
+        if G {
+            let passes = next > 0.0 && next < 1.0;
+            let k_raw = -2.0 * ridge * n.signum();
+            for a in 0..D {
+                let signal_g = k_raw * ng[a] * *weight + raw * weight_g[a];
+                acc_g[a] += w * signal_g;
+                weight_g[a] = if passes { self.gain * signal_g } else { 0.0 };
+            }
+        }
+        *weight = next.clamp(0.0, 1.0);
     }
 }
 
@@ -496,7 +577,7 @@ impl PreparedFractal {
             && self.kind == FractalKind::Fbm
             && crate::simd::current_level() == crate::simd::SimdLevel::Avx512
         {
-            self.gradient_fbm3_avx512(p, footprint, out);
+            self.gradient_fbm3_avx512::<false>(p, footprint, out, [&mut [], &mut [], &mut []]);
             return;
         }
         with_kernel!(&self.basis, 0, |k| values3_kernel(&k, self, p, footprint, out));
@@ -509,6 +590,14 @@ impl PreparedFractal {
     pub fn samples3_batch(&self, p: [&[f32]; 3], footprint: Footprint<'_>, value: &mut [f32], grad: [&mut [f32]; 3]) {
         let lens = grad.each_ref().map(|g| g.len());
         check_batch(&p.map(<[f32]>::len), footprint, &[value.len(), lens[0], lens[1], lens[2]]);
+        #[cfg(target_arch = "x86_64")]
+        if self.basis == Basis::Gradient
+            && self.kind == FractalKind::Fbm
+            && crate::simd::current_level() == crate::simd::SimdLevel::Avx512
+        {
+            self.gradient_fbm3_avx512::<true>(p, footprint, value, grad);
+            return;
+        }
         with_kernel!(&self.basis, 0, |k| samples3_kernel(&k, self, p, footprint, value, grad));
     }
 
@@ -534,12 +623,19 @@ impl PreparedFractal {
 
 #[cfg(target_arch = "x86_64")]
 impl PreparedFractal {
-    /// [`PreparedFractal::values3_batch`] of gradient-noise fBm, the commonest
-    /// fractal, with the whole octave sum in AVX-512 registers. Chunks and
-    /// octave counts as in [`sum_chunk`] (a short chunk is padded to a
-    /// whole vector), so the results are its bits.
-    fn gradient_fbm3_avx512(&self, p: [&[f32]; 3], footprint: Footprint<'_>, out: &mut [f32]) {
-        use crate::noise::gradient_avx512::{FbmOctave, WIDTH, fbm_values3};
+    /// [`PreparedFractal::values3_batch`] (or, with `G`,
+    /// [`PreparedFractal::samples3_batch`]) of gradient-noise fBm, the
+    /// commonest fractal, with the whole octave sum in AVX-512 registers.
+    /// Chunks and octave counts as in [`sum_chunk`] (a short chunk is padded
+    /// to a whole vector), so the results are its bits.
+    fn gradient_fbm3_avx512<const G: bool>(
+        &self,
+        p: [&[f32]; 3],
+        footprint: Footprint<'_>,
+        value: &mut [f32],
+        mut grad: [&mut [f32]; 3],
+    ) {
+        use crate::noise::gradient_avx512::{FbmOctave, WIDTH, fbm3};
         let mut octaves = [FbmOctave::default(); MAX_OCTAVES];
         for (slot, o) in octaves.iter_mut().zip(&self.octaves) {
             *slot = FbmOctave {
@@ -550,7 +646,7 @@ impl PreparedFractal {
                 wavelength: o.wavelength,
             };
         }
-        let n = out.len();
+        let n = value.len();
         let mut start = 0;
         while start < n {
             let end = (start + CHUNK).min(n);
@@ -567,34 +663,42 @@ impl PreparedFractal {
             }
             let largest = inverse[..m].iter().copied().fold(0.0, f32::max);
             let count = self.octaves.iter().take_while(|o| fade_per_inverse(o.wavelength, largest) > 0.0).count();
+            let octaves = &octaves[..count];
             // Whole vectors in place; the last few lanes padded to one (at
             // the origin, inverse footprint 0: they keep nothing).
             let full = m - m % WIDTH;
+            let in_place = start..start + full;
             let mut padded = [[0.0f32; WIDTH]; 3];
             for (pad, c) in padded.iter_mut().zip(p) {
                 pad[..m - full].copy_from_slice(&c[start + full..end]);
             }
             let mut padded_inverse = [0.0f32; WIDTH];
             padded_inverse[..m - full].copy_from_slice(&inverse[full..m]);
-            let mut padded_out = [0.0f32; WIDTH];
+            let (mut padded_value, mut padded_grad) = ([0.0f32; WIDTH], [[0.0f32; WIDTH]; 3]);
+            let no_grad = || -> [&mut [f32]; 3] { [&mut [], &mut [], &mut []] };
             // SAFETY: the level is only Avx512 when the processor has AVX-512F.
             unsafe {
-                fbm_values3(
-                    &octaves[..count],
-                    p.map(|c| &c[start..start + full]),
-                    &inverse[..full],
-                    &mut out[start..start + full],
-                );
-                fbm_values3(&octaves[..count], padded.each_ref().map(|c| &c[..]), &padded_inverse, &mut padded_out);
+                let grad_in_place = if G { grad.each_mut().map(|g| &mut g[in_place.clone()]) } else { no_grad() };
+                let points = p.map(|c| &c[in_place.clone()]);
+                fbm3::<G>(octaves, points, &inverse[..full], &mut value[in_place.clone()], grad_in_place);
+                let points = padded.each_ref().map(|c| &c[..]);
+                let grad_padded = if G { padded_grad.each_mut().map(|g| &mut g[..]) } else { no_grad() };
+                fbm3::<G>(octaves, points, &padded_inverse, &mut padded_value, grad_padded);
             }
-            out[start + full..end].copy_from_slice(&padded_out[..m - full]);
+            let tail = start + full..end;
+            value[tail.clone()].copy_from_slice(&padded_value[..m - full]);
+            if G {
+                for (g, pad) in grad.iter_mut().zip(&padded_grad) {
+                    g[tail.clone()].copy_from_slice(&pad[..m - full]);
+                }
+            }
             start = end;
         }
     }
 }
 
-/// One point through the same octave loop as the batches, so results agree
-/// bit for bit.
+/// One point through the same kernels and octave steps as the batches, so
+/// results agree bit for bit, without the batch loops' buffers.
 #[inline(always)]
 fn one_point<K: Kernel, const D: usize, const G: bool>(
     k: &K,
@@ -602,15 +706,32 @@ fn one_point<K: Kernel, const D: usize, const G: bool>(
     p: [f32; D],
     footprint: f32,
 ) -> Dual<D> {
-    let pts: [[f32; 1]; D] = p.map(|c| [c]);
-    let chunk = Chunk { p: std::array::from_fn(|a| &pts[a][..]), footprint: Footprint::Uniform(footprint) };
-    let mut value = [0.0];
-    let mut g = [[0.0f32; 1]; D];
-    {
-        let mut grad: [&mut [f32]; D] = g.each_mut().map(|c| &mut c[..]);
-        sum_chunk::<K, D, G, 1, 1>(k, f, &chunk, &mut value, &mut grad);
+    let inverse = inverse_footprint(footprint);
+    let (mut acc, mut acc_g) = (0.0, [0.0; D]);
+    let (mut weight, mut weight_g) = (1.0, [0.0; D]);
+    for &o in &f.octaves {
+        if fade_per_inverse(o.wavelength, inverse) <= 0.0 {
+            break;
+        }
+        let q = o.transform(p).map(|c| [c]);
+        let (mut n, mut ng) = ([0.0f32], [[0.0f32]; D]);
+        k.reseed(o.seed).eval_lanes::<D, G>(
+            q.each_ref().map(|c| &c[..]),
+            &mut n,
+            ng.each_mut().map(|c| &mut c[..]),
+            |g| o.back(g),
+        );
+        let (n, ng) = (n[0], ng.map(|c| c[0]));
+        let w = o.weight * fade_per_inverse(o.wavelength, inverse);
+        match f.kind {
+            FractalKind::Fbm => fbm_step::<D, G>(w, n, ng, &mut acc, &mut acc_g),
+            FractalKind::Turbulence => turbulence_step::<D, G>(w, n, ng, &mut acc, &mut acc_g),
+            FractalKind::Ridged { offset, gain } => {
+                Ridge { offset, gain }.step::<D, G>(w, n, ng, &mut acc, &mut acc_g, &mut weight, &mut weight_g);
+            }
+        }
     }
-    Dual::new(value[0], g.map(|c| c[0]))
+    Dual::new(acc, acc_g)
 }
 
 #[cfg(test)]

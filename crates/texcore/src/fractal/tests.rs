@@ -193,8 +193,8 @@ fn bad_settings_are_clamped_not_panicking() {
 #[test]
 fn every_level_gives_the_same_bits_over_many_chunks() {
     // Several 512-point chunks and a ragged tail, footprints from none to
-    // coarser than every octave: the AVX-512 fBm kernel, the AVX2 and the
-    // scalar loops must agree bit for bit.
+    // coarser than every octave: the AVX-512 fBm kernels (values, and values
+    // with gradients), the AVX2 and the scalar loops must agree bit for bit.
     let mut rng = SplitMix64::new(41);
     let n = 3 * 512 + 37;
     let pts: Vec<Vec3> = (0..n).map(|_| random_point(&mut rng) * 7.0).collect();
@@ -203,11 +203,17 @@ fn every_level_gives_the_same_bits_over_many_chunks() {
     let (x, y, z) = (axis(0), axis(1), axis(2));
     for kind in kinds() {
         let f = Fractal { octaves: 7.5, kind, ..Fractal::default() }.prepare();
+        // Values alone, then values and gradients, as bits.
         let at = |level, footprint: Footprint<'_>| {
             with_forced_level(level, || {
                 let mut v = vec![0.0; n];
                 f.values3_batch([&x, &y, &z], footprint, &mut v);
-                v.iter().map(|v| v.to_bits()).collect::<Vec<u32>>()
+                let mut bits: Vec<u32> = v.iter().map(|v| v.to_bits()).collect();
+                let mut g = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+                let [gx, gy, gz] = &mut g;
+                f.samples3_batch([&x, &y, &z], footprint, &mut v, [gx, gy, gz]);
+                bits.extend(v.iter().chain(&g[0]).chain(&g[1]).chain(&g[2]).map(|v| v.to_bits()));
+                bits
             })
         };
         for footprint in [Footprint::PerPoint(&fps), Footprint::Uniform(0.02), Footprint::None] {

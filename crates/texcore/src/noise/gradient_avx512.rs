@@ -1,5 +1,5 @@
-//! 3D gradient noise values 16 points at a time with AVX-512, for the
-//! fractal sums' hottest loop.
+//! 3D gradient noise 16 points at a time with AVX-512, values alone or with
+//! their analytic gradients, for the fractal sums' hottest loops.
 //!
 //! The portable kernel ([`super::gradient::corner3`]) picks each corner's
 //! gradient with compares, selects and sign flips, about a dozen vector
@@ -48,7 +48,7 @@ pub(crate) unsafe fn values3(seed: i32, [x, y, z]: [&[f32]; 3], out: &mut [f32])
         // SAFETY: start + 16 <= full <= every slice's length.
         unsafe {
             let p = [x, y, z].map(|c| _mm512_loadu_ps(c.as_ptr().add(start)));
-            let v = block(seed, p, tables);
+            let v = block::<false>(seed, p, tables).value;
             _mm512_storeu_ps(out.as_mut_ptr().add(start), v);
         }
         start += WIDTH;
@@ -56,7 +56,7 @@ pub(crate) unsafe fn values3(seed: i32, [x, y, z]: [&[f32]; 3], out: &mut [f32])
     full
 }
 
-/// One octave of an fBm sum, as [`fbm_values3`] needs it.
+/// One octave of an fBm sum, as [`fbm3`] needs it.
 #[derive(Clone, Copy, Default)]
 pub(crate) struct FbmOctave {
     /// Row-major rotation over wavelength, and the offset: q = m p + offset.
@@ -70,20 +70,26 @@ pub(crate) struct FbmOctave {
 
 /// A whole fBm sum of 3D gradient noise, 16 points at a time with every
 /// octave in registers: Σ weight · fade · noise(m p + offset), the fade
-/// being `(wavelength · inverse_footprint − 1)` clamped to [0, 1]. Does every
-/// whole vector of lanes and returns how many; the operations are the
-/// portable fractal loop's, in its order, so the bits are the same.
+/// being `(wavelength · inverse_footprint − 1)` clamped to [0, 1], and with
+/// `G` its gradient (each octave's lattice gradient brought back through
+/// mᵀ). Does every whole vector of lanes and returns how many; the
+/// operations are the portable fractal loop's, in its order, so the bits
+/// are the same. Without `G` the gradient slices may be empty.
 ///
 /// # Safety
 /// The processor must support AVX-512F.
 #[target_feature(enable = "avx512f")]
-pub(crate) unsafe fn fbm_values3(
+pub(crate) unsafe fn fbm3<const G: bool>(
     octaves: &[FbmOctave],
     [x, y, z]: [&[f32]; 3],
     inverse_footprints: &[f32],
-    out: &mut [f32],
+    value: &mut [f32],
+    mut grad: [&mut [f32]; 3],
 ) -> usize {
-    let n = out.len().min(x.len()).min(y.len()).min(z.len()).min(inverse_footprints.len());
+    let mut n = value.len().min(x.len()).min(y.len()).min(z.len()).min(inverse_footprints.len());
+    if G {
+        n = grad.iter().fold(n, |n, g| n.min(g.len()));
+    }
     let full = n - n % WIDTH;
     // SAFETY (loads): the tables are 16 floats.
     let tables = unsafe { [GRADIENT_X, GRADIENT_Y, GRADIENT_Z].map(|t| _mm512_loadu_ps(t.as_ptr())) };
@@ -101,6 +107,7 @@ pub(crate) unsafe fn fbm_values3(
         // fade is 1 in every lane and the weight needs no per-lane work.
         let least_inverse = _mm512_reduce_min_ps(inverse);
         let mut acc = zero;
+        let mut acc_g = [zero; 3];
         for o in octaves {
             let q: [__m512; 3] = std::array::from_fn(|r| {
                 let [a, b, c] = o.m[r].map(|v| _mm512_set1_ps(v));
@@ -108,7 +115,7 @@ pub(crate) unsafe fn fbm_values3(
                 let sum = _mm512_add_ps(sum, _mm512_mul_ps(c, p[2]));
                 _mm512_add_ps(sum, _mm512_set1_ps(o.offset[r]))
             });
-            let noise = block(o.seed, q, tables);
+            let noise = block::<G>(o.seed, q, tables);
             let w = if o.wavelength * least_inverse - 1.0 >= 1.0 {
                 _mm512_set1_ps(o.weight)
             } else {
@@ -116,19 +123,43 @@ pub(crate) unsafe fn fbm_values3(
                 let fade = _mm512_min_ps(_mm512_max_ps(fade, zero), one);
                 _mm512_mul_ps(_mm512_set1_ps(o.weight), fade)
             };
-            acc = _mm512_add_ps(acc, _mm512_mul_ps(w, noise));
+            acc = _mm512_add_ps(acc, _mm512_mul_ps(w, noise.value));
+            if G {
+                // World gradient: the lattice gradient through the transpose.
+                let g = noise.grad;
+                for (a, acc) in acc_g.iter_mut().enumerate() {
+                    let [r0, r1, r2] = [o.m[0][a], o.m[1][a], o.m[2][a]].map(|v| _mm512_set1_ps(v));
+                    let back = _mm512_add_ps(_mm512_mul_ps(r0, g[0]), _mm512_mul_ps(r1, g[1]));
+                    let back = _mm512_add_ps(back, _mm512_mul_ps(r2, g[2]));
+                    *acc = _mm512_add_ps(*acc, _mm512_mul_ps(w, back));
+                }
+            }
         }
         // SAFETY: as for the loads.
-        unsafe { _mm512_storeu_ps(out.as_mut_ptr().add(start), acc) };
+        unsafe {
+            _mm512_storeu_ps(value.as_mut_ptr().add(start), acc);
+            if G {
+                for (g, acc) in grad.iter_mut().zip(acc_g) {
+                    _mm512_storeu_ps(g.as_mut_ptr().add(start), acc);
+                }
+            }
+        }
         start += WIDTH;
     }
     full
 }
 
+/// A vector of noise values and, when `G`, their gradients.
+#[derive(Clone, Copy)]
+struct Dual16 {
+    value: __m512,
+    grad: [__m512; 3],
+}
+
 /// One vector of points: locate the cell, hash its corners, blend.
 #[inline]
 #[target_feature(enable = "avx512f")]
-fn block(seed: i32, [x, y, z]: [__m512; 3], tables: [__m512; 3]) -> __m512 {
+fn block<const G: bool>(seed: i32, [x, y, z]: [__m512; 3], tables: [__m512; 3]) -> Dual16 {
     let (ix, fx) = floor_and_fraction(x);
     let (iy, fy) = floor_and_fraction(y);
     let (iz, fz) = floor_and_fraction(z);
@@ -150,18 +181,18 @@ fn block(seed: i32, [x, y, z]: [__m512; 3], tables: [__m512; 3]) -> __m512 {
     let h01 = _mm512_xor_si512(hx0, hy1);
     let h11 = _mm512_xor_si512(hx1, hy1);
     let c = |hxy: __m512i, hz: __m512i, dx: __m512, dy: __m512, dz: __m512| {
-        corner(_mm512_xor_si512(hxy, hz), dx, dy, dz, tables)
+        corner::<G>(_mm512_xor_si512(hxy, hz), dx, dy, dz, tables)
     };
-    let u = quintic(fx);
-    let v = quintic(fy);
-    let w = quintic(fz);
-    let x00 = lerp(c(h00, hz0, gx0, gy0, gz0), c(h10, hz0, gx1, gy0, gz0), u);
-    let x10 = lerp(c(h01, hz0, gx0, gy1, gz0), c(h11, hz0, gx1, gy1, gz0), u);
-    let x01 = lerp(c(h00, hz1, gx0, gy0, gz1), c(h10, hz1, gx1, gy0, gz1), u);
-    let x11 = lerp(c(h01, hz1, gx0, gy1, gz1), c(h11, hz1, gx1, gy1, gz1), u);
-    let y0 = lerp(x00, x10, v);
-    let y1 = lerp(x01, x11, v);
-    lerp(y0, y1, w)
+    let u = quintic::<G>(fx);
+    let v = quintic::<G>(fy);
+    let w = quintic::<G>(fz);
+    let x00 = lerp::<G>(c(h00, hz0, gx0, gy0, gz0), c(h10, hz0, gx1, gy0, gz0), u, 0);
+    let x10 = lerp::<G>(c(h01, hz0, gx0, gy1, gz0), c(h11, hz0, gx1, gy1, gz0), u, 0);
+    let x01 = lerp::<G>(c(h00, hz1, gx0, gy0, gz1), c(h10, hz1, gx1, gy0, gz1), u, 0);
+    let x11 = lerp::<G>(c(h01, hz1, gx0, gy1, gz1), c(h11, hz1, gx1, gy1, gz1), u, 0);
+    let y0 = lerp::<G>(x00, x10, v, 1);
+    let y1 = lerp::<G>(x01, x11, v, 1);
+    lerp::<G>(y0, y1, w, 2)
 }
 
 /// `floor(x)` as integers and `x - floor(x)`, as `Cell3::locate` computes
@@ -180,32 +211,50 @@ fn floor_and_fraction(x: __m512) -> (__m512i, __m512) {
 
 /// One corner: the hash mixed as `hash::mix` does, its gradient looked up
 /// by the low four bits, dotted with the offset (exact products, one
-/// rounding).
+/// rounding); with `G`, the gradient itself.
 #[inline]
 #[target_feature(enable = "avx512f")]
-fn corner(hashed: __m512i, dx: __m512, dy: __m512, dz: __m512, [tx, ty, tz]: [__m512; 3]) -> __m512 {
+fn corner<const G: bool>(hashed: __m512i, dx: __m512, dy: __m512, dz: __m512, [tx, ty, tz]: [__m512; 3]) -> Dual16 {
     let h = _mm512_mullo_epi32(hashed, _mm512_set1_epi32(MIX_MULTIPLIER));
     let h = _mm512_xor_si512(h, _mm512_srli_epi32::<15>(h));
     // permutexvar reads only the low four bits of each index: h & 15.
     let (gx, gy, gz) = (_mm512_permutexvar_ps(h, tx), _mm512_permutexvar_ps(h, ty), _mm512_permutexvar_ps(h, tz));
-    _mm512_fmadd_ps(gz, dz, _mm512_fmadd_ps(gy, dy, _mm512_mul_ps(gx, dx)))
+    let value = _mm512_fmadd_ps(gz, dz, _mm512_fmadd_ps(gy, dy, _mm512_mul_ps(gx, dx)));
+    Dual16 { value, grad: [gx, gy, gz] }
 }
 
-/// The quintic fade 6t^5 - 15t^4 + 10t^3, in `lattice::quintic`'s order.
+/// The quintic fade 6t^5 - 15t^4 + 10t^3 and, when `G`, its derivative
+/// 30t^2(t - 1)^2, in `lattice::quintic`'s order.
 #[inline]
 #[target_feature(enable = "avx512f")]
-fn quintic(t: __m512) -> __m512 {
+fn quintic<const G: bool>(t: __m512) -> (__m512, __m512) {
     let t2 = _mm512_mul_ps(t, t);
     let inner = _mm512_sub_ps(_mm512_mul_ps(t, _mm512_set1_ps(6.0)), _mm512_set1_ps(15.0));
     let inner = _mm512_add_ps(_mm512_mul_ps(t, inner), _mm512_set1_ps(10.0));
-    _mm512_mul_ps(_mm512_mul_ps(t2, t), inner)
+    let fade = _mm512_mul_ps(_mm512_mul_ps(t2, t), inner);
+    if !G {
+        return (fade, t);
+    }
+    let tm1 = _mm512_sub_ps(t, _mm512_set1_ps(1.0));
+    let slope = _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(30.0), t2), tm1), tm1);
+    (fade, slope)
 }
 
-/// a + t (b - a), unfused, as `lattice::lerp`.
+/// a + t (b - a), unfused, as `lattice::lerp`; with `G` the gradients blend
+/// the same way and gain the fade's slope times the difference on `axis`.
 #[inline]
 #[target_feature(enable = "avx512f")]
-fn lerp(a: __m512, b: __m512, t: __m512) -> __m512 {
-    _mm512_add_ps(a, _mm512_mul_ps(t, _mm512_sub_ps(b, a)))
+fn lerp<const G: bool>(a: Dual16, b: Dual16, (t, slope): (__m512, __m512), axis: usize) -> Dual16 {
+    let diff = _mm512_sub_ps(b.value, a.value);
+    let value = _mm512_add_ps(a.value, _mm512_mul_ps(t, diff));
+    let mut grad = a.grad;
+    if G {
+        for (k, g) in grad.iter_mut().enumerate() {
+            *g = _mm512_add_ps(a.grad[k], _mm512_mul_ps(t, _mm512_sub_ps(b.grad[k], a.grad[k])));
+        }
+        grad[axis] = _mm512_add_ps(grad[axis], _mm512_mul_ps(slope, diff));
+    }
+    Dual16 { value, grad }
 }
 
 #[cfg(test)]
