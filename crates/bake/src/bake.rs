@@ -244,8 +244,8 @@ struct Block {
     v: Vec<f32>,
     /// Jitter generator seeds.
     seeds: Vec<u64>,
-    /// Each subsample's column and row in its texel's grid, for blocks of
-    /// `grid.0` subsamples in `grid.1` × `grid.1` grids.
+    /// Each subsample's column and row in its texel's grid (and `texel`),
+    /// for blocks of `grid.0` subsamples in `grid.1` × `grid.1` grids.
     grid: (usize, usize),
     cell_i: Vec<f32>,
     cell_j: Vec<f32>,
@@ -363,9 +363,18 @@ impl BakeSpec {
             // Every subsample found its surface (analytic mappings): texel
             // t's are the t-th run, summed in the same order as below.
             let runs = surfaces.chunks_exact(per_texel).zip(weight.chunks_exact(per_texel));
-            for (t, (slot, (run, weights))) in sums.iter_mut().zip(runs).enumerate() {
-                for (j, (s, &w)) in run.iter().zip(weights).enumerate() {
-                    add_weighted(slot, self.value(s, points.get(t * per_texel + j)), w);
+            if self.channel == Channel::Color {
+                // The commonest bake, without the per-sample channel match.
+                for (slot, (run, weights)) in sums.iter_mut().zip(runs) {
+                    for (s, &w) in run.iter().zip(weights) {
+                        add_weighted(slot, [s.color.x, s.color.y, s.color.z, s.opacity], w);
+                    }
+                }
+            } else {
+                for (t, (slot, (run, weights))) in sums.iter_mut().zip(runs).enumerate() {
+                    for (j, (s, &w)) in run.iter().zip(weights).enumerate() {
+                        add_weighted(slot, self.value(s, points.get(t * per_texel + j)), w);
+                    }
                 }
             }
         } else {
@@ -410,11 +419,6 @@ impl BakeSpec {
             buffer.clear();
             buffer.resize(count, 0.5);
         }
-        texel.clear();
-        texel.resize(count, 0);
-        for (t, subsamples) in texel.chunks_exact_mut(per_texel).enumerate() {
-            subsamples.fill(t as u32);
-        }
         // The jitters first (u and v hold them): seeds per subsample, then
         // the generator over all of them in one loop, which vectorizes.
         if n > 1 {
@@ -433,14 +437,17 @@ impl BakeSpec {
         let inv_width = 1.0 / self.width as f32;
         let (v_scale, v_offset) = self.row_v();
         // Each subsample's cell (i, j) in its texel's n × n grid, repeated
-        // per texel, so the loop below is flat and vectorizes.
-        // They are the same for every block of a row, so they are kept.
+        // per texel so the loops below are flat and vectorize, and each
+        // subsample's texel in the block: the same for every block of a
+        // row, so they are kept.
         if *grid != (count, n) {
             *grid = (count, n);
             for (buffer, of) in [(&mut *cell_i, 0), (&mut *cell_j, 1)] {
                 buffer.clear();
                 buffer.extend((0..count).map(|k| if of == 0 { k % n } else { k % per_texel / n } as f32));
             }
+            texel.clear();
+            texel.extend((0..count).map(|k| (k / per_texel) as u32));
         }
         // Offsets in the texel, then the filter weights from them, then map
         // positions: flat loops, which vectorize.
