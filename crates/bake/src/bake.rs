@@ -229,8 +229,10 @@ pub struct BakeSpec {
 /// One texel's value (up to 4 components) and whether the surface covers it.
 pub type Texel = ([f32; 4], bool);
 
-/// Texels per shading batch.
-const BLOCK_TEXELS: usize = 128;
+/// Texels per shading batch: with 4 subsamples each, the block's contexts
+/// and surfaces stay in the L1 cache (measured 2% faster than 128 texels,
+/// 5% faster than 32).
+const BLOCK_TEXELS: usize = 64;
 
 /// Buffers of one block of texels, reused across the blocks of a row.
 /// Subsamples are kept as arrays (structure of arrays) so each step is one

@@ -19,9 +19,19 @@ pub(crate) fn fractal3(noise: &PreparedFractal, ctxs: &[ShadingContext], gradien
 /// The fractal's values alone at every context (no gradients, no
 /// per-sample structs). Equal to the per-point calls.
 pub(crate) fn fractal3_values(noise: &PreparedFractal, ctxs: &[ShadingContext]) -> Vec<f32> {
-    let ([x, y, z], footprints) = points_of(ctxs);
-    let mut value = vec![0.0; ctxs.len()];
-    noise.values3_batch([&x, &y, &z], Footprint::PerPoint(&footprints), &mut value);
+    // The coordinates and footprints as four runs of one buffer (one
+    // allocation per batch rather than four).
+    let n = ctxs.len();
+    let mut columns = Vec::with_capacity(4 * n);
+    for k in 0..3 {
+        columns.extend(ctxs.iter().map(|c| c.p[k]));
+    }
+    columns.extend(ctxs.iter().map(|c| c.footprint));
+    let (x, rest) = columns.split_at(n);
+    let (y, rest) = rest.split_at(n);
+    let (z, footprints) = rest.split_at(n);
+    let mut value = vec![0.0; n];
+    noise.values3_batch([x, y, z], Footprint::PerPoint(footprints), &mut value);
     value
 }
 
