@@ -257,6 +257,7 @@ struct Block {
     points: Vec<SurfacePoint>,
     found: Vec<u32>,
     ctxs: Vec<ShadingContext>,
+    surfaces: Vec<Surface>,
     /// Weighted value sums and weight totals per texel.
     sums: Vec<([f32; 4], f32)>,
 }
@@ -341,7 +342,7 @@ impl BakeSpec {
 
     /// Shades the subsamples [`BakeSpec::locate`] placed and sums them per texel.
     fn shade_located(&self, material: &PreparedMaterial, xs: Range<usize>, block: &mut Block) {
-        let Block { texel, weight, u, v, points, found, ctxs, sums, trig, .. } = block;
+        let Block { texel, weight, u, v, points, found, ctxs, surfaces, sums, trig, .. } = block;
         let inverse_size = Vec2::new(1.0 / self.width as f32, 1.0 / self.height as f32);
         // Analytic mappings build each context straight from its sines and
         // cosines; only normal maps keep the frames.
@@ -357,7 +358,7 @@ impl BakeSpec {
                 self.mapping.extend_analytic(u, v, trig, points, |sp| sp);
             }
         }
-        let surfaces = material.shade_batch(ctxs);
+        material.shade_batch_into(ctxs, surfaces);
         sums.clear();
         sums.resize(xs.len(), ([0.0; 4], 0.0));
         let per_texel = weight.len() / xs.len().max(1);

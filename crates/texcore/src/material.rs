@@ -134,23 +134,31 @@ impl PreparedMaterial {
     /// at each, computed a layer at a time so each layer can vectorize.
     #[must_use]
     pub fn shade_batch(&self, ctxs: &[ShadingContext]) -> Vec<Surface> {
-        let mut surfaces: Vec<Surface> = ctxs.iter().map(Surface::base).collect();
+        let mut surfaces = Vec::new();
+        self.shade_batch_into(ctxs, &mut surfaces);
+        surfaces
+    }
+
+    /// [`PreparedMaterial::shade_batch`] into `surfaces` (its contents
+    /// replaced), so a caller shading batch after batch reuses one buffer.
+    pub fn shade_batch_into(&self, ctxs: &[ShadingContext], surfaces: &mut Vec<Surface>) {
+        surfaces.clear();
+        surfaces.extend(ctxs.iter().map(Surface::base));
         let mut layer = Vec::new();
         for (shader, opacity) in &self.layers {
             if *opacity >= 1.0 {
                 // The layer covers what is below: mixing would return its
                 // result unchanged, so shade in place.
-                shader.shade_batch(ctxs, &mut surfaces);
+                shader.shade_batch(ctxs, surfaces);
                 continue;
             }
             layer.clear();
-            layer.extend_from_slice(&surfaces);
+            layer.extend_from_slice(surfaces);
             shader.shade_batch(ctxs, &mut layer);
             for (s, l) in surfaces.iter_mut().zip(&layer) {
                 *s = s.mix(l, *opacity);
             }
         }
-        surfaces
     }
 
     /// Whether the material changes with time.
