@@ -390,9 +390,9 @@ impl BakeSpec {
 
     /// Places the subsamples of texels `xs` of row `y` (texel, weight, map
     /// position) and finds mesh points or the analytic mappings' sines and
-    /// cosines, in simple loops compiled
-    /// for AVX-512 where the processor has it. Rust never fuses
-    /// multiply-adds, so every build gives the same bits.
+    /// cosines, in simple loops compiled for AVX-512 where the processor
+    /// has it. Rust never fuses multiply-adds, so every build gives the
+    /// same bits (`every_instruction_set_bakes_the_same_texels`).
     fn locate(&self, y: usize, xs: Range<usize>, block: &mut Block) {
         #[cfg(target_arch = "x86_64")]
         if texcore::simd_level() == texcore::SimdLevel::Avx512 {
