@@ -11,6 +11,7 @@ pub mod bake;
 pub mod cli;
 pub mod mapping;
 pub mod mesh;
+pub mod shapes;
 pub mod write;
 
 use std::ops::Range;

@@ -228,7 +228,9 @@ mod tests {
 
     #[test]
     fn mikktspace_frames_follow_the_uv_layout() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/torus.obj");
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("torus.obj");
+        std::fs::write(&path, crate::shapes::TriMesh::torus(1.0, 0.35, 64, 32).to_obj()).unwrap();
         let mesh = UvMesh::load(&path).unwrap();
         assert!(mesh.tangents.iter().any(|t| t[0] != 0.0 || t[1] != 0.0 || t[2] != 0.0), "MikkTSpace ran");
         let mut checked = 0;

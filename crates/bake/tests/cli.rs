@@ -11,8 +11,19 @@ fn preset(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets").join(name).display().to_string()
 }
 
-fn asset(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets").join(name).display().to_string()
+/// A generated test mesh written as OBJ into `dir`: "cube" (six UV
+/// islands), "torus" or "blob" (a lumpy sphere with a UV seam).
+fn mesh(dir: &Path, name: &str) -> String {
+    use bake::shapes::TriMesh;
+    let mesh = match name {
+        "cube" => TriMesh::cube(1.0, 0.05),
+        "torus" => TriMesh::torus(1.0, 0.35, 64, 32),
+        "blob" => TriMesh::blob(64, 32),
+        other => panic!("no test mesh {other}"),
+    };
+    let path = dir.join(format!("{name}.obj"));
+    std::fs::write(&path, mesh.to_obj()).expect("the temporary folder is writable");
+    path.display().to_string()
 }
 
 fn rgb(path: &Path) -> image::RgbImage {
@@ -63,7 +74,8 @@ fn equirectangular_bakes_are_seamless_and_pinch_to_the_poles() {
 #[test]
 fn tiles_stitch_to_exactly_the_whole_map() {
     // A sphere bake, and a mesh bake whose margins grow across tile edges.
-    let blob = asset("blob.obj");
+    let meshes = tempfile::tempdir().unwrap();
+    let blob = mesh(meshes.path(), "blob");
     let cases: [&[&str]; 2] = [&["--size", "64x30"], &["--mapping", "mesh", "--mesh", &blob, "--size", "64x64"]];
     for extra in cases {
         let dir = tempfile::tempdir().unwrap();
@@ -140,6 +152,7 @@ fn channels_and_formats_are_as_designed() {
 fn a_mesh_bake_covers_its_islands_plus_the_margin() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("cube.png");
+    let cube = mesh(dir.path(), "cube");
     let r = bake(&[
         &preset("sky-20-percent-clouds.toml"),
         "-o",
@@ -149,13 +162,13 @@ fn a_mesh_bake_covers_its_islands_plus_the_margin() {
         "--mapping",
         "mesh",
         "--mesh",
-        &asset("cube.obj"),
+        &cube,
         "--margin",
         "3",
     ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let img = rgb(&out);
-    let mesh = bake::mesh::UvMesh::load(Path::new(&asset("cube.obj"))).unwrap();
+    let mesh = bake::mesh::UvMesh::load(Path::new(&cube)).unwrap();
     let covered = |x: u32, y: u32| {
         mesh.point(texcore::glam::Vec2::new((x as f32 + 0.5) / 128.0, (y as f32 + 0.5) / 128.0)).is_some()
     };

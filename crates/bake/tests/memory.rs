@@ -29,7 +29,8 @@ fn peak_memory_does_not_grow_with_the_map() {
     };
     let dir = tempfile::tempdir().unwrap();
     let out = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
-    let cube = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/cube.obj");
+    let cube = dir.path().join("cube.obj");
+    std::fs::write(&cube, bake::shapes::TriMesh::cube(1.0, 0.02).to_obj()).unwrap();
     let cube = cube.to_str().unwrap();
     // A small map of each kind first, so code, thread pools and tables are
     // already counted; then maps 16 times larger.
