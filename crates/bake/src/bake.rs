@@ -24,7 +24,61 @@ pub enum Mapping {
     Mesh(Arc<UvMesh>),
 }
 
+/// The mappings by name, as the command line and the previewer list them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum MappingKind {
+    /// Equirectangular sphere.
+    #[default]
+    Sphere,
+    /// Cylinder around Z.
+    Cylinder,
+    /// The XY plane's [−1, 1]² square.
+    Plane,
+    /// A mesh's UVs (needs a mesh file).
+    Mesh,
+}
+
+impl MappingKind {
+    /// Every mapping, in menu order.
+    pub const ALL: [MappingKind; 4] =
+        [MappingKind::Sphere, MappingKind::Cylinder, MappingKind::Plane, MappingKind::Mesh];
+
+    /// The name on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            MappingKind::Sphere => "sphere",
+            MappingKind::Cylinder => "cylinder",
+            MappingKind::Plane => "plane",
+            MappingKind::Mesh => "mesh",
+        }
+    }
+
+    /// The analytic mapping of this kind; None for [`MappingKind::Mesh`],
+    /// which needs its mesh.
+    #[must_use]
+    pub fn analytic(self) -> Option<Mapping> {
+        match self {
+            MappingKind::Sphere => Some(Mapping::Sphere),
+            MappingKind::Cylinder => Some(Mapping::Cylinder),
+            MappingKind::Plane => Some(Mapping::Plane),
+            MappingKind::Mesh => None,
+        }
+    }
+}
+
 impl Mapping {
+    /// The kind of this mapping.
+    #[must_use]
+    pub fn kind(&self) -> MappingKind {
+        match self {
+            Mapping::Sphere => MappingKind::Sphere,
+            Mapping::Cylinder => MappingKind::Cylinder,
+            Mapping::Plane => MappingKind::Plane,
+            Mapping::Mesh(_) => MappingKind::Mesh,
+        }
+    }
+
     /// The surface point a map position shows, if any.
     #[must_use]
     pub fn point(&self, uv: Vec2) -> Option<SurfacePoint> {
@@ -166,6 +220,22 @@ pub enum Channel {
 }
 
 impl Channel {
+    /// Every channel, in menu order.
+    pub const ALL: [Channel; 5] =
+        [Channel::Color, Channel::Height, Channel::Normal, Channel::Emission, Channel::Opacity];
+
+    /// The name on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Channel::Color => "color",
+            Channel::Height => "height",
+            Channel::Normal => "normal",
+            Channel::Emission => "emission",
+            Channel::Opacity => "opacity",
+        }
+    }
+
     /// Values per texel in the output (1 gray, 3 RGB).
     #[must_use]
     pub fn components(self) -> usize {
@@ -224,6 +294,24 @@ pub struct BakeSpec {
     pub normal_space: NormalSpace,
     /// Normal map green convention.
     pub green: Green,
+}
+
+impl Default for BakeSpec {
+    /// The command line's defaults: a 2048 × 1024 color map of the sphere,
+    /// one sample per texel, box filter, tangent-space OpenGL normals.
+    fn default() -> Self {
+        Self {
+            mapping: Mapping::Sphere,
+            channel: Channel::Color,
+            width: 2048,
+            height: 1024,
+            samples: 1,
+            time: 0.0,
+            filter: Filter::Box,
+            normal_space: NormalSpace::Tangent,
+            green: Green::Opengl,
+        }
+    }
 }
 
 /// One texel's value (up to 4 components) and whether the surface covers it.

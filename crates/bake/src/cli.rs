@@ -7,22 +7,9 @@ use anyhow::{Context, Result, anyhow, bail};
 use clap::Parser;
 use texcore::{Material, ParamKind, find_texture, registry, value_from_toml};
 
-use crate::bake::{BakeSpec, Channel, Filter, Green, Mapping, NormalSpace};
+use crate::bake::{BakeSpec, Channel, Filter, Green, Mapping, MappingKind, NormalSpace};
 use crate::mesh::UvMesh;
 use crate::{Output, bake_to_file};
-
-/// The mapping names on the command line.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum MappingArg {
-    /// Equirectangular sphere.
-    Sphere,
-    /// Cylinder around Z.
-    Cylinder,
-    /// The XY plane's [−1, 1]² square.
-    Plane,
-    /// A mesh's UVs (needs --mesh).
-    Mesh,
-}
 
 /// Bake Patina presets into PNG and OpenEXR maps.
 #[derive(Parser, Debug)]
@@ -38,7 +25,7 @@ pub struct Args {
     pub size: (usize, usize),
     /// How texels map onto the surface.
     #[arg(long, value_enum, default_value = "sphere")]
-    pub mapping: MappingArg,
+    pub mapping: MappingKind,
     /// OBJ file with UVs, for --mapping mesh.
     #[arg(long)]
     pub mesh: Option<PathBuf>,
@@ -174,6 +161,32 @@ pub fn apply_set(material: &mut Material, set: &str) -> Result<()> {
     Ok(())
 }
 
+/// A progress bar on stderr, shown only when stderr is a terminal.
+struct TerminalProgress(indicatif::ProgressBar);
+
+impl TerminalProgress {
+    fn new(rows: usize) -> Self {
+        let bar = indicatif::ProgressBar::with_draw_target(Some(rows as u64), indicatif::ProgressDrawTarget::stderr());
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} rows {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Self(bar)
+    }
+}
+
+impl crate::BakeProgress for TerminalProgress {
+    fn rows_done(&self, rows: usize) {
+        self.0.inc(rows as u64);
+    }
+}
+
+impl Drop for TerminalProgress {
+    fn drop(&mut self) {
+        self.0.finish_and_clear();
+    }
+}
+
 /// The file name of frame `f`: the number goes before the extension.
 #[must_use]
 pub fn frame_path(output: &Path, f: i64) -> PathBuf {
@@ -201,11 +214,9 @@ pub fn run(args: &Args) -> Result<String> {
     for set in &args.sets {
         apply_set(&mut material, set)?;
     }
-    let mapping = match args.mapping {
-        MappingArg::Sphere => Mapping::Sphere,
-        MappingArg::Cylinder => Mapping::Cylinder,
-        MappingArg::Plane => Mapping::Plane,
-        MappingArg::Mesh => {
+    let mapping = match args.mapping.analytic() {
+        Some(m) => m,
+        None => {
             let mesh = args.mesh.as_ref().ok_or_else(|| anyhow!("--mapping mesh needs --mesh FILE.obj"))?;
             Mapping::Mesh(Arc::new(UvMesh::load(mesh).map_err(|e| anyhow!(e))?))
         }
@@ -244,7 +255,7 @@ pub fn run(args: &Args) -> Result<String> {
             green: args.green,
         };
         let out = Output { path: &path, format, bits: args.bit_depth, margin: args.margin };
-        bake_to_file(&prepared, &spec, rows.clone(), &out, true)
+        bake_to_file(&prepared, &spec, rows.clone(), &out, &TerminalProgress::new(rows.len()))
             .with_context(|| format!("baking {}", path.display()))?;
     }
     Ok(String::new())

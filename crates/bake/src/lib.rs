@@ -18,7 +18,6 @@ use std::ops::Range;
 use std::path::Path;
 
 use anyhow::Result;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use texcore::PreparedMaterial;
 
 use crate::bake::{BakeSpec, Mapping, Texel};
@@ -36,45 +35,75 @@ pub struct Output<'a> {
     pub margin: usize,
 }
 
+/// Watches a bake: told as rows finish, asked between bands whether to
+/// stop. `()` watches nothing.
+pub trait BakeProgress: Sync {
+    /// `rows` more rows are finished.
+    fn rows_done(&self, rows: usize) {
+        let _ = rows;
+    }
+    /// Whether the bake should stop (it then fails with [`Cancelled`] and
+    /// writes nothing).
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+impl BakeProgress for () {}
+
+/// The error of a bake stopped through [`BakeProgress::cancelled`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Cancelled;
+
+impl std::fmt::Display for Cancelled {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "cancelled; nothing was written")
+    }
+}
+
+impl std::error::Error for Cancelled {}
+
 /// Rows baked and written at a time when streaming.
 pub const BAND: usize = 64;
 
-/// Bakes rows `rows` of `spec` and writes them to `out` atomically. With
-/// `progress`, shows a progress bar when stderr is a terminal.
+/// Bakes rows `rows` of `spec` and writes them to `out` atomically,
+/// telling `progress` as bands finish and stopping when it asks.
 ///
 /// # Errors
-/// When the file cannot be written; nothing is left behind then.
+/// When the file cannot be written, or the bake was cancelled
+/// ([`Cancelled`]); nothing is left behind then.
 pub fn bake_to_file(
     material: &PreparedMaterial,
     spec: &BakeSpec,
     rows: Range<usize>,
     out: &Output<'_>,
-    progress: bool,
+    progress: &dyn BakeProgress,
 ) -> Result<()> {
-    let bar = if progress {
-        ProgressBar::with_draw_target(Some(rows.len() as u64), ProgressDrawTarget::stderr())
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} rows {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
     let band_height = rows.len();
     // Mesh bands bake `margin` extra rows on each side for the dilation;
     // taller bands keep that overhead small.
     let rows_per_band = if matches!(spec.mapping, Mapping::Mesh(_)) { BAND.max(4 * out.margin) } else { BAND };
     // Rows `r` of the output image are rows `rows.start + r` of the map.
     let band = |r: Range<usize>| {
+        // A cancelled bake bakes nothing more; the writer's error below
+        // (or the check after it) discards the file.
+        if progress.cancelled() {
+            return vec![([0.0; 4], false); r.len() * spec.width];
+        }
         let texels = finished_rows(material, spec, rows.start + r.start..rows.start + r.end, out.margin);
-        bar.inc(r.len() as u64);
+        progress.rows_done(r.len());
         texels
     };
     match out.format {
-        Format::Exr => write_exr(out.path, spec.width, band_height, spec.channel, rows_per_band, &band)?,
+        Format::Exr => {
+            write_exr(out.path, spec.width, band_height, spec.channel, rows_per_band, &band, &|| progress.cancelled())?;
+        }
         Format::Png => {
             let mut png = PngStream::create(out.path, spec.width, band_height, spec.channel, out.bits)?;
             for start in (0..band_height).step_by(rows_per_band) {
+                if progress.cancelled() {
+                    return Err(Cancelled.into());
+                }
                 let end = (start + rows_per_band).min(band_height);
                 let mut bytes = Vec::new();
                 for (k, row) in band(start..end).chunks(spec.width).enumerate() {
@@ -82,10 +111,9 @@ pub fn bake_to_file(
                 }
                 png.write_rows(&bytes)?;
             }
-            png.finish(out.path)?;
+            png.finish()?;
         }
     }
-    bar.finish_and_clear();
     Ok(())
 }
 

@@ -7,6 +7,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use texcore::color::linear_to_srgb;
+use texcore::file::PendingFile;
 
 use crate::bake::{Channel, Texel};
 
@@ -80,16 +81,13 @@ pub fn png_row(channel: Channel, bits: u8, y: usize, texels: &[Texel]) -> Vec<u8
 /// A PNG being written row by row into a temporary file.
 pub struct PngStream {
     writer: png::StreamWriter<'static, std::fs::File>,
-    tmp: tempfile::NamedTempFile,
+    tmp: PendingFile,
 }
 
-/// Opens a temporary file beside `path` (so the final rename is atomic).
-fn temp_beside(path: &Path) -> Result<tempfile::NamedTempFile> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    tempfile::NamedTempFile::new_in(dir).with_context(|| format!("{}: cannot write there", path.display()))
+/// Opens a temporary file beside `path` (so the final rename is atomic and
+/// the finished file gets the user's usual mode).
+fn temp_beside(path: &Path) -> Result<PendingFile> {
+    PendingFile::create(path).with_context(|| format!("{}: cannot write there", path.display()))
 }
 
 impl PngStream {
@@ -122,14 +120,13 @@ impl PngStream {
         self.writer.write_all(bytes).context("writing PNG rows")
     }
 
-    /// Finishes the file and renames it over `path`.
+    /// Finishes the file and renames it over its target.
     ///
     /// # Errors
     /// On a write or rename error; the target is then untouched.
-    pub fn finish(self, path: &Path) -> Result<()> {
+    pub fn finish(self) -> Result<()> {
         self.writer.finish().context("finishing the PNG")?;
-        self.tmp.as_file().sync_all().context("flushing the PNG")?;
-        self.tmp.persist(path).map_err(|e| e.error).with_context(|| format!("{}: cannot replace", path.display()))?;
+        self.tmp.commit().context("cannot replace the output")?;
         Ok(())
     }
 }
@@ -138,10 +135,12 @@ impl PngStream {
 /// of rows at a time: the encoder asks for pixels in row order and only the
 /// current band is held, so memory stays bounded at any size. Channels: R,
 /// G, B, A for color; R, G, B for normal and emission; a single Y for height
-/// and opacity.
+/// and opacity. The file replaces `path` only if `cancelled` is false once
+/// every pixel is written.
 ///
 /// # Errors
-/// On a write or rename error; the target is then untouched.
+/// On a write or rename error, or [`crate::Cancelled`]; the target is then
+/// untouched.
 pub fn write_exr(
     path: &Path,
     width: usize,
@@ -149,6 +148,7 @@ pub fn write_exr(
     channel: Channel,
     rows_per_band: usize,
     band: &(dyn Fn(std::ops::Range<usize>) -> Vec<Texel> + Sync),
+    cancelled: &dyn Fn() -> bool,
 ) -> Result<()> {
     use exr::prelude::*;
     struct Cached {
@@ -167,9 +167,9 @@ pub fn write_exr(
         }
         c.texels[(p.y() - c.rows.start) * width + p.x()].0
     };
-    let file = temp_beside(path)?;
+    let mut pending = temp_beside(path)?;
     let size = (width, height);
-    let mut out = BufWriter::new(file);
+    let mut out = BufWriter::new(pending.file());
     let result = match channel {
         Channel::Color => Image::from_encoded_channels(
             size,
@@ -203,8 +203,11 @@ pub fn write_exr(
         .to_buffered(&mut out),
     };
     result.map_err(|e| anyhow::anyhow!("writing EXR: {e}"))?;
-    let file = out.into_inner().map_err(|e| e.into_error()).context("flushing the EXR")?;
-    file.as_file().sync_all().ok();
-    file.persist(path).map_err(|e| e.error).with_context(|| format!("{}: cannot replace", path.display()))?;
+    out.flush().context("flushing the EXR")?;
+    drop(out);
+    if cancelled() {
+        return Err(crate::Cancelled.into());
+    }
+    pending.commit().context("cannot replace the output")?;
     Ok(())
 }

@@ -4,12 +4,12 @@
 //! and branched from.
 
 use std::collections::BTreeSet;
-use std::sync::mpsc::{Receiver, channel};
 
-use eframe::egui::{self, Button, ColorImage, TextureHandle, TextureOptions, Ui};
+use eframe::egui::{self, Button, Ui};
 use texcore::Material;
 use texcore::evolve::{Evolution, thumbnail_judge};
-use texcore::render::{Scene, render_thumbnails};
+
+use crate::thumbnails::Thumbnails;
 
 /// Variants per gallery (3 × 3).
 pub const GALLERY: usize = 9;
@@ -23,8 +23,8 @@ pub struct Gallery {
     /// Picks in the shown generation, best first.
     pub picks: Vec<usize>,
     shown: usize,
-    thumbs: Vec<Option<TextureHandle>>,
-    incoming: Option<Receiver<(usize, ColorImage)>>,
+    thumbs: Thumbnails,
+    repaint: Option<egui::Context>,
 }
 
 /// What the user asked the app to do.
@@ -38,9 +38,15 @@ pub enum Action {
 impl Gallery {
     /// A gallery evolving `material`, leaving `locks` alone.
     #[must_use]
-    pub fn new(material: &Material, locks: &BTreeSet<(usize, String)>, seed: u64) -> Self {
+    pub fn new(
+        material: &Material,
+        locks: &BTreeSet<(usize, String)>,
+        seed: u64,
+        repaint: Option<egui::Context>,
+    ) -> Self {
         let evolution = Evolution::new(material, locks, GALLERY, seed, &mut thumbnail_judge(JUDGE));
-        let mut g = Self { evolution, picks: Vec::new(), shown: 0, thumbs: Vec::new(), incoming: None };
+        let thumbs = Thumbnails::start("gallery", repaint.as_ref(), Vec::new(), THUMB);
+        let mut g = Self { evolution, picks: Vec::new(), shown: 0, thumbs, repaint };
         g.render_thumbnails();
         g
     }
@@ -52,22 +58,12 @@ impl Gallery {
     }
 
     fn render_thumbnails(&mut self) {
-        let materials: Vec<Material> =
-            self.evolution.generations()[self.shown].variants.iter().map(|v| v.material.clone()).collect();
-        self.thumbs = vec![None; materials.len()];
-        let (tx, rx) = channel();
-        let _ = std::thread::Builder::new().name("patina-gallery".into()).spawn(move || {
-            // One at a time (each on all cores), so they appear as they finish.
-            for (i, m) in materials.iter().enumerate() {
-                let prepared = m.prepare();
-                let scene = Scene { geometry: m.preview.unwrap_or_default(), ..Scene::default() };
-                let img = render_thumbnails(&[(&prepared, scene)], THUMB, THUMB).remove(0);
-                if tx.send((i, ColorImage::from_rgba_unmultiplied([THUMB, THUMB], &img.to_srgba8()))).is_err() {
-                    return; // the gallery moved on
-                }
-            }
-        });
-        self.incoming = Some(rx);
+        let items = self.evolution.generations()[self.shown]
+            .variants
+            .iter()
+            .map(|v| (v.material.clone(), Thumbnails::scene_for(&v.material)))
+            .collect();
+        self.thumbs = Thumbnails::start("gallery", self.repaint.as_ref(), items, THUMB);
     }
 
     /// Toggles variant `i` in the picks (a new pick ranks after the others).
@@ -96,13 +92,7 @@ impl Gallery {
 
     /// Draws the gallery; returns what the user asked for.
     pub fn ui(&mut self, ui: &mut Ui) -> Option<Action> {
-        if let Some(rx) = &self.incoming {
-            for (i, image) in rx.try_iter() {
-                if let Some(slot) = self.thumbs.get_mut(i) {
-                    *slot = Some(ui.ctx().load_texture(format!("gallery-{i}"), image, TextureOptions::LINEAR));
-                }
-            }
-        }
+        self.thumbs.poll(ui.ctx());
         let mut action = None;
         let count = self.generation_count();
         ui.horizontal(|ui| {
@@ -125,15 +115,7 @@ impl Gallery {
         egui::Grid::new("gallery").show(ui, |ui| {
             for (i, v) in variants.iter().enumerate() {
                 ui.vertical(|ui| {
-                    match self.thumbs.get(i).and_then(Option::as_ref) {
-                        Some(t) => {
-                            ui.image((t.id(), egui::vec2(THUMB as f32, THUMB as f32)));
-                        }
-                        None => {
-                            ui.allocate_exact_size(egui::vec2(THUMB as f32, THUMB as f32), egui::Sense::hover());
-                            ui.ctx().request_repaint_after(std::time::Duration::from_millis(50));
-                        }
-                    }
+                    self.thumbs.show(ui, i, THUMB as f32);
                     ui.horizontal(|ui| {
                         let rank = self.picks.iter().position(|&p| p == i);
                         let text = match rank {

@@ -1,23 +1,28 @@
-//! Undo and redo of every change to the material.
+//! Undo and redo: snapshots of the whole document before each change.
 
-use texcore::Material;
-
-/// Snapshots of the material before each change.
-#[derive(Default)]
-pub struct History {
-    undo: Vec<Material>,
-    redo: Vec<Material>,
-    /// What the last recorded change edited, so one slider drag is one step.
+/// Snapshots of `T` before each change.
+pub struct History<T> {
+    undo: Vec<T>,
+    redo: Vec<T>,
+    /// What the last recorded change edited, so one slider drag (or one
+    /// typed value) is one step.
     last_key: Option<String>,
+}
+
+impl<T> Default for History<T> {
+    fn default() -> Self {
+        Self { undo: Vec::new(), redo: Vec::new(), last_key: None }
+    }
 }
 
 /// Most snapshots kept.
 const LIMIT: usize = 500;
 
-impl History {
+impl<T: Clone> History<T> {
     /// Records `before` as the state to return to, unless this change
-    /// continues the previous one (the same `key`, e.g. one slider drag).
-    pub fn record(&mut self, before: &Material, key: &str, continuing: bool) {
+    /// continues the previous one (the same `key` while the same
+    /// interaction goes on, e.g. one slider drag).
+    pub fn record(&mut self, before: &T, key: &str, continuing: bool) {
         if continuing && self.last_key.as_deref() == Some(key) {
             return;
         }
@@ -29,8 +34,14 @@ impl History {
         self.last_key = Some(key.to_string());
     }
 
-    /// Steps back: returns the material to show, given the current one.
-    pub fn undo(&mut self, current: &Material) -> Option<Material> {
+    /// Ends the current interaction: the next change is a new step even if
+    /// it edits the same thing.
+    pub fn break_merge(&mut self) {
+        self.last_key = None;
+    }
+
+    /// Steps back: returns the state to show, given the current one.
+    pub fn undo(&mut self, current: &T) -> Option<T> {
         let previous = self.undo.pop()?;
         self.redo.push(current.clone());
         self.last_key = None;
@@ -38,7 +49,7 @@ impl History {
     }
 
     /// Steps forward again.
-    pub fn redo(&mut self, current: &Material) -> Option<Material> {
+    pub fn redo(&mut self, current: &T) -> Option<T> {
         let next = self.redo.pop()?;
         self.undo.push(current.clone());
         self.last_key = None;
@@ -55,5 +66,23 @@ impl History {
     #[must_use]
     pub fn can_redo(&self) -> bool {
         !self.redo.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_interaction_is_one_step_and_a_new_one_is_another() {
+        let mut h = History::default();
+        h.record(&1, "a", true);
+        h.record(&2, "a", true);
+        h.break_merge();
+        h.record(&3, "a", true);
+        assert_eq!(h.undo(&4), Some(3));
+        assert_eq!(h.undo(&3), Some(1));
+        assert_eq!(h.undo(&1), None);
+        assert_eq!(h.redo(&1), Some(3));
     }
 }

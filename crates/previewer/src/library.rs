@@ -1,20 +1,25 @@
-//! The preset library: shipped presets and the user's own, with thumbnails
-//! rendered in the background.
+//! The preset library: shipped presets and the user's own, sorted by name,
+//! with thumbnails. Folders are scanned on a background job that reads only
+//! regular files under the preset size limit, so a FIFO or a device named
+//! `*.toml` never blocks the UI; a folder that cannot be read is reported.
 
-use std::collections::HashMap;
 use std::path::PathBuf;
-use std::sync::mpsc::{Receiver, channel};
 
-use eframe::egui::{self, ColorImage, TextureHandle, TextureOptions, Ui};
+use eframe::egui::{self, Ui};
 use texcore::Material;
-use texcore::render::{Scene, render_thumbnails};
+
+use crate::background::Job;
+use crate::thumbnails::Thumbnails;
 
 /// One preset file.
+#[derive(Clone, Debug)]
 pub struct Entry {
     /// Where it is.
     pub path: PathBuf,
     /// Its name, or the file name when it does not load.
     pub name: String,
+    /// What it is for (its description).
+    pub description: String,
     /// From the user's folder (not shipped).
     pub user: bool,
     /// The material, when it loads.
@@ -23,97 +28,197 @@ pub struct Entry {
     pub error: Option<String>,
 }
 
-/// The browser's state.
-#[derive(Default)]
-pub struct Library {
-    /// Every preset found.
+/// What a scan found.
+#[derive(Debug, Default)]
+pub struct Scan {
+    /// Every preset, sorted by display name (shipped and user's mixed).
     pub entries: Vec<Entry>,
-    thumbs: Option<Receiver<(usize, ColorImage)>>,
-    textures: HashMap<usize, TextureHandle>,
+    /// Folders that could not be read, with the reason.
+    pub problems: Vec<String>,
 }
 
-const THUMB: usize = 64;
+/// Reads every `*.toml` in `folders` (each with whether it is the user's).
+/// A missing user folder is not a problem (nothing saved yet).
+#[must_use]
+pub fn scan(folders: &[(PathBuf, bool)]) -> Scan {
+    let mut found = Scan::default();
+    for (dir, user) in folders {
+        let read = match std::fs::read_dir(dir) {
+            Ok(r) => r,
+            Err(e) if *user && e.kind() == std::io::ErrorKind::NotFound => continue,
+            Err(e) => {
+                found.problems.push(format!("{}: cannot read the folder: {e}", dir.display()));
+                continue;
+            }
+        };
+        for entry in read.filter_map(Result::ok) {
+            let path = entry.path();
+            if path.extension().is_none_or(|e| e != "toml") {
+                continue;
+            }
+            // Never open anything but a regular file (a FIFO would block).
+            if !entry.file_type().is_ok_and(|t| t.is_file() || t.is_symlink()) || !path.is_file() {
+                continue;
+            }
+            let file_name = path.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+            let (name, description, material, error) = match texcore::load_preset(&path) {
+                Ok(p) => (p.material.name.clone(), p.material.description.clone(), Some(p.material), None),
+                Err(e) => (file_name, String::new(), None, Some(e.to_string())),
+            };
+            found.entries.push(Entry { path, name, description, user: *user, material, error });
+        }
+    }
+    found.entries.sort_by(|a, b| a.name.to_lowercase().cmp(&b.name.to_lowercase()).then(a.path.cmp(&b.path)));
+    found
+}
+
+/// Thumbnail side in points: large enough to judge a surface.
+pub const THUMB: usize = 96;
+
+/// The browser's state.
+pub struct Library {
+    folders: Vec<(PathBuf, bool)>,
+    scanning: Option<Job<(), Scan>>,
+    scan: Option<Scan>,
+    thumbs: Option<Thumbnails>,
+}
 
 impl Library {
-    /// Reads every `.toml` in `folders` (shipped first, then the user's).
+    /// A library of `folders` (path, is the user's), not scanned yet.
     #[must_use]
-    pub fn scan(folders: &[(PathBuf, bool)]) -> Self {
-        let mut entries = Vec::new();
-        for (dir, user) in folders {
-            let Ok(read) = std::fs::read_dir(dir) else { continue };
-            let mut paths: Vec<PathBuf> = read
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-                .collect();
-            paths.sort();
-            for path in paths {
-                let file_name = path.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-                let (name, material, error) = match texcore::load_preset(&path) {
-                    Ok(p) => (p.material.name.clone(), Some(p.material), None),
-                    Err(e) => (file_name, None, Some(e.to_string())),
-                };
-                entries.push(Entry { path, name, user: *user, material, error });
-            }
-        }
-        Self { entries, thumbs: None, textures: HashMap::new() }
+    pub fn new(folders: Vec<(PathBuf, bool)>) -> Self {
+        Self { folders, scanning: None, scan: None, thumbs: None }
     }
 
-    /// Starts rendering every thumbnail on a background thread.
-    fn start_thumbnails(&mut self, ctx: &egui::Context) {
-        let (tx, rx) = channel();
-        let jobs: Vec<(usize, Material)> =
-            self.entries.iter().enumerate().filter_map(|(i, e)| e.material.clone().map(|m| (i, m))).collect();
-        let ctx = ctx.clone();
-        let _ = std::thread::Builder::new().name("patina-thumbnails".into()).spawn(move || {
-            // A few at a time, so the first appear quickly.
-            for chunk in jobs.chunks(4) {
-                let prepared: Vec<_> =
-                    chunk.iter().map(|(_, m)| (m.prepare(), m.preview.unwrap_or_default())).collect();
-                let batch: Vec<_> =
-                    prepared.iter().map(|(p, g)| (p, Scene { geometry: *g, ..Scene::default() })).collect();
-                for ((i, _), image) in chunk.iter().zip(render_thumbnails(&batch, THUMB, THUMB)) {
-                    let bytes = image.to_srgba8();
-                    let _ = tx.send((*i, ColorImage::from_rgba_unmultiplied([THUMB, THUMB], &bytes)));
+    /// Scans again (after a save), on the background job.
+    pub fn rescan(&mut self, ctx: Option<&egui::Context>) {
+        let folders = self.folders.clone();
+        self.scanning = Some(Job::start("library", ctx.cloned(), move |_| scan(&folders)));
+    }
+
+    /// The last finished scan, if any.
+    #[must_use]
+    pub fn entries(&self) -> &[Entry] {
+        self.scan.as_ref().map_or(&[], |s| &s.entries)
+    }
+
+    /// Takes what the background jobs delivered.
+    fn poll(&mut self, ctx: &egui::Context) {
+        if self.scan.is_none() && self.scanning.is_none() {
+            self.rescan(Some(ctx));
+        }
+        if let Some(job) = &mut self.scanning
+            && let Some(scan) = job.poll()
+        {
+            let items = scan
+                .entries
+                .iter()
+                .map(|e| {
+                    let m = e.material.clone().unwrap_or_default();
+                    let scene = Thumbnails::scene_for(&m);
+                    (m, scene)
+                })
+                .collect();
+            self.thumbs = Some(Thumbnails::start("library-thumbnails", Some(ctx), items, THUMB));
+            self.scan = Some(scan);
+            self.scanning = None;
+        }
+        if let Some(t) = &mut self.thumbs {
+            t.poll(ctx);
+        }
+    }
+
+    /// Whether a scan has finished.
+    #[must_use]
+    pub fn scanned(&self) -> bool {
+        self.scan.is_some() && self.scanning.is_none()
+    }
+
+    /// The browser; returns the preset the user chose to open.
+    pub fn ui(&mut self, ui: &mut Ui) -> Option<PathBuf> {
+        let Self { scan, thumbs, scanning, .. } = self;
+        let _ = scanning;
+        let mut chosen = None;
+        let Some(scan) = scan.as_ref() else {
+            ui.label("Reading the preset folders...");
+            return None;
+        };
+        for problem in &scan.problems {
+            ui.colored_label(egui::Color32::from_rgb(230, 180, 80), problem);
+        }
+        if scan.entries.is_empty() {
+            ui.label("No presets found.");
+        }
+        let columns = ((ui.available_width() / (THUMB as f32 + 12.0)).floor() as usize).max(1);
+        egui::Grid::new("library-grid").spacing([6.0, 6.0]).show(ui, |ui| {
+            for (i, e) in scan.entries.iter().enumerate() {
+                ui.vertical(|ui| {
+                    ui.set_width(THUMB as f32);
+                    let hover = match &e.error {
+                        Some(err) => err.clone(),
+                        None if e.description.is_empty() => e.path.display().to_string(),
+                        None => format!("{}\n{}", e.description, e.path.display()),
+                    };
+                    let picture = match thumbs {
+                        Some(t) if e.material.is_some() => t.show(ui, i, THUMB as f32),
+                        _ => ui.allocate_exact_size(egui::vec2(THUMB as f32, THUMB as f32), egui::Sense::hover()).1,
+                    };
+                    let label = if e.user { format!("{} (mine)", e.name) } else { e.name.clone() };
+                    let button = ui
+                        .add_enabled(
+                            e.material.is_some(),
+                            egui::Button::new(egui::RichText::new(&label).small()).wrap(),
+                        )
+                        .accessible_name(format!("Open preset {label}"));
+                    let button = if e.error.is_some() {
+                        button.on_disabled_hover_text(&hover)
+                    } else {
+                        button.on_hover_text(&hover)
+                    };
+                    if (button.clicked() || picture.on_hover_text(&hover).clicked()) && e.material.is_some() {
+                        chosen = Some(e.path.clone());
+                    }
+                });
+                if (i + 1) % columns == 0 {
+                    ui.end_row();
                 }
-                ctx.request_repaint();
             }
         });
-        self.thumbs = Some(rx);
+        chosen
     }
 
-    /// The browser; returns the entry the user chose to open.
-    pub fn ui(&mut self, ui: &mut Ui) -> Option<usize> {
-        if self.thumbs.is_none() {
-            self.start_thumbnails(ui.ctx());
+    /// Polls the jobs and draws the browser (see [`Library::ui`]).
+    pub fn show(&mut self, ui: &mut Ui) -> Option<PathBuf> {
+        self.poll(ui.ctx());
+        self.ui(ui)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scans_sort_by_name_skip_what_is_not_a_file_and_report_unreadable_folders() {
+        let dir = tempfile::tempdir().unwrap();
+        let write = |file: &str, name: &str| {
+            let m = Material { name: name.into(), ..Material::default() };
+            texcore::save_preset(&m, &dir.path().join(file)).unwrap();
+        };
+        write("a.toml", "Zinc");
+        write("b.toml", "amber");
+        std::fs::create_dir(dir.path().join("folder.toml")).unwrap();
+        #[cfg(unix)]
+        {
+            // A FIFO named like a preset: opening it would block forever.
+            let fifo = dir.path().join("pipe.toml");
+            let ok = std::process::Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success());
+            assert!(ok || !fifo.exists());
         }
-        if let Some(rx) = &self.thumbs {
-            for (i, image) in rx.try_iter() {
-                let t = ui.ctx().load_texture(format!("thumb-{i}"), image, TextureOptions::LINEAR);
-                self.textures.insert(i, t);
-            }
-        }
-        let mut chosen = None;
-        for (i, e) in self.entries.iter().enumerate() {
-            ui.horizontal(|ui| {
-                match self.textures.get(&i) {
-                    Some(t) => {
-                        ui.image((t.id(), egui::vec2(32.0, 32.0)));
-                    }
-                    None => {
-                        ui.allocate_exact_size(egui::vec2(32.0, 32.0), egui::Sense::hover());
-                    }
-                }
-                let label = if e.user { format!("{} (mine)", e.name) } else { e.name.clone() };
-                let button = ui.add_enabled(e.material.is_some(), egui::Button::new(label));
-                let button = match &e.error {
-                    Some(err) => button.on_disabled_hover_text(err),
-                    None => button.on_hover_text(e.path.display().to_string()),
-                };
-                if button.clicked() {
-                    chosen = Some(i);
-                }
-            });
-        }
-        chosen
+        let missing = dir.path().join("missing");
+        let found = scan(&[(dir.path().to_path_buf(), false), (missing.clone(), false), (missing, true)]);
+        let names: Vec<&str> = found.entries.iter().map(|e| e.name.as_str()).collect();
+        assert_eq!(names, ["amber", "Zinc"]);
+        assert_eq!(found.problems.len(), 1, "the missing shipped folder is reported: {:?}", found.problems);
     }
 }

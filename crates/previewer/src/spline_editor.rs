@@ -81,11 +81,10 @@ pub fn spline_editor(ui: &mut Ui, id: &str, label: &str, spline: &mut ColorSplin
         if let Some(k) = spline.spline.knots().get(selected).copied() {
             ui.label(format!("knot {} of {count}", selected + 1));
             let mut rgb = k.value;
-            if ui
-                .color_edit_button_rgb(&mut rgb)
-                .on_hover_text(format!("{label}: color of the selected knot"))
-                .changed()
-            {
+            let swatch_name = format!("{label}: color of the selected knot");
+            let swatch = ui.color_edit_button_rgb(&mut rgb);
+            swatch.widget_info(|| WidgetInfo::labeled(Role::ColorWell, true, &swatch_name));
+            if swatch.on_hover_text(&swatch_name).changed() {
                 spline.spline.set_value(selected, rgb);
                 changed = true;
             }

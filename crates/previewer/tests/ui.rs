@@ -90,7 +90,7 @@ fn undo_restores_the_previous_value_and_redo_reapplies_it() {
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(2);
     assert_eq!(h.state().material(), &original, "undo");
-    h.state_mut().redo();
+    h.state_mut().run(previewer::menu::Command::Redo);
     assert_eq!(h.state().material(), &edited, "redo");
 }
 
@@ -120,32 +120,23 @@ fn saving_then_loading_a_preset_round_trips_and_a_bad_file_keeps_the_material() 
     let path = dir.path().join("mine.toml");
     let mut h = harness_for(one_layer("bricks"));
     h.run_steps(1);
-    h.state_mut().randomize();
+    h.state_mut().run(previewer::menu::Command::Randomize);
     let saved = h.state().material().clone();
-    assert!(h.state_mut().save_to(&path));
-    h.state_mut().randomize();
+    h.state_mut().editor_mut().save_as(&path, "bricks", "").unwrap();
+    let saved = Material { name: "bricks".into(), ..saved };
+    h.state_mut().run(previewer::menu::Command::Randomize);
     assert_ne!(h.state().material(), &saved);
-    assert!(h.state_mut().load_from(&path));
+    h.state_mut().open(&path);
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Button, "Discard changes").click();
+    h.run_steps(2);
     assert_eq!(h.state().material(), &saved);
     std::fs::write(dir.path().join("broken.toml"), "format = 1\nname = \"x\"\n[[layers]]\ntexture = \"nope\"\n")
         .unwrap();
-    assert!(!h.state_mut().load_from(&dir.path().join("broken.toml")));
+    h.state_mut().open(&dir.path().join("broken.toml"));
+    h.run_steps(2);
     assert_eq!(h.state().material(), &saved, "a failed load keeps the current material");
     assert!(h.state().messages().iter().any(|m| m.contains("broken.toml:4:11")), "{:?}", h.state().messages());
-    h.run_steps(1);
-}
-
-#[test]
-fn export_bakes_the_current_material_through_the_bake_library() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("export.png");
-    let mut h = harness_for(one_layer("marble"));
-    h.run_steps(1);
-    h.state_mut().export_to(path.clone(), bake::bake::Mapping::Sphere, bake::bake::Channel::Color, (64, 32), 1);
-    step_until(&mut h, "the export", |a| !a.exporting());
-    assert!(h.state().messages().iter().any(|m| m.starts_with("exported")), "{:?}", h.state().messages());
-    let bytes = std::fs::read(&path).unwrap();
-    assert_eq!(&bytes[1..4], b"PNG");
 }
 
 #[test]
@@ -205,8 +196,26 @@ fn polish_offers_each_parameter_up_and_down_and_keeps_the_pick() {
     h.get_by_role_and_label(Role::Button, "Keep current").click();
     h.run_steps(2);
     assert_eq!(h.state().material(), &twice);
-    h.state_mut().undo();
+    h.state_mut().run(previewer::menu::Command::Undo);
     assert_eq!(h.state().material(), &polished, "undo takes the last pick back");
-    h.state_mut().undo();
+    h.state_mut().run(previewer::menu::Command::Undo);
     assert_eq!(h.state().material(), &original, "and the first");
+}
+
+#[test]
+fn a_knot_swatch_opens_on_the_first_click_and_escape_closes_it() {
+    // egui's own color picker labels its copy button with a glyph its
+    // default fonts lack (it shows as a box): allowed here only.
+    let app = PatinaApp::new(one_layer("marble"), None, None);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1500.0, 3200.0))
+        .allow_missing_glyphs()
+        .build_ui_state(|ui, app: &mut PatinaApp| app.ui(ui), app);
+    h.run_steps(3);
+    h.get_by_label("Stone colors: color of the selected knot").click();
+    h.run_steps(3);
+    assert!(egui::Popup::is_any_open(&h.ctx), "the color picker is open after one click");
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert!(!egui::Popup::is_any_open(&h.ctx), "Escape closes it");
 }

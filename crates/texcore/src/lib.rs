@@ -56,6 +56,7 @@ pub mod bump;
 pub mod color;
 mod equalize;
 pub mod evolve;
+pub mod file;
 mod fractal;
 mod hash;
 mod mapping;

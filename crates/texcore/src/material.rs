@@ -103,6 +103,31 @@ impl Material {
         provisional.then_some(prepared)
     }
 
+    /// The material as it renders: no name, description or tags, disabled
+    /// layers left out, and every parameter that does nothing given the
+    /// others (see [`crate::ParamSpec::inactive_reason`]) at its default, so
+    /// two materials that render alike compare equal. The previewer starts a
+    /// new render only when this changes.
+    #[must_use]
+    pub fn effective(&self) -> Material {
+        let layers = self
+            .layers
+            .iter()
+            .filter(|l| l.enabled)
+            .map(|l| {
+                let mut effective = l.clone();
+                if let Some(t) = find_texture(&l.texture) {
+                    // Judged on the layer's own values, not on those reset so far.
+                    for spec in t.params().iter().filter(|s| s.inactive_reason(&l.params, t.params()).is_some()) {
+                        effective.params.set(spec.id, spec.default.clone());
+                    }
+                }
+                effective
+            })
+            .collect();
+        Material { layers, preview: self.preview, ..Material::default() }
+    }
+
     /// Whether any enabled layer changes with time.
     #[must_use]
     pub fn animated(&self) -> bool {
@@ -188,5 +213,18 @@ mod tests {
         let m = Material { layers: vec![red, blue], ..Material::default() };
         assert_eq!(m.prepare().shade(&ctx).color, Vec3::X);
         assert!(Layer::new("no_such_texture").is_none());
+    }
+
+    #[test]
+    fn edits_that_change_nothing_leave_the_effective_material_alone() {
+        let mut m =
+            Material { name: "a".into(), layers: vec![Layer::new("noise_color").unwrap()], ..Material::default() };
+        m.layers[0].params.set("mapping", crate::ParamValue::Choice(1)); // spline: color is unused
+        let before = m.effective();
+        m.layers[0].params.set("color", crate::ParamValue::Color(Vec3::X));
+        m.name = "renamed".into();
+        assert_eq!(m.effective(), before, "the color does nothing with the spline mapping");
+        m.layers[0].params.set("scale", crate::ParamValue::Float(2.0));
+        assert_ne!(m.effective(), before);
     }
 }

@@ -92,11 +92,39 @@ pub struct ParamSpec {
     /// The suggested range: the slider's ends. Values outside it are
     /// allowed and reported.
     pub range: Option<(f32, f32)>,
+    /// Hard limits of a number: values outside them mean nothing (a
+    /// negative size, a blend above 1, more octaves than are summed). Presets
+    /// outside them are rejected; randomize, mutate and evolution stay
+    /// inside. Wider than the suggested range, which values may leave.
+    pub limits: (f32, f32),
+    /// The parameter matters only while the choice parameter `.0` is one of
+    /// the names in `.1` (the levels only with the levels mapping); the
+    /// previewer greys it out otherwise and edits to it do not re-render.
+    pub only_when: Option<(&'static str, &'static [&'static str])>,
     /// An internal remap of the user's value, L + x(H − L).
     pub remap: Option<Remap>,
     /// The unit shown after the value ("world units", "°", "").
     pub unit: &'static str,
 }
+
+/// The hard limits a number gets unless its texture says otherwise: a
+/// suggested range starting at 0 or above is a magnitude (sizes, widths,
+/// counts, speeds), so it may not go negative, and one starting above 0 may
+/// not reach 0 (a zero scale is an infinite frequency); the lower limit sits
+/// two orders of magnitude below the suggested one. No upper limit.
+fn default_limits((low, _): (f32, f32)) -> (f32, f32) {
+    let lower = if low > 0.0 {
+        low / 100.0
+    } else if low == 0.0 {
+        0.0
+    } else {
+        f32::NEG_INFINITY
+    };
+    (lower, f32::INFINITY)
+}
+
+/// No limits (non-numeric kinds).
+const UNLIMITED: (f32, f32) = (f32::NEG_INFINITY, f32::INFINITY);
 
 impl ParamSpec {
     /// A float parameter with a suggested range.
@@ -109,6 +137,8 @@ impl ParamSpec {
             kind: ParamKind::Float,
             default: ParamValue::Float(default),
             range: Some(range),
+            limits: default_limits(range),
+            only_when: None,
             remap: None,
             unit: "",
         }
@@ -124,6 +154,8 @@ impl ParamSpec {
             kind: ParamKind::Int,
             default: ParamValue::Int(default),
             range: Some((range.0 as f32, range.1 as f32)),
+            limits: default_limits((range.0 as f32, range.1 as f32)),
+            only_when: None,
             remap: None,
             unit: "",
         }
@@ -139,6 +171,8 @@ impl ParamSpec {
             kind: ParamKind::Bool,
             default: ParamValue::Bool(default),
             range: None,
+            limits: UNLIMITED,
+            only_when: None,
             remap: None,
             unit: "",
         }
@@ -154,6 +188,8 @@ impl ParamSpec {
             kind: ParamKind::Color,
             default: ParamValue::Color(default),
             range: None,
+            limits: UNLIMITED,
+            only_when: None,
             remap: None,
             unit: "",
         }
@@ -175,6 +211,8 @@ impl ParamSpec {
             kind: ParamKind::Choice(options),
             default: ParamValue::Choice(default),
             range: None,
+            limits: UNLIMITED,
+            only_when: None,
             remap: None,
             unit: "",
         }
@@ -190,6 +228,8 @@ impl ParamSpec {
             kind: ParamKind::ColorSpline,
             default: ParamValue::Spline(default),
             range: None,
+            limits: UNLIMITED,
+            only_when: None,
             remap: None,
             unit: "",
         }
@@ -205,8 +245,64 @@ impl ParamSpec {
             kind: ParamKind::Levels,
             default: ParamValue::Levels(default),
             range: Some((0.0, 1.0)),
+            limits: (0.0, 1.0),
+            only_when: None,
             remap: None,
             unit: "",
+        }
+    }
+
+    /// This spec with hard limits `low` to `high` (see [`ParamSpec::limits`]).
+    #[must_use]
+    pub fn limited(mut self, low: f32, high: f32) -> Self {
+        self.limits = (low, high);
+        self
+    }
+
+    /// This spec with no hard limits.
+    #[must_use]
+    pub fn unlimited(self) -> Self {
+        self.limited(f32::NEG_INFINITY, f32::INFINITY)
+    }
+
+    /// This spec, relevant only while choice `choice` is one of `names`.
+    #[must_use]
+    pub fn only_when(mut self, choice: &'static str, names: &'static [&'static str]) -> Self {
+        self.only_when = Some((choice, names));
+        self
+    }
+
+    /// Why this parameter does nothing with the other values in `params`
+    /// (of the texture whose table is `specs`), or None when it matters.
+    #[must_use]
+    pub fn inactive_reason(&self, params: &ParamSet, specs: &[ParamSpec]) -> Option<String> {
+        let (choice, names) = self.only_when?;
+        let gate = specs.iter().find(|s| s.id == choice)?;
+        let ParamKind::Choice(options) = gate.kind else { return None };
+        let current = options.get(params.choice(specs, choice)).copied().unwrap_or("");
+        (!names.contains(&current))
+            .then(|| format!("Used only when {} is {}; it is {current} now", gate.label, names.join(" or ")))
+    }
+
+    /// `value` brought inside the hard limits: numbers clamped (integers to
+    /// the whole numbers inside), levels clamped to 0..1 and put in order.
+    /// Other kinds are returned as they are.
+    #[must_use]
+    pub fn clamp(&self, value: ParamValue) -> ParamValue {
+        let (lo, hi) = self.limits;
+        match value {
+            ParamValue::Float(v) if v.is_finite() => ParamValue::Float(v.clamp(lo, hi)),
+            ParamValue::Int(v) => {
+                let lo = if lo.is_finite() { lo.ceil() as i64 } else { i64::MIN };
+                let hi = if hi.is_finite() { hi.floor() as i64 } else { i64::MAX };
+                ParamValue::Int(v.clamp(lo, hi.max(lo)))
+            }
+            ParamValue::Levels(l) => {
+                let mut l = l.map(|v| if v.is_finite() { v.clamp(0.0, 1.0) } else { 0.0 });
+                l.sort_by(f32::total_cmp);
+                ParamValue::Levels(l)
+            }
+            other => other,
         }
     }
 
@@ -233,6 +329,10 @@ impl ParamSpec {
     pub fn check(&self, value: &ParamValue) -> Result<Option<String>, ParamError> {
         let wrong = || ParamError::WrongKind { param: self.id.to_string(), expected: self.kind.name() };
         let not_finite = || ParamError::NotFinite { param: self.id.to_string() };
+        let beyond_limits = |v: f32| {
+            let (lo, hi) = self.limits;
+            (v < lo || v > hi).then(|| ParamError::OutsideLimits { param: self.id.to_string(), low: lo, high: hi })
+        };
         let outside = |v: f32| {
             self.range.and_then(|(lo, hi)| {
                 (v < lo || v > hi).then(|| format!("{} = {v} is outside the suggested range {lo} to {hi}", self.id))
@@ -243,9 +343,17 @@ impl ParamSpec {
                 if !v.is_finite() {
                     return Err(not_finite());
                 }
+                if let Some(e) = beyond_limits(*v) {
+                    return Err(e);
+                }
                 Ok(outside(*v))
             }
-            (ParamKind::Int, ParamValue::Int(v)) => Ok(outside(*v as f32)),
+            (ParamKind::Int, ParamValue::Int(v)) => {
+                if let Some(e) = beyond_limits(*v as f32) {
+                    return Err(e);
+                }
+                Ok(outside(*v as f32))
+            }
             (ParamKind::Bool, ParamValue::Bool(_)) => Ok(None),
             (ParamKind::Color, ParamValue::Color(c)) => {
                 if !c.is_finite() {
@@ -294,14 +402,15 @@ impl ParamSpec {
         Some(if hi > lo { (v - lo) / (hi - lo) } else { 0.0 })
     }
 
-    /// The value at position `u` (0 to 1, or beyond) of the suggested range.
+    /// The value at position `u` (0 to 1, or beyond) of the suggested range,
+    /// kept inside the hard limits.
     #[must_use]
     pub fn from_unit(&self, u: f32) -> Option<ParamValue> {
         let (lo, hi) = self.range?;
         let v = lo + u * (hi - lo);
         match self.kind {
-            ParamKind::Float => Some(ParamValue::Float(v)),
-            ParamKind::Int => Some(ParamValue::Int(v.round() as i64)),
+            ParamKind::Float => Some(self.clamp(ParamValue::Float(v))),
+            ParamKind::Int => Some(self.clamp(ParamValue::Int(v.round() as i64))),
             _ => None,
         }
     }
@@ -320,11 +429,11 @@ impl ParamSpec {
         match (&self.kind, &self.default) {
             (ParamKind::Float, _) => {
                 let (lo, hi) = widen(self.range.unwrap_or((0.0, 1.0)));
-                ParamValue::Float(rng.range(lo, hi))
+                self.clamp(ParamValue::Float(rng.range(lo, hi)))
             }
             (ParamKind::Int, _) => {
                 let (lo, hi) = widen(self.range.unwrap_or((0.0, 100.0)));
-                ParamValue::Int(rng.range(lo, hi + 1.0).floor().min(hi) as i64)
+                self.clamp(ParamValue::Int(rng.range(lo, hi + 1.0).floor().min(hi) as i64))
             }
             (ParamKind::Bool, _) => ParamValue::Bool(rng.next_u64() & 1 == 1),
             (ParamKind::Color, _) => ParamValue::Color(Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32())),
@@ -376,6 +485,16 @@ pub enum ParamError {
         /// The options.
         valid: String,
     },
+    /// A number outside the parameter's hard limits.
+    #[error("{param} must be {}", limits_text(*low, *high))]
+    OutsideLimits {
+        /// The parameter.
+        param: String,
+        /// The lower limit.
+        low: f32,
+        /// The upper limit.
+        high: f32,
+    },
     /// A parameter the texture does not have.
     #[error("{texture} has no parameter {param:?}; valid: {valid}")]
     UnknownParam {
@@ -386,6 +505,16 @@ pub enum ParamError {
         /// The texture's parameters.
         valid: String,
     },
+}
+
+/// "from 1 to 16", "at least 0", "at most 1".
+fn limits_text(low: f32, high: f32) -> String {
+    match (low.is_finite(), high.is_finite()) {
+        (true, true) => format!("from {low} to {high}"),
+        (true, false) => format!("at least {low}"),
+        (false, true) => format!("at most {high}"),
+        (false, false) => "a number".into(),
+    }
 }
 
 /// The values of a texture's parameters, by id. Missing values read as the
@@ -556,5 +685,60 @@ mod tests {
         assert_eq!(s[0].from_unit(0.25), Some(v));
         assert_eq!(s[1].from_unit(0.5), Some(ParamValue::Int(500)));
         assert_eq!(s[2].to_unit(&ParamValue::Choice(0)), None);
+    }
+
+    #[test]
+    fn numbers_have_hard_limits_that_checks_and_draws_respect() {
+        let size = ParamSpec::float("size", "Size", "", 0.5, (0.05, 2.0));
+        assert_eq!(size.limits, (0.0005, f32::INFINITY), "a magnitude stays positive");
+        let slope = ParamSpec::float("slope", "Slope", "", 0.0, (-1.0, 3.0));
+        assert_eq!(slope.limits, (f32::NEG_INFINITY, f32::INFINITY));
+        let blend = ParamSpec::float("blend", "Blend", "", 1.0, (0.0, 1.0)).limited(0.0, 1.0);
+        let err = blend.check(&ParamValue::Float(-0.054)).unwrap_err();
+        assert_eq!(err.to_string(), "blend must be from 0 to 1");
+        assert!(size.check(&ParamValue::Float(-1.0)).unwrap_err().to_string().contains("at least 0.0005"));
+        // Outside the suggested range but inside the limits: a note.
+        assert!(size.check(&ParamValue::Float(3.0)).unwrap().is_some());
+        assert_eq!(blend.clamp(ParamValue::Float(1.7)), ParamValue::Float(1.0));
+        assert_eq!(blend.from_unit(-0.3), Some(ParamValue::Float(0.0)));
+        let count = ParamSpec::int("count", "Count", "", 4, (1, 8)).limited(1.0, 16.0);
+        assert_eq!(count.clamp(ParamValue::Int(40)), ParamValue::Int(16));
+        let levels = ParamSpec::levels("levels", "Levels", "", [0.1, 0.2, 0.8, 0.9]);
+        assert_eq!(levels.clamp(ParamValue::Levels([0.5, -1.0, 2.0, 0.2])), ParamValue::Levels([0.0, 0.2, 0.5, 1.0]));
+        let mut rng = crate::SplitMix64::new(9);
+        for _ in 0..1000 {
+            let ParamValue::Float(v) = blend.random(&mut rng, 1.0) else { panic!() };
+            assert!((0.0..=1.0).contains(&v), "randomize beyond the range stays inside the limits: {v}");
+        }
+    }
+
+    #[test]
+    fn every_shipped_number_has_limits_around_its_range_and_default() {
+        for t in crate::texture::registry() {
+            for s in t.params() {
+                let (lo, hi) = s.limits;
+                assert!(lo <= hi, "{}.{}", t.id(), s.id);
+                if let Some((a, b)) = s.range {
+                    assert!(lo <= a && b <= hi, "{}.{}: range {a}..{b} outside limits {lo}..{hi}", t.id(), s.id);
+                }
+                assert_eq!(s.check(&s.default), Ok(None), "{}.{} default", t.id(), s.id);
+            }
+        }
+    }
+
+    #[test]
+    fn a_parameter_gated_by_a_choice_says_why_it_is_inactive() {
+        let specs = vec![
+            ParamSpec::choice("mapping", "Mapping", "", &["levels", "spline"], 0),
+            ParamSpec::color("color", "Color", "", Vec3::ONE).only_when("mapping", &["levels"]),
+        ];
+        let mut p = ParamSet::defaults(&specs);
+        assert_eq!(specs[1].inactive_reason(&p, &specs), None);
+        p.set("mapping", ParamValue::Choice(1));
+        assert_eq!(
+            specs[1].inactive_reason(&p, &specs).as_deref(),
+            Some("Used only when Mapping is levels; it is spline now")
+        );
+        assert_eq!(specs[0].inactive_reason(&p, &specs), None);
     }
 }

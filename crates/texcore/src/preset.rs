@@ -26,7 +26,6 @@
 
 use std::collections::BTreeMap;
 use std::fmt;
-use std::io::Write;
 use std::ops::Range;
 use std::path::Path;
 
@@ -212,12 +211,15 @@ pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
 /// A [`PresetError`] when the file cannot be read or is not a valid preset.
 pub fn load_preset(path: &Path) -> Result<Parsed, PresetError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| PresetError {
+    let cannot_read = |reason: String| PresetError {
         origin: origin.clone(),
         line: None,
         column: None,
-        message: format!("cannot read: {e}"),
-    })?;
+        message: format!("cannot read: {reason}"),
+    };
+    let bytes =
+        crate::file::read_bytes(path, crate::file::PRESET_SIZE_LIMIT).map_err(|e| cannot_read(e.to_string()))?;
+    let text = String::from_utf8(bytes).map_err(|_| cannot_read("not UTF-8 text".into()))?;
     parse_preset(&text, &origin)
 }
 
@@ -419,17 +421,7 @@ pub fn preset_to_toml(material: &Material) -> String {
 /// # Errors
 /// The I/O error, with the path in its message.
 pub fn save_preset(material: &Material, path: &Path) -> std::io::Result<()> {
-    let text = preset_to_toml(material);
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let with_path = |e: std::io::Error| std::io::Error::new(e.kind(), format!("{}: {e}", path.display()));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(with_path)?;
-    tmp.write_all(text.as_bytes()).map_err(with_path)?;
-    tmp.as_file().sync_all().map_err(with_path)?;
-    tmp.persist(path).map_err(|e| with_path(e.error))?;
-    Ok(())
+    crate::file::write_atomically(path, preset_to_toml(material).as_bytes())
 }
 
 #[cfg(test)]

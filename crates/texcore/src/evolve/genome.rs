@@ -134,7 +134,9 @@ impl Genome {
         for g in &self.genes {
             let Some(spec) = self.spec(g) else { continue };
             let value = match &g.kind {
-                Kind::Number => next(1).first().and_then(|&u| spec.from_unit(u as f32)),
+                // Inside the suggested range: a variant is a proposal, and a
+                // proposal the preset check would flag is not a good one.
+                Kind::Number => next(1).first().and_then(|&u| spec.from_unit(u.clamp(0.0, 1.0) as f32)),
                 Kind::Discrete(n) => next(1).first().map(|&u| {
                     let i = ((u * *n as f64).floor().max(0.0) as usize).min(n - 1);
                     if spec.kind == ParamKind::Bool { ParamValue::Bool(i == 1) } else { ParamValue::Choice(i) }

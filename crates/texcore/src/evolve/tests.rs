@@ -227,3 +227,33 @@ fn thumbnails_judge_constant_images_degenerate() {
     assert!(judge(&black).is_none());
     assert!(judge(&Material { layers: vec![Layer::new("checker_tiles").unwrap()], ..Material::default() }).is_some());
 }
+
+#[test]
+fn every_variant_keeps_every_value_inside_its_range_and_limits() {
+    // Every parameter of every texture free, many generations: no value may
+    // leave its hard limits or even its suggested range (the preset check
+    // would flag it when saved).
+    let base = Material {
+        layers: crate::texture::registry().iter().filter_map(|t| Layer::new(t.id())).collect(),
+        ..Material::default()
+    };
+    let mut accept_all = |m: &Material| {
+        let genome = Genome::new(m, &BTreeSet::new());
+        Some(genome.encode(m).into_iter().map(|g| g as f32).collect())
+    };
+    let mut e = Evolution::new(&base, &BTreeSet::new(), GALLERY, 11, &mut accept_all);
+    for _ in 0..6 {
+        e.advance(&[2, 0], &mut accept_all);
+    }
+    for g in e.generations() {
+        for v in &g.variants {
+            for layer in &v.material.layers {
+                let t = crate::texture::find_texture(&layer.texture).unwrap();
+                for spec in t.params() {
+                    let value = layer.params.get(spec.id).unwrap();
+                    assert_eq!(spec.check(value), Ok(None), "{}.{} = {value}", t.id(), spec.id);
+                }
+            }
+        }
+    }
+}

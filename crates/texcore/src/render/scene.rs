@@ -98,13 +98,20 @@ impl Camera {
         }
     }
 
+    /// The image's right and up directions and the view direction, unit
+    /// vectors (the camera looks at the origin).
+    #[must_use]
+    pub fn basis(&self) -> (Vec3, Vec3, Vec3) {
+        let forward = (-self.eye).normalize();
+        let right = forward.cross(self.up).normalize();
+        (right, right.cross(forward), forward)
+    }
+
     /// The ray through normalized image coordinates (x right, y up, both
     /// -1 to 1 across the image's shorter side).
     #[must_use]
     pub fn ray(&self, x: f32, y: f32) -> (Vec3, Vec3) {
-        let forward = (-self.eye).normalize();
-        let right = forward.cross(self.up).normalize();
-        let up = right.cross(forward);
+        let (right, up, forward) = self.basis();
         let dir = (forward + (right * x + up * y) * self.tan_half_fov).normalize();
         (self.eye, dir)
     }

@@ -27,8 +27,10 @@ impl Basketball {
                     0.035,
                     (0.005, 0.1),
                 ),
-                ParamSpec::int("pips", "Pips", "Number of pebbles on the leather", 2500, (100, 20000)),
-                ParamSpec::float("pip_size", "Pip size", "Pip radius relative to their spacing", 0.4, (0.1, 0.6)),
+                ParamSpec::int("pips", "Pips", "Number of pebbles on the leather", 2500, (100, 20000))
+                    .limited(0.0, 100_000.0),
+                ParamSpec::float("pip_size", "Pip size", "Pip radius relative to their spacing", 0.4, (0.1, 0.6))
+                    .limited(0.0, 1.0),
                 ParamSpec::float(
                     "bump",
                     "Bump height",
@@ -37,7 +39,7 @@ impl Basketball {
                     (-0.02, 0.02),
                 )
                 .with_unit("world units"),
-                ParamSpec::int("seed", "Seed", "Placement of the pips", 0, (0, 1000)),
+                ParamSpec::int("seed", "Seed", "Placement of the pips", 0, (0, 1000)).limited(0.0, u32::MAX as f32),
             ],
         }
     }

@@ -21,7 +21,8 @@ impl BrickWall {
                 .with_unit("world units"),
             ParamSpec::color("brick_color", "Brick color", "Base color of the bricks", Vec3::new(0.45, 0.12, 0.07)),
             ParamSpec::color("joint_color", "Mortar color", "Color of the mortar", Vec3::new(0.6, 0.58, 0.52)),
-            ParamSpec::float("variation", "Variation", "Random variation of each brick's color", 0.35, (0.0, 1.0)),
+            ParamSpec::float("variation", "Variation", "Random variation of each brick's color", 0.35, (0.0, 1.0))
+                .limited(0.0, 1.0),
         ];
         specs.extend(ridge_specs(0.03, 0.01, 3));
         specs.push(projection_spec());

@@ -20,7 +20,8 @@ impl CheckerTiles {
             ParamSpec::color("color_a", "Tile color A", "Color of the even squares", Vec3::new(0.8, 0.78, 0.72)),
             ParamSpec::color("color_b", "Tile color B", "Color of the odd squares", Vec3::new(0.08, 0.08, 0.09)),
             ParamSpec::color("joint_color", "Joint color", "Color of the mortar or grout", Vec3::new(0.35, 0.33, 0.3)),
-            ParamSpec::float("variation", "Variation", "Random variation of each tile's color", 0.1, (0.0, 1.0)),
+            ParamSpec::float("variation", "Variation", "Random variation of each tile's color", 0.1, (0.0, 1.0))
+                .limited(0.0, 1.0),
         ];
         specs.extend(ridge_specs(0.04, 0.01, 3));
         specs.push(projection_spec());

@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use crate::bump::RidgeProfile;
-use crate::fractal::{DEFAULT_SIZE_RATIO, Fractal, FractalKind};
+use crate::fractal::{DEFAULT_SIZE_RATIO, Fractal, FractalKind, MAX_OCTAVES};
 use crate::noise::{Basis, CellularConfig, WaveTable};
 use crate::param::{ParamSet, ParamSpec};
 
@@ -32,22 +32,26 @@ pub(crate) fn noise_specs(scale: f32, octaves: f32) -> Vec<ParamSpec> {
             "How many scales of detail are summed (fractions blend in)",
             octaves,
             (1.0, 10.0),
-        ),
+        )
+        .limited(1.0, MAX_OCTAVES as f32),
         ParamSpec::float(
             "amplitude_ratio",
             "Amplitude ratio",
             "Each octave's strength relative to the last: higher is rougher",
             0.5,
             (0.3, 0.7),
-        ),
+        )
+        .limited(0.05, 0.95),
         ParamSpec::float(
             "size_ratio",
             "Size ratio",
             "Each octave's size relative to the last",
             DEFAULT_SIZE_RATIO,
             (0.4, 0.6),
-        ),
-        ParamSpec::int("seed", "Seed", "Different seeds give unrelated patterns", 0, (0, 1000)),
+        )
+        .limited(0.05, 0.95),
+        ParamSpec::int("seed", "Seed", "Different seeds give unrelated patterns", 0, (0, 1000))
+            .limited(0.0, u32::MAX as f32),
         ParamSpec::bool("rotate", "Rotate octaves", "Rotate each octave to hide lattice artifacts", true),
     ]
 }
@@ -122,14 +126,18 @@ pub(crate) fn ridge_specs(width: f32, plateau: f32, shape: usize) -> Vec<ParamSp
             "Slope where the bevel leaves the joint floor (custom shape)",
             1.0,
             (0.0, 3.0),
-        ),
+        )
+        .only_when("profile", &["custom"])
+        .unlimited(),
         ParamSpec::float(
             "top_slope",
             "Top slope",
             "Slope where the bevel meets the tile (custom shape)",
             1.0,
             (0.0, 3.0),
-        ),
+        )
+        .only_when("profile", &["custom"])
+        .unlimited(),
         ParamSpec::float(
             "bump",
             "Bump height",

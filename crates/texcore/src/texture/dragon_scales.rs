@@ -36,10 +36,11 @@ impl DragonScales {
                 ),
                 ParamSpec::color("scale_color", "Scale color", "Color of a scale's centre", Vec3::new(0.1, 0.35, 0.15)),
                 ParamSpec::color("edge_color", "Edge color", "Color at a scale's rim", Vec3::new(0.02, 0.06, 0.03)),
-                ParamSpec::float("variation", "Variation", "Random variation between scales", 0.3, (0.0, 1.0)),
+                ParamSpec::float("variation", "Variation", "Random variation between scales", 0.3, (0.0, 1.0))
+                    .limited(0.0, 1.0),
                 ParamSpec::float("bump", "Bump height", "How far each scale bulges", 0.01, (-0.05, 0.05))
                     .with_unit("world units"),
-                ParamSpec::int("seed", "Seed", "Layout of the scales", 0, (0, 1000)),
+                ParamSpec::int("seed", "Seed", "Layout of the scales", 0, (0, 1000)).limited(0.0, u32::MAX as f32),
             ],
         }
     }

@@ -30,7 +30,7 @@ impl GasSphere {
             ParamSpec::float("density", "Density", "Optical density per world unit", 1.5, (0.0, 8.0)),
             ParamSpec::float("contrast", "Contrast", "How much the noise varies the density", 1.5, (0.0, 4.0)),
             ParamSpec::float("bias", "Bias", "Density where the noise is 0", 0.4, (-1.0, 1.0)),
-            ParamSpec::int("steps", "Steps", "Samples along each chord", 24, (4, 128)),
+            ParamSpec::int("steps", "Steps", "Samples along each chord", 24, (4, 128)).limited(1.0, 512.0),
             ParamSpec::color("gas_color", "Gas color", "Color of the glowing gas", Vec3::new(1.0, 0.55, 0.2)),
             ParamSpec::float("intensity", "Intensity", "Brightness of the gas", 1.5, (0.0, 8.0)),
             ParamSpec::bool("see_through", "See-through", "Thin gas lets the background through", false),

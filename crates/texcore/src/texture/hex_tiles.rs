@@ -26,7 +26,8 @@ impl HexTiles {
             ParamSpec::color("color_b", "Color B", "Second tile color", Vec3::new(0.6, 0.45, 0.25)),
             ParamSpec::color("color_c", "Color C", "Third tile color", Vec3::new(0.75, 0.62, 0.4)),
             ParamSpec::color("joint_color", "Joint color", "Color of the joints", Vec3::new(0.15, 0.12, 0.1)),
-            ParamSpec::float("variation", "Variation", "Random variation of each tile's color", 0.1, (0.0, 1.0)),
+            ParamSpec::float("variation", "Variation", "Random variation of each tile's color", 0.1, (0.0, 1.0))
+                .limited(0.0, 1.0),
         ];
         specs.extend(ridge_specs(0.04, 0.0, 1));
         specs.push(projection_spec());

@@ -60,8 +60,8 @@ impl LedDisplay {
         Self {
             specs: vec![
                 ParamSpec::float("value", "Number", "The number shown (at time 0)", 1234.0, (-999.0, 9999.0)),
-                ParamSpec::int("digits", "Digits", "How many digit positions", 4, (1, 8)),
-                ParamSpec::int("decimals", "Decimals", "Digits after the decimal point", 0, (0, 3)),
+                ParamSpec::int("digits", "Digits", "How many digit positions", 4, (1, 8)).limited(1.0, 16.0),
+                ParamSpec::int("decimals", "Decimals", "Digits after the decimal point", 0, (0, 3)).limited(0.0, 15.0),
                 ParamSpec::float(
                     "countdown",
                     "Countdown rate",

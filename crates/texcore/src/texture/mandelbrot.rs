@@ -33,7 +33,8 @@ impl Mandelbrot {
                     "Iterations before a point counts as inside",
                     200,
                     (16, 2000),
-                ),
+                )
+                .limited(1.0, 100_000.0),
                 ParamSpec::float(
                     "cycle",
                     "Color cycle",

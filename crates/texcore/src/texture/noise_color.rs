@@ -35,14 +35,16 @@ impl NoiseColor {
                 MAPPINGS,
                 0,
             ),
-            ParamSpec::color("color", "Color", "The color the levels apply", Vec3::new(0.9, 0.9, 0.92)),
+            ParamSpec::color("color", "Color", "The color the levels apply", Vec3::new(0.9, 0.9, 0.92))
+                .only_when("mapping", &["levels"]),
             ParamSpec::levels(
                 "levels",
                 "Levels",
                 "Percent of the surface where the color begins, is full, fades and ends",
                 [0.5, 0.7, 1.0, 1.0],
-            ),
-            ParamSpec::choice("ramp", "Ramp", "Shape of the transitions", RAMPS, 0),
+            )
+            .only_when("mapping", &["levels"]),
+            ParamSpec::choice("ramp", "Ramp", "Shape of the transitions", RAMPS, 0).only_when("mapping", &["levels"]),
             ParamSpec::spline(
                 "colors",
                 "Color spline",
@@ -56,8 +58,10 @@ impl NoiseColor {
                     Interpolation::MonotoneCubic,
                     ColorSpace::Oklab,
                 ),
-            ),
-            ParamSpec::float("blend", "Blend", "How much the result covers the incoming color", 1.0, (0.0, 1.0)),
+            )
+            .only_when("mapping", &["spline"]),
+            ParamSpec::float("blend", "Blend", "How much the result covers the incoming color", 1.0, (0.0, 1.0))
+                .limited(0.0, 1.0),
             ParamSpec::float(
                 "bump",
                 "Bump height",

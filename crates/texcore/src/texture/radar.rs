@@ -26,7 +26,8 @@ impl Radar {
                     "How far behind the beam its afterglow reaches (turns)",
                     0.12,
                     (0.01, 1.0),
-                ),
+                )
+                .limited(0.0, 1.0),
                 ParamSpec::int("blips", "Blips", "Number of targets on the screen", 10, (0, 40)),
                 ParamSpec::float(
                     "blip_size",
@@ -41,9 +42,10 @@ impl Radar {
                     "How long a blip glows after the sweep (turns)",
                     0.7,
                     (0.05, 1.0),
-                ),
+                )
+                .limited(0.0, 1.0),
                 ParamSpec::int("rings", "Range rings", "Circles marking range", 4, (0, 10)),
-                ParamSpec::int("seed", "Seed", "Where the blips are", 1, (0, 1000)),
+                ParamSpec::int("seed", "Seed", "Where the blips are", 1, (0, 1000)).limited(0.0, u32::MAX as f32),
                 ParamSpec::color("phosphor", "Phosphor", "Color of the glow", Vec3::new(0.2, 1.0, 0.3)),
                 ParamSpec::color("screen_color", "Screen", "Color of the dark screen", Vec3::new(0.01, 0.03, 0.015)),
                 ParamSpec::color("bezel_color", "Bezel", "Color outside the screen", Vec3::new(0.05, 0.05, 0.05)),

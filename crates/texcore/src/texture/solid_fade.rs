@@ -23,7 +23,8 @@ impl SolidFade {
                     "0 leaves the surface as it was, 1 covers it completely",
                     1.0,
                     (0.0, 1.0),
-                ),
+                )
+                .limited(0.0, 1.0),
                 ParamSpec::float(
                     "fade_speed",
                     "Fade speed",
@@ -31,7 +32,8 @@ impl SolidFade {
                     0.0,
                     (-1.0, 1.0),
                 ),
-                ParamSpec::float("opacity", "Surface opacity", "1 opaque, 0 fully transparent", 1.0, (0.0, 1.0)),
+                ParamSpec::float("opacity", "Surface opacity", "1 opaque, 0 fully transparent", 1.0, (0.0, 1.0))
+                    .limited(0.0, 1.0),
             ],
         }
     }

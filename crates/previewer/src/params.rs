@@ -1,13 +1,70 @@
-//! A widget for every parameter, generated from its `ParamSpec`: sliders
-//! over the suggested range (typing any value is allowed), color pickers,
+//! The parameters panel: a widget for every parameter of the selected
+//! layer, generated from its `ParamSpec` — sliders over the suggested range
+//! (typing any value inside the hard limits is allowed), color pickers,
 //! choice boxes, the spline editor and level fields; each with the doc line
-//! as tooltip, a reset to default and a lock.
+//! and the `--set` id as tooltip, a reset to default and a lock. Parameters
+//! that do nothing with the current choices are greyed out and say why.
+
+use std::collections::BTreeSet;
 
 use eframe::egui::{self, Button, Checkbox, ComboBox, DragValue, Slider, SliderClamping, Ui};
 use texcore::glam::Vec3;
-use texcore::{ParamKind, ParamSet, ParamSpec, ParamValue};
+use texcore::{ParamKind, ParamSet, ParamSpec, ParamValue, find_texture};
 
+use crate::editor::Editor;
 use crate::spline_editor::spline_editor;
+
+/// The locked (layer, parameter id) pairs: randomize, mutate and evolution
+/// leave them alone.
+pub type Locks = BTreeSet<(usize, String)>;
+
+/// The tooltip of a parameter: its doc line and the id `bake --set` takes.
+#[must_use]
+pub fn tooltip(spec: &ParamSpec) -> String {
+    format!("{}\n\nid: {} (bake --set LAYER.{}=…)", spec.doc, spec.id, spec.id)
+}
+
+/// The panel for the selected layer; every change is an undo step (a drag
+/// or a typed value is one).
+pub fn params_panel(ui: &mut Ui, editor: &mut Editor, locks: &mut Locks) {
+    let doc = editor.doc();
+    let selected = doc.selected;
+    let Some(layer) = doc.selected_layer() else {
+        ui.label("Add a layer to begin.");
+        return;
+    };
+    let Some(texture) = find_texture(&layer.texture) else {
+        ui.label(format!("unknown texture {}", layer.texture));
+        return;
+    };
+    ui.heading(texture.label());
+    ui.label(texture.doc());
+    ui.separator();
+    let before = layer.params.clone();
+    let mut params = before.clone();
+    let (mut key, mut continuing) = (None, false);
+    for spec in texture.params() {
+        let lock_key = (selected, spec.id.to_string());
+        let mut locked = locks.contains(&lock_key);
+        let inactive = spec.inactive_reason(&before, texture.params());
+        let row = ui.add_enabled_ui(inactive.is_none(), |ui| param_row(ui, spec, &mut params, &mut locked));
+        if let Some(why) = inactive {
+            row.response.on_disabled_hover_text(why);
+        }
+        if row.inner.changed {
+            key = Some(format!("{selected}.{}", spec.id));
+            continuing |= row.inner.dragging;
+        }
+        if locked {
+            locks.insert(lock_key);
+        } else {
+            locks.remove(&lock_key);
+        }
+    }
+    if let Some(key) = key {
+        editor.edit(&key, continuing, |d| d.material.layers[selected].params = params);
+    }
+}
 
 /// What happened to one parameter this frame.
 #[derive(Default)]
@@ -23,7 +80,7 @@ pub fn param_row(ui: &mut Ui, spec: &ParamSpec, params: &mut ParamSet, locked: &
     let mut edit = Edit::default();
     let current = params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
     ui.horizontal(|ui| {
-        let label = ui.label(spec.label).on_hover_text(spec.doc);
+        let label = ui.label(spec.label).on_hover_text(tooltip(spec));
         let mut value = current.clone();
         let response = match (&spec.kind, &mut value) {
             (ParamKind::Float, ParamValue::Float(v)) => {
@@ -84,7 +141,8 @@ pub fn param_row(ui: &mut Ui, spec: &ParamSpec, params: &mut ParamSet, locked: &
             edit.dragging |= r.dragged() || r.has_focus();
         }
         if edit.changed {
-            params.set(spec.id, value);
+            // Typed values beyond the hard limits stop at them.
+            params.set(spec.id, spec.clamp(value));
         }
         let reset_name = format!("Reset {} to its default", spec.label);
         let reset = ui.add(Button::new("reset").small()).accessible_name(&reset_name).on_hover_text(reset_name);
