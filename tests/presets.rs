@@ -50,3 +50,56 @@ fn every_preset_renders_a_non_constant_deterministic_image() {
         assert_eq!(a, b, "{} is not deterministic", f.display());
     }
 }
+
+/// Surfaces of `material` at the points a `size`² preview of the sphere
+/// sees, with the preview's footprints.
+fn sphere_surfaces(material: &texcore::Material, size: usize) -> Vec<texcore::Surface> {
+    use texcore::ShadingContext;
+    use texcore::glam::Vec3;
+    let mut ctxs = Vec::new();
+    for y in 0..size {
+        for x in 0..size {
+            let (u, v) = (2.0 * (x as f32 + 0.5) / size as f32 - 1.0, 1.0 - 2.0 * (y as f32 + 0.5) / size as f32);
+            if u * u + v * v < 0.98 {
+                let p = Vec3::new(u, -(1.0 - u * u - v * v).sqrt(), v);
+                let mut ctx = ShadingContext::at(p, p);
+                ctx.footprint = 2.0 / size as f32;
+                ctxs.push(ctx);
+            }
+        }
+    }
+    material.prepare().shade_batch(&ctxs)
+}
+
+fn luminance(c: texcore::glam::Vec3) -> f32 {
+    c.dot(texcore::glam::Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+#[test]
+fn lava_shows_its_dark_crust_and_its_brightest_colors() {
+    let material = load_preset(&workspace_root().join("presets/lava.toml")).unwrap().material;
+    let layer = &material.layers[0];
+    let Some(texcore::ParamValue::Spline(spline)) = layer.params.get("colors") else { panic!("lava has a spline") };
+    let spline = spline.prepare();
+    let mut lum: Vec<f32> = sphere_surfaces(&material, 512).iter().map(|s| luminance(s.color)).collect();
+    lum.sort_by(f32::total_cmp);
+    let (darkest, brightest) = (luminance(spline.eval(0.1)), luminance(spline.eval(0.9)));
+    let share_below = lum.partition_point(|&l| l <= darkest) as f32 / lum.len() as f32;
+    let share_above = 1.0 - lum.partition_point(|&l| l < brightest) as f32 / lum.len() as f32;
+    assert!(share_below > 0.05, "the darkest tenth of the spline covers {share_below} of the render");
+    assert!(share_above > 0.05, "the brightest tenth of the spline covers {share_above} of the render");
+}
+
+#[test]
+fn the_ship_hull_weathering_darkens_and_brightens_the_plates() {
+    // The plates alone against the plates weathered by a turbulence sum:
+    // 1 + αF with F centred lowers the color about as often as it raises it.
+    let hull = load_preset(&workspace_root().join("presets/ship-hull.toml")).unwrap().material;
+    let plates = texcore::Material { layers: hull.layers[..1].to_vec(), ..hull.clone() };
+    let weathered = texcore::Material { layers: hull.layers[..2].to_vec(), ..hull.clone() };
+    let (a, b) = (sphere_surfaces(&plates, 256), sphere_surfaces(&weathered, 256));
+    let darker = a.iter().zip(&b).filter(|(a, b)| luminance(b.color) < luminance(a.color) * 0.98).count();
+    let lighter = a.iter().zip(&b).filter(|(a, b)| luminance(b.color) > luminance(a.color) * 1.02).count();
+    let n = a.len() as f32;
+    assert!(darker as f32 > 0.3 * n && lighter as f32 > 0.3 * n, "darker {darker}, lighter {lighter} of {n}");
+}

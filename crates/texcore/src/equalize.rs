@@ -45,8 +45,49 @@ pub struct Equalizer {
     std_dev: f32,
 }
 
+/// Where a fractal is evaluated: 3D space, or 4D space and time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Space {
+    /// Points in space.
+    #[default]
+    Three,
+    /// Points in space and time.
+    Four,
+}
+
 /// Slices of the value range in the lookup index.
 const BUCKETS: usize = 2 * TABLE_INTERVALS;
+
+/// Random points a table is measured at: uniform in a cube of
+/// ±[`VOLUME`] largest-octave units (and time, in 4D), from a seed.
+pub(crate) struct SamplePoints {
+    axes: Vec<Vec<f32>>,
+}
+
+impl SamplePoints {
+    /// `count` points (at least 2) in `space`.
+    pub(crate) fn new(space: Space, count: usize, seed: u64) -> Self {
+        let count = count.max(2);
+        let mut rng = SplitMix64::new(seed ^ 0x6571_7561_6c69_7a65);
+        let dims = match space {
+            Space::Three => 3,
+            Space::Four => 4,
+        };
+        let axes = (0..dims).map(|_| (0..count).map(|_| rng.range(-VOLUME, VOLUME)).collect()).collect();
+        Self { axes }
+    }
+
+    /// The values of `fractal` (prepared at scale 1) at the points.
+    pub(crate) fn values(&self, fractal: &crate::PreparedFractal) -> Vec<f32> {
+        let a = &self.axes;
+        let mut values = vec![0.0f32; a[0].len()];
+        match a.len() {
+            3 => fractal.values3_batch([&a[0], &a[1], &a[2]], Footprint::None, &mut values),
+            _ => fractal.values4_batch([&a[0], &a[1], &a[2], &a[3]], Footprint::None, &mut values),
+        }
+        values
+    }
+}
 
 impl Equalizer {
     /// Measures `fractal`'s distribution from `samples` random points
@@ -54,13 +95,25 @@ impl Equalizer {
     /// the distribution is the same at every scale.
     #[must_use]
     pub fn build(fractal: &Fractal, samples: usize, seed: u64) -> Self {
-        let samples = samples.max(2);
+        Self::build_in(fractal, Space::Three, samples, seed)
+    }
+
+    /// [`Equalizer::build`] of the fractal in `space`: 4D noise (space and
+    /// time) is distributed differently from 3D.
+    #[must_use]
+    pub fn build_in(fractal: &Fractal, space: Space, samples: usize, seed: u64) -> Self {
         let unit = Fractal { scale: 1.0, ..fractal.clone() }.prepare();
-        let mut rng = SplitMix64::new(seed ^ 0x6571_7561_6c69_7a65);
-        let mut axis = || (0..samples).map(|_| rng.range(-VOLUME, VOLUME)).collect::<Vec<f32>>();
-        let (x, y, z) = (axis(), axis(), axis());
-        let mut values = vec![0.0f32; samples];
-        unit.values3_batch([&x, &y, &z], Footprint::None, &mut values);
+        let points = SamplePoints::new(space, samples, seed);
+        Self::from_values(points.values(&unit))
+    }
+
+    /// The distribution of measured `values` (at least 2).
+    #[must_use]
+    pub fn from_values(mut values: Vec<f32>) -> Self {
+        if values.len() < 2 {
+            values.resize(2, values.first().copied().unwrap_or(0.0));
+        }
+        let samples = values.len();
         let n = samples as f64;
         let mean = values.iter().map(|&v| f64::from(v)).sum::<f64>() / n;
         let var = values.iter().map(|&v| (f64::from(v) - mean).powi(2)).sum::<f64>() / n;
@@ -87,6 +140,18 @@ impl Equalizer {
             })
             .collect();
         Self { quantiles, buckets, bucket_scale: BUCKETS as f32 / (hi - lo), mean, std_dev }
+    }
+
+    /// The mean of the measured values.
+    #[must_use]
+    pub fn mean(&self) -> f32 {
+        self.mean
+    }
+
+    /// The standard deviation of the measured values.
+    #[must_use]
+    pub fn std_dev(&self) -> f32 {
+        self.std_dev
     }
 
     /// The noise value below which `fraction` (0 to 1) of the surface lies.
@@ -429,7 +494,18 @@ impl DistributionKey {
 /// measures a new one.
 #[derive(Debug, Default)]
 pub struct EqualizationCache {
-    tables: Mutex<HashMap<DistributionKey, Arc<Equalizer>>>,
+    tables: Mutex<HashMap<TableKey, Arc<Equalizer>>>,
+}
+
+/// A table's identity in the cache: the distribution, the space, the
+/// sample count.
+type TableKey = (DistributionKey, Space, usize);
+
+/// Whether the current thread is preparing inside
+/// [`with_provisional_tables`].
+#[must_use]
+pub(crate) fn provisional_mode() -> bool {
+    PROVISIONAL.with(std::cell::Cell::get)
 }
 
 /// Samples of a provisional table: enough for a first coarse pass, fast
@@ -474,16 +550,29 @@ impl EqualizationCache {
     /// [`with_provisional_tables`], a configuration not measured yet gets a
     /// quick table from a few thousand samples instead, which is not kept.
     pub fn get(&self, fractal: &Fractal) -> Arc<Equalizer> {
-        let key = DistributionKey::of(fractal);
+        self.get_in(fractal, Space::Three, DEFAULT_SAMPLES, provisional_mode())
+    }
+
+    /// The table for `fractal` in `space` measured from `samples` points
+    /// (kept apart from tables of other sample counts); with `provisional`,
+    /// a configuration not measured yet gets a quick table of
+    /// [`PROVISIONAL_SAMPLES`] that is not kept.
+    pub fn get_in(&self, fractal: &Fractal, space: Space, samples: usize, provisional: bool) -> Arc<Equalizer> {
+        let key = (DistributionKey::of(fractal), space, samples);
         if let Some(t) = self.lock().get(&key) {
             return Arc::clone(t);
         }
-        if PROVISIONAL.with(std::cell::Cell::get) {
+        if provisional {
             PROVISIONAL_USED.with(|u| u.set(true));
-            return Arc::new(Equalizer::build(fractal, PROVISIONAL_SAMPLES, u64::from(fractal.seed)));
+            return Arc::new(Equalizer::build_in(
+                fractal,
+                space,
+                PROVISIONAL_SAMPLES.min(samples),
+                u64::from(fractal.seed),
+            ));
         }
         // Measured outside the lock so other configurations are not held up.
-        let table = Arc::new(Equalizer::build(fractal, DEFAULT_SAMPLES, u64::from(fractal.seed)));
+        let table = Arc::new(Equalizer::build_in(fractal, space, samples, u64::from(fractal.seed)));
         let mut tables = self.lock();
         if tables.len() >= CACHE_CAPACITY {
             tables.clear();
@@ -491,11 +580,33 @@ impl EqualizationCache {
         Arc::clone(tables.entry(key).or_insert(table))
     }
 
+    /// The table for `fractal` in `space` of `samples` if it was measured
+    /// already.
+    pub(crate) fn peek_in(&self, fractal: &Fractal, space: Space, samples: usize) -> Option<Arc<Equalizer>> {
+        self.lock().get(&(DistributionKey::of(fractal), space, samples)).cloned()
+    }
+
+    /// Keeps `table` as the table of `fractal` in `space` of `samples`
+    /// (unless one is kept already); returns the one kept.
+    pub(crate) fn insert_in(
+        &self,
+        fractal: &Fractal,
+        space: Space,
+        samples: usize,
+        table: Equalizer,
+    ) -> Arc<Equalizer> {
+        let mut tables = self.lock();
+        if tables.len() >= CACHE_CAPACITY {
+            tables.clear();
+        }
+        Arc::clone(tables.entry((DistributionKey::of(fractal), space, samples)).or_insert_with(|| Arc::new(table)))
+    }
+
     /// The table for `fractal` if it was measured already (never measures:
     /// for UIs that must not wait).
     #[must_use]
     pub fn peek(&self, fractal: &Fractal) -> Option<Arc<Equalizer>> {
-        self.lock().get(&DistributionKey::of(fractal)).cloned()
+        self.lock().get(&(DistributionKey::of(fractal), Space::Three, DEFAULT_SAMPLES)).cloned()
     }
 
     /// Tables held.
@@ -510,7 +621,7 @@ impl EqualizationCache {
         self.len() == 0
     }
 
-    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<DistributionKey, Arc<Equalizer>>> {
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<TableKey, Arc<Equalizer>>> {
         // A panic while holding the lock cannot leave the map inconsistent.
         self.tables.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
     }

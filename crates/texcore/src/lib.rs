@@ -57,6 +57,7 @@ pub mod color;
 mod equalize;
 pub mod evolve;
 pub mod file;
+mod filtered;
 mod fractal;
 mod hash;
 mod mapping;
@@ -73,13 +74,16 @@ mod texture;
 
 pub use bump::{BumpMethod, FieldRidge, RidgeProfile, bump_normal};
 pub use equalize::{
-    DEFAULT_SAMPLES, DistributionKey, EqualizationCache, Equalizer, Gaussian, PROVISIONAL_SAMPLES, TABLE_INTERVALS,
-    erf, erf_inv, with_provisional_tables,
+    DEFAULT_SAMPLES, DistributionKey, EqualizationCache, Equalizer, Gaussian, PROVISIONAL_SAMPLES, Space,
+    TABLE_INTERVALS, erf, erf_inv, with_provisional_tables,
 };
-pub use fractal::{DEFAULT_SIZE_RATIO, Footprint, Fractal, FractalKind, MAX_OCTAVES, PreparedFractal};
+pub use filtered::{Filtered, FilteredEqualizer, STEP_SAMPLES, STEPS_PER_OCTAVE};
+pub use fractal::{DEFAULT_SIZE_RATIO, Footprint, Fractal, FractalKind, MAX_OCTAVES, PreparedFractal, Resolution};
 pub use glam;
 pub use hash::{SplitMix64, jitter_from_seed, jitter_seed, pixel_jitter};
-pub use mapping::{ColorSpace, ColorSpline, Interpolation, Knot, PreparedColorSpline, Ramp, Remap, Spline, Transition};
+pub use mapping::{
+    ColorSpace, ColorSpline, Interpolation, Knot, Prefiltered, PreparedColorSpline, Ramp, Remap, Spline, Transition,
+};
 pub use material::{Layer, Material, PreparedMaterial};
 pub use noise::{
     Basis, CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, Noise, Sample3, Sample4, WaveTable,

@@ -102,9 +102,84 @@ impl RidgeProfile {
     }
 }
 
+impl RidgeProfile {
+    /// ∫₀ᵈ h: the area under the height from the edge out to distance `d`
+    /// (d ≥ 0), in closed form (the Hermite cubic integrates exactly).
+    #[must_use]
+    pub fn integral(&self, d: f32) -> f32 {
+        let (w, p) = self.half_widths();
+        let d = d.max(0.0);
+        if d <= p {
+            return 0.0;
+        }
+        let run = w - p;
+        let (sb, st) = (self.bottom_slope, self.top_slope);
+        // ∫₀ᵗ P4, R1, R4.
+        let area = |t: f32| {
+            let (t2, t3, t4) = (t * t, t * t * t, t * t * t * t);
+            (t3 - 0.5 * t4) + sb * (0.25 * t4 - 2.0 / 3.0 * t3 + 0.5 * t2) + st * (0.25 * t4 - t3 / 3.0)
+        };
+        if d >= w { run * area(1.0) + (d - w) } else { run * area((d - p) / run) }
+    }
+
+    /// The height averaged over a window `width` wide centred at distance
+    /// `d` from the edge (the window may reach across the edge into the
+    /// neighbour's seam, which mirrors this one), and that average's slope
+    /// with `d`: the ridge as a pixel `width` across sees it. A zero width
+    /// gives [`RidgeProfile::height`].
+    ///
+    /// ```
+    /// use texcore::RidgeProfile;
+    /// let bevel = RidgeProfile { ridge_width: 0.2, ..RidgeProfile::BEVEL };
+    /// assert_eq!(bevel.filtered(0.05, 0.0), bevel.height(0.05));
+    /// // A window over the whole seam sees its mean: half joint, half top.
+    /// let (h, _) = bevel.filtered(0.0, 0.4);
+    /// assert!((h - 0.75).abs() < 1e-5, "{h}");
+    /// ```
+    #[must_use]
+    pub fn filtered(&self, d: f32, width: f32) -> (f32, f32) {
+        if width.is_nan() || width <= 0.0 {
+            return self.height(d);
+        }
+        // h is even in the signed distance; its antiderivative is odd.
+        let odd = |x: f32| self.integral(x.abs()).copysign(x);
+        let (a, b) = (d - 0.5 * width, d + 0.5 * width);
+        let mean = (odd(b) - odd(a)) / width;
+        let slope = (self.height(b).0 - self.height(a).0) / width;
+        (mean, slope)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_integral_and_the_filtered_height_agree_with_sums() {
+        let profiles = [RidgeProfile::BEVEL, RidgeProfile::MORTAR, RidgeProfile::BEAD, RidgeProfile::GROOVE];
+        for profile in profiles.map(|p| RidgeProfile { bottom_slope: 0.7, ..p }) {
+            let n = 20_000;
+            let d_max = 0.2;
+            let (mut sum, dx) = (0.0f64, d_max / n as f32);
+            for i in 0..n {
+                sum += f64::from(profile.height((i as f32 + 0.5) * dx).0 * dx);
+            }
+            assert!((sum as f32 - profile.integral(d_max)).abs() < 1e-5, "{profile:?}");
+            // The filtered height is the mean of the heights in its window.
+            for (d, width) in [(0.01, 0.03), (0.04, 0.1), (0.3, 0.02), (0.0, 0.5)] {
+                let k = 4000;
+                let mean = (0..k)
+                    .map(|i| profile.height(d - width / 2.0 + (i as f32 + 0.5) * width / k as f32).0)
+                    .sum::<f32>()
+                    / k as f32;
+                let (h, slope) = profile.filtered(d, width);
+                assert!((h - mean).abs() < 1e-4, "{profile:?} at {d}, {width}: {h} vs {mean}");
+                let e = 1e-3;
+                let fd = (profile.filtered(d + e, width).0 - profile.filtered(d - e, width).0) / (2.0 * e);
+                assert!((fd - slope).abs() < 2e-2 * (1.0 + slope.abs()), "slope {slope} vs {fd}");
+            }
+        }
+    }
 
     #[test]
     fn straight_bevel_has_slope_exactly_one() {

@@ -107,7 +107,26 @@ struct Octave {
     offset: [f32; 4],
     /// a^i, the fractional-octave weight and the normalization, together.
     weight: f32,
+    /// The octave's share of a whole octave: 1, or the fractional part of
+    /// the octave count for the last one.
+    fraction: f32,
     seed: i32,
+}
+
+/// How much of a fractal one pixel resolves: octaves finer than the pixel
+/// fade out (see [`PreparedFractal::octaves_at`]), and what remains is
+/// `weight` times the normalized fractal of `octaves` octaves (the same
+/// rotations, offsets and seeds), exactly, for every kind.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Resolution {
+    /// The octave count of the resolved part (fractional; 0 when nothing is
+    /// resolved).
+    pub octaves: f32,
+    /// The resolved part's share of the normalization: √(Σ (wᵢ φᵢ)²) for
+    /// octave weights wᵢ and fades φᵢ; 1 when every octave is resolved.
+    pub weight: f32,
+    /// Every octave is resolved whole (the pixel sums the full fractal).
+    pub complete: bool,
 }
 
 /// A [`Fractal`] with its per-octave rotations, offsets and weights worked
@@ -153,6 +172,7 @@ impl Fractal {
                     // origin, and f32 lattice coordinates lose precision far out.
                     offset: [0; 4].map(|_| rng.range(-16.0, 16.0)),
                     weight: amplitudes[i] / norm,
+                    fraction: if i + 1 == count { partial } else { 1.0 },
                     seed: crate::hash::spread_seed(self.seed.wrapping_add((i as u32).wrapping_mul(0x3c6e_f372))),
                 }
             })
@@ -528,6 +548,60 @@ impl PreparedFractal {
     #[must_use]
     pub fn octaves_at(&self, footprint: f32) -> usize {
         self.octaves.iter().take_while(|o| footprint_fade(o.wavelength, footprint) > 0.0).count()
+    }
+
+    /// The octave count, as prepared (fractional counts kept).
+    #[must_use]
+    pub fn octaves(&self) -> f32 {
+        self.octaves.iter().map(|o| o.fraction).sum()
+    }
+
+    /// The basis summed.
+    #[must_use]
+    pub fn basis(&self) -> &Basis {
+        &self.basis
+    }
+
+    /// The kind of sum.
+    #[must_use]
+    pub fn kind(&self) -> FractalKind {
+        self.kind
+    }
+
+    /// How much of the fractal a pixel of world size `footprint` resolves.
+    ///
+    /// ```
+    /// use texcore::Fractal;
+    /// let f = Fractal { scale: 1.0, octaves: 8.0, ..Fractal::default() }.prepare();
+    /// assert!(f.resolution(0.0).complete);
+    /// let far = f.resolution(0.1); // 1, 0.49, 0.24 and 0.11 resolved, a fade at 0.11
+    /// assert!(far.octaves > 3.0 && far.octaves < 4.0 && far.weight < 1.0);
+    /// ```
+    #[must_use]
+    pub fn resolution(&self, footprint: f32) -> Resolution {
+        let inverse = inverse_footprint(footprint);
+        let (mut octaves, mut squares, mut complete) = (0.0f32, 0.0f32, true);
+        for o in &self.octaves {
+            let fade = fade_per_inverse(o.wavelength, inverse);
+            if fade <= 0.0 {
+                complete = false;
+                break;
+            }
+            complete &= fade >= 1.0;
+            octaves += o.fraction * fade;
+            squares += (o.weight * fade) * (o.weight * fade);
+        }
+        if complete {
+            return Resolution { octaves: self.octaves(), weight: 1.0, complete };
+        }
+        Resolution { octaves, weight: squares.sqrt(), complete }
+    }
+
+    /// Whether a pixel of world size `footprint` (or any smaller) resolves
+    /// every octave: then [`PreparedFractal::resolution`] is complete.
+    #[must_use]
+    pub fn resolves_all(&self, footprint: f32) -> bool {
+        self.octaves.last().is_none_or(|o| fade_per_inverse(o.wavelength, inverse_footprint(footprint)) >= 1.0)
     }
 
     fn point3<const G: bool>(&self, p: Vec3, footprint: f32) -> Dual<3> {

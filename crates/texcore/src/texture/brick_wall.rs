@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 
-use super::common::{ridge, ridge_specs, vary};
+use super::common::{ridge_specs, vary};
 use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
@@ -37,13 +37,12 @@ impl Texture for BrickWall {
         let s = &self.specs;
         let color = params.color(s, "brick_color");
         let variation = params.float(s, "variation");
-        Box::new(TileShader {
-            figure: Brick { width: params.float(s, "brick_width"), height: params.float(s, "brick_height") },
-            projection: params.choice(s, "projection"),
-            profile: ridge(params, s),
-            bump: params.float(s, "bump"),
-            joint_color: params.color(s, "joint_color"),
-            tile_color: Box::new(move |t| vary(color, t.cell_id, variation)),
-        })
+        Box::new(TileShader::from_params(
+            Brick { width: params.float(s, "brick_width"), height: params.float(s, "brick_height") },
+            params.float(s, "brick_width").abs().min(params.float(s, "brick_height").abs()),
+            params,
+            s,
+            Box::new(move |t| vary(color, t.cell_id, variation)),
+        ))
     }
 }

@@ -1,6 +1,12 @@
 //! Canyons: fractal noise cut into squiggly canyons. A ridge on the field
 //! F − level (folded, so canyons run along the level's contour) carves the
 //! floor; the rock shows strata by height.
+//!
+//! The noise is not equalized: the walls are a ridge profile on its value
+//! (level, floor and wall widths are in its units, its gradient gives the
+//! walls' slope). Its faded octaves add their mean (see
+//! [`crate::FilteredEqualizer::mean_preserving`]), so the canyons stay
+//! where they are with distance.
 
 use glam::Vec3;
 
@@ -9,6 +15,8 @@ use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, texture_info};
 use crate::Sample3;
 use crate::bump::FieldRidge;
+use crate::equalize::Space;
+use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
@@ -38,6 +46,7 @@ impl Canyons {
 
 struct Prepared {
     noise: PreparedFractal,
+    table: FilteredEqualizer,
     level: f32,
     ridge: FieldRidge,
     rock: Vec3,
@@ -52,8 +61,10 @@ impl Texture for Canyons {
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         let floor = params.float(s, "floor_width").max(0.0);
+        let f = fractal(params, s);
         Box::new(Prepared {
-            noise: fractal(params, s).prepare(),
+            noise: f.prepare(),
+            table: FilteredEqualizer::new(&f, Space::Three),
             level: params.float(s, "level"),
             ridge: FieldRidge {
                 low: floor,
@@ -81,7 +92,8 @@ impl FieldShader for Prepared {
 
     /// The canyon from the noise sample `n`.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
-        let (h, grad) = self.ridge.eval(Sample3 { value: n.value - self.level, grad: n.grad });
+        let value = self.table.mean_preserving_at(&self.noise, n.value, ctx.footprint);
+        let (h, grad) = self.ridge.eval(Sample3 { value: value - self.level, grad: n.grad });
         // Strata: darker bands up the walls, none on the floor or plateau.
         let wall = 4.0 * h * (1.0 - h);
         let bands = 1.0 - self.strata * 0.5 * (1.0 + (h * 9.0 * std::f32::consts::PI).cos()) * wall;

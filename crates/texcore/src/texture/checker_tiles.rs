@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 
-use super::common::{ridge, ridge_specs, vary};
+use super::common::{ridge_specs, vary};
 use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
@@ -40,13 +40,12 @@ impl Texture for CheckerTiles {
         let s = &self.specs;
         let (a, b) = (params.color(s, "color_a"), params.color(s, "color_b"));
         let variation = params.float(s, "variation");
-        Box::new(TileShader {
-            figure: Checker { size: params.float(s, "size") },
-            projection: params.choice(s, "projection"),
-            profile: ridge(params, s),
-            bump: params.float(s, "bump"),
-            joint_color: params.color(s, "joint_color"),
-            tile_color: Box::new(move |t| vary(if t.parity == 0 { a } else { b }, t.cell_id, variation)),
-        })
+        Box::new(TileShader::from_params(
+            Checker { size: params.float(s, "size") },
+            params.float(s, "size"),
+            params,
+            s,
+            Box::new(move |t| vary(if t.parity == 0 { a } else { b }, t.cell_id, variation)),
+        ))
     }
 }

@@ -2,11 +2,17 @@
 //! the surface is a sphere, the texture integrates a 3D fractal density
 //! along the ray's chord through the sphere and returns the result as
 //! emission, a true volume seen from any angle.
+//!
+//! The density is bias + contrast · F with F centred (see
+//! [`crate::FilteredEqualizer::centered`]), so its level is the bias whatever
+//! the octaves, the kind of sum or the distance.
 
 use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, batch, texture_info};
+use crate::equalize::Space;
+use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
@@ -41,6 +47,7 @@ impl GasSphere {
 
 struct Prepared {
     noise: PreparedFractal,
+    table: FilteredEqualizer,
     radius: f32,
     density: f32,
     contrast: f32,
@@ -60,8 +67,10 @@ impl Texture for GasSphere {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
+        let f = fractal(params, s);
         Box::new(Prepared {
-            noise: fractal(params, s).prepare(),
+            noise: f.prepare(),
+            table: FilteredEqualizer::new(&f, Space::Three),
             radius: params.float(s, "radius").abs().max(1e-4),
             density: params.float(s, "density").max(0.0),
             contrast: params.float(s, "contrast"),
@@ -99,8 +108,11 @@ impl Prepared {
 
     /// Optical depth from the noise values along a chord: ∫ density ds by
     /// the midpoint rule, summed in march order.
-    fn depth_from(&self, values: impl Iterator<Item = f32>, dt: f32) -> f32 {
-        values.map(|v| (self.bias + self.contrast * v).max(0.0) * dt).sum::<f32>() * self.density
+    fn depth_from(&self, values: impl Iterator<Item = f32>, dt: f32, footprint: f32) -> f32 {
+        values
+            .map(|v| (self.bias + self.contrast * self.table.centered_at(&self.noise, v, footprint)).max(0.0) * dt)
+            .sum::<f32>()
+            * self.density
     }
 
     /// The gas's look for optical depth `tau`.
@@ -119,7 +131,9 @@ impl Prepared {
 impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
         let tau = match self.march(ctx) {
-            Some((points, dt)) => self.depth_from(points.iter().map(|&p| self.noise.value3(p, ctx.footprint)), dt),
+            Some((points, dt)) => {
+                self.depth_from(points.iter().map(|&p| self.noise.value3(p, ctx.footprint)), dt, ctx.footprint)
+            }
             None => 0.0,
         };
         self.apply(s, tau);
@@ -141,8 +155,12 @@ impl Shader for Prepared {
             spans.push((start, points.len(), dt));
         }
         let values = batch::fractal3_at(&self.noise, &points, &footprints, false);
-        for (s, (start, end, dt)) in surfaces.iter_mut().zip(spans) {
-            let tau = if end > start { self.depth_from(values[start..end].iter().map(|n| n.value), dt) } else { 0.0 };
+        for ((s, (start, end, dt)), ctx) in surfaces.iter_mut().zip(spans).zip(ctxs) {
+            let tau = if end > start {
+                self.depth_from(values[start..end].iter().map(|n| n.value), dt, ctx.footprint)
+            } else {
+                0.0
+            };
             self.apply(s, tau);
         }
     }
@@ -177,6 +195,39 @@ mod tests {
             assert!((s.emission.x - expected).abs() < 1e-4, "offset {offset}: {} vs {expected}", s.emission.x);
             assert!(s.emission.x < last);
             last = s.emission.x;
+        }
+    }
+
+    #[test]
+    fn the_density_keeps_its_level_when_octaves_or_the_kind_of_sum_change() {
+        // The mean emission over the disc, for fBm and a (positive)
+        // turbulence sum at few and many octaves: F is centred, so the
+        // density's level is the bias in each case.
+        let t = GasSphere::new();
+        let mean_emission = |fractal: usize, octaves: f32| {
+            let mut p = ParamSet::defaults(&t.specs);
+            p.set("fractal", ParamValue::Choice(fractal));
+            p.set("octaves", ParamValue::Float(octaves));
+            let shader = t.prepare(&p);
+            let mut sum = 0.0;
+            for i in 0..400 {
+                let (x, z) = ((i % 20) as f32 / 20.0 - 0.475, (i / 20) as f32 / 20.0 - 0.475);
+                let mut ctx = ShadingContext::at(Vec3::new(x, -1.0, z), -Vec3::Y);
+                ctx.ray_origin = Vec3::new(x, -4.0, z);
+                ctx.ray_dir = Vec3::Y;
+                let mut s = Surface::base(&ctx);
+                shader.shade(&ctx, &mut s);
+                sum += s.emission.x;
+            }
+            sum / 400.0
+        };
+        let reference = mean_emission(0, 5.0);
+        for (fractal, octaves) in [(0, 2.0), (0, 9.0), (1, 3.0), (1, 8.0)] {
+            let m = mean_emission(fractal, octaves);
+            assert!(
+                (m - reference).abs() < 0.12 * reference,
+                "fractal {fractal}, {octaves} octaves: {m} vs {reference}"
+            );
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 
-use super::common::{ridge, ridge_specs, vary};
+use super::common::{ridge_specs, vary};
 use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
@@ -42,13 +42,12 @@ impl Texture for HexTiles {
         let s = &self.specs;
         let colors = [params.color(s, "color_a"), params.color(s, "color_b"), params.color(s, "color_c")];
         let variation = params.float(s, "variation");
-        Box::new(TileShader {
-            figure: Hexagon { size: params.float(s, "size") },
-            projection: params.choice(s, "projection"),
-            profile: ridge(params, s),
-            bump: params.float(s, "bump"),
-            joint_color: params.color(s, "joint_color"),
-            tile_color: Box::new(move |t| vary(colors[t.parity as usize % 3], t.cell_id, variation)),
-        })
+        Box::new(TileShader::from_params(
+            Hexagon { size: params.float(s, "size") },
+            params.float(s, "size"),
+            params,
+            s,
+            Box::new(move |t| vary(colors[t.parity as usize % 3], t.cell_id, variation)),
+        ))
     }
 }

@@ -1,6 +1,11 @@
 //! Marble: a sine of the position along an axis, perturbed by turbulence,
 //! through a color spline; the veins (where the sine crosses zero) are
 //! raised out of the stone by a ridge on that scalar field.
+//!
+//! The noise is not equalized: it shifts the sine's phase rather than
+//! picking colors by share of the surface. Its faded octaves add their
+//! mean (see [`crate::FilteredEqualizer::mean_preserving`]), so a
+//! turbulence sum does not move the veins with distance.
 
 use glam::Vec3;
 
@@ -9,6 +14,8 @@ use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, texture_info};
 use crate::Sample3;
 use crate::bump::FieldRidge;
+use crate::equalize::Space;
+use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
 use crate::param::{ParamSet, ParamSpec};
@@ -66,6 +73,7 @@ impl Marble {
 
 struct Prepared {
     noise: PreparedFractal,
+    table: FilteredEqualizer,
     frequency: f32,
     turbulence: f32,
     ridge: FieldRidge,
@@ -78,8 +86,10 @@ impl Texture for Marble {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
+        let f = fractal(params, s);
         Box::new(Prepared {
-            noise: fractal(params, s).prepare(),
+            noise: f.prepare(),
+            table: FilteredEqualizer::new(&f, Space::Three),
             frequency: params.float(s, "vein_frequency"),
             turbulence: params.float(s, "turbulence"),
             ridge: FieldRidge {
@@ -106,7 +116,8 @@ impl FieldShader for Prepared {
     /// The veins from the noise sample `n`.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
         let tau = std::f32::consts::TAU;
-        let phase = tau * self.frequency * ctx.p.x + self.turbulence * tau * n.value;
+        let value = self.table.mean_preserving_at(&self.noise, n.value, ctx.footprint);
+        let phase = tau * self.frequency * ctx.p.x + self.turbulence * tau * value;
         let phase_grad = Vec3::X * (tau * self.frequency) + n.grad * (self.turbulence * tau);
         let field = Sample3 { value: phase.sin(), grad: phase_grad * phase.cos() };
         // |sin| runs from 0 in a vein to 1 between veins; the spline sets

@@ -3,17 +3,16 @@
 //! transition or a color spline and blended over the incoming color, with an
 //! optional bump from the same field.
 
-use std::sync::Arc;
-
 use glam::Vec3;
 
 use super::batch::FieldShader;
 use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, texture_info};
 use crate::Sample3;
-use crate::equalize::{EqualizationCache, Equalizer};
-use crate::fractal::PreparedFractal;
-use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline, Ramp, Transition};
+use crate::equalize::Space;
+use crate::filtered::{Filtered, FilteredEqualizer};
+use crate::fractal::{PreparedFractal, Resolution};
+use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Prefiltered, PreparedColorSpline, Ramp, Transition};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -77,12 +76,19 @@ impl NoiseColor {
 
 struct Prepared {
     noise: PreparedFractal,
-    table: Arc<Equalizer>,
-    spline: Option<PreparedColorSpline>,
-    transition: Transition,
-    color: Vec3,
+    table: FilteredEqualizer,
+    mapping: Mapping,
     blend: f32,
     bump: f32,
+}
+
+/// What the percentile drives, with its prefiltered table for pixels that
+/// miss part of the noise.
+enum Mapping {
+    /// A color per percentile.
+    Spline(PreparedColorSpline, Prefiltered<Vec3>),
+    /// One color, as strong as the transition levels say.
+    Levels { transition: Transition, color: Vec3, strength: Prefiltered<f32> },
 }
 
 impl Texture for NoiseColor {
@@ -97,12 +103,21 @@ impl Texture for NoiseColor {
         let f = fractal(params, s);
         let [a, b, c, d] = params.levels(s, "levels");
         let ramp = if params.choice(s, "ramp") == 1 { Ramp::Linear } else { Ramp::Smooth };
+        let mapping = if params.choice(s, "mapping") == 1 {
+            let spline = params.spline(s, "colors").prepare();
+            let table = Prefiltered::new(|p| spline.eval(p));
+            Mapping::Spline(spline, table)
+        } else {
+            let transition = Transition { t1_begin: a, t1_end: b, t2_begin: c, t2_end: d, ramp };
+            let strength = Prefiltered::new(|p| transition.eval(p).0);
+            Mapping::Levels { transition, color: params.color(s, "color"), strength }
+        };
+        let table = FilteredEqualizer::new(&f, Space::Three);
+        table.full(); // measured now, not in the first pass
         Box::new(Prepared {
             noise: f.prepare(),
-            table: EqualizationCache::global().get(&f),
-            spline: (params.choice(s, "mapping") == 1).then(|| params.spline(s, "colors").prepare()),
-            transition: Transition { t1_begin: a, t1_end: b, t2_begin: c, t2_end: d, ramp },
-            color: params.color(s, "color"),
+            table,
+            mapping,
             blend: params.float(s, "blend"),
             bump: params.float(s, "bump"),
         })
@@ -120,50 +135,67 @@ impl FieldShader for Prepared {
 
     /// Everything after the noise: equalization, mapping, blend and bump.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
-        self.finish(ctx, s, n, self.table.fraction_below(n.value));
+        let filtered = self.table.percentile(n.value, self.noise.resolution(ctx.footprint));
+        self.finish(ctx, s, n, filtered);
     }
 
     /// The equalization lookups of a batch run as one vectorized pass.
     fn apply_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface], noise: &[Sample3]) {
         let values: Vec<f32> = noise.iter().map(|n| n.value).collect();
-        let percents = self.percents(&values);
-        for (((ctx, s), n), percent) in ctxs.iter().zip(surfaces).zip(noise).zip(percents) {
-            self.finish(ctx, s, *n, percent);
+        let filtered = self.filtered(ctxs, &values);
+        for (((ctx, s), n), f) in ctxs.iter().zip(surfaces).zip(noise).zip(filtered) {
+            self.finish(ctx, s, *n, f);
         }
     }
 
-    /// Without a bump: the lookups and, for the levels mapping, the
-    /// coverage in whole-batch loops, then the blends (`finish`'s
-    /// arithmetic; its bump would be a no-op).
+    /// Without a bump: the lookups and, for the levels mapping of pixels
+    /// that resolve everything, the coverage in whole-batch loops, then the
+    /// blends (`finish`'s arithmetic; its bump would be a no-op).
     fn apply_values_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface], values: Vec<f32>) {
-        let percents = self.percents(&values);
-        if self.spline.is_some() {
-            for (((ctx, s), value), percent) in ctxs.iter().zip(surfaces).zip(values).zip(percents) {
-                self.finish(ctx, s, Sample3 { value, grad: Vec3::ZERO }, percent);
+        let filtered = self.filtered(ctxs, &values);
+        let resolved = filtered.iter().all(|f| f.unresolved == 0.0);
+        match &self.mapping {
+            Mapping::Levels { transition, color, .. } if resolved => {
+                let percents: Vec<f32> = filtered.iter().map(|f| f.percentile).collect();
+                let mut cover = values;
+                transition.eval_batch(&percents, &mut cover);
+                for (s, cover) in surfaces.iter_mut().zip(cover) {
+                    s.color = s.color.lerp(*color, cover * self.blend);
+                }
             }
-            return;
-        }
-        let mut cover = values;
-        self.transition.eval_batch(&percents, &mut cover);
-        for (s, cover) in surfaces.iter_mut().zip(cover) {
-            s.color = s.color.lerp(self.color, cover * self.blend);
+            _ => {
+                for (((ctx, s), value), f) in ctxs.iter().zip(surfaces).zip(values).zip(filtered) {
+                    self.finish(ctx, s, Sample3 { value, grad: Vec3::ZERO }, f);
+                }
+            }
         }
     }
 }
 
 impl Prepared {
-    /// The percentile of every noise value (one batch of lookups).
-    fn percents(&self, values: &[f32]) -> Vec<f32> {
-        let mut percents = vec![0.0; values.len()];
-        self.table.fractions_below(values, &mut percents);
-        percents
+    /// The filtered percentile of every noise value of a batch.
+    fn filtered(&self, ctxs: &[ShadingContext], values: &[f32]) -> Vec<Filtered> {
+        let widest = ctxs.iter().map(|c| c.footprint).fold(0.0, f32::max);
+        let resolutions: Vec<Resolution> = if self.noise.resolves_all(widest) {
+            vec![self.noise.resolution(0.0); ctxs.len()]
+        } else {
+            ctxs.iter().map(|c| self.noise.resolution(c.footprint)).collect()
+        };
+        let mut out = vec![Filtered::default(); values.len()];
+        self.table.percentiles(values, &resolutions, &mut out);
+        out
     }
 
-    /// Mapping, blend and bump, given the noise and its percentile.
-    fn finish(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3, percent: f32) {
-        s.color = match &self.spline {
-            Some(spline) => s.color.lerp(spline.eval(percent), self.blend),
-            None => s.color.lerp(self.color, self.transition.eval(percent).0 * self.blend),
+    /// Mapping, blend and bump, given the noise and its filtered percentile.
+    fn finish(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3, f: Filtered) {
+        s.color = match &self.mapping {
+            Mapping::Spline(spline, table) => {
+                s.color.lerp(table.eval(f.percentile, f.unresolved, |p| spline.eval(p)), self.blend)
+            }
+            Mapping::Levels { transition, color, strength } => {
+                let cover = strength.eval(f.percentile, f.unresolved, |p| transition.eval(p).0);
+                s.color.lerp(*color, cover * self.blend)
+            }
         };
         s.bump(ctx, n.value, n.grad, self.bump);
     }

@@ -98,6 +98,9 @@ impl Texture for Radar {
     }
 }
 
+/// The grid lines' width in screen radii.
+const LINE: f32 = 0.004;
+
 impl Prepared {
     /// How long ago (in turns, 0 to 1) the beam passed angle `theta`.
     fn behind(&self, theta: f32, time: f32) -> f32 {
@@ -105,17 +108,22 @@ impl Prepared {
         (beam - theta / std::f32::consts::TAU).rem_euclid(1.0)
     }
 
-    /// Glow of the blips at `q` (screen units).
-    fn blip_glow(&self, q: Vec2, time: f32) -> f32 {
+    /// Glow of the blips at `q` (screen units) for a pixel `pixel` wide:
+    /// each blip's Gaussian widened by the pixel and dimmed to keep its light.
+    fn blip_glow(&self, q: Vec2, time: f32, pixel: f32) -> f32 {
+        // A box of width w has variance w²/12; the Gaussian e^(−d²/b²) has
+        // variance b²/2 per axis.
+        let size2 = self.blip_size * self.blip_size + pixel * pixel / 6.0;
+        let dim = self.blip_size * self.blip_size / size2;
         self.blips
             .iter()
             .map(|b| {
-                let d2 = (q - *b).length_squared() / (self.blip_size * self.blip_size);
+                let d2 = (q - *b).length_squared() / size2;
                 if d2 > 9.0 {
                     return 0.0;
                 }
                 let ago = self.behind(b.y.atan2(b.x), time);
-                (-d2).exp() * (-ago / self.blip_fade * 3.0).exp()
+                dim * (-d2).exp() * (-ago / self.blip_fade * 3.0).exp()
             })
             .sum()
     }
@@ -132,7 +140,12 @@ impl Shader for Prepared {
         }
         let theta = q.y.atan2(q.x);
         let beam = (-self.behind(theta, ctx.time) / self.trail).exp();
-        let line_width = (ctx.footprint / self.radius).max(0.004);
+        // Grid lines are LINE wide; a pixel wider than that shows them
+        // wider and dimmer by the same factor, so they keep their light
+        // (a thumbnail is as bright as the full screen).
+        let pixel = ctx.footprint / self.radius;
+        let line_width = pixel.max(LINE);
+        let dim = LINE / line_width;
         let mut grid = 0.0f32;
         if self.rings > 0 {
             let ring = r * self.rings as f32;
@@ -141,7 +154,7 @@ impl Shader for Prepared {
         grid = grid
             .max((1.0 - q.x.abs() / line_width).clamp(0.0, 1.0))
             .max((1.0 - q.y.abs() / line_width).clamp(0.0, 1.0));
-        let glow = 0.5 * beam + self.blip_glow(q, ctx.time) + 0.15 * grid;
+        let glow = 0.5 * beam + self.blip_glow(q, ctx.time, pixel) + 0.15 * grid * dim;
         s.color = self.screen;
         s.emission = self.phosphor * glow;
     }

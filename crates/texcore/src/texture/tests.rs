@@ -57,11 +57,13 @@ fn ids_are_unique_and_specs_are_sane() {
 fn every_texture_gives_finite_attributes_and_unit_normals() {
     let mut rng = SplitMix64::new(42);
     for t in registry() {
-        for round in 0..12 {
+        // Each round of random parameters of a noise texture measures its
+        // equalization tables (a dozen at random footprints): 8 rounds.
+        for round in 0..8 {
             let params =
                 if round == 0 { ParamSet::defaults(t.params()) } else { ParamSet::random(t.params(), &mut rng, 0.0) };
             let shader = t.prepare(&params);
-            for _ in 0..60 {
+            for _ in 0..90 {
                 let ctx = random_context(&mut rng);
                 let mut s = Surface::base(&ctx);
                 shader.shade(&ctx, &mut s);

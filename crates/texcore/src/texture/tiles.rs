@@ -5,7 +5,7 @@
 use glam::{Vec2, Vec3};
 
 use crate::bump::RidgeProfile;
-use crate::param::ParamSpec;
+use crate::param::{ParamSet, ParamSpec};
 use crate::pattern::{Figure, FigureSample};
 use crate::shading::{ShadingContext, Surface};
 
@@ -49,27 +49,113 @@ pub(crate) fn project(p: Vec3, n: Vec3, projection: usize) -> (Vec2, Vec3, Vec3)
 }
 
 /// A figure with its joint profile, its bump amplitude and its colors.
+///
+/// Filtered by the pixel footprint: the joint's height (and so its color) is
+/// the profile averaged over the pixel ([`RidgeProfile::filtered`]), and a
+/// pixel wider than the tiles shows their average (measured once from the
+/// figure), so a distant wall has the color of its bricks and mortar
+/// together rather than whatever a sample point happens to hit.
 pub(crate) struct TileShader<F: Figure> {
-    pub figure: F,
-    pub projection: usize,
-    pub profile: RidgeProfile,
-    pub bump: f32,
-    pub joint_color: Vec3,
+    figure: F,
+    projection: usize,
+    profile: RidgeProfile,
+    bump: f32,
+    joint_color: Vec3,
     /// Color of a tile from its sample.
-    pub tile_color: Box<dyn Fn(&FigureSample) -> Vec3 + Send + Sync>,
+    tile_color: Box<dyn Fn(&FigureSample) -> Vec3 + Send + Sync>,
+    /// The smallest tile dimension.
+    feature: f32,
+    /// The surface's average color and height over many tiles.
+    far_color: Vec3,
+    far_height: f32,
+}
+
+/// Tiles per side of the square averaged for the far look, and samples per
+/// tile side.
+const FAR_TILES: usize = 16;
+const FAR_SAMPLES: usize = 8;
+
+impl<F: Figure> TileShader<F> {
+    /// The shader of `figure` (whose smallest tile dimension is `feature`).
+    pub(crate) fn new(
+        figure: F,
+        feature: f32,
+        projection: usize,
+        profile: RidgeProfile,
+        bump: f32,
+        joint_color: Vec3,
+        tile_color: Box<dyn Fn(&FigureSample) -> Vec3 + Send + Sync>,
+    ) -> Self {
+        let feature = feature.abs().max(1e-6);
+        let n = FAR_TILES * FAR_SAMPLES;
+        let step = feature / FAR_SAMPLES as f32;
+        let (mut color, mut height) = (Vec3::ZERO, 0.0f32);
+        for j in 0..n {
+            for i in 0..n {
+                let sample = figure.sample(Vec2::new((i as f32 + 0.37) * step, (j as f32 + 0.61) * step));
+                let h = profile.height(sample.distance).0;
+                color += joint_color.lerp(tile_color(&sample), h);
+                height += h;
+            }
+        }
+        let count = (n * n) as f32;
+        Self {
+            figure,
+            projection,
+            profile,
+            bump,
+            joint_color,
+            tile_color,
+            feature,
+            far_color: color / count,
+            far_height: height / count,
+        }
+    }
+}
+
+impl<F: Figure> TileShader<F> {
+    /// The shader of `figure` with the joint parameters every tile texture
+    /// shares (`projection`, the ridge profile, `bump`, `joint_color`) read
+    /// from `params`.
+    pub(crate) fn from_params(
+        figure: F,
+        feature: f32,
+        params: &ParamSet,
+        specs: &[ParamSpec],
+        tile_color: Box<dyn Fn(&FigureSample) -> Vec3 + Send + Sync>,
+    ) -> Self {
+        Self::new(
+            figure,
+            feature,
+            params.choice(specs, "projection"),
+            super::common::ridge(params, specs),
+            params.float(specs, "bump"),
+            params.color(specs, "joint_color"),
+            tile_color,
+        )
+    }
+}
+
+/// How far a pixel of `footprint` is toward seeing only the tiles' average:
+/// 0 up to half a tile, 1 from two tiles on.
+fn far_blend(footprint: f32, feature: f32) -> f32 {
+    let t = ((footprint / feature - 0.5) / 1.5).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
 }
 
 impl<F: Figure + Send + Sync> super::Shader for TileShader<F> {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
         let (q, u_axis, v_axis) = project(ctx.p, ctx.n, self.projection);
         let sample = self.figure.sample(q);
-        let (height, slope) = self.profile.height(sample.distance);
-        // Distance grows away from the edge, against `to_edge`.
-        let g = -sample.to_edge * slope;
-        let tile = (self.tile_color)(&sample);
+        let (height, slope) = self.profile.filtered(sample.distance, ctx.footprint);
         // The joint's color follows the bevel: all joint on the floor, all
         // tile on top.
-        s.color = self.joint_color.lerp(tile, height);
+        let near = self.joint_color.lerp((self.tile_color)(&sample), height);
+        let far = far_blend(ctx.footprint, self.feature);
+        s.color = near.lerp(self.far_color, far);
+        // Distance grows away from the edge, against `to_edge`.
+        let g = -sample.to_edge * (slope * (1.0 - far));
+        let height = height + (self.far_height - height) * far;
         s.bump(ctx, height, u_axis * g.x + v_axis * g.y, self.bump);
     }
 }

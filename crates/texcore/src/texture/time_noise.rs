@@ -1,13 +1,16 @@
 //! Animated noise with time as the fourth coordinate: boiling clouds,
-//! churning lava. The 4D fractal is mapped through a color spline, can glow
-//! (emission) and bump.
+//! churning lava. The 4D fractal is equalized (by tables measured in 4D, at
+//! every footprint), so its percentile runs through the whole color spline
+//! whatever the kind of sum; it can glow (emission) and bump.
 
 use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, batch, texture_info};
+use crate::equalize::Space;
+use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
-use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
+use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Prefiltered, PreparedColorSpline};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -20,7 +23,13 @@ impl TimeNoise {
         let mut specs = noise_specs(0.8, 6.0);
         specs.extend([
             ParamSpec::float("speed", "Speed", "How fast the pattern churns (time units per second)", 0.3, (0.0, 3.0)),
-            ParamSpec::float("contrast", "Contrast", "Spread of the noise across the colors", 1.8, (0.2, 5.0)),
+            ParamSpec::float(
+                "contrast",
+                "Contrast",
+                "1 uses every color of the spline equally; higher favors its ends, lower its middle",
+                1.0,
+                (0.2, 5.0),
+            ),
             ParamSpec::spline(
                 "colors",
                 "Colors",
@@ -52,9 +61,12 @@ impl TimeNoise {
 
 struct Prepared {
     noise: PreparedFractal,
+    table: FilteredEqualizer,
     speed: f32,
     contrast: f32,
     colors: PreparedColorSpline,
+    /// The colors by percentile, prefiltered.
+    mapped: Prefiltered<Vec3>,
     glow: f32,
     bump: f32,
 }
@@ -64,11 +76,19 @@ impl Texture for TimeNoise {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
+        let f = fractal(params, s);
+        let table = FilteredEqualizer::new(&f, Space::Four);
+        table.full(); // measured now, not in the first pass
+        let colors = params.spline(s, "colors").prepare();
+        let contrast = params.float(s, "contrast").max(1e-3);
+        let mapped = Prefiltered::new(|p| colors.eval(contrast_curve(p, contrast)));
         Box::new(Prepared {
-            noise: fractal(params, s).prepare(),
+            noise: f.prepare(),
+            table,
             speed: params.float(s, "speed"),
-            contrast: params.float(s, "contrast"),
-            colors: params.spline(s, "colors").prepare(),
+            contrast,
+            colors,
+            mapped,
             glow: params.float(s, "glow"),
             bump: params.float(s, "bump"),
         })
@@ -99,11 +119,19 @@ impl Shader for Prepared {
     }
 }
 
+/// The spline position of percentile `p` at `contrast`: the identity at 1,
+/// pushed toward the ends above it and toward the middle below.
+fn contrast_curve(p: f32, contrast: f32) -> f32 {
+    let x = 2.0 * p - 1.0;
+    (0.5 + 0.5 * x.signum() * x.abs().powf(1.0 / contrast)).clamp(0.0, 1.0)
+}
+
 impl Prepared {
     /// Colors, glow and bump from the noise sample `n`.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: crate::Sample4) {
-        let t = (0.5 + 0.5 * self.contrast * n.value).clamp(0.0, 1.0);
-        let color = self.colors.eval(t);
+        let f = self.table.percentile(n.value, self.noise.resolution(ctx.footprint));
+        let color =
+            self.mapped.eval(f.percentile, f.unresolved, |p| self.colors.eval(contrast_curve(p, self.contrast)));
         s.color = color;
         s.emission += color * self.glow;
         s.bump(ctx, n.value, n.grad.truncate(), self.bump);

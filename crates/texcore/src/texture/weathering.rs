@@ -1,10 +1,18 @@
 //! Weathering: fractal noise F scales the incoming color by 1 + αF, so a
 //! perfect hue gets random variation (the chapter's ocean-liner hull).
+//!
+//! F is used raw (the chapter's formula), but centred: turbulence, ridged
+//! and cellular sums are positive, and uncentred they would only ever
+//! brighten; centred at every footprint (see
+//! [`crate::FilteredEqualizer::centered`]), the weathering darkens as much
+//! as it brightens, near and far.
 
 use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, batch, texture_info};
+use crate::equalize::Space;
+use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
@@ -29,6 +37,7 @@ impl Weathering {
 
 struct Prepared {
     noise: PreparedFractal,
+    table: FilteredEqualizer,
     alpha: f32,
 }
 
@@ -36,14 +45,24 @@ impl Texture for Weathering {
     texture_info!("weathering", "Weathering", "Scales the incoming color by 1 + αF for a fractal noise F");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
-        Box::new(Prepared { noise: fractal(params, &self.specs).prepare(), alpha: params.float(&self.specs, "alpha") })
+        let f = fractal(params, &self.specs);
+        Box::new(Prepared {
+            noise: f.prepare(),
+            table: FilteredEqualizer::new(&f, Space::Three),
+            alpha: params.float(&self.specs, "alpha"),
+        })
     }
 }
 
 impl Prepared {
     /// The factor 1 + αF at `ctx`.
     fn factor(&self, ctx: &ShadingContext) -> f32 {
-        1.0 + self.alpha * self.noise.value3(ctx.p, ctx.footprint)
+        self.factor_of(self.noise.value3(ctx.p, ctx.footprint), ctx.footprint)
+    }
+
+    /// 1 + αF for the noise value `value` at a pixel of `footprint`, F centred.
+    fn factor_of(&self, value: f32, footprint: f32) -> f32 {
+        1.0 + self.alpha * self.table.centered_at(&self.noise, value, footprint)
     }
 }
 
@@ -53,8 +72,8 @@ impl Shader for Prepared {
     }
 
     fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
-        for (s, n) in surfaces.iter_mut().zip(batch::fractal3(&self.noise, ctxs, false)) {
-            s.color = (s.color * (1.0 + self.alpha * n.value)).max(Vec3::ZERO);
+        for ((s, n), ctx) in surfaces.iter_mut().zip(batch::fractal3(&self.noise, ctxs, false)).zip(ctxs) {
+            s.color = (s.color * self.factor_of(n.value, ctx.footprint)).max(Vec3::ZERO);
         }
     }
 }

@@ -1,0 +1,286 @@
+//! Filtering that keeps the look: equalization and means at every pixel
+//! footprint.
+//!
+//! Octaves finer than a pixel fade out of a fractal sum (footprint
+//! clamping, see [`crate::PreparedFractal::resolution`]). What remains, the
+//! *resolved* part, is exactly `weight` times the normalized fractal of
+//! fewer octaves, whose value distribution is narrower (and, for
+//! turbulence, ridged and cellular sums, shifted) compared with the full
+//! fractal's. Equalizing it with the full fractal's table would put the
+//! wrong share of the surface above each level (a distant granite turns
+//! uniformly dark); so the [`FilteredEqualizer`] keeps tables for octave
+//! counts in steps of a quarter octave, measured lazily, and equalizes the
+//! resolved part by its own distribution, blending the two tables that
+//! bracket its octave count.
+//!
+//! The percentile of the resolved part is uniform over the surface at every
+//! footprint, so any mapping of it keeps its coverage; what the pixel no
+//! longer resolves is reported as `unresolved`, the standard deviation of
+//! the missing detail in Gaussian units (0: everything resolved; 1:
+//! nothing). Color mappings use it to show the pixel's *expected* color
+//! (see [`crate::mapping::Prefiltered`]), as a photograph of a distant
+//! surface shows its average color.
+//!
+//! The same tables give the pixel's expected value: [`FilteredEqualizer::mean_at`].
+//! Textures that use the raw value (weathering's 1 + αF, a gas density)
+//! add back what the faded octaves would have contributed on average, so
+//! the field's mean does not move with distance, or subtract the mean
+//! altogether for a zero-mean field.
+
+use std::sync::{Arc, OnceLock};
+
+use crate::equalize::{EqualizationCache, Equalizer, SamplePoints, Space, provisional_mode};
+use crate::fractal::{Fractal, MAX_OCTAVES, PreparedFractal, Resolution};
+
+/// Tables per octave between whole octave counts.
+pub const STEPS_PER_OCTAVE: usize = 4;
+
+/// Samples behind each step table: about half a full table's, which keeps
+/// each percentile within about 0.15% (coverage at a distance stays within
+/// a percentage point; a quarter of the samples was not enough) and the
+/// tables quick to measure.
+pub const STEP_SAMPLES: usize = 131_072;
+
+/// A pixel's percentile and how much of the noise it misses.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Filtered {
+    /// The resolved part's percentile, 0 to 1, uniform over the surface.
+    pub percentile: f32,
+    /// The missing detail's standard deviation in Gaussian units: 0 when
+    /// the pixel resolves everything, 1 when it resolves nothing.
+    pub unresolved: f32,
+}
+
+/// Equalization of one fractal at every footprint.
+pub struct FilteredEqualizer {
+    fractal: Fractal,
+    space: Space,
+    full: OnceLock<Arc<Equalizer>>,
+    /// fBm of a basis symmetric about 0 has mean 0 at every footprint
+    /// exactly: no table is consulted for its mean.
+    zero_mean: bool,
+    /// Tables of 1, 1.25, 1.5, … octaves below the full count.
+    steps: Vec<OnceLock<Arc<Equalizer>>>,
+    /// The un-normalized sums of the first k octaves at the step tables'
+    /// sample points, k = 1, 2, …: every step table is a blend of two of
+    /// them, so the octaves are evaluated once for all the tables.
+    partial_sums: OnceLock<Vec<Vec<f32>>>,
+    provisional: bool,
+}
+
+impl std::fmt::Debug for FilteredEqualizer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FilteredEqualizer").field("fractal", &self.fractal).field("space", &self.space).finish()
+    }
+}
+
+/// √(Σ aᵢ²) over `octaves` octaves (the last weighted by its fraction): the
+/// normalization `fractal.prepare()` divides by, with its amplitude ratio.
+fn norm_of(fractal: &Fractal, octaves: f32) -> f32 {
+    let d = Fractal::default();
+    let a =
+        if fractal.amplitude_ratio.is_finite() { fractal.amplitude_ratio } else { d.amplitude_ratio }.clamp(0.0, 4.0);
+    let count = octaves.ceil().max(1.0) as usize;
+    let partial = octaves - (count - 1) as f32;
+    let sum: f32 = (0..count).map(|i| (a.powi(i as i32) * if i + 1 == count { partial } else { 1.0 }).powi(2)).sum();
+    sum.sqrt().max(1e-12)
+}
+
+/// The octave count `fractal.prepare()` uses.
+fn prepared_octaves(fractal: &Fractal) -> f32 {
+    if fractal.octaves.is_finite() {
+        fractal.octaves.clamp(1.0, MAX_OCTAVES as f32)
+    } else {
+        Fractal::default().octaves
+    }
+}
+
+impl FilteredEqualizer {
+    /// The equalizer of `fractal` evaluated in `space`. Tables come from
+    /// the shared cache when first used (call [`FilteredEqualizer::full`]
+    /// to measure the full one now); inside
+    /// [`crate::with_provisional_tables`] they are provisional.
+    #[must_use]
+    pub fn new(fractal: &Fractal, space: Space) -> Self {
+        let n = prepared_octaves(fractal);
+        let count = ((n - 1.0) * STEPS_PER_OCTAVE as f32).ceil().max(0.0) as usize;
+        let symmetric = !matches!(fractal.basis, crate::noise::Basis::Cellular(_));
+        Self {
+            fractal: fractal.clone(),
+            space,
+            full: OnceLock::new(),
+            zero_mean: symmetric && fractal.kind == crate::fractal::FractalKind::Fbm,
+            steps: (0..count).map(|_| OnceLock::new()).collect(),
+            partial_sums: OnceLock::new(),
+            provisional: provisional_mode(),
+        }
+    }
+
+    /// The full fractal's table (measured on first use).
+    pub fn full(&self) -> &Equalizer {
+        self.full.get_or_init(|| {
+            EqualizationCache::global().get_in(&self.fractal, self.space, crate::DEFAULT_SAMPLES, self.provisional)
+        })
+    }
+
+    /// Octave count of table `j` (the last index is the full table).
+    fn octaves_of(&self, j: usize) -> f32 {
+        if j >= self.steps.len() { prepared_octaves(&self.fractal) } else { 1.0 + j as f32 / STEPS_PER_OCTAVE as f32 }
+    }
+
+    /// Table `j`: a step table (measured on first use, or found in the
+    /// shared cache) or the full one.
+    fn table(&self, j: usize) -> &Equalizer {
+        match self.steps.get(j) {
+            None => self.full(),
+            Some(slot) => slot.get_or_init(|| {
+                let fractal = Fractal { octaves: self.octaves_of(j), ..self.fractal.clone() };
+                let cache = EqualizationCache::global();
+                if !self.provisional
+                    && let Some(t) = cache.peek_in(&fractal, self.space, STEP_SAMPLES)
+                {
+                    return t;
+                }
+                let table = Equalizer::from_values(self.values_at(self.octaves_of(j)));
+                if self.provisional {
+                    Arc::new(table)
+                } else {
+                    cache.insert_in(&fractal, self.space, STEP_SAMPLES, table)
+                }
+            }),
+        }
+    }
+
+    /// The normalized fractal of `octaves` octaves (1 up to the full count)
+    /// at the step tables' sample points, from the partial sums: the k-th
+    /// octave's share blends in by the fraction, exactly as
+    /// [`Fractal::prepare`] weighs a fractional octave.
+    fn values_at(&self, octaves: f32) -> Vec<f32> {
+        let sums = self.partial_sums.get_or_init(|| {
+            let samples = if self.provisional { crate::PROVISIONAL_SAMPLES } else { STEP_SAMPLES };
+            let points = SamplePoints::new(self.space, samples, u64::from(self.fractal.seed));
+            let whole = prepared_octaves(&self.fractal).ceil() as usize;
+            (1..=whole)
+                .map(|k| {
+                    let f = Fractal { scale: 1.0, octaves: k as f32, ..self.fractal.clone() }.prepare();
+                    let norm = norm_of(&self.fractal, k as f32);
+                    points.values(&f).into_iter().map(|v| v * norm).collect()
+                })
+                .collect()
+        });
+        let k = (octaves.floor() as usize).clamp(1, sums.len());
+        let fraction = octaves - k as f32;
+        let norm = norm_of(&self.fractal, octaves);
+        match sums.get(k) {
+            Some(next) if fraction > 0.0 => {
+                sums[k - 1].iter().zip(next).map(|(a, b)| (a + fraction * (b - a)) / norm).collect()
+            }
+            _ => sums[k - 1].iter().map(|a| a / norm).collect(),
+        }
+    }
+
+    /// The tables that bracket `octaves` and the blend between them.
+    fn bracket(&self, octaves: f32) -> (usize, usize, f32) {
+        let x = (octaves.max(1.0) - 1.0) * STEPS_PER_OCTAVE as f32;
+        let j0 = (x.floor() as usize).min(self.steps.len());
+        let j1 = (j0 + 1).min(self.steps.len());
+        let (o0, o1) = (self.octaves_of(j0), self.octaves_of(j1));
+        let t = if o1 > o0 { ((octaves - o0) / (o1 - o0)).clamp(0.0, 1.0) } else { 0.0 };
+        (j0, j1, t)
+    }
+
+    /// The percentile of a pixel's sum `value` at resolution `res`, and
+    /// what the pixel misses. With every octave resolved this is the full
+    /// table's lookup, bit for bit.
+    #[must_use]
+    pub fn percentile(&self, value: f32, res: Resolution) -> Filtered {
+        if res.complete {
+            return Filtered { percentile: self.full().fraction_below(value), unresolved: 0.0 };
+        }
+        if res.weight <= 1e-6 {
+            return Filtered { percentile: 0.5, unresolved: 1.0 };
+        }
+        let x = value / res.weight;
+        let (j0, j1, t) = self.bracket(res.octaves);
+        let (a, b) = (self.table(j0), self.table(j1));
+        let percentile = a.fraction_below(x) + t * (b.fraction_below(x) - a.fraction_below(x));
+        let spread = a.std_dev() + t * (b.std_dev() - a.std_dev());
+        let resolved = (res.weight * spread / self.full().std_dev().max(1e-12)).min(1.0);
+        Filtered { percentile, unresolved: (1.0 - resolved * resolved).max(0.0).sqrt() }
+    }
+
+    /// [`FilteredEqualizer::percentile`] of many pixels; the fully
+    /// resolved ones take the batch lookup.
+    ///
+    /// # Panics
+    /// When the slices differ in length.
+    pub fn percentiles(&self, values: &[f32], res: &[Resolution], out: &mut [Filtered]) {
+        assert!(values.len() == res.len() && res.len() == out.len(), "one resolution and output per value");
+        if res.iter().all(|r| r.complete) {
+            let mut p = vec![0.0; values.len()];
+            self.full().fractions_below(values, &mut p);
+            for (o, p) in out.iter_mut().zip(p) {
+                *o = Filtered { percentile: p, unresolved: 0.0 };
+            }
+            return;
+        }
+        for ((o, &v), &r) in out.iter_mut().zip(values).zip(res) {
+            *o = self.percentile(v, r);
+        }
+    }
+
+    /// The expected value of a pixel's sum at resolution `res` (what its
+    /// resolved octaves average to).
+    #[must_use]
+    pub fn mean_at(&self, res: Resolution) -> f32 {
+        if self.zero_mean {
+            return 0.0;
+        }
+        if res.complete {
+            return self.full().mean();
+        }
+        let (j0, j1, t) = self.bracket(res.octaves);
+        let (a, b) = (self.table(j0).mean(), self.table(j1).mean());
+        res.weight * (a + t * (b - a))
+    }
+
+    /// The mean-preserving value of a pixel's sum: the faded octaves add
+    /// what they would have contributed on average, so the value's mean is
+    /// the full fractal's at every footprint.
+    #[must_use]
+    pub fn mean_preserving(&self, value: f32, res: Resolution) -> f32 {
+        if res.complete || self.zero_mean { value } else { value + (self.full().mean() - self.mean_at(res)) }
+    }
+
+    /// [`FilteredEqualizer::mean_preserving`] of `field`'s value at a pixel
+    /// of world size `footprint` (`field` is this equalizer's fractal,
+    /// prepared).
+    #[must_use]
+    pub fn mean_preserving_at(&self, field: &PreparedFractal, value: f32, footprint: f32) -> f32 {
+        if self.zero_mean || field.resolves_all(footprint) {
+            return value;
+        }
+        self.mean_preserving(value, field.resolution(footprint))
+    }
+
+    /// [`FilteredEqualizer::centered`] of `field`'s value at a pixel of
+    /// world size `footprint`.
+    #[must_use]
+    pub fn centered_at(&self, field: &PreparedFractal, value: f32, footprint: f32) -> f32 {
+        if self.zero_mean {
+            return value;
+        }
+        self.centered(value, field.resolution(footprint))
+    }
+
+    /// The zero-mean value of a pixel's sum: its mean removed at every
+    /// footprint (turbulence and ridged sums are positive, cellular
+    /// distances too; centred, 1 + αF darkens as much as it brightens).
+    #[must_use]
+    pub fn centered(&self, value: f32, res: Resolution) -> f32 {
+        value - self.mean_at(res)
+    }
+}
+
+#[cfg(test)]
+mod tests;
