@@ -217,12 +217,14 @@ pub enum Channel {
     Emission,
     /// Opacity.
     Opacity,
+    /// Specular roughness, 0 (glossy) to 1 (matte).
+    Roughness,
 }
 
 impl Channel {
-    /// Every channel, in menu order.
-    pub const ALL: [Channel; 5] =
-        [Channel::Color, Channel::Height, Channel::Normal, Channel::Emission, Channel::Opacity];
+    /// Every channel, in menu order (and the order of a material set).
+    pub const ALL: [Channel; 6] =
+        [Channel::Color, Channel::Normal, Channel::Height, Channel::Roughness, Channel::Emission, Channel::Opacity];
 
     /// The name on the command line.
     #[must_use]
@@ -233,14 +235,21 @@ impl Channel {
             Channel::Normal => "normal",
             Channel::Emission => "emission",
             Channel::Opacity => "opacity",
+            Channel::Roughness => "roughness",
         }
+    }
+
+    /// The channel called `name` on the command line.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Channel> {
+        Channel::ALL.into_iter().find(|c| c.name() == name)
     }
 
     /// Values per texel in the output (1 gray, 3 RGB).
     #[must_use]
     pub fn components(self) -> usize {
         match self {
-            Channel::Height | Channel::Opacity => 1,
+            Channel::Height | Channel::Opacity | Channel::Roughness => 1,
             _ => 3,
         }
     }
@@ -389,9 +398,10 @@ impl BakeSpec {
     /// surface point's frame (without one, a tangent-space normal map
     /// stores the object-space normal).
     #[inline(always)]
-    fn value(&self, s: &Surface, sp: Option<&SurfacePoint>) -> [f32; 4] {
-        match self.channel {
+    fn value(&self, channel: Channel, s: &Surface, sp: Option<&SurfacePoint>) -> [f32; 4] {
+        match channel {
             Channel::Color => [s.color.x, s.color.y, s.color.z, s.opacity],
+            Channel::Roughness => [s.roughness, 0.0, 0.0, 1.0],
             Channel::Height => [s.height, 0.0, 0.0, 1.0],
             Channel::Emission => [s.emission.x, s.emission.y, s.emission.z, 1.0],
             Channel::Opacity => [s.opacity, 0.0, 0.0, 1.0],
@@ -412,24 +422,41 @@ impl BakeSpec {
     /// shade as one batch, long enough for the vectorized fractal sums and
     /// small enough that its buffers stay in cache (a whole 2048-texel row
     /// of 4 subsamples would allocate and fault in megabytes per row).
-    fn row(&self, material: &PreparedMaterial, y: usize, out: &mut [Texel], block: &mut Block) {
-        for (k, texels) in out.chunks_mut(BLOCK_TEXELS).enumerate() {
-            let start = k * BLOCK_TEXELS;
-            self.bake_block(material, y, start..start + texels.len(), block);
-            for (t, &(sum, weight)) in texels.iter_mut().zip(&block.sums) {
-                *t = self.texel(sum, weight);
+    ///
+    /// `out` holds the row's texels of every channel of `channels`, one
+    /// row after another: all of them come from one evaluation of the
+    /// material per subsample.
+    fn row(&self, material: &PreparedMaterial, channels: &[Channel], y: usize, out: &mut [Texel], block: &mut Block) {
+        let nc = channels.len();
+        for start in (0..self.width).step_by(BLOCK_TEXELS) {
+            let xs = start..(start + BLOCK_TEXELS).min(self.width);
+            self.bake_block(material, channels, y, xs.clone(), block);
+            for (c, &channel) in channels.iter().enumerate() {
+                let texels = &mut out[c * self.width + xs.start..c * self.width + xs.end];
+                for (t, &(sum, weight)) in texels.iter_mut().zip(block.sums.iter().skip(c).step_by(nc)) {
+                    *t = self.texel(channel, sum, weight);
+                }
             }
         }
     }
 
     /// Shades the subsamples of texels `xs` of row `y` into `block.sums`.
-    fn bake_block(&self, material: &PreparedMaterial, y: usize, xs: Range<usize>, block: &mut Block) {
+    fn bake_block(
+        &self,
+        material: &PreparedMaterial,
+        channels: &[Channel],
+        y: usize,
+        xs: Range<usize>,
+        block: &mut Block,
+    ) {
         self.locate(y, xs.clone(), block);
-        self.shade_located(material, xs, block);
+        self.shade_located(material, channels, xs, block);
     }
 
-    /// Shades the subsamples [`BakeSpec::locate`] placed and sums them per texel.
-    fn shade_located(&self, material: &PreparedMaterial, xs: Range<usize>, block: &mut Block) {
+    /// Shades the subsamples [`BakeSpec::locate`] placed and sums them per
+    /// texel: `block.sums[t * channels.len() + c]` is texel `t`'s sum for
+    /// `channels[c]`.
+    fn shade_located(&self, material: &PreparedMaterial, channels: &[Channel], xs: Range<usize>, block: &mut Block) {
         let Block { texel, weight, u, v, points, found, ctxs, surfaces, sums, trig, .. } = block;
         let inverse_size = Vec2::new(1.0 / self.width as f32, 1.0 / self.height as f32);
         // Analytic mappings build each context straight from its sines and
@@ -442,19 +469,20 @@ impl BakeSpec {
             found.extend(0..u.len() as u32);
             self.mapping.extend_analytic(u, v, trig, ctxs, |sp| self.context(&sp, inverse_size));
             points.clear();
-            if self.channel == Channel::Normal {
+            if channels.contains(&Channel::Normal) {
                 self.mapping.extend_analytic(u, v, trig, points, |sp| sp);
             }
         }
         material.shade_batch_into(ctxs, surfaces);
+        let nc = channels.len();
         sums.clear();
-        sums.resize(xs.len(), ([0.0; 4], 0.0));
+        sums.resize(xs.len() * nc, ([0.0; 4], 0.0));
         let per_texel = weight.len() / xs.len().max(1);
         if surfaces.len() == weight.len() && per_texel > 0 {
             // Every subsample found its surface (analytic mappings): texel
             // t's are the t-th run, summed in the same order as below.
             let runs = surfaces.chunks_exact(per_texel).zip(weight.chunks_exact(per_texel));
-            if self.channel == Channel::Color {
+            if channels == [Channel::Color] {
                 // The commonest bake, without the per-sample channel match.
                 for (slot, (run, weights)) in sums.iter_mut().zip(runs) {
                     for (s, &w) in run.iter().zip(weights) {
@@ -462,16 +490,20 @@ impl BakeSpec {
                     }
                 }
             } else {
-                for (t, (slot, (run, weights))) in sums.iter_mut().zip(runs).enumerate() {
+                for (t, (slots, (run, weights))) in sums.chunks_exact_mut(nc).zip(runs).enumerate() {
                     for (j, (s, &w)) in run.iter().zip(weights).enumerate() {
-                        add_weighted(slot, self.value(s, points.get(t * per_texel + j)), w);
+                        for (slot, &channel) in slots.iter_mut().zip(channels) {
+                            add_weighted(slot, self.value(channel, s, points.get(t * per_texel + j)), w);
+                        }
                     }
                 }
             }
         } else {
             for (k, (s, &i)) in surfaces.iter().zip(found.iter()).enumerate() {
-                let slot = &mut sums[texel[i as usize] as usize];
-                add_weighted(slot, self.value(s, points.get(k)), weight[i as usize]);
+                let t = texel[i as usize] as usize;
+                for (c, &channel) in channels.iter().enumerate() {
+                    add_weighted(&mut sums[t * nc + c], self.value(channel, s, points.get(k)), weight[i as usize]);
+                }
             }
         }
     }
@@ -570,10 +602,10 @@ impl BakeSpec {
     }
 
     /// A texel from its weighted subsample sum.
-    fn texel(&self, sum: [f32; 4], weight: f32) -> Texel {
+    fn texel(&self, channel: Channel, sum: [f32; 4], weight: f32) -> Texel {
         if weight > 0.0 {
             let mut v = sum.map(|c| c / weight);
-            if self.channel == Channel::Normal {
+            if channel == Channel::Normal {
                 let n = Vec3::new(v[0], v[1], v[2]).try_normalize().unwrap_or(Vec3::Z);
                 v = [n.x, n.y, n.z, 1.0];
             }
@@ -583,16 +615,38 @@ impl BakeSpec {
         }
     }
 
-    /// Bakes the rows `rows`, in parallel; texels row-major.
+    /// Bakes the rows `rows` of the spec's channel, in parallel; texels
+    /// row-major.
     #[must_use]
     pub fn rows(&self, material: &PreparedMaterial, rows: Range<usize>) -> Vec<Texel> {
-        // One allocation for the band, filled in place row by row; each
-        // worker reuses its block buffers.
-        let mut texels = vec![([0.0; 4], false); rows.len() * self.width];
-        texels.par_chunks_mut(self.width.max(1)).zip(rows).for_each_init(Block::default, |block, (out, y)| {
-            self.row(material, y, out, block);
+        self.rows_of(material, &[self.channel], rows).pop().unwrap_or_default()
+    }
+
+    /// Bakes the rows `rows` of every channel of `channels` from one
+    /// evaluation of the material per subsample, in parallel: one texel
+    /// array (row-major) per channel.
+    #[must_use]
+    pub fn rows_of(&self, material: &PreparedMaterial, channels: &[Channel], rows: Range<usize>) -> Vec<Vec<Texel>> {
+        let nc = channels.len();
+        let row_len = (self.width * nc).max(1);
+        // One allocation for the band, filled in place row by row (each row
+        // holds every channel's texels); each worker reuses its block buffers.
+        let mut texels = vec![([0.0; 4], false); rows.len() * row_len];
+        texels.par_chunks_mut(row_len).zip(rows).for_each_init(Block::default, |block, (out, y)| {
+            self.row(material, channels, y, out, block);
         });
-        texels
+        if nc == 1 {
+            return vec![texels];
+        }
+        (0..nc)
+            .map(|c| {
+                texels
+                    .chunks_exact(row_len)
+                    .flat_map(|row| &row[c * self.width..(c + 1) * self.width])
+                    .copied()
+                    .collect()
+            })
+            .collect()
     }
 }
 
@@ -644,9 +698,9 @@ mod tests {
                 for (k, texels) in row.chunks_mut(BLOCK_TEXELS).enumerate() {
                     let xs = k * BLOCK_TEXELS..k * BLOCK_TEXELS + texels.len();
                     spec.locate_inline(y, xs.clone(), &mut block);
-                    spec.shade_located(&material, xs, &mut block);
+                    spec.shade_located(&material, &[channel], xs, &mut block);
                     for (t, &(sum, weight)) in texels.iter_mut().zip(&block.sums) {
-                        *t = spec.texel(sum, weight);
+                        *t = spec.texel(channel, sum, weight);
                     }
                 }
             }

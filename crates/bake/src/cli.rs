@@ -2,14 +2,15 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Result, anyhow, bail};
 use clap::Parser;
 use texcore::{Material, ParamKind, find_texture, registry, value_from_toml};
 
 use crate::bake::{BakeSpec, Channel, Filter, Green, Mapping, MappingKind, NormalSpace};
 use crate::mesh::UvMesh;
-use crate::{Output, bake_to_file};
+use crate::{MapFile, bake_set_to_files};
 
 /// Bake Patina presets into PNG and OpenEXR maps.
 #[derive(Parser, Debug)]
@@ -21,7 +22,7 @@ pub struct Args {
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Map size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "2048x1024", value_parser = parse_size)]
+    #[arg(long, default_value = "2048x1024", value_parser = parse_size, allow_hyphen_values = true)]
     pub size: (usize, usize),
     /// How texels map onto the surface.
     #[arg(long, value_enum, default_value = "sphere")]
@@ -29,26 +30,33 @@ pub struct Args {
     /// OBJ file with UVs, for --mapping mesh.
     #[arg(long)]
     pub mesh: Option<PathBuf>,
-    /// What the map stores.
-    #[arg(long, value_enum, default_value = "color")]
-    pub channel: Channel,
-    /// Antialiasing: N×N stratified jittered samples per texel.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=16))]
+    /// What the maps store: color, normal, height, roughness, emission or
+    /// opacity; several separated by commas, or `all` (a material set, every
+    /// map from one evaluation of the material, named by --names).
+    #[arg(long, default_value = "color", value_parser = parse_channels)]
+    pub channel: Channels,
+    /// File names of a material set's maps: {name} is the output's file
+    /// stem, {channel} the map, {ext} the output's extension (exr for height
+    /// maps, which need float precision), beside the output.
+    #[arg(long, default_value = "{name}_{channel}.{ext}")]
+    pub names: String,
+    /// Antialiasing: N×N stratified jittered samples per texel, N from 1 to 16.
+    #[arg(long, default_value_t = 1, value_parser = parse_samples, allow_hyphen_values = true)]
     pub samples: u32,
     /// Subsample filter.
     #[arg(long, value_enum, default_value = "box")]
     pub filter: Filter,
     /// Time in seconds, for animated textures.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = parse_time, allow_hyphen_values = true)]
     pub time: f32,
-    /// Frames A..B (inclusive) of an animation, written as numbered files.
-    #[arg(long, value_parser = parse_frames)]
+    /// Frames A..B (inclusive, at most 100000) of an animation, written as numbered files.
+    #[arg(long, value_parser = parse_frames, allow_hyphen_values = true)]
     pub frames: Option<(i64, i64)>,
     /// Frames per second for --frames.
-    #[arg(long, default_value_t = 24.0)]
+    #[arg(long, default_value_t = 24.0, value_parser = parse_fps, allow_hyphen_values = true)]
     pub fps: f32,
-    /// Texels to grow UV islands by (mesh mapping).
-    #[arg(long, default_value_t = 4)]
+    /// Texels to grow UV islands by (mesh mapping), 0 to 65535.
+    #[arg(long, default_value_t = 4, value_parser = parse_margin, allow_hyphen_values = true)]
     pub margin: usize,
     /// Bake only horizontal band I of N (1-based); the bands stitch to the whole map.
     #[arg(long, value_parser = parse_tile)]
@@ -62,6 +70,10 @@ pub struct Args {
     /// Normal map green convention.
     #[arg(long, value_enum, default_value = "opengl")]
     pub green: Green,
+    /// Also write a glTF 2.0 scene: the surface (the mesh, or a UV sphere or
+    /// plane for those mappings) with a material using the baked maps.
+    #[arg(long, value_name = "OUT.gltf")]
+    pub gltf: Option<PathBuf>,
     /// Override a parameter: LAYER.PARAM=VALUE, LAYER a 1-based index or a texture id.
     #[arg(long = "set", value_name = "LAYER.PARAM=VALUE")]
     pub sets: Vec<String>,
@@ -82,11 +94,83 @@ fn parse_size(s: &str) -> Result<(usize, usize), String> {
     }
 }
 
+/// The most frames one `--frames` bake writes.
+pub const MAX_FRAMES: i64 = 100_000;
+
 fn parse_frames(s: &str) -> Result<(i64, i64), String> {
     let (a, b) = s.split_once("..").ok_or_else(|| format!("frames {s:?} must be A..B, e.g. 1..48"))?;
     match (a.trim().parse::<i64>(), b.trim().parse::<i64>()) {
-        (Ok(a), Ok(b)) if a <= b => Ok((a, b)),
+        (Ok(a), Ok(b)) if a <= b && b.checked_sub(a).is_some_and(|n| n < MAX_FRAMES) => Ok((a, b)),
+        (Ok(a), Ok(b)) if a <= b => Err(format!("frames {s:?}: at most {MAX_FRAMES} frames in one bake")),
         _ => Err(format!("frames {s:?}: A and B must be integers with A <= B")),
+    }
+}
+
+fn parse_samples(s: &str) -> Result<u32, String> {
+    s.trim()
+        .parse::<u32>()
+        .ok()
+        .filter(|n| (1..=16).contains(n))
+        .ok_or_else(|| format!("samples {s:?}: a whole number from 1 to 16 (N×N samples per texel)"))
+}
+
+fn parse_margin(s: &str) -> Result<usize, String> {
+    s.trim()
+        .parse::<usize>()
+        .ok()
+        .filter(|n| *n <= 65_535)
+        .ok_or_else(|| format!("margin {s:?}: a whole number of texels from 0 to 65535"))
+}
+
+fn parse_fps(s: &str) -> Result<f32, String> {
+    s.trim()
+        .parse::<f32>()
+        .ok()
+        .filter(|f| f.is_finite() && *f > 0.0)
+        .ok_or_else(|| format!("fps {s:?}: a positive number of frames per second"))
+}
+
+fn parse_time(s: &str) -> Result<f32, String> {
+    s.trim()
+        .parse::<f32>()
+        .ok()
+        .filter(|t| t.is_finite())
+        .ok_or_else(|| format!("time {s:?}: a finite number of seconds"))
+}
+
+/// The maps one bake writes, in the order given (`all`: every channel).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Channels(pub Vec<Channel>);
+
+fn parse_channels(s: &str) -> Result<Channels, String> {
+    if s.trim() == "all" {
+        return Ok(Channels(Channel::ALL.to_vec()));
+    }
+    let mut list = Vec::new();
+    for name in s.split(',').map(str::trim) {
+        let c = Channel::from_name(name).ok_or_else(|| {
+            let valid: Vec<&str> = Channel::ALL.iter().map(|c| c.name()).collect();
+            format!("channel {name:?}: one of {}, a comma-separated list, or all", valid.join(", "))
+        })?;
+        if !list.contains(&c) {
+            list.push(c);
+        }
+    }
+    Ok(Channels(list))
+}
+
+/// A clap error as the one line every other error is: the message, its
+/// tip when there is one, and where to look for more.
+#[must_use]
+pub fn one_line_error(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+    let first = lines.next().unwrap_or("invalid arguments");
+    let message = first.strip_prefix("error: ").unwrap_or(first);
+    let tip = text.lines().map(str::trim).find_map(|l| l.strip_prefix("tip: "));
+    match tip {
+        Some(tip) => format!("{message}; {tip} (see bake --help)"),
+        None => format!("{message} (see bake --help)"),
     }
 }
 
@@ -161,30 +245,55 @@ pub fn apply_set(material: &mut Material, set: &str) -> Result<()> {
     Ok(())
 }
 
-/// A progress bar on stderr, shown only when stderr is a terminal.
-struct TerminalProgress(indicatif::ProgressBar);
+/// A progress bar on stderr, shown only when stderr is a terminal, and
+/// the interrupt flag the bake checks between bands.
+struct TerminalProgress<'a> {
+    bar: indicatif::ProgressBar,
+    interrupted: &'a AtomicBool,
+}
 
-impl TerminalProgress {
-    fn new(rows: usize) -> Self {
+impl<'a> TerminalProgress<'a> {
+    fn new(rows: usize, interrupted: &'a AtomicBool) -> Self {
         let bar = indicatif::ProgressBar::with_draw_target(Some(rows as u64), indicatif::ProgressDrawTarget::stderr());
         bar.set_style(
             indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} rows {eta}")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
-        Self(bar)
+        Self { bar, interrupted }
     }
 }
 
-impl crate::BakeProgress for TerminalProgress {
+impl crate::BakeProgress for TerminalProgress<'_> {
     fn rows_done(&self, rows: usize) {
-        self.0.inc(rows as u64);
+        self.bar.inc(rows as u64);
+    }
+    fn cancelled(&self) -> bool {
+        self.interrupted.load(Ordering::Relaxed)
     }
 }
 
-impl Drop for TerminalProgress {
+impl Drop for TerminalProgress<'_> {
     fn drop(&mut self) {
-        self.0.finish_and_clear();
+        self.bar.finish_and_clear();
     }
+}
+
+/// Set when SIGINT, SIGTERM or SIGHUP arrives during a bake: the bake stops
+/// between bands and removes its temporary files. A second SIGINT or
+/// SIGTERM ends the process at once.
+fn interrupt_flag() -> Arc<AtomicBool> {
+    static FLAG: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicBool::new(false));
+        for signal in signal_hook::consts::TERM_SIGNALS.iter().copied().chain([signal_hook::consts::SIGHUP]) {
+            // Registration fails only for signals that cannot be caught;
+            // those keep their default action.
+            let _ = signal_hook::flag::register_conditional_shutdown(signal, 130, Arc::clone(&flag));
+            let _ = signal_hook::flag::register(signal, Arc::clone(&flag));
+        }
+        flag
+    })
+    .clone()
 }
 
 /// The file name of frame `f`: the number goes before the extension.
@@ -195,10 +304,56 @@ pub fn frame_path(output: &Path, f: i64) -> PathBuf {
     output.with_file_name(format!("{stem}.{f:04}.{ext}"))
 }
 
-/// Runs the command; the text printed for list commands is returned.
+/// The file of `channel`'s map in a material set written to `output`,
+/// from the `--names` pattern.
 ///
 /// # Errors
-/// Any problem, as a one-line message naming what is wrong and where.
+/// When the pattern has an unknown placeholder or no {channel} (the maps
+/// would overwrite each other).
+pub fn set_path(output: &Path, pattern: &str, channel: Channel) -> Result<PathBuf> {
+    if !pattern.contains("{channel}") {
+        bail!("--names {pattern:?} must contain {{channel}}, or the maps would overwrite each other");
+    }
+    let stem = output.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    let ext = output.extension().map_or_else(|| "png".to_string(), |s| s.to_string_lossy().into_owned());
+    let ext = if channel == Channel::Height { "exr".to_string() } else { ext };
+    let name = pattern.replace("{name}", &stem).replace("{channel}", channel.name()).replace("{ext}", &ext);
+    if let Some(bad) = name.find('{').map(|i| &name[i..]) {
+        bail!("--names {pattern:?}: unknown placeholder at {bad:?}; use {{name}}, {{channel}} and {{ext}}");
+    }
+    Ok(output.with_file_name(name))
+}
+
+/// Whether writing `output` would replace the existing file `input`.
+fn same_file(output: &Path, input: &Path) -> bool {
+    match (std::fs::canonicalize(output), std::fs::canonicalize(input)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
+/// The channels of `wanted` that are constant over a small probe bake, and
+/// the channels that are not: a bake of only constant maps has missed the
+/// preset's look.
+fn constant_channels(material: &texcore::PreparedMaterial, spec: &BakeSpec, wanted: &[Channel]) -> Vec<Channel> {
+    let probe = BakeSpec { width: 32, height: 16, samples: 1, ..spec.clone() };
+    let maps = probe.rows_of(material, &Channel::ALL, 0..16);
+    let varies = |texels: &[crate::bake::Texel]| {
+        let covered: Vec<[f32; 4]> = texels.iter().filter(|t| t.1).map(|t| t.0).collect();
+        covered
+            .first()
+            .is_some_and(|first| covered.iter().any(|v| v.iter().zip(first).take(3).any(|(a, b)| (a - b).abs() > 1e-4)))
+    };
+    let varying: Vec<Channel> = Channel::ALL.iter().zip(&maps).filter(|(_, m)| varies(m)).map(|(c, _)| *c).collect();
+    if wanted.iter().any(|c| varying.contains(c)) { Vec::new() } else { varying }
+}
+
+/// Runs the command; the text printed for list commands is returned.
+/// Warnings go to stderr.
+///
+/// # Errors
+/// Any problem, as a one-line message naming what is wrong and where;
+/// [`crate::Cancelled`] when a signal interrupted the bake.
 pub fn run(args: &Args) -> Result<String> {
     if args.list_textures {
         return Ok(registry().iter().map(|t| format!("{}\n", t.id())).collect());
@@ -208,7 +363,15 @@ pub fn run(args: &Args) -> Result<String> {
     }
     let preset = args.preset.as_ref().ok_or_else(|| anyhow!("no preset given; usage: bake PRESET.toml -o OUT.png"))?;
     let output = args.output.as_ref().ok_or_else(|| anyhow!("no output given; add -o OUT.png or -o OUT.exr"))?;
-    let format = crate::write::Format::of(output)?;
+    let channels = &args.channel.0;
+    // The maps written per frame: the output itself for one channel, the
+    // --names pattern beside it for a set.
+    let files: Vec<(PathBuf, Channel)> = if let [channel] = channels[..] {
+        vec![(output.clone(), channel)]
+    } else {
+        channels.iter().map(|&c| Ok((set_path(output, &args.names, c)?, c))).collect::<Result<_>>()?
+    };
+    let formats = files.iter().map(|(path, _)| crate::write::Format::of(path)).collect::<Result<Vec<_>>>()?;
     let parsed = texcore::load_preset(preset).map_err(|e| anyhow!("{e}"))?;
     let mut material = parsed.material;
     for set in &args.sets {
@@ -218,9 +381,29 @@ pub fn run(args: &Args) -> Result<String> {
         Some(m) => m,
         None => {
             let mesh = args.mesh.as_ref().ok_or_else(|| anyhow!("--mapping mesh needs --mesh FILE.obj"))?;
-            Mapping::Mesh(Arc::new(UvMesh::load(mesh).map_err(|e| anyhow!(e))?))
+            let loaded = UvMesh::load(mesh).map_err(|e| anyhow!(e))?;
+            if loaded.skipped() > 0 {
+                eprintln!(
+                    "bake: warning: {}: left out {} triangles without area (in 3D or UV space)",
+                    mesh.display(),
+                    loaded.skipped()
+                );
+            }
+            Mapping::Mesh(Arc::new(loaded))
         }
     };
+    let inputs: Vec<&Path> = std::iter::once(preset.as_path()).chain(args.mesh.as_deref()).collect();
+    let frame_numbers = args.frames.map_or(0..=0, |(a, b)| a..=b);
+    let path_of_frame =
+        |path: &Path, f: i64| if args.frames.is_some() { frame_path(path, f) } else { path.to_path_buf() };
+    for (path, _) in &files {
+        for f in [*frame_numbers.start(), *frame_numbers.end()] {
+            let target = path_of_frame(path, f);
+            if let Some(input) = inputs.iter().find(|input| same_file(&target, input)) {
+                bail!("{}: the output would overwrite the input {}", target.display(), input.display());
+            }
+        }
+    }
     let (width, height) = args.size;
     let rows = match args.tile {
         Some((i, n)) => (i - 1) * height / n..i * height / n,
@@ -230,33 +413,95 @@ pub fn run(args: &Args) -> Result<String> {
         bail!("tile {:?} of a {height}-row map has no rows; use fewer tiles", args.tile);
     }
     let prepared = material.prepare();
-    let frames: Vec<(PathBuf, f32)> = match args.frames {
-        Some((a, b)) => {
-            if !(args.fps.is_finite() && args.fps > 0.0) {
-                bail!("--fps must be a positive number");
-            }
-            (a..=b).map(|f| (frame_path(output, f), f as f32 / args.fps)).collect()
-        }
-        None => vec![(output.clone(), args.time)],
+    let spec = BakeSpec {
+        mapping,
+        channel: channels[0],
+        width,
+        height,
+        samples: args.samples as usize,
+        time: args.time,
+        filter: args.filter,
+        normal_space: args.normal_space,
+        green: args.green,
     };
-    if !args.time.is_finite() {
-        bail!("--time must be a finite number");
+    let gltf = match &args.gltf {
+        Some(path) => Some(pending_gltf(args, path, &spec.mapping, &files, &material.name)?),
+        None => None,
+    };
+    let look = constant_channels(&prepared, &spec, channels);
+    if !look.is_empty() {
+        let names = |cs: &[Channel]| cs.iter().map(|c| c.name()).collect::<Vec<_>>().join(", ");
+        eprintln!(
+            "bake: warning: the {} map{} constant for this preset; its look is in: {} (try --channel all)",
+            names(channels),
+            if channels.len() == 1 { " is" } else { "s are" },
+            names(&look)
+        );
     }
-    for (path, time) in frames {
-        let spec = BakeSpec {
-            mapping: mapping.clone(),
-            channel: args.channel,
-            width,
-            height,
-            samples: args.samples as usize,
-            time,
-            filter: args.filter,
-            normal_space: args.normal_space,
-            green: args.green,
-        };
-        let out = Output { path: &path, format, bits: args.bit_depth, margin: args.margin };
-        bake_to_file(&prepared, &spec, rows.clone(), &out, &TerminalProgress::new(rows.len()))
-            .with_context(|| format!("baking {}", path.display()))?;
+    let interrupted = interrupt_flag();
+    let first_frame = *frame_numbers.start();
+    for f in frame_numbers {
+        let time = if args.frames.is_some() { f as f32 / args.fps } else { args.time };
+        let spec = BakeSpec { time, ..spec.clone() };
+        let paths: Vec<PathBuf> = files.iter().map(|(path, _)| path_of_frame(path, f)).collect();
+        let maps: Vec<MapFile<'_>> = paths
+            .iter()
+            .zip(&files)
+            .zip(&formats)
+            .map(|((path, (_, channel)), &format)| MapFile { path, channel: *channel, format, bits: args.bit_depth })
+            .collect();
+        let progress = TerminalProgress::new(rows.len(), &interrupted);
+        if let Err(e) = bake_set_to_files(&prepared, &spec, rows.clone(), &maps, args.margin, &progress) {
+            let what = if e.is::<crate::Cancelled>() { "interrupted" } else { "failed" };
+            let done = match args.frames {
+                Some(_) if f > first_frame => format!("; frames {first_frame} to {} are complete", f - 1),
+                Some(_) => "; no frame was written".to_string(),
+                None => String::new(),
+            };
+            return Err(e.context(format!("{} {what}{done}", paths[0].display())));
+        }
+    }
+    if let Some(gltf) = gltf {
+        gltf.commit()?;
     }
     Ok(String::new())
+}
+
+/// The glTF scene of a bake, written beside its target, committed once
+/// the maps are.
+fn pending_gltf(
+    args: &Args,
+    path: &Path,
+    mapping: &Mapping,
+    files: &[(PathBuf, Channel)],
+    name: &str,
+) -> Result<crate::gltf::PendingGltf> {
+    if path.extension().and_then(|e| e.to_str()) != Some("gltf") {
+        bail!("{}: --gltf needs a file ending in .gltf", path.display());
+    }
+    if args.frames.is_some() || args.tile.is_some() {
+        bail!("--gltf needs whole maps of one frame; leave out --frames and --tile");
+    }
+    if args.normal_space != NormalSpace::Tangent && files.iter().any(|(_, c)| *c == Channel::Normal) {
+        bail!("--gltf needs tangent-space normal maps; leave out --normal-space object");
+    }
+    if args.green != Green::Opengl && files.iter().any(|(_, c)| *c == Channel::Normal) {
+        bail!("--gltf needs OpenGL-green normal maps, as glTF defines them; leave out --green directx");
+    }
+    let generated;
+    let mesh: &UvMesh = match mapping {
+        Mapping::Mesh(m) => m,
+        Mapping::Sphere => {
+            generated = UvMesh::from_obj(crate::shapes::TriMesh::uv_sphere(1.0, 128, 64).to_obj_mesh())
+                .map_err(|e| anyhow!(e))?;
+            &generated
+        }
+        Mapping::Plane => {
+            generated = UvMesh::from_obj(crate::shapes::TriMesh::plane(1).to_obj_mesh()).map_err(|e| anyhow!(e))?;
+            &generated
+        }
+        Mapping::Cylinder => bail!("--gltf works with the mesh, sphere and plane mappings, not the cylinder"),
+    };
+    let maps: Vec<(Channel, PathBuf)> = files.iter().map(|(p, c)| (*c, p.clone())).collect();
+    crate::gltf::write_pending(path, mesh, &maps, if name.is_empty() { "Patina material" } else { name })
 }

@@ -9,19 +9,22 @@
 
 pub mod bake;
 pub mod cli;
+pub mod gltf;
 pub mod mapping;
 pub mod mesh;
+pub mod obj;
 pub mod shapes;
 pub mod write;
 
 use std::ops::Range;
 use std::path::Path;
+use std::sync::{Mutex, mpsc};
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use texcore::PreparedMaterial;
 
-use crate::bake::{BakeSpec, Mapping, Texel};
-use crate::write::{Format, PngStream, png_row, write_exr};
+use crate::bake::{BakeSpec, Channel, Mapping, Texel};
+use crate::write::{Format, PngStream, png_row, write_exr_pending};
 
 /// Where and how a map is written.
 pub struct Output<'a> {
@@ -66,6 +69,19 @@ impl std::error::Error for Cancelled {}
 /// Rows baked and written at a time when streaming.
 pub const BAND: usize = 64;
 
+/// One map of a material set: the channel and the file it goes to.
+#[derive(Clone, Copy, Debug)]
+pub struct MapFile<'a> {
+    /// The file.
+    pub path: &'a Path,
+    /// What it stores.
+    pub channel: Channel,
+    /// PNG or EXR.
+    pub format: Format,
+    /// PNG bits per sample (8 or 16).
+    pub bits: u8,
+}
+
 /// Bakes rows `rows` of `spec` and writes them to `out` atomically,
 /// telling `progress` as bands finish and stopping when it asks.
 ///
@@ -79,42 +95,118 @@ pub fn bake_to_file(
     out: &Output<'_>,
     progress: &dyn BakeProgress,
 ) -> Result<()> {
-    let band_height = rows.len();
+    let map = MapFile { path: out.path, channel: spec.channel, format: out.format, bits: out.bits };
+    bake_set_to_files(material, spec, rows, &[map], out.margin, progress)
+}
+
+/// The largest margin that can matter on a map: beyond it every texel an
+/// island can reach is covered.
+fn useful_margin(spec: &BakeSpec, margin: usize) -> usize {
+    margin.min(spec.width.max(spec.height))
+}
+
+/// Bakes rows `rows` of every map of `maps` from one evaluation of the
+/// material per subsample (`spec.channel` is not used), streaming each to
+/// its file: PNGs row by row here, each EXR on a thread of its own fed a
+/// band at a time. The files replace their targets only when every map is
+/// complete.
+///
+/// # Errors
+/// When a file cannot be written, or the bake was cancelled ([`Cancelled`]);
+/// no map is replaced then and no temporary file is left.
+pub fn bake_set_to_files(
+    material: &PreparedMaterial,
+    spec: &BakeSpec,
+    rows: Range<usize>,
+    maps: &[MapFile<'_>],
+    margin: usize,
+    progress: &dyn BakeProgress,
+) -> Result<()> {
+    let channels: Vec<Channel> = maps.iter().map(|m| m.channel).collect();
+    let margin = useful_margin(spec, margin);
+    let (width, band_height) = (spec.width, rows.len());
     // Mesh bands bake `margin` extra rows on each side for the dilation;
     // taller bands keep that overhead small.
-    let rows_per_band = if matches!(spec.mapping, Mapping::Mesh(_)) { BAND.max(4 * out.margin) } else { BAND };
-    // Rows `r` of the output image are rows `rows.start + r` of the map.
-    let band = |r: Range<usize>| {
-        // A cancelled bake bakes nothing more; the writer's error below
-        // (or the check after it) discards the file.
-        if progress.cancelled() {
-            return vec![([0.0; 4], false); r.len() * spec.width];
-        }
-        let texels = finished_rows(material, spec, rows.start + r.start..rows.start + r.end, out.margin);
-        progress.rows_done(r.len());
-        texels
-    };
-    match out.format {
-        Format::Exr => {
-            write_exr(out.path, spec.width, band_height, spec.channel, rows_per_band, &band, &|| progress.cancelled())?;
-        }
-        Format::Png => {
-            let mut png = PngStream::create(out.path, spec.width, band_height, spec.channel, out.bits)?;
-            for start in (0..band_height).step_by(rows_per_band) {
-                if progress.cancelled() {
-                    return Err(Cancelled.into());
-                }
-                let end = (start + rows_per_band).min(band_height);
-                let mut bytes = Vec::new();
-                for (k, row) in band(start..end).chunks(spec.width).enumerate() {
-                    bytes.extend(png_row(spec.channel, out.bits, rows.start + start + k, row));
-                }
-                png.write_rows(&bytes)?;
-            }
-            png.finish()?;
-        }
+    let rows_per_band = if matches!(spec.mapping, Mapping::Mesh(_)) { BAND.max(4 * margin) } else { BAND };
+    let mut pngs: Vec<Option<PngStream>> = Vec::new();
+    for m in maps {
+        pngs.push(match m.format {
+            Format::Png => Some(PngStream::create(m.path, width, band_height, m.channel, m.bits)?),
+            Format::Exr => None,
+        });
     }
-    Ok(())
+    std::thread::scope(|scope| -> Result<()> {
+        let mut feeds: Vec<Option<mpsc::SyncSender<Vec<Texel>>>> = Vec::new();
+        let mut writers = Vec::new();
+        for m in maps {
+            if m.format != Format::Exr {
+                feeds.push(None);
+                continue;
+            }
+            let (feed, bands) = mpsc::sync_channel::<Vec<Texel>>(1);
+            feeds.push(Some(feed));
+            let bands = Mutex::new(bands);
+            writers.push(scope.spawn(move || {
+                // The encoder asks for bands in row order, as they are sent;
+                // once the sender is gone (a failed or cancelled bake) it
+                // gets empty texels and the file is discarded.
+                let band = |r: Range<usize>| {
+                    let next = bands.lock().unwrap_or_else(std::sync::PoisonError::into_inner).recv();
+                    next.unwrap_or_else(|_| vec![([0.0; 4], false); r.len() * width])
+                };
+                write_exr_pending(m.path, width, band_height, m.channel, rows_per_band, &band)
+            }));
+        }
+        let mut outcome: Result<()> = Ok(());
+        for start in (0..band_height).step_by(rows_per_band) {
+            if progress.cancelled() {
+                outcome = Err(Cancelled.into());
+                break;
+            }
+            let end = (start + rows_per_band).min(band_height);
+            let band = finished_rows_of(material, spec, &channels, rows.start + start..rows.start + end, margin);
+            progress.rows_done(end - start);
+            for ((texels, png), (feed, m)) in band.into_iter().zip(&mut pngs).zip(feeds.iter().zip(maps)) {
+                if let Some(png) = png {
+                    let mut bytes = Vec::new();
+                    for (k, row) in texels.chunks(width).enumerate() {
+                        bytes.extend(png_row(m.channel, m.bits, rows.start + start + k, row));
+                    }
+                    if let Err(e) = png.write_rows(&bytes) {
+                        outcome = Err(e.context(format!("{}", m.path.display())));
+                    }
+                } else if let Some(feed) = feed {
+                    // A writer that stopped reports its error when joined.
+                    let _ = feed.send(texels);
+                }
+            }
+            if outcome.is_err() {
+                break;
+            }
+        }
+        drop(feeds);
+        let mut pending = Vec::new();
+        for writer in writers {
+            match writer.join() {
+                Ok(Ok(file)) => pending.push(file),
+                Ok(Err(e)) => outcome = outcome.and(Err(e)),
+                Err(_) => outcome = outcome.and(Err(anyhow::anyhow!("the EXR writer failed"))),
+            }
+        }
+        outcome?;
+        if progress.cancelled() {
+            return Err(Cancelled.into());
+        }
+        for (png, m) in pngs.drain(..).zip(maps) {
+            if let Some(png) = png {
+                pending.push(png.finish_pending().with_context(|| format!("{}", m.path.display()))?);
+            }
+        }
+        for file in pending {
+            file.commit().context("cannot replace the output")?;
+        }
+        Ok(())
+    })
 }
 
 /// Rows `rows` of the finished map. Mesh maps grow their islands by
@@ -124,17 +216,35 @@ pub fn bake_to_file(
 /// the band. Rows past the map's last are left out.
 #[must_use]
 pub fn finished_rows(material: &PreparedMaterial, spec: &BakeSpec, rows: Range<usize>, margin: usize) -> Vec<Texel> {
+    finished_rows_of(material, spec, &[spec.channel], rows, margin).pop().unwrap_or_default()
+}
+
+/// [`finished_rows`] of every channel of `channels`, from one evaluation
+/// of the material per subsample.
+#[must_use]
+pub fn finished_rows_of(
+    material: &PreparedMaterial,
+    spec: &BakeSpec,
+    channels: &[Channel],
+    rows: Range<usize>,
+    margin: usize,
+) -> Vec<Vec<Texel>> {
+    let margin = useful_margin(spec, margin);
     let rows = rows.start.min(spec.height)..rows.end.min(spec.height);
     if !matches!(spec.mapping, Mapping::Mesh(_)) || margin == 0 {
-        return spec.rows(material, rows);
+        return spec.rows_of(material, channels, rows);
     }
     let baked = rows.start.saturating_sub(margin)..(rows.end + margin).min(spec.height);
-    let texels = spec.rows(material, baked.clone());
-    let mut values: Vec<[f32; 4]> = texels.iter().map(|t| t.0).collect();
-    let mut covered: Vec<bool> = texels.iter().map(|t| t.1).collect();
-    mesh::dilate(&mut ArrayVec4(&mut values), &mut covered, spec.width, baked.len(), margin);
     let keep = (rows.start - baked.start) * spec.width..(rows.end - baked.start) * spec.width;
-    values[keep.clone()].iter().copied().zip(covered[keep].iter().copied()).collect()
+    spec.rows_of(material, channels, baked.clone())
+        .into_iter()
+        .map(|texels| {
+            let mut values: Vec<[f32; 4]> = texels.iter().map(|t| t.0).collect();
+            let mut covered: Vec<bool> = texels.iter().map(|t| t.1).collect();
+            mesh::dilate(&mut ArrayVec4(&mut values), &mut covered, spec.width, baked.len(), margin);
+            values[keep.clone()].iter().copied().zip(covered[keep.clone()].iter().copied()).collect()
+        })
+        .collect()
 }
 
 /// `[f32; 4]` texels as the arithmetic `mesh::dilate` averages.

@@ -8,7 +8,14 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
-    let args = bake::cli::Args::parse();
+    let args = match bake::cli::Args::try_parse() {
+        Ok(args) => args,
+        Err(e) if !e.use_stderr() => e.exit(), // --help and --version
+        Err(e) => {
+            eprintln!("bake: {}", bake::cli::one_line_error(&e));
+            return ExitCode::from(2);
+        }
+    };
     match bake::cli::run(&args) {
         Ok(text) => {
             print!("{text}");
@@ -16,7 +23,8 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             eprintln!("bake: {e:#}");
-            ExitCode::from(2)
+            // 130 is the shells' status for a process ended by SIGINT.
+            ExitCode::from(if e.is::<bake::Cancelled>() { 130 } else { 2 })
         }
     }
 }

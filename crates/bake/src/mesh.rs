@@ -16,8 +16,10 @@ pub struct UvMesh {
     triangles: Vec<[u32; 3]>,
     /// MikkTSpace tangent (xyz) and bitangent sign (w) per triangle corner.
     tangents: Vec<[f32; 4]>,
-    /// Triangles overlapping each cell of a GRID × GRID grid over [0, 1]².
-    cells: Vec<Vec<u32>>,
+    /// Which triangles may cover each cell of UV space.
+    grid: CellGrid,
+    /// Triangles left out for having no area in 3D or in UV space.
+    skipped: usize,
 }
 
 /// The mesh as MikkTSpace sees it: triangle corners, with OBJ's upward v.
@@ -43,87 +45,136 @@ impl mikktspace::Geometry for UvMesh {
     }
 }
 
-const GRID: usize = 128;
+/// Whether a triangle has too little area to bake: relative to its longest
+/// edge squared, in 3D and in UV space.
+fn degenerate(points: [Vec3; 3], uvs: [Vec2; 3]) -> bool {
+    let [a, b, c] = points;
+    let longest = (b - a).length_squared().max((c - b).length_squared()).max((a - c).length_squared());
+    let [ta, tb, tc] = uvs;
+    let longest_uv = (tb - ta).length_squared().max((tc - tb).length_squared()).max((ta - tc).length_squared());
+    (b - a).cross(c - a).length() <= 1e-7 * longest
+        || (tb - ta).perp_dot(tc - ta).abs() <= 1e-7 * longest_uv
+        || longest_uv == 0.0
+}
 
 impl UvMesh {
-    /// Reads an OBJ file (all its models), triangulated. Fails when the file
-    /// cannot be read or has no texture coordinates.
+    /// Reads an OBJ file (all its objects), triangulated; see [`crate::obj`]
+    /// for what it refuses. Triangles without area (in 3D or UV space)
+    /// cannot be baked and would break the tangent frames: they are left
+    /// out and counted ([`UvMesh::skipped`]).
     ///
     /// # Errors
-    /// A message naming the file.
+    /// `FILE:LINE: what is wrong`, or `FILE: reason` when it cannot be read.
     pub fn load(path: &Path) -> Result<Self, String> {
-        let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
-        let (models, _) = tobj::load_obj(path, &options).map_err(|e| format!("{}: {e}", path.display()))?;
+        let obj = crate::obj::read(path)?;
+        Self::from_obj(obj).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// The mesh of parsed OBJ data.
+    ///
+    /// # Errors
+    /// When no triangle has area.
+    pub fn from_obj(obj: crate::obj::ObjMesh) -> Result<Self, String> {
+        let crate::obj::ObjMesh { positions, uvs, normals, triangles } = obj;
+        let total = triangles.len();
+        let triangles: Vec<[u32; 3]> = triangles
+            .into_iter()
+            .filter(|t| !degenerate(t.map(|i| positions[i as usize]), t.map(|i| uvs[i as usize])))
+            .collect();
+        if triangles.is_empty() {
+            return Err(format!("none of its {total} triangles has area in 3D and in UV space; nothing to bake"));
+        }
+        let has_normals = normals.is_some();
         let mut mesh = Self {
-            positions: vec![],
-            normals: vec![],
-            uvs: vec![],
-            triangles: vec![],
-            tangents: vec![],
-            cells: vec![],
-        };
-        for m in models {
-            let m = m.mesh;
-            if m.texcoords.is_empty() {
-                return Err(format!(
-                    "{}: the mesh has no texture coordinates (vt); UV-unwrap it first",
-                    path.display()
-                ));
-            }
-            let base = mesh.positions.len() as u32;
-            let n = m.positions.len() / 3;
-            mesh.positions
-                .extend((0..n).map(|i| Vec3::new(m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2])));
+            normals: normals.unwrap_or_else(|| vec![Vec3::ZERO; positions.len()]),
+            positions,
             // OBJ's v runs upward; image rows run downward.
-            mesh.uvs.extend((0..n).map(|i| Vec2::new(m.texcoords[2 * i], 1.0 - m.texcoords[2 * i + 1])));
-            let has_normals = m.normals.len() == m.positions.len();
-            if has_normals {
-                mesh.normals
-                    .extend((0..n).map(|i| Vec3::new(m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2])));
-            } else {
-                mesh.normals.extend(std::iter::repeat_n(Vec3::ZERO, n));
-            }
-            for t in m.indices.chunks_exact(3) {
-                mesh.triangles.push([base + t[0], base + t[1], base + t[2]]);
-            }
-            if !has_normals {
-                // Area-weighted vertex normals from the faces.
-                let start = mesh.triangles.len() - m.indices.len() / 3;
-                for &[a, b, c] in &mesh.triangles[start..] {
-                    let (pa, pb, pc) =
-                        (mesh.positions[a as usize], mesh.positions[b as usize], mesh.positions[c as usize]);
-                    let face = (pb - pa).cross(pc - pa);
-                    for v in [a, b, c] {
-                        mesh.normals[v as usize] += face;
-                    }
+            uvs: uvs.into_iter().map(|t| Vec2::new(t.x, 1.0 - t.y)).collect(),
+            skipped: total - triangles.len(),
+            triangles,
+            tangents: vec![],
+            grid: CellGrid::default(),
+        };
+        if !has_normals {
+            // Area-weighted vertex normals from the faces.
+            for &[a, b, c] in &mesh.triangles {
+                let (pa, pb, pc) = (mesh.positions[a as usize], mesh.positions[b as usize], mesh.positions[c as usize]);
+                let face = (pb - pa).cross(pc - pa);
+                for v in [a, b, c] {
+                    mesh.normals[v as usize] += face;
                 }
             }
-        }
-        if mesh.triangles.is_empty() {
-            return Err(format!("{}: no triangles", path.display()));
         }
         for n in &mut mesh.normals {
             *n = n.try_normalize().unwrap_or(Vec3::Z);
         }
         // Smooth tangent frames shared across triangles; where MikkTSpace
-        // gives up (degenerate UVs) the per-triangle frame below is used.
+        // gives up the per-triangle frame of `point` is used.
         mesh.tangents = vec![[0.0; 4]; mesh.triangles.len() * 3];
         if !mikktspace::generate_tangents(&mut mesh) {
             mesh.tangents.iter_mut().for_each(|t| *t = [0.0; 4]);
         }
-        mesh.cells = vec![Vec::new(); GRID * GRID];
-        for (i, &[a, b, c]) in mesh.triangles.iter().enumerate() {
-            let (ua, ub, uc) = (mesh.uvs[a as usize], mesh.uvs[b as usize], mesh.uvs[c as usize]);
-            let lo = ua.min(ub).min(uc);
-            let hi = ua.max(ub).max(uc);
-            let cell = |v: f32| ((v * GRID as f32).floor().max(0.0) as usize).min(GRID - 1);
-            for y in cell(lo.y)..=cell(hi.y) {
-                for x in cell(lo.x)..=cell(hi.x) {
-                    mesh.cells[y * GRID + x].push(i as u32);
-                }
+        let uv_triangles: Vec<[Vec2; 3]> = mesh.triangles.iter().map(|t| t.map(|i| mesh.uvs[i as usize])).collect();
+        mesh.grid = CellGrid::new(&uv_triangles);
+        Ok(mesh)
+    }
+
+    /// How many triangles were left out for having no area.
+    #[must_use]
+    pub fn skipped(&self) -> usize {
+        self.skipped
+    }
+
+    /// Entries of the cell grid that finds triangles: bounded by a small
+    /// multiple of the triangle count, whatever the UV layout.
+    #[must_use]
+    pub fn grid_entries(&self) -> usize {
+        self.grid.triangles.len()
+    }
+
+    /// The surface point of triangle `t` at barycentric weights `w`: the
+    /// interpolated position and normal, and the tangent frame.
+    fn surface_at(&self, t: usize, [w1, w2, w3]: [f32; 3]) -> SurfacePoint {
+        let [a, b, c] = self.triangles[t].map(|i| i as usize);
+        let (ua, ub, uc) = (self.uvs[a], self.uvs[b], self.uvs[c]);
+        let (pa, pb, pc) = (self.positions[a], self.positions[b], self.positions[c]);
+        let p = pa * w1 + pb * w2 + pc * w3;
+        let n = (self.normals[a] * w1 + self.normals[b] * w2 + self.normals[c] * w3).try_normalize().unwrap_or(Vec3::Z);
+        let (e1, e2) = (pb - pa, pc - pa);
+        let (d1, d2) = (ub - ua, uc - ua);
+        let r = 1.0 / (d1.x * d2.y - d2.x * d1.y);
+        let dpdu = (e1 * d2.y - e2 * d1.y) * r;
+        let dpdv = (e2 * d1.x - e1 * d2.x) * r;
+        // MikkTSpace's tangent interpolated across the triangle, with its
+        // bitangent sign; the triangle's own UV derivatives otherwise.
+        let corners = [0, 1, 2].map(|k| self.tangents[t * 3 + k]);
+        let mikk = Vec3::from_slice(&corners[0][..3]) * w1
+            + Vec3::from_slice(&corners[1][..3]) * w2
+            + Vec3::from_slice(&corners[2][..3]) * w3;
+        let (tangent, sign) = match (mikk - n * n.dot(mikk)).try_normalize() {
+            Some(t) => (t, if corners[0][3] < 0.0 { -1.0 } else { 1.0 }),
+            None => {
+                let t = (dpdu - n * n.dot(dpdu)).try_normalize().unwrap_or(Vec3::X);
+                (t, if (-dpdv).dot(n.cross(t)) < 0.0 { -1.0 } else { 1.0 })
+            }
+        };
+        let bitangent = n.cross(tangent) * sign;
+        SurfacePoint { p, n, tangent, bitangent, curvature: None, scale: Vec2::new(dpdu.length(), dpdv.length()) }
+    }
+
+    /// Every triangle corner, three per triangle in order: the surface
+    /// point there and its UV (image rows down, as glTF stores it).
+    #[must_use]
+    pub fn corners(&self) -> Vec<(SurfacePoint, Vec2)> {
+        let mut out = Vec::with_capacity(self.triangles.len() * 3);
+        for (t, corners) in self.triangles.iter().enumerate() {
+            for (k, &i) in corners.iter().enumerate() {
+                let mut w = [0.0; 3];
+                w[k] = 1.0;
+                out.push((self.surface_at(t, w), self.uvs[i as usize]));
             }
         }
-        Ok(mesh)
+        out
     }
 
     /// The surface point at `uv`, if a triangle covers it.
@@ -132,8 +183,7 @@ impl UvMesh {
         if !(0.0..1.0).contains(&uv.x) || !(0.0..1.0).contains(&uv.y) {
             return None;
         }
-        let cell = (uv.y * GRID as f32) as usize * GRID + (uv.x * GRID as f32) as usize;
-        for &t in &self.cells[cell.min(GRID * GRID - 1)] {
+        for &t in self.grid.candidates(uv) {
             let [a, b, c] = self.triangles[t as usize].map(|i| i as usize);
             let (ua, ub, uc) = (self.uvs[a], self.uvs[b], self.uvs[c]);
             let area = (ub - ua).perp_dot(uc - ua);
@@ -146,44 +196,115 @@ impl UvMesh {
             if w1 < -1e-6 || w2 < -1e-6 || w3 < -1e-6 {
                 continue;
             }
-            let (pa, pb, pc) = (self.positions[a], self.positions[b], self.positions[c]);
-            let p = pa * w1 + pb * w2 + pc * w3;
-            let n =
-                (self.normals[a] * w1 + self.normals[b] * w2 + self.normals[c] * w3).try_normalize().unwrap_or(Vec3::Z);
-            let (e1, e2) = (pb - pa, pc - pa);
-            let (d1, d2) = (ub - ua, uc - ua);
-            let r = 1.0 / (d1.x * d2.y - d2.x * d1.y);
-            let dpdu = (e1 * d2.y - e2 * d1.y) * r;
-            let dpdv = (e2 * d1.x - e1 * d2.x) * r;
-            // MikkTSpace's tangent interpolated across the triangle, with its
-            // bitangent sign; the triangle's own UV derivatives otherwise.
-            let corners = [0, 1, 2].map(|k| self.tangents[t as usize * 3 + k]);
-            let mikk = Vec3::from_slice(&corners[0][..3]) * w1
-                + Vec3::from_slice(&corners[1][..3]) * w2
-                + Vec3::from_slice(&corners[2][..3]) * w3;
-            let (tangent, sign) = match (mikk - n * n.dot(mikk)).try_normalize() {
-                Some(t) => (t, if corners[0][3] < 0.0 { -1.0 } else { 1.0 }),
-                None => {
-                    let t = (dpdu - n * n.dot(dpdu)).try_normalize().unwrap_or(Vec3::X);
-                    (t, if (-dpdv).dot(n.cross(t)) < 0.0 { -1.0 } else { 1.0 })
-                }
-            };
-            let bitangent = n.cross(tangent) * sign;
-            return Some(SurfacePoint {
-                p,
-                n,
-                tangent,
-                bitangent,
-                curvature: None,
-                scale: Vec2::new(dpdu.length(), dpdv.length()),
-            });
+            return Some(self.surface_at(t as usize, [w1, w2, w3]));
         }
         None
     }
 }
 
+/// The triangles that overlap each cell of a `size` × `size` grid over
+/// UV space [0, 1]², found exactly row by row (each triangle clipped to the
+/// row's strip gives the run of cells it touches), in triangle order, in
+/// one flat array. The grid coarsens until the entries fit a budget of a
+/// few per triangle, so memory stays bounded for any layout, even one
+/// where every triangle spans the whole square.
+#[derive(Default)]
+struct CellGrid {
+    size: usize,
+    /// Cell `c`'s triangles are `triangles[start[c]..start[c + 1]]`.
+    start: Vec<u32>,
+    triangles: Vec<u32>,
+}
+
+/// The finest grid; and entries allowed per triangle (beyond a floor of
+/// four per cell of the finest grid).
+const FINEST_GRID: usize = 128;
+const ENTRIES_PER_TRIANGLE: usize = 16;
+
+impl CellGrid {
+    fn new(triangles: &[[Vec2; 3]]) -> Self {
+        let budget = (ENTRIES_PER_TRIANGLE * triangles.len()).max(4 * FINEST_GRID * FINEST_GRID);
+        let mut size = FINEST_GRID;
+        while size > 1 && Self::entries(triangles, size) > budget {
+            size /= 2;
+        }
+        let mut counts = vec![0u32; size * size + 1];
+        for t in triangles {
+            Self::cells_of(t, size, |c| counts[c + 1] += 1);
+        }
+        for c in 1..counts.len() {
+            counts[c] += counts[c - 1];
+        }
+        let mut fill = counts.clone();
+        let mut list = vec![0u32; counts[size * size] as usize];
+        for (i, t) in triangles.iter().enumerate() {
+            Self::cells_of(t, size, |c| {
+                list[fill[c] as usize] = i as u32;
+                fill[c] += 1;
+            });
+        }
+        Self { size, start: counts, triangles: list }
+    }
+
+    /// How many entries a grid of `size` would hold (counted a row of
+    /// cells at a time, without visiting cells).
+    fn entries(triangles: &[[Vec2; 3]], size: usize) -> usize {
+        triangles.iter().map(|t| Self::runs(t, size).map(|(_, x)| x.len()).sum::<usize>()).sum()
+    }
+
+    /// Calls `f` with every cell triangle `t` overlaps.
+    fn cells_of(t: &[Vec2; 3], size: usize, mut f: impl FnMut(usize)) {
+        for (row, xs) in Self::runs(t, size) {
+            for x in xs {
+                f(row * size + x);
+            }
+        }
+    }
+
+    /// For each cell row the triangle reaches, the run of columns it
+    /// overlaps there: the x extent of the triangle clipped to the row's
+    /// strip (a convex piece, so every column in between is touched),
+    /// widened by a hair so points on cell borders find their triangle.
+    fn runs(t: &[Vec2; 3], size: usize) -> impl Iterator<Item = (usize, std::ops::Range<usize>)> + '_ {
+        const HAIR: f32 = 1e-5;
+        let scale = size as f32;
+        let cell = move |v: f32| ((v * scale).floor().max(0.0) as usize).min(size - 1);
+        let lo = t[0].min(t[1]).min(t[2]);
+        let hi = t[0].max(t[1]).max(t[2]);
+        let outside = hi.x < 0.0 || hi.y < 0.0 || lo.x >= 1.0 || lo.y >= 1.0;
+        let rows = if outside { 0..0 } else { cell(lo.y - HAIR)..cell(hi.y + HAIR) + 1 };
+        rows.map(move |row| {
+            let (y0, y1) = (row as f32 / scale - HAIR, (row + 1) as f32 / scale + HAIR);
+            let (mut x0, mut x1) = (f32::INFINITY, f32::NEG_INFINITY);
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                if (y0..=y1).contains(&a.y) {
+                    (x0, x1) = (x0.min(a.x), x1.max(a.x));
+                }
+                for y in [y0, y1] {
+                    if (a.y - y) * (b.y - y) < 0.0 {
+                        let x = a.x + (b.x - a.x) * (y - a.y) / (b.y - a.y);
+                        (x0, x1) = (x0.min(x), x1.max(x));
+                    }
+                }
+            }
+            let columns = if x0 > x1 || x1 < 0.0 || x0 >= 1.0 { 0..0 } else { cell(x0 - HAIR)..cell(x1 + HAIR) + 1 };
+            (row, columns)
+        })
+    }
+
+    /// The triangles that may cover `uv` (in [0, 1)²), in triangle order.
+    fn candidates(&self, uv: Vec2) -> &[u32] {
+        let cell = |v: f32| ((v * self.size as f32) as usize).min(self.size - 1);
+        let c = cell(uv.y) * self.size + cell(uv.x);
+        &self.triangles[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+}
+
 /// Grows covered texels into their uncovered neighbours `margin` times:
 /// each newly covered texel takes the mean of its covered 8-neighbours.
+/// Stops early once a pass covers nothing new (everything reachable is
+/// covered), so a margin larger than the map costs no more than the map.
 pub fn dilate<T: Copy + Default + std::ops::Add<Output = T> + std::ops::Mul<f32, Output = T>>(
     pixels: &mut [T],
     covered: &mut [bool],
@@ -194,6 +315,7 @@ pub fn dilate<T: Copy + Default + std::ops::Add<Output = T> + std::ops::Mul<f32,
     for _ in 0..margin {
         let before = covered.to_vec();
         let source = pixels.to_vec();
+        let mut grew = false;
         for y in 0..height {
             for x in 0..width {
                 let i = y * width + x;
@@ -216,8 +338,12 @@ pub fn dilate<T: Copy + Default + std::ops::Add<Output = T> + std::ops::Mul<f32,
                 if count > 0 {
                     pixels[i] = sum * (1.0 / count as f32);
                     covered[i] = true;
+                    grew = true;
                 }
             }
+        }
+        if !grew {
+            break;
         }
     }
 }

@@ -152,6 +152,18 @@ impl TriMesh {
         Self::grid(n.max(1), n.max(1), |u, v| (Vec3::new(2.0 * u - 1.0, 2.0 * v - 1.0, 0.0), Vec3::Z))
     }
 
+    /// The mesh as the OBJ reader gives it, ready for
+    /// [`crate::mesh::UvMesh::from_obj`].
+    #[must_use]
+    pub fn to_obj_mesh(&self) -> crate::obj::ObjMesh {
+        crate::obj::ObjMesh {
+            positions: self.positions.clone(),
+            uvs: self.uvs.clone(),
+            normals: Some(self.normals.clone()),
+            triangles: self.triangles.clone(),
+        }
+    }
+
     /// The mesh as Wavefront OBJ text (`v`, `vt`, `vn`, `f a/a/a ...`).
     #[must_use]
     pub fn to_obj(&self) -> String {

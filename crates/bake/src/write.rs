@@ -44,7 +44,7 @@ fn png_components(channel: Channel, v: [f32; 4]) -> [f32; 3] {
         Channel::Color | Channel::Emission => [linear_to_srgb(v[0]), linear_to_srgb(v[1]), linear_to_srgb(v[2])],
         Channel::Normal => [v[0] * 0.5 + 0.5, v[1] * 0.5 + 0.5, v[2] * 0.5 + 0.5],
         Channel::Height => [0.5 + HEIGHT_SCALE * v[0], 0.0, 0.0],
-        Channel::Opacity => [v[0], 0.0, 0.0],
+        Channel::Opacity | Channel::Roughness => [v[0], 0.0, 0.0],
     }
 }
 
@@ -125,31 +125,38 @@ impl PngStream {
     /// # Errors
     /// On a write or rename error; the target is then untouched.
     pub fn finish(self) -> Result<()> {
-        self.writer.finish().context("finishing the PNG")?;
-        self.tmp.commit().context("cannot replace the output")?;
+        self.finish_pending()?.commit().context("cannot replace the output")?;
         Ok(())
+    }
+
+    /// Finishes the file, leaving it beside its target to be committed
+    /// (with the other maps of a set, once all are complete).
+    ///
+    /// # Errors
+    /// On a write error.
+    pub fn finish_pending(self) -> Result<PendingFile> {
+        self.writer.finish().context("finishing the PNG")?;
+        Ok(self.tmp)
     }
 }
 
 /// Writes an OpenEXR float map whose texels come from `band(rows)`, a band
 /// of rows at a time: the encoder asks for pixels in row order and only the
 /// current band is held, so memory stays bounded at any size. Channels: R,
-/// G, B, A for color; R, G, B for normal and emission; a single Y for height
-/// and opacity. The file replaces `path` only if `cancelled` is false once
-/// every pixel is written.
+/// G, B, A for color; R, G, B for normal and emission; a single Y for
+/// height, opacity and roughness. The complete file waits beside `path`,
+/// to be committed with the other maps of its bake.
 ///
 /// # Errors
-/// On a write or rename error, or [`crate::Cancelled`]; the target is then
-/// untouched.
-pub fn write_exr(
+/// On a write error; the target is untouched.
+pub fn write_exr_pending(
     path: &Path,
     width: usize,
     height: usize,
     channel: Channel,
     rows_per_band: usize,
     band: &(dyn Fn(std::ops::Range<usize>) -> Vec<Texel> + Sync),
-    cancelled: &dyn Fn() -> bool,
-) -> Result<()> {
+) -> Result<PendingFile> {
     use exr::prelude::*;
     struct Cached {
         rows: std::ops::Range<usize>,
@@ -193,7 +200,7 @@ pub fn write_exr(
         .write()
         .non_parallel()
         .to_buffered(&mut out),
-        Channel::Height | Channel::Opacity => Image::from_encoded_channels(
+        Channel::Height | Channel::Opacity | Channel::Roughness => Image::from_encoded_channels(
             size,
             Encoding::FAST_LOSSLESS,
             SpecificChannels::build().with_channel("Y").with_pixel_fn(|p: Vec2<usize>| (at(p)[0],)),
@@ -205,9 +212,5 @@ pub fn write_exr(
     result.map_err(|e| anyhow::anyhow!("writing EXR: {e}"))?;
     out.flush().context("flushing the EXR")?;
     drop(out);
-    if cancelled() {
-        return Err(crate::Cancelled.into());
-    }
-    pending.commit().context("cannot replace the output")?;
-    Ok(())
+    Ok(pending)
 }

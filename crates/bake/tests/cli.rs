@@ -231,7 +231,7 @@ fn every_error_exits_2_with_one_line_and_writes_nothing() {
     assert_eq!(std::fs::read(&keep).unwrap(), b"previous contents", "the old file is intact");
     let left: Vec<_> = files_in(dir.path())
         .into_iter()
-        .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with(".tmp"))
+        .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with('.'))
         .collect();
     assert!(left.is_empty(), "temporary files left: {left:?}");
 }

@@ -1,5 +1,5 @@
 //! The layer stack: top layer first, each with its enable switch, opacity,
-//! reorder and remove buttons; and the Add layer menu. Every change is an
+//! optional roughness, reorder and remove buttons; and the Add layer menu. Every change is an
 //! undo step that remembers the selection, so undoing a reorder keeps the
 //! same layer selected and undoing an add selects a layer that exists.
 
@@ -48,6 +48,7 @@ pub fn layers_panel(ui: &mut Ui, editor: &mut Editor) {
             .add(Slider::new(&mut layer.opacity, 0.0..=1.0).text("opacity"))
             .on_hover_text(format!("Opacity of layer {}", i + 1));
         dragging |= r.dragged() || r.has_focus();
+        dragging |= roughness_ui(ui, &mut layer.roughness, i + 1);
     }
     egui::ComboBox::from_label("Add layer").selected_text("texture...").show_ui(ui, |ui| {
         for t in registry() {
@@ -90,4 +91,32 @@ pub fn layers_panel(ui: &mut Ui, editor: &mut Editor) {
     if &doc != editor.doc() {
         editor.edit(key, dragging && key == "layer settings", |d| *d = doc);
     }
+}
+
+/// The layer's roughness: a switch (off leaves the roughness of the layers
+/// below) and, when on, a slider. True while the slider is dragged.
+fn roughness_ui(ui: &mut Ui, roughness: &mut Option<f32>, number: usize) -> bool {
+    let mut dragging = false;
+    ui.horizontal(|ui| {
+        let mut on = roughness.is_some();
+        let tip = format!("Whether layer {number} sets the surface's specular roughness (0 glossy, 1 matte)");
+        if ui
+            .checkbox(&mut on, "")
+            .accessible_name(format!("Layer {number} sets roughness"))
+            .on_hover_text(tip)
+            .changed()
+        {
+            *roughness = on.then_some(roughness.unwrap_or(0.5));
+        }
+        let mut value = roughness.unwrap_or(0.5);
+        let r = ui
+            .add_enabled(on, Slider::new(&mut value, 0.0..=1.0).text("roughness"))
+            .on_hover_text(format!("Specular roughness of layer {number}: 0 glossy, 1 matte"))
+            .on_disabled_hover_text(format!("Layer {number} keeps the roughness of the layers below"));
+        if on {
+            *roughness = Some(value);
+        }
+        dragging = r.dragged() || r.has_focus();
+    });
+    dragging
 }

@@ -130,6 +130,16 @@ impl Equalizer {
         Self::from_quantiles(quantiles, mean as f32, var.sqrt() as f32)
     }
 
+    /// The distribution `t` of the way from `a` to `b` (0 to 1), blended
+    /// quantile by quantile (each value moves toward its place in `b`, so a
+    /// blend of two bell curves is a bell curve in between); mean and
+    /// standard deviation blend alike.
+    #[must_use]
+    pub(crate) fn blend(a: &Equalizer, b: &Equalizer, t: f32) -> Self {
+        let quantiles = a.quantiles.iter().zip(&b.quantiles).map(|(&x, &y)| x + t * (y - x)).collect();
+        Self::from_quantiles(quantiles, a.mean + t * (b.mean - a.mean), a.std_dev + t * (b.std_dev - a.std_dev))
+    }
+
     fn from_quantiles(quantiles: Vec<f32>, mean: f32, std_dev: f32) -> Self {
         let (lo, hi) = (quantiles[0], quantiles[TABLE_INTERVALS]);
         let width = (hi - lo) / BUCKETS as f32;

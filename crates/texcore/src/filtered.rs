@@ -10,8 +10,9 @@
 //! wrong share of the surface above each level (a distant granite turns
 //! uniformly dark); so the [`FilteredEqualizer`] keeps tables for octave
 //! counts in steps of a quarter octave, measured lazily, and equalizes the
-//! resolved part by its own distribution, blending the two tables that
-//! bracket its octave count.
+//! resolved part by its own distribution: the two tables that bracket its
+//! octave count blended quantile by quantile, to 1/64 of an octave, so a
+//! lookup reads one table.
 //!
 //! The percentile of the resolved part is uniform over the surface at every
 //! footprint, so any mapping of it keeps its coverage; what the pixel no
@@ -41,6 +42,10 @@ pub const STEPS_PER_OCTAVE: usize = 4;
 /// tables quick to measure.
 pub const STEP_SAMPLES: usize = 131_072;
 
+/// Blended tables between two neighbouring steps: resolutions are read
+/// to 1/64 of an octave, finer than any visible change of coverage.
+pub const BLENDS_PER_STEP: usize = 16;
+
 /// A pixel's percentile and how much of the noise it misses.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Filtered {
@@ -61,6 +66,10 @@ pub struct FilteredEqualizer {
     zero_mean: bool,
     /// Tables of 1, 1.25, 1.5, … octaves below the full count.
     steps: Vec<OnceLock<Arc<Equalizer>>>,
+    /// Blends between neighbouring steps, BLENDS_PER_STEP per step (made
+    /// when first needed): a resolution reads the one nearest to it, so a
+    /// lookup is a single table lookup.
+    blends: Vec<OnceLock<Arc<Equalizer>>>,
     /// The un-normalized sums of the first k octaves at the step tables'
     /// sample points, k = 1, 2, …: every step table is a blend of two of
     /// them, so the octaves are evaluated once for all the tables.
@@ -111,6 +120,7 @@ impl FilteredEqualizer {
             full: OnceLock::new(),
             zero_mean: symmetric && fractal.kind == crate::fractal::FractalKind::Fbm,
             steps: (0..count).map(|_| OnceLock::new()).collect(),
+            blends: (0..count * BLENDS_PER_STEP).map(|_| OnceLock::new()).collect(),
             partial_sums: OnceLock::new(),
             provisional: provisional_mode(),
         }
@@ -189,6 +199,22 @@ impl FilteredEqualizer {
         (j0, j1, t)
     }
 
+    /// The table of the effective octave count `octaves`: the step or the
+    /// blend of two steps nearest to it.
+    fn table_at(&self, octaves: f32) -> &Equalizer {
+        let (j0, j1, t) = self.bracket(octaves);
+        let k = (t * BLENDS_PER_STEP as f32).round() as usize;
+        if k == 0 || j1 == j0 {
+            return self.table(j0);
+        }
+        if k >= BLENDS_PER_STEP {
+            return self.table(j1);
+        }
+        self.blends[j0 * BLENDS_PER_STEP + k].get_or_init(|| {
+            Arc::new(Equalizer::blend(self.table(j0), self.table(j1), k as f32 / BLENDS_PER_STEP as f32))
+        })
+    }
+
     /// The percentile of a pixel's sum `value` at resolution `res`, and
     /// what the pixel misses. With every octave resolved this is the full
     /// table's lookup, bit for bit.
@@ -200,33 +226,65 @@ impl FilteredEqualizer {
         if res.weight <= 1e-6 {
             return Filtered { percentile: 0.5, unresolved: 1.0 };
         }
-        let x = value / res.weight;
-        let (j0, j1, t) = self.bracket(res.octaves);
-        let (a, b) = (self.table(j0), self.table(j1));
-        let percentile = a.fraction_below(x) + t * (b.fraction_below(x) - a.fraction_below(x));
-        let spread = a.std_dev() + t * (b.std_dev() - a.std_dev());
-        let resolved = (res.weight * spread / self.full().std_dev().max(1e-12)).min(1.0);
-        Filtered { percentile, unresolved: (1.0 - resolved * resolved).max(0.0).sqrt() }
+        let table = self.table_at(res.octaves);
+        Filtered { percentile: table.fraction_below(value / res.weight), unresolved: self.unresolved(table, res) }
     }
 
-    /// [`FilteredEqualizer::percentile`] of many pixels; the fully
-    /// resolved ones take the batch lookup.
+    /// [`FilteredEqualizer::percentile`] of many pixels of `field`, pixel
+    /// `i` of world size `footprints[i]`; equal to it bit for bit. Runs of
+    /// equal footprints (every texel of a bake row, whole bakes of the
+    /// equirectangular sphere) share one resolution and take the batch
+    /// lookups, which vectorize.
     ///
     /// # Panics
     /// When the slices differ in length.
-    pub fn percentiles(&self, values: &[f32], res: &[Resolution], out: &mut [Filtered]) {
-        assert!(values.len() == res.len() && res.len() == out.len(), "one resolution and output per value");
-        if res.iter().all(|r| r.complete) {
-            let mut p = vec![0.0; values.len()];
-            self.full().fractions_below(values, &mut p);
-            for (o, p) in out.iter_mut().zip(p) {
+    pub fn percentiles_at(&self, field: &PreparedFractal, values: &[f32], footprints: &[f32], out: &mut [Filtered]) {
+        assert!(values.len() == footprints.len() && values.len() == out.len(), "one footprint and output per value");
+        let widest = footprints.iter().copied().fold(0.0, f32::max);
+        if field.resolves_all(widest) {
+            self.percentiles_uniform(values, field.resolution(0.0), out);
+            return;
+        }
+        let mut start = 0;
+        while start < values.len() {
+            let footprint = footprints[start];
+            let run = footprints[start..].iter().position(|&f| f != footprint).unwrap_or(values.len() - start);
+            let end = start + run;
+            self.percentiles_uniform(&values[start..end], field.resolution(footprint), &mut out[start..end]);
+            start = end;
+        }
+    }
+
+    /// [`FilteredEqualizer::percentile`] of many values at one resolution,
+    /// in whole-slice loops and batch lookups (the same arithmetic in the
+    /// same order, so the same bits).
+    fn percentiles_uniform(&self, values: &[f32], res: Resolution, out: &mut [Filtered]) {
+        let mut below = vec![0.0; values.len()];
+        if res.complete {
+            self.full().fractions_below(values, &mut below);
+            for (o, p) in out.iter_mut().zip(below) {
                 *o = Filtered { percentile: p, unresolved: 0.0 };
             }
             return;
         }
-        for ((o, &v), &r) in out.iter_mut().zip(values).zip(res) {
-            *o = self.percentile(v, r);
+        if res.weight <= 1e-6 {
+            out.fill(Filtered { percentile: 0.5, unresolved: 1.0 });
+            return;
         }
+        let xs: Vec<f32> = values.iter().map(|v| v / res.weight).collect();
+        let table = self.table_at(res.octaves);
+        table.fractions_below(&xs, &mut below);
+        let unresolved = self.unresolved(table, res);
+        for (o, percentile) in out.iter_mut().zip(below) {
+            *o = Filtered { percentile, unresolved };
+        }
+    }
+
+    /// The spread a pixel at `res` misses, from the share of the full
+    /// noise's deviation its resolved octaves (`table`) carry.
+    fn unresolved(&self, table: &Equalizer, res: Resolution) -> f32 {
+        let resolved = (res.weight * table.std_dev() / self.full().std_dev().max(1e-12)).min(1.0);
+        (1.0 - resolved * resolved).max(0.0).sqrt()
     }
 
     /// The expected value of a pixel's sum at resolution `res` (what its
@@ -239,9 +297,7 @@ impl FilteredEqualizer {
         if res.complete {
             return self.full().mean();
         }
-        let (j0, j1, t) = self.bracket(res.octaves);
-        let (a, b) = (self.table(j0).mean(), self.table(j1).mean());
-        res.weight * (a + t * (b - a))
+        res.weight * self.table_at(res.octaves).mean()
     }
 
     /// The mean-preserving value of a pixel's sum: the faded octaves add

@@ -18,6 +18,10 @@ pub struct Layer {
     pub opacity: f32,
     /// Disabled layers are skipped.
     pub enabled: bool,
+    /// The specular roughness the layer gives the surface (0 glossy, 1
+    /// matte), blended by its opacity like its color; None leaves the
+    /// roughness of the layers below (a bare surface has 0.5).
+    pub roughness: Option<f32>,
 }
 
 impl Layer {
@@ -48,7 +52,13 @@ impl Layer {
     #[must_use]
     pub fn new(id: &str) -> Option<Self> {
         let t = find_texture(id)?;
-        Some(Self { texture: id.to_string(), params: ParamSet::defaults(t.params()), opacity: 1.0, enabled: true })
+        Some(Self {
+            texture: id.to_string(),
+            params: ParamSet::defaults(t.params()),
+            opacity: 1.0,
+            enabled: true,
+            roughness: None,
+        })
     }
 }
 
@@ -88,7 +98,12 @@ impl Material {
             .filter_map(|l| {
                 let t = find_texture(&l.texture)?;
                 animated |= t.animated();
-                Some((t.prepare(&l.params), l.opacity.clamp(0.0, 1.0)))
+                let shader = t.prepare(&l.params);
+                let shader: Box<dyn Shader> = match l.roughness {
+                    Some(r) => Box::new(WithRoughness { inner: shader, roughness: r.clamp(0.0, 1.0) }),
+                    None => shader,
+                };
+                Some((shader, l.opacity.clamp(0.0, 1.0)))
             })
             .collect();
         PreparedMaterial { layers, animated }
@@ -132,6 +147,25 @@ impl Material {
     #[must_use]
     pub fn animated(&self) -> bool {
         self.layers.iter().any(|l| l.enabled && find_texture(&l.texture).is_some_and(|t| t.animated()))
+    }
+}
+
+/// A layer's shader that also sets the surface's roughness.
+struct WithRoughness {
+    inner: Box<dyn Shader>,
+    roughness: f32,
+}
+
+impl Shader for WithRoughness {
+    fn shade(&self, ctx: &ShadingContext, surface: &mut Surface) {
+        self.inner.shade(ctx, surface);
+        surface.roughness = self.roughness;
+    }
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        self.inner.shade_batch(ctxs, surfaces);
+        for s in surfaces {
+            s.roughness = self.roughness;
+        }
     }
 }
 
@@ -213,6 +247,24 @@ mod tests {
         let m = Material { layers: vec![red, blue], ..Material::default() };
         assert_eq!(m.prepare().shade(&ctx).color, Vec3::X);
         assert!(Layer::new("no_such_texture").is_none());
+    }
+
+    #[test]
+    fn a_layer_sets_roughness_blended_by_its_opacity() {
+        let mut glaze = Layer::new("solid_fade").unwrap();
+        glaze.roughness = Some(0.1);
+        let ctx = ShadingContext::at(Vec3::ZERO, Vec3::Z);
+        let m = Material { layers: vec![glaze.clone()], ..Material::default() };
+        assert_eq!(m.prepare().shade(&ctx).roughness, 0.1);
+        let mut batch = Vec::new();
+        m.prepare().shade_batch_into(&[ctx, ctx], &mut batch);
+        assert!(batch.iter().all(|s| s.roughness == 0.1));
+        glaze.opacity = 0.5;
+        let m = Material { layers: vec![glaze.clone()], ..Material::default() };
+        assert!((m.prepare().shade(&ctx).roughness - 0.3).abs() < 1e-6, "halfway from the bare 0.5");
+        glaze.roughness = None;
+        let m = Material { layers: vec![glaze], ..Material::default() };
+        assert_eq!(m.prepare().shade(&ctx).roughness, 0.5);
     }
 
     #[test]

@@ -10,6 +10,7 @@
 //! [[layers]]
 //! texture = "noise_color"
 //! opacity = 1.0          # optional, default 1
+//! roughness = 0.8        # optional: the layer's specular roughness, 0 glossy to 1 matte
 //! enabled = true         # optional, default true
 //! [layers.params]
 //! scale = 2.0
@@ -109,6 +110,8 @@ struct LayerFile {
     #[serde(default = "yes")]
     enabled: bool,
     #[serde(default)]
+    roughness: Option<Spanned<f64>>,
+    #[serde(default)]
     params: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
 }
 
@@ -180,6 +183,13 @@ pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
         if !opacity.is_finite() || !(0.0..=1.0).contains(&opacity) {
             return Err(cx.error(Some(layer.opacity.span()), "opacity must be a number from 0 to 1"));
         }
+        let roughness = match &layer.roughness {
+            Some(r) if !r.get_ref().is_finite() || !(0.0..=1.0).contains(r.get_ref()) => {
+                return Err(cx.error(Some(r.span()), "roughness must be a number from 0 (glossy) to 1 (matte)"));
+            }
+            Some(r) => Some(*r.get_ref() as f32),
+            None => None,
+        };
         let mut params = ParamSet::defaults(texture.params());
         for (key, value) in &layer.params {
             let Some(spec) = texture.params().iter().find(|s| s.id == key.get_ref().as_str()) else {
@@ -197,7 +207,7 @@ pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
             }
             params.set(spec.id, v);
         }
-        layers.push(Layer { texture: id.clone(), params, opacity: opacity as f32, enabled: layer.enabled });
+        layers.push(Layer { texture: id.clone(), params, opacity: opacity as f32, enabled: layer.enabled, roughness });
     }
     Ok(Parsed {
         material: Material { name: file.name, description: file.description, tags: file.tags, layers, preview },
@@ -381,6 +391,8 @@ struct LayerOut<'a> {
     texture: &'a str,
     opacity: toml::Value,
     enabled: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    roughness: Option<toml::Value>,
     params: toml::Table,
 }
 
@@ -399,7 +411,13 @@ pub fn preset_to_toml(material: &Material) -> String {
                     }
                 }
             }
-            LayerOut { texture: &l.texture, opacity: float_value(l.opacity), enabled: l.enabled, params }
+            LayerOut {
+                texture: &l.texture,
+                opacity: float_value(l.opacity),
+                enabled: l.enabled,
+                roughness: l.roughness.map(float_value),
+                params,
+            }
         })
         .collect();
     let out = PresetOut {

@@ -126,12 +126,45 @@ impl<T: Copy + Default + Add<Output = T> + Mul<f32, Output = T>> Prefiltered<T> 
     }
 }
 
+impl<T: Copy + Default + Add<Output = T> + Mul<f32, Output = T>> Prefiltered<T> {
+    /// [`Prefiltered::eval`] of many percentiles at one spread, bit for
+    /// bit: `values` holds the exact mapping of each of `ps` and is
+    /// replaced by its prefiltered value (untouched when `unresolved` is 0).
+    pub fn eval_batch(&self, ps: &[f32], unresolved: f32, values: &mut [T]) {
+        if unresolved.is_nan() || unresolved <= 0.0 {
+            return;
+        }
+        let x = unresolved.min(1.0) * ROWS as f32;
+        let r = (x.ceil() as usize).clamp(1, ROWS);
+        let t = x - (r - 1) as f32;
+        for (v, &p) in values.iter_mut().zip(ps) {
+            let upper = self.row_at(r - 1, p);
+            let lower = if r == 1 { *v } else { self.row_at(r - 2, p) };
+            *v = lower * (1.0 - t) + upper * t;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn step(p: f32) -> f32 {
         if p >= 0.2 { 1.0 } else { 0.0 }
+    }
+
+    #[test]
+    fn batches_equal_single_lookups() {
+        let map = |p: f32| p * p * (3.0 - 2.0 * p);
+        let table = Prefiltered::new(map);
+        let ps: Vec<f32> = (0..300).map(|i| i as f32 / 299.0).collect();
+        for s in [0.0, 0.01, 0.0625, 0.2, 0.7, 1.0] {
+            let mut batch: Vec<f32> = ps.iter().map(|&p| map(p)).collect();
+            table.eval_batch(&ps, s, &mut batch);
+            for (&p, &b) in ps.iter().zip(&batch) {
+                assert_eq!(b.to_bits(), table.eval(p, s, map).to_bits(), "p {p} s {s}");
+            }
+        }
     }
 
     #[test]

@@ -13,6 +13,7 @@ fn random_material(rng: &mut SplitMix64) -> Material {
                 params,
                 opacity: rng.next_f32(),
                 enabled: !rng.next_u64().is_multiple_of(3),
+                roughness: rng.next_u64().is_multiple_of(2).then(|| rng.next_f32()),
             }
         })
         .collect();

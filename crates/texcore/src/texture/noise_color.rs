@@ -11,7 +11,7 @@ use super::{Shader, Texture, texture_info};
 use crate::Sample3;
 use crate::equalize::Space;
 use crate::filtered::{Filtered, FilteredEqualizer};
-use crate::fractal::{PreparedFractal, Resolution};
+use crate::fractal::PreparedFractal;
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Prefiltered, PreparedColorSpline, Ramp, Transition};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
@@ -153,17 +153,27 @@ impl FieldShader for Prepared {
     /// blends (`finish`'s arithmetic; its bump would be a no-op).
     fn apply_values_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface], values: Vec<f32>) {
         let filtered = self.filtered(ctxs, &values);
-        let resolved = filtered.iter().all(|f| f.unresolved == 0.0);
         match &self.mapping {
-            Mapping::Levels { transition, color, .. } if resolved => {
+            Mapping::Levels { transition, color, strength } => {
                 let percents: Vec<f32> = filtered.iter().map(|f| f.percentile).collect();
                 let mut cover = values;
                 transition.eval_batch(&percents, &mut cover);
+                // Prefiltered a run of equal spreads at a time (a bake row
+                // is one run; resolved pixels need nothing more).
+                let mut start = 0;
+                while start < filtered.len() {
+                    let s = filtered[start].unresolved;
+                    let run =
+                        filtered[start..].iter().position(|f| f.unresolved != s).unwrap_or(filtered.len() - start);
+                    let range = start..start + run;
+                    strength.eval_batch(&percents[range.clone()], s, &mut cover[range]);
+                    start += run;
+                }
                 for (s, cover) in surfaces.iter_mut().zip(cover) {
                     s.color = s.color.lerp(*color, cover * self.blend);
                 }
             }
-            _ => {
+            Mapping::Spline(..) => {
                 for (((ctx, s), value), f) in ctxs.iter().zip(surfaces).zip(values).zip(filtered) {
                     self.finish(ctx, s, Sample3 { value, grad: Vec3::ZERO }, f);
                 }
@@ -175,14 +185,9 @@ impl FieldShader for Prepared {
 impl Prepared {
     /// The filtered percentile of every noise value of a batch.
     fn filtered(&self, ctxs: &[ShadingContext], values: &[f32]) -> Vec<Filtered> {
-        let widest = ctxs.iter().map(|c| c.footprint).fold(0.0, f32::max);
-        let resolutions: Vec<Resolution> = if self.noise.resolves_all(widest) {
-            vec![self.noise.resolution(0.0); ctxs.len()]
-        } else {
-            ctxs.iter().map(|c| self.noise.resolution(c.footprint)).collect()
-        };
+        let footprints: Vec<f32> = ctxs.iter().map(|c| c.footprint).collect();
         let mut out = vec![Filtered::default(); values.len()];
-        self.table.percentiles(values, &resolutions, &mut out);
+        self.table.percentiles_at(&self.noise, values, &footprints, &mut out);
         out
     }
 
