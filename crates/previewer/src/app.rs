@@ -221,6 +221,12 @@ impl PatinaApp {
         self.preview.generation()
     }
 
+    /// The side in pixels the preview renders at (the panel's physical size).
+    #[must_use]
+    pub fn preview_size(&self) -> usize {
+        self.preview.size()
+    }
+
     /// The generation of the image on screen, and its last pass.
     #[must_use]
     pub fn shown(&self) -> (u64, Option<texcore::render::PassReport>) {

@@ -5,6 +5,7 @@
 //! UI only drains what has arrived and never waits.
 
 use std::sync::mpsc::{Receiver, Sender, channel};
+use std::time::Duration;
 
 use texcore::Material;
 use texcore::render::{Generation, PassReport, RenderSettings, Scene, render};
@@ -24,6 +25,42 @@ struct Job {
     material: Material,
     scene: Scene,
     size: usize,
+    mode: Mode,
+}
+
+/// How much of the refinement a request wants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// The whole refinement, antialiased at the end.
+    Still,
+    /// One pass that fits a frame of playback.
+    Playing,
+}
+
+/// Time for the first pass of a still render: short enough that a drag
+/// shows fresh detail every frame.
+pub const FIRST_PASS_BUDGET: Duration = Duration::from_millis(8);
+/// Time for a frame of playback (a little under 1/24 s, leaving room for
+/// the upload and the UI).
+pub const PLAYBACK_BUDGET: Duration = Duration::from_millis(30);
+/// Antialiasing passes after pixel level.
+pub const ANTIALIAS_PASSES: usize = 2;
+
+/// The finest first step (a power of two) whose pass over a `width` ×
+/// `height` image fits `budget` at `ns_per_sample`; with no measurement
+/// yet, a coarse 16.
+#[must_use]
+pub fn first_step_for(ns_per_sample: Option<f64>, width: usize, height: usize, budget: Duration) -> usize {
+    let Some(ns) = ns_per_sample.filter(|ns| ns.is_finite() && *ns > 0.0) else { return 16 };
+    let mut step = 1;
+    while step < 64 {
+        let samples = width.div_ceil(step) * height.div_ceil(step);
+        if samples as f64 * ns <= budget.as_secs_f64() * 1e9 {
+            break;
+        }
+        step *= 2;
+    }
+    step
 }
 
 /// Handle to the render thread. Dropping it stops the thread without
@@ -43,6 +80,9 @@ impl RenderWorker {
         let generation = Generation::new();
         let shared = generation.clone();
         let spawned = std::thread::Builder::new().name("patina-render".into()).spawn(move || {
+            // The measured cost of a sample, from the largest pass of the
+            // last render: it sets the next first pass.
+            let mut ns_per_sample: Option<f64> = None;
             while let Ok(mut job) = job_rx.recv() {
                 // Only the newest request matters.
                 while let Ok(newer) = job_rx.try_recv() {
@@ -51,9 +91,27 @@ impl RenderWorker {
                 if job.generation != shared.current() {
                     continue;
                 }
-                let settings = RenderSettings { width: job.size, height: job.size, ..RenderSettings::default() };
+                let budget = if job.mode == Mode::Playing { PLAYBACK_BUDGET } else { FIRST_PASS_BUDGET };
+                let settings = RenderSettings {
+                    width: job.size,
+                    height: job.size,
+                    first_step: first_step_for(ns_per_sample, job.size, job.size, budget),
+                    antialias_passes: if job.mode == Mode::Still { ANTIALIAS_PASSES } else { 0 },
+                    max_passes: (job.mode == Mode::Playing).then_some(1),
+                };
                 let cancel = Some((&shared, job.generation));
+                let mut previous = Duration::ZERO;
+                let mut largest = 0;
                 let mut send = |report: &PassReport, image: &texcore::render::Image| {
+                    // Each render (the provisional one, then the real one)
+                    // counts from its own start.
+                    let since = if report.pass == 0 { Duration::ZERO } else { previous };
+                    let spent = report.elapsed.saturating_sub(since);
+                    previous = report.elapsed;
+                    if report.new_samples >= largest && report.new_samples > 0 {
+                        largest = report.new_samples;
+                        ns_per_sample = Some(spent.as_secs_f64() * 1e9 / report.new_samples as f64);
+                    }
                     let bytes = image.to_srgba8();
                     let image = eframe::egui::ColorImage::from_rgba_unmultiplied([image.width, image.height], &bytes);
                     let _ = pass_tx.send(RenderedPass { generation: job.generation, report: *report, image });
@@ -66,7 +124,7 @@ impl RenderWorker {
                 // the real ones and render from them (the image that stays
                 // never depends on a provisional table).
                 if let Some(quick) = job.material.prepare_provisional() {
-                    let coarse = RenderSettings { max_passes: Some(1), ..settings };
+                    let coarse = RenderSettings { max_passes: Some(1), antialias_passes: 0, ..settings };
                     let _ = render(&quick, &job.scene, &coarse, cancel, &mut |report, image| {
                         send(&PassReport { last: false, ..*report }, image);
                     });
@@ -80,11 +138,12 @@ impl RenderWorker {
         Self { jobs, passes: pass_rx, generation }
     }
 
-    /// Asks for a new render; returns its generation. Older renders stop.
-    pub fn request(&self, material: &Material, scene: Scene, size: usize) -> u64 {
+    /// Asks for a new render of `size` × `size` pixels; returns its
+    /// generation. Older renders stop.
+    pub fn request(&self, material: &Material, scene: Scene, size: usize, mode: Mode) -> u64 {
         let generation = self.generation.advance();
         if let Some(jobs) = &self.jobs {
-            let _ = jobs.send(Job { generation, material: material.clone(), scene, size });
+            let _ = jobs.send(Job { generation, material: material.clone(), scene, size, mode });
         }
         generation
     }
@@ -108,5 +167,25 @@ impl Drop for RenderWorker {
         // thread finishes its tile and exits on its own.
         self.generation.advance();
         self.jobs = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_first_pass_is_the_finest_that_fits_its_budget() {
+        let budget = Duration::from_millis(8);
+        // 100 ns a sample: 80,000 samples fit, so a 1024² image starts at
+        // step 4 (65,536 samples) and a 256² one at pixel level.
+        assert_eq!(first_step_for(Some(100.0), 1024, 1024, budget), 4);
+        assert_eq!(first_step_for(Some(100.0), 256, 256, budget), 1);
+        // A slow material starts coarser; none ever starts coarser than 64.
+        assert_eq!(first_step_for(Some(1000.0), 1024, 1024, budget), 16);
+        assert_eq!(first_step_for(Some(1e9), 1024, 1024, budget), 64);
+        // Before any measurement, or with a broken one.
+        assert_eq!(first_step_for(None, 1024, 1024, budget), 16);
+        assert_eq!(first_step_for(Some(f64::NAN), 1024, 1024, budget), 16);
     }
 }
