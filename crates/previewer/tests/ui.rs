@@ -243,3 +243,20 @@ fn the_preview_renders_at_the_panels_physical_pixels() {
     assert!((600..=1100).contains(&sizes[0]), "a panel of about 850 points: {sizes:?}");
     assert!(sizes[1].abs_diff(2 * sizes[0]) <= 2, "twice the pixels at 2 pixels per point: {sizes:?}");
 }
+
+#[test]
+fn a_layers_roughness_is_switched_on_set_and_undone() {
+    let mut h = harness_for(one_layer("solid_fade"));
+    h.run_steps(2);
+    assert_eq!(h.state().material().layers[0].roughness, None);
+    h.get_by_role_and_label(Role::CheckBox, "Layer 1 sets roughness").click();
+    h.run_steps(2);
+    assert_eq!(h.state().material().layers[0].roughness, Some(0.5), "on, from the bare surface's 0.5");
+    h.get_by_role_and_label(Role::Slider, "roughness").set_value_accesskit(0.2);
+    h.run_steps(2);
+    assert_eq!(h.state().material().layers[0].roughness, Some(0.2));
+    h.state_mut().run(previewer::menu::Command::Undo);
+    assert_eq!(h.state().material().layers[0].roughness, Some(0.5), "undo the value");
+    h.state_mut().run(previewer::menu::Command::Undo);
+    assert_eq!(h.state().material().layers[0].roughness, None, "undo the switch");
+}

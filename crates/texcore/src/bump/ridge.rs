@@ -141,9 +141,15 @@ impl RidgeProfile {
         if width.is_nan() || width <= 0.0 {
             return self.height(d);
         }
+        let (a, b) = (d - 0.5 * width, d + 0.5 * width);
+        // Most pixels of a tiled surface see only tile top or only joint
+        // floor, where the height is constant.
+        let (w, p) = self.half_widths();
+        if a >= w || (a >= 0.0 && b <= p) {
+            return self.height(d);
+        }
         // h is even in the signed distance; its antiderivative is odd.
         let odd = |x: f32| self.integral(x.abs()).copysign(x);
-        let (a, b) = (d - 0.5 * width, d + 0.5 * width);
         let mean = (odd(b) - odd(a)) / width;
         let slope = (self.height(b).0 - self.height(a).0) / width;
         (mean, slope)
