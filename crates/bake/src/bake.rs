@@ -180,6 +180,26 @@ fn add_weighted((sum, total): &mut ([f32; 4], f32), value: [f32; 4], w: f32) {
     *total += w;
 }
 
+/// Adds every texel's subsamples (runs of equal length in `surfaces`,
+/// with their `weight`s) to its slot of one channel's `sums`;
+/// `value` gives a subsample's value from its surface and index. Generic,
+/// so each channel's loop is compiled for that channel.
+#[inline(always)]
+fn sum_channel(
+    sums: &mut [([f32; 4], f32)],
+    surfaces: &[Surface],
+    weight: &[f32],
+    value: impl Fn(&Surface, usize) -> [f32; 4],
+) {
+    let per_texel = weight.len() / sums.len().max(1);
+    let runs = surfaces.chunks_exact(per_texel).zip(weight.chunks_exact(per_texel));
+    for (t, (slot, (run, weights))) in sums.iter_mut().zip(runs).enumerate() {
+        for (j, (s, &w)) in run.iter().zip(weights).enumerate() {
+            add_weighted(slot, value(s, t * per_texel + j), w);
+        }
+    }
+}
+
 /// The longitude (cylinder angle) of map coordinate u; both start at −X.
 #[inline(always)]
 fn longitude(u: f32) -> f32 {
@@ -323,6 +343,14 @@ impl Default for BakeSpec {
     }
 }
 
+/// Channel numbers for [`BakeSpec::value_of`].
+const COLOR: u8 = 0;
+const HEIGHT: u8 = 1;
+const NORMAL: u8 = 2;
+const EMISSION: u8 = 3;
+const OPACITY: u8 = 4;
+const ROUGHNESS: u8 = 5;
+
 /// One texel's value (up to 4 components) and whether the surface covers it.
 pub type Texel = ([f32; 4], bool);
 
@@ -400,12 +428,26 @@ impl BakeSpec {
     #[inline(always)]
     fn value(&self, channel: Channel, s: &Surface, sp: Option<&SurfacePoint>) -> [f32; 4] {
         match channel {
-            Channel::Color => [s.color.x, s.color.y, s.color.z, s.opacity],
-            Channel::Roughness => [s.roughness, 0.0, 0.0, 1.0],
-            Channel::Height => [s.height, 0.0, 0.0, 1.0],
-            Channel::Emission => [s.emission.x, s.emission.y, s.emission.z, 1.0],
-            Channel::Opacity => [s.opacity, 0.0, 0.0, 1.0],
-            Channel::Normal => {
+            Channel::Color => self.value_of::<COLOR>(s, sp),
+            Channel::Height => self.value_of::<HEIGHT>(s, sp),
+            Channel::Normal => self.value_of::<NORMAL>(s, sp),
+            Channel::Emission => self.value_of::<EMISSION>(s, sp),
+            Channel::Opacity => self.value_of::<OPACITY>(s, sp),
+            Channel::Roughness => self.value_of::<ROUGHNESS>(s, sp),
+        }
+    }
+
+    /// [`BakeSpec::value`] of the channel numbered `C` (the constants
+    /// below), so a loop over one channel compiles to that channel alone.
+    #[inline(always)]
+    fn value_of<const C: u8>(&self, s: &Surface, sp: Option<&SurfacePoint>) -> [f32; 4] {
+        match C {
+            COLOR => [s.color.x, s.color.y, s.color.z, s.opacity],
+            HEIGHT => [s.height, 0.0, 0.0, 1.0],
+            EMISSION => [s.emission.x, s.emission.y, s.emission.z, 1.0],
+            OPACITY => [s.opacity, 0.0, 0.0, 1.0],
+            ROUGHNESS => [s.roughness, 0.0, 0.0, 1.0],
+            _ => {
                 let n = match (self.normal_space, sp) {
                     (NormalSpace::Object, _) | (NormalSpace::Tangent, None) => s.normal,
                     (NormalSpace::Tangent, Some(sp)) => {
@@ -427,13 +469,13 @@ impl BakeSpec {
     /// row after another: all of them come from one evaluation of the
     /// material per subsample.
     fn row(&self, material: &PreparedMaterial, channels: &[Channel], y: usize, out: &mut [Texel], block: &mut Block) {
-        let nc = channels.len();
         for start in (0..self.width).step_by(BLOCK_TEXELS) {
             let xs = start..(start + BLOCK_TEXELS).min(self.width);
             self.bake_block(material, channels, y, xs.clone(), block);
+            let len = xs.len();
             for (c, &channel) in channels.iter().enumerate() {
                 let texels = &mut out[c * self.width + xs.start..c * self.width + xs.end];
-                for (t, &(sum, weight)) in texels.iter_mut().zip(block.sums.iter().skip(c).step_by(nc)) {
+                for (t, &(sum, weight)) in texels.iter_mut().zip(&block.sums[c * len..(c + 1) * len]) {
                     *t = self.texel(channel, sum, weight);
                 }
             }
@@ -454,7 +496,7 @@ impl BakeSpec {
     }
 
     /// Shades the subsamples [`BakeSpec::locate`] placed and sums them per
-    /// texel: `block.sums[t * channels.len() + c]` is texel `t`'s sum for
+    /// texel: `block.sums[c * xs.len() + t]` is texel `t`'s sum for
     /// `channels[c]`.
     fn shade_located(&self, material: &PreparedMaterial, channels: &[Channel], xs: Range<usize>, block: &mut Block) {
         let Block { texel, weight, u, v, points, found, ctxs, surfaces, sums, trig, .. } = block;
@@ -474,27 +516,30 @@ impl BakeSpec {
             }
         }
         material.shade_batch_into(ctxs, surfaces);
-        let nc = channels.len();
+        // Channel c's sums are sums[c * len..(c + 1) * len], one per texel.
+        let len = xs.len();
         sums.clear();
-        sums.resize(xs.len() * nc, ([0.0; 4], 0.0));
+        sums.resize(len * channels.len(), ([0.0; 4], 0.0));
         let per_texel = weight.len() / xs.len().max(1);
         if surfaces.len() == weight.len() && per_texel > 0 {
             // Every subsample found its surface (analytic mappings): texel
-            // t's are the t-th run, summed in the same order as below.
-            let runs = surfaces.chunks_exact(per_texel).zip(weight.chunks_exact(per_texel));
-            if channels == [Channel::Color] {
-                // The commonest bake, without the per-sample channel match.
-                for (slot, (run, weights)) in sums.iter_mut().zip(runs) {
-                    for (s, &w) in run.iter().zip(weights) {
-                        add_weighted(slot, [s.color.x, s.color.y, s.color.z, s.opacity], w);
+            // t's are the t-th run, summed in the same order as below, a
+            // channel at a time, each with its own loop (the channel is
+            // known inside it, so nothing is matched per sample).
+            for (c, &channel) in channels.iter().enumerate() {
+                let (slots, points) = (&mut sums[c * len..(c + 1) * len], &*points);
+                match channel {
+                    Channel::Color => sum_channel(slots, surfaces, weight, |s, _| self.value_of::<COLOR>(s, None)),
+                    Channel::Height => sum_channel(slots, surfaces, weight, |s, _| self.value_of::<HEIGHT>(s, None)),
+                    Channel::Normal => {
+                        sum_channel(slots, surfaces, weight, |s, k| self.value_of::<NORMAL>(s, points.get(k)));
                     }
-                }
-            } else {
-                for (t, (slots, (run, weights))) in sums.chunks_exact_mut(nc).zip(runs).enumerate() {
-                    for (j, (s, &w)) in run.iter().zip(weights).enumerate() {
-                        for (slot, &channel) in slots.iter_mut().zip(channels) {
-                            add_weighted(slot, self.value(channel, s, points.get(t * per_texel + j)), w);
-                        }
+                    Channel::Emission => {
+                        sum_channel(slots, surfaces, weight, |s, _| self.value_of::<EMISSION>(s, None))
+                    }
+                    Channel::Opacity => sum_channel(slots, surfaces, weight, |s, _| self.value_of::<OPACITY>(s, None)),
+                    Channel::Roughness => {
+                        sum_channel(slots, surfaces, weight, |s, _| self.value_of::<ROUGHNESS>(s, None));
                     }
                 }
             }
@@ -502,7 +547,7 @@ impl BakeSpec {
             for (k, (s, &i)) in surfaces.iter().zip(found.iter()).enumerate() {
                 let t = texel[i as usize] as usize;
                 for (c, &channel) in channels.iter().enumerate() {
-                    add_weighted(&mut sums[t * nc + c], self.value(channel, s, points.get(k)), weight[i as usize]);
+                    add_weighted(&mut sums[c * len + t], self.value(channel, s, points.get(k)), weight[i as usize]);
                 }
             }
         }

@@ -24,6 +24,8 @@ use anyhow::{Context, Result};
 use texcore::PreparedMaterial;
 
 use crate::bake::{BakeSpec, Channel, Mapping, Texel};
+use texcore::file::PendingFile;
+
 use crate::write::{Format, PngStream, png_row, write_exr_pending};
 
 /// Where and how a map is written.
@@ -128,6 +130,8 @@ pub fn bake_set_to_files(
     // Mesh bands bake `margin` extra rows on each side for the dilation;
     // taller bands keep that overhead small.
     let rows_per_band = if matches!(spec.mapping, Mapping::Mesh(_)) { BAND.max(4 * margin) } else { BAND };
+    // PNG files are opened here, so that a folder that cannot be written
+    // fails before any baking.
     let mut pngs: Vec<Option<PngStream>> = Vec::new();
     for m in maps {
         pngs.push(match m.format {
@@ -136,71 +140,82 @@ pub fn bake_set_to_files(
         });
     }
     std::thread::scope(|scope| -> Result<()> {
-        let mut feeds: Vec<Option<mpsc::SyncSender<Vec<Texel>>>> = Vec::new();
+        // Every map is encoded on a thread of its own, fed a band at a time,
+        // while the next band is baked.
+        let mut feeds = Vec::new();
         let mut writers = Vec::new();
-        for m in maps {
-            if m.format != Format::Exr {
-                feeds.push(None);
-                continue;
-            }
+        for (m, png) in maps.iter().zip(pngs.drain(..)) {
             let (feed, bands) = mpsc::sync_channel::<Vec<Texel>>(1);
-            feeds.push(Some(feed));
-            let bands = Mutex::new(bands);
-            writers.push(scope.spawn(move || {
-                // The encoder asks for bands in row order, as they are sent;
-                // once the sender is gone (a failed or cancelled bake) it
-                // gets empty texels and the file is discarded.
-                let band = |r: Range<usize>| {
-                    let next = bands.lock().unwrap_or_else(std::sync::PoisonError::into_inner).recv();
-                    next.unwrap_or_else(|_| vec![([0.0; 4], false); r.len() * width])
-                };
-                write_exr_pending(m.path, width, band_height, m.channel, rows_per_band, &band)
+            feeds.push(feed);
+            let first_row = rows.start;
+            writers.push(scope.spawn(move || -> Result<PendingFile> {
+                match png {
+                    Some(mut png) => {
+                        let mut done = 0;
+                        while let Ok(texels) = bands.recv() {
+                            let mut bytes = Vec::new();
+                            for (k, row) in texels.chunks(width).enumerate() {
+                                bytes.extend(png_row(m.channel, m.bits, first_row + done + k, row));
+                            }
+                            done += texels.len() / width.max(1);
+                            png.write_rows(&bytes).with_context(|| format!("{}", m.path.display()))?;
+                        }
+                        if done < band_height {
+                            return Err(Cancelled.into());
+                        }
+                        png.finish_pending().with_context(|| format!("{}", m.path.display()))
+                    }
+                    None => {
+                        // The encoder asks for bands in row order, as they
+                        // are sent; once the sender is gone (a failed or
+                        // cancelled bake) it gets empty texels and the file
+                        // is discarded.
+                        let bands = Mutex::new(bands);
+                        let band = |r: Range<usize>| {
+                            let next = bands.lock().unwrap_or_else(std::sync::PoisonError::into_inner).recv();
+                            next.unwrap_or_else(|_| vec![([0.0; 4], false); r.len() * width])
+                        };
+                        write_exr_pending(m.path, width, band_height, m.channel, rows_per_band, &band)
+                    }
+                }
             }));
         }
-        let mut outcome: Result<()> = Ok(());
-        for start in (0..band_height).step_by(rows_per_band) {
+        let mut cancelled = false;
+        'bands: for start in (0..band_height).step_by(rows_per_band) {
             if progress.cancelled() {
-                outcome = Err(Cancelled.into());
+                cancelled = true;
                 break;
             }
             let end = (start + rows_per_band).min(band_height);
             let band = finished_rows_of(material, spec, &channels, rows.start + start..rows.start + end, margin);
             progress.rows_done(end - start);
-            for ((texels, png), (feed, m)) in band.into_iter().zip(&mut pngs).zip(feeds.iter().zip(maps)) {
-                if let Some(png) = png {
-                    let mut bytes = Vec::new();
-                    for (k, row) in texels.chunks(width).enumerate() {
-                        bytes.extend(png_row(m.channel, m.bits, rows.start + start + k, row));
-                    }
-                    if let Err(e) = png.write_rows(&bytes) {
-                        outcome = Err(e.context(format!("{}", m.path.display())));
-                    }
-                } else if let Some(feed) = feed {
-                    // A writer that stopped reports its error when joined.
-                    let _ = feed.send(texels);
+            for (texels, feed) in band.into_iter().zip(&feeds) {
+                // A writer that stopped reports its error when joined.
+                if feed.send(texels).is_err() {
+                    break 'bands;
                 }
-            }
-            if outcome.is_err() {
-                break;
             }
         }
         drop(feeds);
         let mut pending = Vec::new();
+        let mut errors = Vec::new();
         for writer in writers {
             match writer.join() {
                 Ok(Ok(file)) => pending.push(file),
-                Ok(Err(e)) => outcome = outcome.and(Err(e)),
-                Err(_) => outcome = outcome.and(Err(anyhow::anyhow!("the EXR writer failed"))),
+                Ok(Err(e)) => errors.push(e),
+                Err(_) => errors.push(anyhow::anyhow!("a map writer failed")),
             }
         }
-        outcome?;
-        if progress.cancelled() {
+        if cancelled || progress.cancelled() {
             return Err(Cancelled.into());
         }
-        for (png, m) in pngs.drain(..).zip(maps) {
-            if let Some(png) = png {
-                pending.push(png.finish_pending().with_context(|| format!("{}", m.path.display()))?);
-            }
+        // Writers cut short by another's failure report Cancelled; the
+        // failure itself is the error to tell.
+        if let Some(e) = errors.iter().position(|e| !e.is::<Cancelled>()).map(|i| errors.swap_remove(i)) {
+            return Err(e);
+        }
+        if let Some(e) = errors.pop() {
+            return Err(e);
         }
         for file in pending {
             file.commit().context("cannot replace the output")?;

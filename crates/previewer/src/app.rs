@@ -1,24 +1,27 @@
-//! The editor window: the panels, the dialogs, and the commands that tie
-//! them to the document. Each panel lives in its own module; this one lays
-//! them out and carries out what they ask.
+//! The editor window: its state, how it starts (from a file, a session or
+//! nothing) and what tests and the session read of it. Each panel lives in
+//! its own module; `frame` lays them out and draws the dialogs, `commands`
+//! carries out what they ask.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use eframe::egui::{self, Color32, Ui, ViewportCommand};
+use eframe::egui;
 use texcore::render::Geometry;
 use texcore::{BumpMethod, Material, SplitMix64};
 
-use crate::dialogs::{SaveAsChoice, SaveAsDialog, UnsavedChoice, unsaved_changes_ui};
-use crate::editor::{Document, Editor, SaveError, blank_material};
-use crate::export::{ExportWindow, Outcome, default_export_dir, outcome_ui};
-use crate::gallery::{Action, Gallery};
+use crate::Paths;
+use crate::dialogs::SaveAsDialog;
+use crate::editor::{Document, Editor, blank_material};
+use crate::export::{ExportWindow, default_export_dir};
+use crate::gallery::Gallery;
 use crate::library::Library;
-use crate::menu::{Command, MenuState, menu_bar, pressed_shortcut};
-use crate::params::{Locks, params_panel};
+use crate::params::Locks;
 use crate::polish::Polish;
 use crate::preview::Preview;
 use crate::session::{Session, restore};
-use crate::{Paths, explore, layers, plots};
+
+mod commands;
+mod frame;
 
 /// What waits for the answer about unsaved changes (or for Save as).
 #[derive(Clone, Debug, PartialEq)]
@@ -259,275 +262,5 @@ impl PatinaApp {
     #[must_use]
     pub fn closing(&self) -> bool {
         self.closing
-    }
-
-    /// Carries out a command (as the menus and shortcuts do).
-    pub fn run(&mut self, command: Command) {
-        let ctx = self.repaint.clone();
-        match command {
-            Command::New => self.ask_then(Pending::New),
-            Command::Save => self.save(None),
-            Command::SaveAs => self.save_as = Some((SaveAsDialog::new(self.editor.doc()), None)),
-            Command::Export => self.export.open_for(&self.editor.doc().name(), self.preview.scene.time),
-            Command::Quit => self.ask_then(Pending::Quit),
-            Command::Undo => self.editor.undo(),
-            Command::Redo => self.editor.redo(),
-            Command::Randomize => {
-                let mut m = self.editor.material().clone();
-                explore::randomize(&mut m, &self.locks, &mut self.rng, self.beyond);
-                self.editor.replace_material(m, "randomize");
-            }
-            Command::Mutate => {
-                let mut m = self.editor.material().clone();
-                explore::mutate(&mut m, &self.locks, &mut self.rng);
-                self.editor.replace_material(m, "mutate");
-            }
-            Command::Evolve => {
-                self.gallery = match self.gallery {
-                    Some(_) => None,
-                    None => Some(Gallery::new(self.editor.material(), &self.locks, self.rng.next_u64(), ctx)),
-                };
-            }
-            Command::Polish => {
-                self.polish = match self.polish {
-                    Some(_) => None,
-                    None => {
-                        let doc = self.editor.doc();
-                        Some(Polish::new(&doc.material, doc.selected, 0, self.preview.scene, ctx.as_ref()))
-                    }
-                };
-            }
-        }
-    }
-
-    /// Does `then` now, or first asks about unsaved changes.
-    fn ask_then(&mut self, then: Pending) {
-        if self.editor.is_dirty() {
-            self.unsaved = Some(then);
-        } else {
-            self.proceed(then);
-        }
-    }
-
-    fn proceed(&mut self, pending: Pending) {
-        match pending {
-            Pending::Open(path) => match self.editor.open(&path) {
-                Ok(notes) => {
-                    self.messages.extend(notes);
-                    if let Some(g) = self.editor.material().preview {
-                        self.preview.scene.geometry = g;
-                    }
-                    self.polish = None;
-                }
-                Err(e) => self.messages.push(e.to_string()),
-            },
-            Pending::New => self.editor.new_document(),
-            Pending::Quit => {
-                self.closing = true;
-                if let Some(ctx) = &self.repaint {
-                    ctx.send_viewport_cmd(ViewportCommand::Close);
-                }
-            }
-        }
-    }
-
-    /// Opens the preset at `path` (asking first about unsaved changes).
-    pub fn open(&mut self, path: &Path) {
-        self.ask_then(Pending::Open(path.to_path_buf()));
-    }
-
-    /// Save; for shipped and untitled documents, the Save as dialog (and
-    /// `then` after it).
-    fn save(&mut self, then: Option<Pending>) {
-        match self.editor.save() {
-            Ok(path) => {
-                self.messages.push(format!("saved {}", path.display()));
-                self.library.rescan(self.repaint.as_ref());
-                if let Some(p) = then {
-                    self.proceed(p);
-                }
-            }
-            Err(SaveError::NeedsName) => self.save_as = Some((SaveAsDialog::new(self.editor.doc()), then)),
-            Err(e) => self.messages.push(e.to_string()),
-        }
-    }
-
-    /// Draws the whole editor.
-    pub fn ui(&mut self, ui: &mut Ui) {
-        let ctx = ui.ctx().clone();
-        self.zoom = ctx.zoom_factor();
-        self.preview.receive_passes(&ctx);
-        self.preview.advance_time(ui);
-        // Escape closes an open picker or menu first, then a dialog.
-        if egui::Popup::is_any_open(&ctx) && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape))
-        {
-            egui::Popup::close_all(&ctx);
-        }
-        if let Some(command) = pressed_shortcut(&ctx) {
-            self.run(command);
-        }
-        egui::Panel::top("menu").show(ui, |ui| {
-            let state = MenuState {
-                can_undo: self.editor.can_undo(),
-                can_redo: self.editor.can_redo(),
-                evolving: self.gallery.is_some(),
-                polishing: self.polish.is_some(),
-                beyond: &mut self.beyond,
-            };
-            if let Some(command) = menu_bar(ui, state) {
-                self.run(command);
-            }
-        });
-        egui::Panel::bottom("status").show(ui, |ui| self.status_line(ui));
-        egui::Panel::left("layers").resizable(true).default_size(250.0).show(ui, |ui| self.left_panel(ui));
-        egui::Panel::right("params").resizable(true).default_size(380.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| self.right_panel(ui));
-        });
-        egui::CentralPanel::default().show(ui, |ui| self.central_panel(ui));
-        self.dialogs(&ctx);
-        self.window_state(&ctx);
-        self.preview.request_if_changed(self.editor.material());
-    }
-
-    fn left_panel(&mut self, ui: &mut Ui) {
-        let half = ui.available_height() * 0.45;
-        egui::ScrollArea::vertical().id_salt("layer-stack").max_height(half).show(ui, |ui| {
-            layers::layers_panel(ui, &mut self.editor);
-        });
-        ui.separator();
-        ui.heading("Preset library");
-        egui::ScrollArea::vertical().id_salt("library").show(ui, |ui| {
-            if let Some(path) = self.library.show(ui) {
-                self.open(&path);
-            }
-        });
-    }
-
-    fn right_panel(&mut self, ui: &mut Ui) {
-        if let Some(polish) = &mut self.polish {
-            if let Some(next) = polish.ui(ui, &mut self.editor, self.preview.scene) {
-                self.polish = Some(next);
-            }
-            ui.separator();
-        }
-        params_panel(ui, &mut self.editor, &mut self.locks);
-        if let Some(layer) = self.editor.doc().selected_layer() {
-            ui.separator();
-            plots::layer_plots(ui, layer);
-            if texcore::find_texture(&layer.texture).is_some_and(|t| t.animated()) {
-                ui.label("This texture changes with time: press Play under the preview.");
-            }
-        }
-    }
-
-    fn central_panel(&mut self, ui: &mut Ui) {
-        let Some(gallery) = &mut self.gallery else {
-            self.preview.ui(ui);
-            return;
-        };
-        match gallery.ui(ui) {
-            Some(Action::Open(m)) => {
-                self.editor.replace_material(m, "evolve");
-                self.gallery = None;
-            }
-            Some(Action::Close) => self.gallery = None,
-            None => {}
-        }
-    }
-
-    fn dialogs(&mut self, ctx: &egui::Context) {
-        if let Some(outcome) = self.export.ui(ctx, self.editor.material()) {
-            self.messages.push(match &outcome {
-                Outcome::Written(p) => format!("exported {}", p.display()),
-                Outcome::Cancelled => "export cancelled; nothing was written".into(),
-                Outcome::Failed(e) => format!("export failed, nothing was written: {e}"),
-            });
-        }
-        if let Some((dialog, _)) = &mut self.save_as
-            && let Some(choice) = dialog.ui(ctx, self.paths.user_presets().as_deref())
-        {
-            let then = self.save_as.take().and_then(|(_, then)| then);
-            if let SaveAsChoice::Save { path, name, description } = choice {
-                match self.editor.save_as(&path, &name, &description) {
-                    Ok(()) => {
-                        self.messages.push(format!("saved {}", path.display()));
-                        self.library.rescan(Some(ctx));
-                        if let Some(p) = then {
-                            self.proceed(p);
-                        }
-                    }
-                    Err(e) => self.messages.push(e.to_string()),
-                }
-            }
-        }
-        if let Some(pending) = self.unsaved.clone()
-            && let Some(choice) = unsaved_changes_ui(ctx, &self.editor.doc().name(), &pending.doing())
-        {
-            self.unsaved = None;
-            match choice {
-                UnsavedChoice::Save => self.save(Some(pending)),
-                UnsavedChoice::Discard => {
-                    self.editor.revert();
-                    self.proceed(pending);
-                }
-                UnsavedChoice::Cancel => {}
-            }
-        }
-    }
-
-    /// The title bar, the close button, the session.
-    fn window_state(&mut self, ctx: &egui::Context) {
-        let title = self.editor.title();
-        if title != self.title {
-            ctx.send_viewport_cmd(ViewportCommand::Title(title.clone()));
-            self.title = title;
-        }
-        if ctx.input(|i| i.viewport().close_requested()) && !self.closing {
-            if self.editor.is_dirty() {
-                ctx.send_viewport_cmd(ViewportCommand::CancelClose);
-                self.unsaved = Some(Pending::Quit);
-            } else {
-                self.closing = true;
-            }
-        }
-        let now = ctx.input(|i| i.time);
-        if now - self.last_autosave >= AUTOSAVE_SECONDS {
-            self.last_autosave = now;
-            self.save_session();
-        }
-    }
-
-    fn status_line(&mut self, ui: &mut Ui) {
-        ui.horizontal(|ui| {
-            ui.label(self.preview.status());
-            if let Some(p) = &self.editor.doc().file {
-                ui.label(p.display().to_string());
-            }
-            if let Some(outcome @ Outcome::Written(_)) = self.export.outcome() {
-                outcome_ui(ui, outcome);
-            }
-        });
-        let mut dismiss = None;
-        for (i, m) in self.messages.iter().enumerate().rev().take(3) {
-            ui.horizontal(|ui| {
-                ui.colored_label(Color32::from_rgb(230, 180, 80), m);
-                if ui.small_button("Dismiss").clicked() {
-                    dismiss = Some(i);
-                }
-            });
-        }
-        if let Some(i) = dismiss {
-            self.messages.remove(i);
-        }
-    }
-}
-
-impl eframe::App for PatinaApp {
-    fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
-        PatinaApp::ui(self, ui);
-    }
-
-    fn on_exit(&mut self, _gl: Option<&eframe::glow::Context>) {
-        self.save_session();
     }
 }
