@@ -224,6 +224,11 @@ impl PatinaApp {
         self.preview.generation()
     }
 
+    /// The preview's scene (shape, light, time), as its controls set it.
+    pub fn scene_mut(&mut self) -> &mut texcore::render::Scene {
+        &mut self.preview.scene
+    }
+
     /// The side in pixels the preview renders at (the panel's physical size).
     #[must_use]
     pub fn preview_size(&self) -> usize {

@@ -2,13 +2,15 @@
 //! shared generation counter. A new job makes every older one stale; the
 //! worker drops stale work between tiles and starts the new render at once.
 //! After each pass it sends the image back and asks egui for a repaint; the
-//! UI only drains what has arrived and never waits.
+//! UI only drains what has arrived and never waits. A request that differs
+//! from the last finished one only in its light is relit from that render's
+//! kept surfaces, in milliseconds, without evaluating the material.
 
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::Duration;
 
 use texcore::Material;
-use texcore::render::{Generation, PassReport, RenderSettings, Scene, render};
+use texcore::render::{Generation, Light, PassReport, RenderSettings, Scene, Shaded, render, render_keeping};
 
 /// A pass the worker finished.
 pub struct RenderedPass {
@@ -83,6 +85,10 @@ impl RenderWorker {
             // The measured cost of a sample, from the largest pass of the
             // last render: it sets the next first pass.
             let mut ns_per_sample: Option<f64> = None;
+            // The shaded surfaces of the last finished still render, with
+            // what they depend on: a job that differs only in its light is
+            // relit from them instead of rendered again.
+            let mut kept: Option<(Material, Scene, usize, Shaded)> = None;
             while let Ok(mut job) = job_rx.recv() {
                 // Only the newest request matters.
                 while let Ok(newer) = job_rx.try_recv() {
@@ -129,8 +135,24 @@ impl RenderWorker {
                         send(&PassReport { last: false, ..*report }, image);
                     });
                 }
+                let effective = job.material.effective();
+                let unlit = Scene { light: Light::default(), ..job.scene };
+                if job.mode == Mode::Still
+                    && let Some((_, _, _, shaded)) =
+                        kept.as_ref().filter(|(m, s, size, _)| *m == effective && *s == unlit && *size == job.size)
+                {
+                    let start = std::time::Instant::now();
+                    let image = shaded.relight(&job.scene.light);
+                    let report = PassReport { pass: 0, step: 1, new_samples: 0, elapsed: start.elapsed(), last: true };
+                    send(&report, &image);
+                    continue;
+                }
                 let prepared = job.material.prepare();
-                let _ = render(&prepared, &job.scene, &settings, cancel, &mut send);
+                let keep = job.mode == Mode::Still;
+                if let Ok((_, Some(shaded))) = render_keeping(&prepared, &job.scene, &settings, cancel, &mut send, keep)
+                {
+                    kept = Some((effective, unlit, job.size, shaded));
+                }
             }
         });
         // Without a thread the app still runs, it just shows no preview.

@@ -260,3 +260,27 @@ fn a_layers_roughness_is_switched_on_set_and_undone() {
     h.state_mut().run(previewer::menu::Command::Undo);
     assert_eq!(h.state().material().layers[0].roughness, None, "undo the switch");
 }
+
+#[test]
+fn moving_the_light_relights_the_finished_image_without_shading_again() {
+    let app = PatinaApp::new(one_layer("marble"), None, None);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1200.0, 800.0))
+        .build_ui_state(|ui, app: &mut PatinaApp| app.ui(ui), app);
+    let finished = |app: &PatinaApp| {
+        let (shown, last) = app.shown();
+        shown == app.generation() && last.is_some_and(|r| r.last)
+    };
+    step_until(&mut h, "the first full refinement", finished);
+    let light = &mut h.state_mut().scene_mut().light;
+    light.direction = texcore::glam::Vec3::new(0.7, 0.2, 0.7).normalize();
+    h.step();
+    step_until(&mut h, "the relit image", finished);
+    let report = h.state().shown().1.unwrap();
+    assert_eq!((report.step, report.new_samples), (1, 0), "relit at full resolution, no sample evaluated: {report:?}");
+    // A change to the material renders again.
+    h.get_by_role_and_label(Role::Slider, "Scale").set_value_accesskit(1.5);
+    h.step();
+    step_until(&mut h, "the new render", finished);
+    assert!(h.state().shown().1.unwrap().new_samples > 0);
+}

@@ -1,7 +1,8 @@
 //! Preview rendering of every shipped preset at 512×512: time to the first
 //! pass on screen and to full refinement (targets: 16 ms and 100 ms), and
 //! the provisional equalization tables a changed noise renders from first
-//! (target: no longer than the first pass).
+//! (target: no longer than the first pass); and a light moved over a
+//! finished 1024×1024 preview, relit from its kept surfaces.
 //!
 //! cargo bench -p texcore --bench render
 
@@ -9,7 +10,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use texcore::render::{RenderSettings, Scene, render};
+use texcore::render::{Light, RenderSettings, Scene, render, render_keeping};
 use texcore::{Equalizer, PROVISIONAL_SAMPLES};
 
 fn presets(c: &mut Criterion) {
@@ -60,5 +61,25 @@ fn presets(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, presets);
+/// Moving the light over a finished 1024×1024 preview: the kept surfaces
+/// relit, against rendering the material again.
+fn relight(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/granite.toml");
+    let material = texcore::load_preset(&path).expect("shipped preset").material.prepare();
+    let scene = Scene::default();
+    let settings = RenderSettings { width: 1024, height: 1024, ..RenderSettings::default() };
+    let (_, shaded) = render_keeping(&material, &scene, &settings, None, &mut |_, _| {}, true).expect("not cancelled");
+    let shaded = shaded.expect("pixel level reached");
+    let mut group = c.benchmark_group("light1024");
+    group.sample_size(10).warm_up_time(Duration::from_millis(300)).measurement_time(Duration::from_secs(2));
+    let moved = Light { direction: texcore::glam::Vec3::new(0.6, 0.3, 0.75).normalize(), ..scene.light };
+    group.bench_function("granite/relight", |b| b.iter(|| shaded.relight(&moved)));
+    let relit_scene = Scene { light: moved, ..scene };
+    group.bench_function("granite/render again", |b| {
+        b.iter(|| render(&material, &relit_scene, &settings, None, &mut |_, _| {}).expect("not cancelled"));
+    });
+    group.finish();
+}
+
+criterion_group!(benches, presets, relight);
 criterion_main!(benches);

@@ -6,7 +6,9 @@
 //! step, so every pixel is evaluated exactly once and the final image is
 //! bit-identical to a one-pass render. Between passes each pixel shows its
 //! nearest computed sample. Optional antialiasing passes then add one
-//! jittered subsample per pixel each.
+//! jittered subsample per pixel each. A render can keep the shaded surface
+//! of every pixel ([`Shaded`]), so a new light is applied without
+//! evaluating the material again.
 
 mod image;
 mod progressive;
@@ -14,6 +16,7 @@ mod scene;
 
 pub use image::Image;
 pub use progressive::{
-    Cancelled, Generation, PassReport, RenderSettings, Scene, render, render_once, render_thumbnails,
+    Cancelled, Generation, PassReport, RenderSettings, Scene, Shaded, ShadedPixel, render, render_keeping, render_once,
+    render_thumbnails,
 };
 pub use scene::{Camera, Geometry, Hit, Light, intersect};

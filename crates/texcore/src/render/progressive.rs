@@ -137,28 +137,24 @@ impl Frame<'_> {
         })
     }
 
-    /// The lit color of `surface` at `ctx`, over the background `bg`.
-    fn light(&self, ctx: &ShadingContext, surface: &Surface, bg: Vec3) -> Vec3 {
-        let light = &self.scene.light;
-        let n = surface.normal;
-        let diffuse = n.dot(light.direction).max(0.0);
-        let half = (light.direction - ctx.ray_dir).normalize_or_zero();
-        let shininess = 4.0 + 60.0 * (1.0 - surface.roughness.clamp(0.0, 1.0)).powi(2);
-        let specular = if diffuse > 0.0 { light.specular * n.dot(half).max(0.0).powf(shininess) } else { 0.0 };
-        let lit = surface.color * (light.ambient + (1.0 - light.ambient) * diffuse)
-            + Vec3::splat(specular)
-            + surface.emission;
-        let alpha = surface.opacity.clamp(0.0, 1.0);
-        (bg * (1.0 - alpha) + lit * alpha).max(Vec3::ZERO)
-    }
-
     /// Shades a batch of samples: (pixel index, x, y, point in pixel
     /// coordinates). The material sees all hits at once, so textures can
     /// vectorize across them.
     fn shade_samples(&self, samples: &[(usize, usize, usize, f32, f32)]) -> Vec<(usize, Vec3)> {
+        self.shade_samples_keeping(samples, false).into_iter().map(|(i, c, _)| (i, c)).collect()
+    }
+
+    /// [`Frame::shade_samples`], also returning each hit's view direction
+    /// and surface when `keep` is set (for relighting).
+    fn shade_samples_keeping(
+        &self,
+        samples: &[(usize, usize, usize, f32, f32)],
+        keep: bool,
+    ) -> Vec<(usize, Vec3, Option<ShadedPixel>)> {
         let mut ctxs = Vec::with_capacity(samples.len());
         let mut which = Vec::with_capacity(samples.len());
-        let mut out: Vec<(usize, Vec3)> = samples.iter().map(|&(i, x, y, _, _)| (i, background(x, y))).collect();
+        let mut out: Vec<(usize, Vec3, Option<ShadedPixel>)> =
+            samples.iter().map(|&(i, x, y, _, _)| (i, background(x, y), None)).collect();
         for (k, &(_, _, _, px, py)) in samples.iter().enumerate() {
             if let Some(ctx) = self.context(px, py) {
                 ctxs.push(ctx);
@@ -167,9 +163,66 @@ impl Frame<'_> {
         }
         let surfaces = self.material.shade_batch(&ctxs);
         for ((ctx, surface), k) in ctxs.iter().zip(&surfaces).zip(which) {
-            out[k].1 = self.light(ctx, surface, out[k].1);
+            out[k].1 = lit(&self.scene.light, ctx.ray_dir, surface, out[k].1);
+            if keep {
+                out[k].2 = Some(ShadedPixel { ray_dir: ctx.ray_dir, surface: *surface });
+            }
         }
         out
+    }
+}
+
+/// The lit color of `surface` seen along `ray_dir` under `light`, over the
+/// background `bg`.
+fn lit(light: &Light, ray_dir: Vec3, surface: &Surface, bg: Vec3) -> Vec3 {
+    let n = surface.normal;
+    let diffuse = n.dot(light.direction).max(0.0);
+    let half = (light.direction - ray_dir).normalize_or_zero();
+    let shininess = 4.0 + 60.0 * (1.0 - surface.roughness.clamp(0.0, 1.0)).powi(2);
+    let specular = if diffuse > 0.0 { light.specular * n.dot(half).max(0.0).powf(shininess) } else { 0.0 };
+    let lit =
+        surface.color * (light.ambient + (1.0 - light.ambient) * diffuse) + Vec3::splat(specular) + surface.emission;
+    let alpha = surface.opacity.clamp(0.0, 1.0);
+    (bg * (1.0 - alpha) + lit * alpha).max(Vec3::ZERO)
+}
+
+/// What the light needs of one pixel's hit: the view direction and the
+/// shaded surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadedPixel {
+    /// The primary ray's direction.
+    pub ray_dir: Vec3,
+    /// The material's surface there.
+    pub surface: Surface,
+}
+
+/// The shaded surfaces of a finished pixel-level render (None where the
+/// ray missed the shape): relighting them gives the image under another
+/// light without evaluating the material again.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shaded {
+    /// Pixels per row.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// Row-major pixels.
+    pub pixels: Vec<Option<ShadedPixel>>,
+}
+
+impl Shaded {
+    /// The image under `light`: equal, bit for bit, to rendering the
+    /// material with that light at pixel level (no antialiasing).
+    #[must_use]
+    pub fn relight(&self, light: &Light) -> Image {
+        let mut image = Image::new(self.width, self.height);
+        let w = self.width.max(1);
+        image.pixels.par_chunks_mut(w).zip(self.pixels.par_chunks(w)).enumerate().for_each(|(y, (row, shaded))| {
+            for (x, (px, s)) in row.iter_mut().zip(shaded).enumerate() {
+                let bg = background(x, y);
+                *px = s.map_or(bg, |s| lit(light, s.ray_dir, &s.surface, bg));
+            }
+        });
+        image
     }
 }
 
@@ -218,6 +271,22 @@ pub fn render(
     cancel: Option<(&Generation, u64)>,
     sink: &mut dyn FnMut(&PassReport, &Image),
 ) -> Result<Image, Cancelled> {
+    render_keeping(material, scene, settings, cancel, sink, false).map(|(image, _)| image)
+}
+
+/// [`render`], also returning the shaded surfaces of every pixel when
+/// `keep` is set and the render reached pixel level (see [`Shaded`]).
+///
+/// # Errors
+/// [`Cancelled`] when the generation went stale.
+pub fn render_keeping(
+    material: &PreparedMaterial,
+    scene: &Scene,
+    settings: &RenderSettings,
+    cancel: Option<(&Generation, u64)>,
+    sink: &mut dyn FnMut(&PassReport, &Image),
+    keep: bool,
+) -> Result<(Image, Option<Shaded>), Cancelled> {
     let start = Instant::now();
     let (w, h) = (settings.width.max(1), settings.height.max(1));
     let frame = Frame { material, scene, camera: Camera::framing(scene.geometry), width: w, height: h };
@@ -241,11 +310,12 @@ pub fn render(
                         }
                     }
                 }
-                Ok(frame.shade_samples(&todo))
+                Ok(frame.shade_samples_keeping(&todo, keep))
             })
-            .collect::<Result<Vec<Vec<(usize, Vec3)>>, Cancelled>>()
+            .collect::<Result<Vec<Vec<(usize, Vec3, Option<ShadedPixel>)>>, Cancelled>>()
     };
     let mut samples = vec![Vec3::ZERO; w * h];
+    let mut kept: Vec<Option<ShadedPixel>> = if keep { vec![None; w * h] } else { Vec::new() };
     let mut display = Image::new(w, h);
     let mut step = first_step;
     let mut pass = 0;
@@ -255,8 +325,11 @@ pub fn render(
         let mut new_samples = 0;
         for tile in results {
             new_samples += tile.len();
-            for (i, c) in tile {
+            for (i, c, shaded) in tile {
                 samples[i] = c;
+                if keep {
+                    kept[i] = shaded;
+                }
             }
         }
         fill(&mut display, &samples, step);
@@ -264,7 +337,8 @@ pub fn render(
         let last = (step == 1 && settings.antialias_passes == 0) || stop_here;
         sink(&PassReport { pass, step, new_samples, elapsed: start.elapsed(), last }, &display);
         if stop_here {
-            return Ok(display);
+            let shaded = (keep && step == 1).then(|| Shaded { width: w, height: h, pixels: std::mem::take(&mut kept) });
+            return Ok((display, shaded));
         }
         if step == 1 {
             break;
@@ -281,7 +355,7 @@ pub fn render(
             Some((x as f32 + jx, y as f32 + jy))
         })?;
         for tile in results {
-            for (i, c) in tile {
+            for (i, c, _) in tile {
                 sums[i] += c;
             }
         }
@@ -290,7 +364,8 @@ pub fn render(
         let last = k == settings.antialias_passes;
         sink(&PassReport { pass, step: 1, new_samples: w * h, elapsed: start.elapsed(), last }, &display);
     }
-    Ok(display)
+    let shaded = keep.then_some(Shaded { width: w, height: h, pixels: kept });
+    Ok((display, shaded))
 }
 
 /// Renders every pixel in one pass (no progressive schedule, no

@@ -171,3 +171,24 @@ fn max_passes_stops_early() {
     assert!(reports[0].last);
     assert_eq!(calls.load(Ordering::Relaxed), 16, "only the coarse grid");
 }
+
+#[test]
+fn relighting_kept_surfaces_equals_rendering_with_the_new_light() {
+    let mut m = crate::Material::default();
+    m.layers.push(crate::Layer::new("marble").unwrap());
+    m.layers[0].roughness = Some(0.2);
+    let material = m.prepare();
+    let scene = Scene::default();
+    let settings = RenderSettings { width: 64, height: 48, first_step: 8, ..RenderSettings::default() };
+    let (image, shaded) = render_keeping(&material, &scene, &settings, None, &mut |_, _| {}, true).unwrap();
+    let shaded = shaded.expect("a pixel-level render keeps its surfaces");
+    let bits = |i: &Image| i.pixels.iter().flat_map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>();
+    assert_eq!(bits(&shaded.relight(&scene.light)), bits(&image), "the same light gives the same image");
+    let moved = Scene { light: Light { direction: Vec3::new(0.6, 0.3, 0.75).normalize(), ..scene.light }, ..scene };
+    let rendered = render(&material, &moved, &settings, None, &mut |_, _| {}).unwrap();
+    assert_eq!(bits(&shaded.relight(&moved.light)), bits(&rendered), "a new light, without shading again");
+    assert_ne!(bits(&rendered), bits(&image));
+    // A render stopped before pixel level keeps nothing.
+    let coarse = RenderSettings { max_passes: Some(1), ..settings };
+    assert!(render_keeping(&material, &scene, &coarse, None, &mut |_, _| {}, true).unwrap().1.is_none());
+}
