@@ -38,9 +38,30 @@ impl Format {
 /// span the range); EXR stores the height itself.
 pub const HEIGHT_SCALE: f32 = 10.0;
 
-/// A texel's components as PNG stores them, in 0..1.
-fn png_components(channel: Channel, v: [f32; 4]) -> [f32; 3] {
+/// Intervals of the linear → sRGB table 8-bit maps encode through.
+const SRGB_INTERVALS: usize = 4096;
+
+/// Linear → sRGB for 8-bit maps: a table read linearly between entries
+/// (within 1e-4 of the exact curve, a thirtieth of an 8-bit step; a `powf`
+/// per component was the largest cost of writing a map).
+fn srgb_8bit(v: f32) -> f32 {
+    static TABLE: std::sync::OnceLock<Vec<f32>> = std::sync::OnceLock::new();
+    let table =
+        TABLE.get_or_init(|| (0..=SRGB_INTERVALS).map(|i| linear_to_srgb(i as f32 / SRGB_INTERVALS as f32)).collect());
+    if v.is_nan() {
+        return 0.0;
+    }
+    let x = v.clamp(0.0, 1.0) * SRGB_INTERVALS as f32;
+    let i = (x as usize).min(SRGB_INTERVALS - 1);
+    let t = x - i as f32;
+    table[i] + t * (table[i + 1] - table[i])
+}
+
+/// A texel's components as PNG stores them, in 0..1 (`bits` 8 reads the
+/// sRGB curve from its table).
+fn png_components(channel: Channel, bits: u8, v: [f32; 4]) -> [f32; 3] {
     match channel {
+        Channel::Color | Channel::Emission if bits == 8 => [srgb_8bit(v[0]), srgb_8bit(v[1]), srgb_8bit(v[2])],
         Channel::Color | Channel::Emission => [linear_to_srgb(v[0]), linear_to_srgb(v[1]), linear_to_srgb(v[2])],
         Channel::Normal => [v[0] * 0.5 + 0.5, v[1] * 0.5 + 0.5, v[2] * 0.5 + 0.5],
         Channel::Height => [0.5 + HEIGHT_SCALE * v[0], 0.0, 0.0],
@@ -64,7 +85,7 @@ pub fn png_row(channel: Channel, bits: u8, y: usize, texels: &[Texel]) -> Vec<u8
     let comps = channel.components();
     let mut out = Vec::with_capacity(texels.len() * comps * usize::from(bits / 8));
     for (x, (v, _)) in texels.iter().enumerate() {
-        let c = png_components(channel, *v);
+        let c = png_components(channel, bits, *v);
         for (k, &value) in c.iter().take(comps).enumerate() {
             if bits == 16 {
                 let q = (value.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16;
@@ -213,4 +234,23 @@ pub fn write_exr_pending(
     out.flush().context("flushing the EXR")?;
     drop(out);
     Ok(pending)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_8_bit_srgb_table_follows_the_curve() {
+        let n = 200_000;
+        let worst = (0..=n)
+            .map(|i| {
+                let v = i as f32 / n as f32;
+                (srgb_8bit(v) - linear_to_srgb(v)).abs()
+            })
+            .fold(0.0, f32::max);
+        assert!(worst < 1e-4, "off by {worst}");
+        assert_eq!((srgb_8bit(-1.0), srgb_8bit(f32::NAN)), (0.0, 0.0));
+        assert_eq!(srgb_8bit(2.0), linear_to_srgb(1.0), "clamped to white");
+    }
 }
