@@ -104,6 +104,19 @@ fn prepared_octaves(fractal: &Fractal) -> f32 {
     }
 }
 
+/// A footprint as equalization reads it: rounded down to a 32nd of an
+/// octave (the float's exponent and top five mantissa bits), so the pixels
+/// of a preview tile, whose footprints differ by a hair, fall into runs
+/// that share one resolution and take the batch lookups. The error, under
+/// 0.05 octave, is finer than the tables' own steps.
+fn equalization_footprint(footprint: f32) -> f32 {
+    if footprint.is_finite() && footprint > 0.0 {
+        f32::from_bits(footprint.to_bits() & !((1 << 18) - 1))
+    } else {
+        footprint
+    }
+}
+
 impl FilteredEqualizer {
     /// The equalizer of `fractal` evaluated in `space`. Tables come from
     /// the shared cache when first used (call [`FilteredEqualizer::full`]
@@ -247,12 +260,23 @@ impl FilteredEqualizer {
         }
         let mut start = 0;
         while start < values.len() {
-            let footprint = footprints[start];
-            let run = footprints[start..].iter().position(|&f| f != footprint).unwrap_or(values.len() - start);
+            let footprint = equalization_footprint(footprints[start]);
+            let run = footprints[start..]
+                .iter()
+                .position(|&f| equalization_footprint(f) != footprint)
+                .unwrap_or(values.len() - start);
             let end = start + run;
             self.percentiles_uniform(&values[start..end], field.resolution(footprint), &mut out[start..end]);
             start = end;
         }
+    }
+
+    /// [`FilteredEqualizer::percentile`] of `value` of `field` at a pixel
+    /// of world size `footprint`, as [`FilteredEqualizer::percentiles_at`]
+    /// reads it.
+    #[must_use]
+    pub fn percentile_at(&self, field: &PreparedFractal, value: f32, footprint: f32) -> Filtered {
+        self.percentile(value, field.resolution(equalization_footprint(footprint)))
     }
 
     /// [`FilteredEqualizer::percentile`] of many values at one resolution,

@@ -135,7 +135,7 @@ impl FieldShader for Prepared {
 
     /// Everything after the noise: equalization, mapping, blend and bump.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
-        let filtered = self.table.percentile(n.value, self.noise.resolution(ctx.footprint));
+        let filtered = self.table.percentile_at(&self.noise, n.value, ctx.footprint);
         self.finish(ctx, s, n, filtered);
     }
 

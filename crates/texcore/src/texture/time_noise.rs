@@ -129,7 +129,7 @@ fn contrast_curve(p: f32, contrast: f32) -> f32 {
 impl Prepared {
     /// Colors, glow and bump from the noise sample `n`.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: crate::Sample4) {
-        let f = self.table.percentile(n.value, self.noise.resolution(ctx.footprint));
+        let f = self.table.percentile_at(&self.noise, n.value, ctx.footprint);
         let color =
             self.mapped.eval(f.percentile, f.unresolved, |p| self.colors.eval(contrast_curve(p, self.contrast)));
         s.color = color;
