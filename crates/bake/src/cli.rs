@@ -396,12 +396,14 @@ pub fn run(args: &Args) -> Result<String> {
     let frame_numbers = args.frames.map_or(0..=0, |(a, b)| a..=b);
     let path_of_frame =
         |path: &Path, f: i64| if args.frames.is_some() { frame_path(path, f) } else { path.to_path_buf() };
-    for (path, _) in &files {
-        for f in [*frame_numbers.start(), *frame_numbers.end()] {
-            let target = path_of_frame(path, f);
-            if let Some(input) = inputs.iter().find(|input| same_file(&target, input)) {
-                bail!("{}: the output would overwrite the input {}", target.display(), input.display());
-            }
+    let gltf_files = args.gltf.iter().flat_map(|g| [g.clone(), g.with_extension("bin")]);
+    let targets = files
+        .iter()
+        .flat_map(|(path, _)| [*frame_numbers.start(), *frame_numbers.end()].map(|f| path_of_frame(path, f)))
+        .chain(gltf_files);
+    for target in targets {
+        if let Some(input) = inputs.iter().find(|input| same_file(&target, input)) {
+            bail!("{}: the output would overwrite the input {}", target.display(), input.display());
         }
     }
     let (width, height) = args.size;

@@ -194,6 +194,27 @@ fn inputs_are_read_with_a_limit_and_never_overwritten() {
     assert_eq!(r.status.code(), Some(2));
     assert!(stderr(&r).contains("would overwrite the input"), "{}", stderr(&r));
     assert_eq!(std::fs::read(&disguised).unwrap(), before);
+    // Nor through the glTF scene's buffer.
+    let out = dir.path().join("m.png");
+    let mesh = dir.path().join("marble.obj");
+    std::fs::write(&mesh, bake::shapes::TriMesh::cube(1.0, 0.05).to_obj()).unwrap();
+    let mesh_before = std::fs::read(&mesh).unwrap();
+    let gltf = dir.path().join("marble.gltf");
+    let r = bake(&[
+        &preset("marble.toml"),
+        "-o",
+        out.to_str().unwrap(),
+        "--mapping",
+        "mesh",
+        "--mesh",
+        mesh.to_str().unwrap(),
+        "--gltf",
+        gltf.with_extension("obj").to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(stderr(&r).contains("would overwrite the input"), "{}", stderr(&r));
+    assert_eq!(std::fs::read(&mesh).unwrap(), mesh_before);
+    assert!(!out.exists());
 }
 
 #[cfg(unix)]
