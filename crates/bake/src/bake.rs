@@ -693,6 +693,47 @@ impl BakeSpec {
             })
             .collect()
     }
+
+    /// The texels of every channel of `channels` showing the surface
+    /// points `points`, one sample each (margin texels, which only
+    /// filtering reads): one array per channel, in the order of `points`.
+    #[must_use]
+    pub fn texels_at(
+        &self,
+        material: &PreparedMaterial,
+        channels: &[Channel],
+        points: &[SurfacePoint],
+    ) -> Vec<Vec<[f32; 4]>> {
+        let inverse_size = Vec2::new(1.0 / self.width as f32, 1.0 / self.height as f32);
+        let shaded: Vec<Vec<[f32; 4]>> = points
+            .par_chunks(BLOCK_TEXELS)
+            .map(|chunk| {
+                let ctxs: Vec<ShadingContext> = chunk.iter().map(|sp| self.context(sp, inverse_size)).collect();
+                let mut surfaces = Vec::new();
+                material.shade_batch_into(&ctxs, &mut surfaces);
+                let mut out = Vec::with_capacity(chunk.len() * channels.len());
+                for &channel in channels {
+                    out.extend(
+                        surfaces
+                            .iter()
+                            .zip(chunk)
+                            .map(|(s, sp)| self.texel(channel, self.value(channel, s, Some(sp)), 1.0).0),
+                    );
+                }
+                out
+            })
+            .collect();
+        (0..channels.len())
+            .map(|c| {
+                shaded
+                    .iter()
+                    .zip(points.chunks(BLOCK_TEXELS))
+                    .flat_map(|(block, chunk)| &block[c * chunk.len()..(c + 1) * chunk.len()])
+                    .copied()
+                    .collect()
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]

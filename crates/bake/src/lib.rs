@@ -22,6 +22,7 @@ use std::sync::{Mutex, mpsc};
 
 use anyhow::{Context, Result};
 use texcore::PreparedMaterial;
+use texcore::glam::Vec2;
 
 use crate::bake::{BakeSpec, Channel, Mapping, Texel};
 use texcore::file::PendingFile;
@@ -251,7 +252,11 @@ pub fn finished_rows_of(
     }
     let baked = rows.start.saturating_sub(margin)..(rows.end + margin).min(spec.height);
     let keep = (rows.start - baked.start) * spec.width..(rows.end - baked.start) * spec.width;
-    spec.rows_of(material, channels, baked.clone())
+    let sets = spec.rows_of(material, channels, baked.clone());
+    let in_island: Vec<bool> = sets.first().map(|t| t[keep.clone()].iter().map(|t| t.1).collect()).unwrap_or_default();
+    // Islands grow by `margin` texels, each new texel the mean of its
+    // neighbours; the rows around the kept ones take part.
+    let mut grown: Vec<Vec<Texel>> = sets
         .into_iter()
         .map(|texels| {
             let mut values: Vec<[f32; 4]> = texels.iter().map(|t| t.0).collect();
@@ -259,7 +264,30 @@ pub fn finished_rows_of(
             mesh::dilate(&mut ArrayVec4(&mut values), &mut covered, spec.width, baked.len(), margin);
             values[keep.clone()].iter().copied().zip(covered[keep.clone()].iter().copied()).collect()
         })
-        .collect()
+        .collect();
+    // Where the border the margin grew from is a seam, its texels show the
+    // face across instead (the surface as it goes on); a texel's fill
+    // depends on that texel alone, so bands and tiles agree.
+    if let (Mapping::Mesh(mesh), Some(first)) = (&spec.mapping, grown.first()) {
+        let fill = mesh.seam_fill(spec.width, spec.height, margin);
+        let (mut at, mut points) = (Vec::new(), Vec::new());
+        for (i, (texel, &island)) in first.iter().zip(&in_island).enumerate() {
+            let (x, y) = (i % spec.width, rows.start + i / spec.width);
+            if texel.1
+                && !island
+                && let Some(sp) = fill.point(mesh, Vec2::new(x as f32 + 0.5, y as f32 + 0.5))
+            {
+                at.push(i);
+                points.push(sp);
+            }
+        }
+        for (set, values) in grown.iter_mut().zip(spec.texels_at(material, channels, &points)) {
+            for (&i, value) in at.iter().zip(values) {
+                set[i].0 = value;
+            }
+        }
+    }
+    grown
 }
 
 /// `[f32; 4]` texels as the arithmetic `mesh::dilate` averages.

@@ -2,11 +2,16 @@
 //! space, interpolate position and normal there, and grow UV islands by a
 //! margin so mip-maps show no seams.
 
+mod seams;
+
 use std::path::Path;
+use std::sync::{Arc, Mutex};
 
 use texcore::glam::{Vec2, Vec3};
 
 use crate::mapping::SurfacePoint;
+
+pub use seams::SeamFill;
 
 /// A triangle mesh in UV space.
 pub struct UvMesh {
@@ -20,6 +25,11 @@ pub struct UvMesh {
     grid: CellGrid,
     /// Triangles left out for having no area in 3D or in UV space.
     skipped: usize,
+    /// The edges of the UV islands, with the face across where the
+    /// surface goes on in another island.
+    borders: Vec<seams::BorderEdge>,
+    /// The last margin lookup built, kept for the next band of the bake.
+    fill: Mutex<Option<Arc<SeamFill>>>,
 }
 
 /// The mesh as MikkTSpace sees it: triangle corners, with OBJ's upward v.
@@ -94,6 +104,8 @@ impl UvMesh {
             triangles,
             tangents: vec![],
             grid: CellGrid::default(),
+            borders: Vec::new(),
+            fill: Mutex::new(None),
         };
         if !has_normals {
             // Area-weighted vertex normals from the faces.
@@ -116,6 +128,7 @@ impl UvMesh {
         }
         let uv_triangles: Vec<[Vec2; 3]> = mesh.triangles.iter().map(|t| t.map(|i| mesh.uvs[i as usize])).collect();
         mesh.grid = CellGrid::new(&uv_triangles);
+        mesh.borders = seams::border_edges(&mesh.positions, &mesh.uvs, &mesh.triangles);
         Ok(mesh)
     }
 
@@ -130,6 +143,56 @@ impl UvMesh {
     #[must_use]
     pub fn grid_entries(&self) -> usize {
         self.grid.triangles.len()
+    }
+
+    /// How the island borders of a `width × height` map are filled over a
+    /// `margin` of texels: across seams from the face on the other side
+    /// (see [`SeamFill`]). Built once per map size and margin.
+    #[must_use]
+    pub fn seam_fill(&self, width: usize, height: usize, margin: usize) -> Arc<SeamFill> {
+        let mut kept = self.fill.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        match &*kept {
+            Some(fill) if fill.fits(width, height, margin) => fill.clone(),
+            _ => {
+                let fill = Arc::new(SeamFill::new(self, width, height, margin));
+                *kept = Some(fill.clone());
+                fill
+            }
+        }
+    }
+
+    /// Island border edges, and how many of them are seams (the surface
+    /// goes on across them in another island).
+    #[must_use]
+    pub fn border_counts(&self) -> (usize, usize) {
+        (self.borders.len(), self.borders.iter().filter(|e| e.has_face_across()).count())
+    }
+
+    /// Every seam edge as its two ends' UVs on this side and on the other
+    /// (image rows down), the ends paired by position.
+    #[must_use]
+    pub fn seam_edges(&self) -> Vec<([Vec2; 2], [Vec2; 2])> {
+        self.borders.iter().filter_map(|e| Some((self.edge_uvs(e), self.across_uvs(e)?))).collect()
+    }
+
+    /// The UVs of a border edge's two ends.
+    fn edge_uvs(&self, edge: &seams::BorderEdge) -> [Vec2; 2] {
+        let (t, k) = edge.location();
+        let tri = self.triangles[t];
+        [self.uvs[tri[k] as usize], self.uvs[tri[(k + 1) % 3] as usize]]
+    }
+
+    /// The UVs, in the island across, of a seam edge's two ends.
+    fn across_uvs(&self, edge: &seams::BorderEdge) -> Option<[Vec2; 2]> {
+        let (t, from, to) = edge.across_location()?;
+        let tri = self.triangles[t];
+        Some([self.uvs[tri[from] as usize], self.uvs[tri[to] as usize]])
+    }
+
+    /// The unit normal of triangle `t`'s plane.
+    fn face_normal(&self, t: usize) -> Option<Vec3> {
+        let [a, b, c] = self.triangles[t].map(|i| self.positions[i as usize]);
+        (b - a).cross(c - a).try_normalize()
     }
 
     /// The surface point of triangle `t` at barycentric weights `w`: the
