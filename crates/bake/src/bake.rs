@@ -468,13 +468,20 @@ impl BakeSpec {
     /// `out` holds the row's texels of every channel of `channels`, one
     /// row after another: all of them come from one evaluation of the
     /// material per subsample.
-    fn row(&self, material: &PreparedMaterial, channels: &[Channel], y: usize, out: &mut [Texel], block: &mut Block) {
+    fn row(
+        &self,
+        material: &PreparedMaterial,
+        channels: &[Channel],
+        y: usize,
+        out: &mut [&mut [Texel]],
+        block: &mut Block,
+    ) {
         for start in (0..self.width).step_by(BLOCK_TEXELS) {
             let xs = start..(start + BLOCK_TEXELS).min(self.width);
             self.bake_block(material, channels, y, xs.clone(), block);
             let len = xs.len();
             for (c, &channel) in channels.iter().enumerate() {
-                let texels = &mut out[c * self.width + xs.start..c * self.width + xs.end];
+                let texels = &mut out[c][xs.clone()];
                 for (t, &(sum, weight)) in texels.iter_mut().zip(&block.sums[c * len..(c + 1) * len]) {
                     *t = self.texel(channel, sum, weight);
                 }
@@ -672,26 +679,23 @@ impl BakeSpec {
     /// array (row-major) per channel.
     #[must_use]
     pub fn rows_of(&self, material: &PreparedMaterial, channels: &[Channel], rows: Range<usize>) -> Vec<Vec<Texel>> {
-        let nc = channels.len();
-        let row_len = (self.width * nc).max(1);
-        // One allocation for the band, filled in place row by row (each row
-        // holds every channel's texels); each worker reuses its block buffers.
-        let mut texels = vec![([0.0; 4], false); rows.len() * row_len];
-        texels.par_chunks_mut(row_len).zip(rows).for_each_init(Block::default, |block, (out, y)| {
-            self.row(material, channels, y, out, block);
-        });
-        if nc == 1 {
-            return vec![texels];
+        // One array per channel, each row of each written in place by the
+        // worker that bakes the row (each worker reuses its block buffers).
+        let mut sets: Vec<Vec<Texel>> =
+            channels.iter().map(|_| vec![([0.0; 4], false); rows.len() * self.width]).collect();
+        let mut row_slices: Vec<Vec<&mut [Texel]>> =
+            (0..rows.len()).map(|_| Vec::with_capacity(channels.len())).collect();
+        for set in &mut sets {
+            for (slices, row) in row_slices.iter_mut().zip(set.chunks_mut(self.width.max(1))) {
+                slices.push(row);
+            }
         }
-        (0..nc)
-            .map(|c| {
-                texels
-                    .chunks_exact(row_len)
-                    .flat_map(|row| &row[c * self.width..(c + 1) * self.width])
-                    .copied()
-                    .collect()
-            })
-            .collect()
+        if self.width > 0 {
+            row_slices.into_par_iter().zip(rows).for_each_init(Block::default, |block, (mut out, y)| {
+                self.row(material, channels, y, &mut out, block);
+            });
+        }
+        sets
     }
 
     /// The texels of every channel of `channels` showing the surface

@@ -27,7 +27,7 @@ use texcore::glam::Vec2;
 use crate::bake::{BakeSpec, Channel, Mapping, Texel};
 use texcore::file::PendingFile;
 
-use crate::write::{Format, PngStream, png_row, write_exr_pending};
+use crate::write::{Format, PngStream, png_row_into, write_exr_pending};
 
 /// Where and how a map is written.
 pub struct Output<'a> {
@@ -156,7 +156,7 @@ pub fn bake_set_to_files(
                         while let Ok(texels) = bands.recv() {
                             let mut bytes = Vec::new();
                             for (k, row) in texels.chunks(width).enumerate() {
-                                bytes.extend(png_row(m.channel, m.bits, first_row + done + k, row));
+                                png_row_into(m.channel, m.bits, first_row + done + k, row, &mut bytes);
                             }
                             done += texels.len() / width.max(1);
                             png.write_rows(&bytes).with_context(|| format!("{}", m.path.display()))?;

@@ -45,14 +45,23 @@ const SRGB_INTERVALS: usize = 4096;
 /// (within 1e-4 of the exact curve, a thirtieth of an 8-bit step; a `powf`
 /// per component was the largest cost of writing a map).
 fn srgb_8bit(v: f32) -> f32 {
+    srgb_8bit_in(srgb_table(), v)
+}
+
+/// The table [`srgb_8bit`] reads: `SRGB_INTERVALS + 1` entries.
+fn srgb_table() -> &'static [f32] {
     static TABLE: std::sync::OnceLock<Vec<f32>> = std::sync::OnceLock::new();
-    let table =
-        TABLE.get_or_init(|| (0..=SRGB_INTERVALS).map(|i| linear_to_srgb(i as f32 / SRGB_INTERVALS as f32)).collect());
+    TABLE.get_or_init(|| (0..=SRGB_INTERVALS).map(|i| linear_to_srgb(i as f32 / SRGB_INTERVALS as f32)).collect())
+}
+
+/// [`srgb_8bit`] from its table, fetched once by the caller.
+#[inline(always)]
+fn srgb_8bit_in(table: &[f32], v: f32) -> f32 {
     if v.is_nan() {
         return 0.0;
     }
     let x = v.clamp(0.0, 1.0) * SRGB_INTERVALS as f32;
-    let i = (x as usize).min(SRGB_INTERVALS - 1);
+    let i = (x as i32 as usize).min(SRGB_INTERVALS - 1);
     let t = x - i as f32;
     table[i] + t * (table[i + 1] - table[i])
 }
@@ -69,34 +78,80 @@ fn png_components(channel: Channel, bits: u8, v: [f32; 4]) -> [f32; 3] {
     }
 }
 
-/// Deterministic dither in [−0.5, 0.5) of one quantization step.
-fn dither(x: usize, y: usize, c: usize) -> f32 {
-    let mut h =
-        (x as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ (y as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f) ^ c as u64;
+/// Deterministic dither in [−0.5, 0.5) of one quantization step for the
+/// three components of texel `x` of the row whose hash is `row`
+/// ([`row_hash`]): one 64-bit hash per texel, 21 bits per component.
+#[inline(always)]
+fn dither(x: usize, row: u64) -> [f32; 3] {
+    let mut h = (x as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ row;
     h ^= h >> 31;
     h = h.wrapping_mul(0xbf58_476d_1ce4_e5b9);
     h ^= h >> 29;
-    (h >> 40) as f32 / (1u64 << 24) as f32 - 0.5
+    // 21-bit fields, exact in an f32 (converted through u32, one
+    // instruction where u64 takes several).
+    let field = |shift: u32| ((h >> shift) as u32 & 0x1f_ffff) as f32 * (1.0 / (1u32 << 21) as f32) - 0.5;
+    [field(43), field(22), field(1)]
+}
+
+/// The part of the dither hash that row `y` shares.
+fn row_hash(y: usize) -> u64 {
+    (y as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f)
 }
 
 /// Encodes one row of texels (row `y` of the image) for PNG.
 #[must_use]
 pub fn png_row(channel: Channel, bits: u8, y: usize, texels: &[Texel]) -> Vec<u8> {
+    let mut out = Vec::new();
+    png_row_into(channel, bits, y, texels, &mut out);
+    out
+}
+
+/// [`png_row`], appended to `out`: one loop per channel and depth, so
+/// nothing is matched per texel.
+pub fn png_row_into(channel: Channel, bits: u8, y: usize, texels: &[Texel], out: &mut Vec<u8>) {
     let comps = channel.components();
-    let mut out = Vec::with_capacity(texels.len() * comps * usize::from(bits / 8));
-    for (x, (v, _)) in texels.iter().enumerate() {
-        let c = png_components(channel, bits, *v);
-        for (k, &value) in c.iter().take(comps).enumerate() {
-            if bits == 16 {
-                let q = (value.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16;
-                out.extend_from_slice(&q.to_be_bytes());
-            } else {
-                let q = (value.clamp(0.0, 1.0) * 255.0 + 0.5 + dither(x, y, k)).clamp(0.0, 255.0) as u8;
-                out.push(q);
+    if bits == 16 {
+        for (v, _) in texels {
+            for &value in png_components(channel, bits, *v).iter().take(comps) {
+                out.extend_from_slice(&((value.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16).to_be_bytes());
+            }
+        }
+        return;
+    }
+    let row = row_hash(y);
+    let quantize = |value: f32, d: f32| (value.clamp(0.0, 1.0) * 255.0 + 0.5 + d).clamp(0.0, 255.0) as u8;
+    let start = out.len();
+    out.resize(start + texels.len() * comps, 0);
+    let bytes = &mut out[start..];
+    match channel {
+        Channel::Color | Channel::Emission => {
+            let table = srgb_table();
+            for (x, ((v, _), px)) in texels.iter().zip(bytes.chunks_exact_mut(3)).enumerate() {
+                let d = dither(x, row);
+                for k in 0..3 {
+                    px[k] = quantize(srgb_8bit_in(table, v[k]), d[k]);
+                }
+            }
+        }
+        Channel::Normal => {
+            for (x, ((v, _), px)) in texels.iter().zip(bytes.chunks_exact_mut(3)).enumerate() {
+                let d = dither(x, row);
+                for k in 0..3 {
+                    px[k] = quantize(v[k] * 0.5 + 0.5, d[k]);
+                }
+            }
+        }
+        Channel::Height => {
+            for (x, ((v, _), b)) in texels.iter().zip(bytes.iter_mut()).enumerate() {
+                *b = quantize(0.5 + HEIGHT_SCALE * v[0], dither(x, row)[0]);
+            }
+        }
+        Channel::Opacity | Channel::Roughness => {
+            for (x, ((v, _), b)) in texels.iter().zip(bytes.iter_mut()).enumerate() {
+                *b = quantize(v[0], dither(x, row)[0]);
             }
         }
     }
-    out
 }
 
 /// A PNG being written row by row into a temporary file.
@@ -239,6 +294,27 @@ pub fn write_exr_pending(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn dithered_8_bit_rows_average_to_the_value() {
+        // A value between two 8-bit levels comes out as a mix of both whose
+        // mean is the value, in every component, with the dither centred.
+        for value in [0.2, 0.50123, 0.8] {
+            let texels = vec![([value, value, value, 1.0], true); 4096];
+            for channel in [Channel::Normal, Channel::Roughness] {
+                let bytes = png_row(channel, 8, 7, &texels);
+                let comps = channel.components();
+                for k in 0..comps {
+                    let mean = bytes.iter().skip(k).step_by(comps).map(|&b| f64::from(b)).sum::<f64>() / 4096.0;
+                    let stored = if channel == Channel::Normal { value * 0.5 + 0.5 } else { value };
+                    assert!((mean - f64::from(stored) * 255.0).abs() < 0.2, "{channel:?} {k}: {mean}");
+                }
+            }
+        }
+        let all: Vec<f32> = (0..10_000).flat_map(|x| dither(x, row_hash(3))).collect();
+        assert!(all.iter().all(|d| (-0.5..0.5).contains(d)));
+        assert!((all.iter().sum::<f32>() / all.len() as f32).abs() < 0.01);
+    }
 
     #[test]
     fn the_8_bit_srgb_table_follows_the_curve() {
