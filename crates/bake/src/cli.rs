@@ -241,7 +241,11 @@ pub fn apply_set(material: &mut Material, set: &str) -> Result<()> {
         .unwrap_or_else(|| toml::Value::String(value.to_string()));
     let v = value_from_toml(spec, &parsed).map_err(|e| anyhow!("--set {set:?}: {e}"))?;
     spec.check(&v).map_err(|e| anyhow!("--set {set:?}: {e}"))?;
-    material.layers[index].params.set(spec.id, v);
+    match v {
+        // A named starting point (a ridge shape) sets its parameters too.
+        texcore::ParamValue::Choice(i) => material.layers[index].params.choose(texture.params(), spec.id, i),
+        v => material.layers[index].params.set(spec.id, v),
+    }
     Ok(())
 }
 

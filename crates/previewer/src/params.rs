@@ -54,6 +54,12 @@ pub fn params_panel(ui: &mut Ui, editor: &mut Editor, locks: &mut Locks) {
         if row.inner.changed {
             key = Some(format!("{selected}.{}", spec.id));
             continuing |= row.inner.dragging;
+            // A named starting point sets its parameters; editing one of
+            // them by hand makes the choice "custom".
+            match params.get(spec.id) {
+                Some(&ParamValue::Choice(i)) if !spec.sets.is_empty() => params.choose(texture.params(), spec.id, i),
+                _ => params.edited(texture.params(), spec.id),
+            }
         }
         if locked {
             locks.insert(lock_key);

@@ -89,7 +89,7 @@ pub use noise::{
     Basis, CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, Noise, Sample3, Sample4, WaveTable,
     cellular3, cellular4,
 };
-pub use param::{ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
+pub use param::{ChoiceSets, ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
 pub use preset::{
     FORMAT_VERSION, Parsed, PresetError, load_preset, parse_preset, preset_to_toml, save_preset, value_from_toml,
     value_to_toml,

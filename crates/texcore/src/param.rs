@@ -105,6 +105,24 @@ pub struct ParamSpec {
     pub remap: Option<Remap>,
     /// The unit shown after the value ("world units", "°", "").
     pub unit: &'static str,
+    /// For a choice whose options are named starting points (Fig. 6.4's
+    /// ridge shapes): the float parameters choosing an option sets. The
+    /// parameters stay editable afterwards.
+    pub sets: &'static [ChoiceSets],
+}
+
+/// A float parameter that choosing an option of a choice sets: one value
+/// per option (NaN leaves the parameter as it is), optionally as a
+/// fraction of another float parameter (a floor width relative to its
+/// joint's width).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChoiceSets {
+    /// The parameter set.
+    pub param: &'static str,
+    /// Its value for each option.
+    pub values: &'static [f32],
+    /// The parameter each value is a fraction of, if any.
+    pub times: Option<&'static str>,
 }
 
 /// The hard limits a number gets unless its texture says otherwise: a
@@ -139,6 +157,7 @@ impl ParamSpec {
             range: Some(range),
             limits: default_limits(range),
             only_when: None,
+            sets: &[],
             remap: None,
             unit: "",
         }
@@ -156,6 +175,7 @@ impl ParamSpec {
             range: Some((range.0 as f32, range.1 as f32)),
             limits: default_limits((range.0 as f32, range.1 as f32)),
             only_when: None,
+            sets: &[],
             remap: None,
             unit: "",
         }
@@ -173,6 +193,7 @@ impl ParamSpec {
             range: None,
             limits: UNLIMITED,
             only_when: None,
+            sets: &[],
             remap: None,
             unit: "",
         }
@@ -190,6 +211,7 @@ impl ParamSpec {
             range: None,
             limits: UNLIMITED,
             only_when: None,
+            sets: &[],
             remap: None,
             unit: "",
         }
@@ -213,6 +235,7 @@ impl ParamSpec {
             range: None,
             limits: UNLIMITED,
             only_when: None,
+            sets: &[],
             remap: None,
             unit: "",
         }
@@ -230,6 +253,7 @@ impl ParamSpec {
             range: None,
             limits: UNLIMITED,
             only_when: None,
+            sets: &[],
             remap: None,
             unit: "",
         }
@@ -247,6 +271,7 @@ impl ParamSpec {
             range: Some((0.0, 1.0)),
             limits: (0.0, 1.0),
             only_when: None,
+            sets: &[],
             remap: None,
             unit: "",
         }
@@ -263,6 +288,14 @@ impl ParamSpec {
     #[must_use]
     pub fn unlimited(self) -> Self {
         self.limited(f32::NEG_INFINITY, f32::INFINITY)
+    }
+
+    /// This choice, whose options are named starting points: choosing one
+    /// sets each parameter of `sets` to that option's value in its list.
+    #[must_use]
+    pub fn sets(mut self, sets: &'static [ChoiceSets]) -> Self {
+        self.sets = sets;
+        self
     }
 
     /// This spec, relevant only while choice `choice` is one of `names`.
@@ -540,6 +573,52 @@ impl ParamSet {
     /// Sets `id` to `value` without checking (see [`ParamSpec::check`]).
     pub fn set(&mut self, id: &str, value: ParamValue) {
         self.values.insert(id.to_string(), value);
+    }
+
+    /// Chooses option `index` of choice `id` (of the texture whose table
+    /// is `specs`) and sets the parameters the option is a starting point
+    /// for ([`ParamSpec::sets`]).
+    ///
+    /// ```
+    /// use texcore::{ParamSet, ParamValue, find_texture};
+    /// let specs = find_texture("checker_tiles").unwrap().params();
+    /// let mut params = ParamSet::defaults(specs);
+    /// let lipped = 4; // Fig. 6.4's fourth row: slopes −1 and −1
+    /// params.choose(specs, "profile", lipped);
+    /// assert_eq!(params.float(specs, "bottom_slope"), -1.0);
+    /// assert_eq!(params.float(specs, "top_slope"), -1.0);
+    /// ```
+    pub fn choose(&mut self, specs: &[ParamSpec], id: &str, index: usize) {
+        self.set(id, ParamValue::Choice(index));
+        let Some(spec) = specs.iter().find(|s| s.id == id) else { return };
+        for set in spec.sets {
+            if let Some(&v) = set.values.get(index)
+                && !v.is_nan()
+            {
+                let scale = set.times.map_or(1.0, |other| self.float(specs, other));
+                self.set(set.param, ParamValue::Float(v * scale));
+            }
+        }
+    }
+
+    /// After parameter `id` was edited by hand: a choice whose current
+    /// option set it to another value ([`ParamSpec::sets`]) no longer
+    /// describes the parameters, and switches to its option that sets
+    /// nothing ("custom"), so the choice and the sliders always agree.
+    pub fn edited(&mut self, specs: &[ParamSpec], id: &str) {
+        for spec in specs.iter().filter(|s| s.sets.iter().any(|set| set.param == id)) {
+            let option = self.choice(specs, spec.id);
+            let matches = spec.sets.iter().filter(|set| set.param == id).all(|set| {
+                let v = set.values.get(option).copied().unwrap_or(f32::NAN);
+                let scale = set.times.map_or(1.0, |other| self.float(specs, other));
+                v.is_nan() || (v * scale - self.float(specs, id)).abs() <= 1e-6 * (1.0 + (v * scale).abs())
+            });
+            let custom = (0..spec.sets.first().map_or(0, |s| s.values.len()))
+                .find(|&i| spec.sets.iter().all(|set| set.values.get(i).is_none_or(|v| v.is_nan())));
+            if !matches && let Some(custom) = custom {
+                self.set(spec.id, ParamValue::Choice(custom));
+            }
+        }
     }
 
     /// The value of `id`, if set.

@@ -207,6 +207,20 @@ pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
             }
             params.set(spec.id, v);
         }
+        // A named starting point (a ridge shape) sets the parameters it is
+        // for, except those the preset gives itself.
+        for spec in texture.params().iter().filter(|s| !s.sets.is_empty()) {
+            let given = |id: &str| layer.params.keys().any(|k| k.get_ref() == id);
+            if given(spec.id) {
+                let mut chosen = params.clone();
+                chosen.choose(texture.params(), spec.id, params.choice(texture.params(), spec.id));
+                for set in spec.sets.iter().filter(|set| !given(set.param)) {
+                    if let Some(v) = chosen.get(set.param) {
+                        params.set(set.param, v.clone());
+                    }
+                }
+            }
+        }
         layers.push(Layer { texture: id.clone(), params, opacity: opacity as f32, enabled: layer.enabled, roughness });
     }
     Ok(Parsed {

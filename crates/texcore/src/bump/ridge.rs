@@ -39,25 +39,50 @@ impl Default for RidgeProfile {
 }
 
 impl RidgeProfile {
-    /// Fig. 6.4's straight bevel: slopes 1 and 1, a straight line.
-    pub const BEVEL: Self = Self { ridge_width: 0.1, plateau_width: 0.0, bottom_slope: 1.0, top_slope: 1.0 };
-    /// A smooth S step: slopes 0 and 0, blending into floor and top.
-    pub const SMOOTH: Self = Self { ridge_width: 0.1, plateau_width: 0.0, bottom_slope: 0.0, top_slope: 0.0 };
-    /// A mortared joint: a concave rounded depression with a flat bottom
-    /// (slope 0 at the floor, 2 at the top: h = t², a parabola).
-    pub const MORTAR: Self = Self { ridge_width: 0.12, plateau_width: 0.03, bottom_slope: 0.0, top_slope: 2.0 };
-    /// A convex caulk bead: steep at the floor, flat on top (h = 2t − t²).
-    pub const BEAD: Self = Self { ridge_width: 0.12, plateau_width: 0.0, bottom_slope: 2.0, top_slope: 0.0 };
-    /// A boxy groove: a wide flat floor between steep straight walls.
-    pub const GROOVE: Self = Self { ridge_width: 0.1, plateau_width: 0.07, bottom_slope: 1.0, top_slope: 1.0 };
+    /// The floor Fig. 6.4's first four shapes have.
+    pub const FIGURE_PLATEAU: f32 = 0.03;
 
-    /// The five named shapes of Fig. 6.4, with their names.
-    pub const PRESETS: [(&'static str, Self); 5] = [
-        ("bevel", Self::BEVEL),
-        ("smooth", Self::SMOOTH),
+    /// Fig. 6.4, row 1: slopes 1 and 1 with a plateau, the classic
+    /// straight-line bevel.
+    pub const BEVEL: Self =
+        Self { ridge_width: 0.1, plateau_width: Self::FIGURE_PLATEAU, bottom_slope: 1.0, top_slope: 1.0 };
+    /// Row 2: slopes 0 and 0 with a plateau, a soft bevel that blends into
+    /// floor and top.
+    pub const SOFT: Self = Self { bottom_slope: 0.0, top_slope: 0.0, ..Self::BEVEL };
+    /// Row 3: slopes 0 and 1 with a plateau, a cove that leaves the floor
+    /// gently and meets the top at an edge.
+    pub const COVE: Self = Self { bottom_slope: 0.0, top_slope: 1.0, ..Self::BEVEL };
+    /// Row 4: slopes −1 and −1 with a plateau: the curve dips below the
+    /// floor and overshoots the top, a lipped rim.
+    pub const LIPPED: Self = Self { bottom_slope: -1.0, top_slope: -1.0, ..Self::BEVEL };
+    /// Row 5: slopes 0 and 0 without a plateau, a smooth S step.
+    pub const SMOOTH: Self = Self { plateau_width: 0.0, ..Self::SOFT };
+    /// Not in the figure: a mortared joint, a concave rounded depression
+    /// with a flat bottom (slopes 0 and 2: h = t², a parabola).
+    pub const MORTAR: Self = Self { bottom_slope: 0.0, top_slope: 2.0, ..Self::BEVEL };
+    /// Not in the figure: a convex caulk bead, steep at the floor and flat
+    /// on top (slopes 2 and 0: h = 2t − t²), without a floor.
+    pub const BEAD: Self = Self { ridge_width: 0.1, plateau_width: 0.0, bottom_slope: 2.0, top_slope: 0.0 };
+
+    /// Fig. 6.4's five rows, top to bottom, with their names.
+    pub const FIG_6_4: [(&'static str, Self); 5] = [
+        ("straight bevel", Self::BEVEL),
+        ("soft bevel", Self::SOFT),
+        ("cove", Self::COVE),
+        ("lipped", Self::LIPPED),
+        ("smooth step", Self::SMOOTH),
+    ];
+
+    /// Every named starting point: the figure's rows, then the mortar and
+    /// the caulk bead.
+    pub const PRESETS: [(&'static str, Self); 7] = [
+        Self::FIG_6_4[0],
+        Self::FIG_6_4[1],
+        Self::FIG_6_4[2],
+        Self::FIG_6_4[3],
+        Self::FIG_6_4[4],
         ("mortar", Self::MORTAR),
-        ("bead", Self::BEAD),
-        ("groove", Self::GROOVE),
+        ("caulk bead", Self::BEAD),
     ];
 
     /// The curve alone: h(t) and h'(t) for t in [0, 1].
@@ -80,7 +105,7 @@ impl RidgeProfile {
     ///
     /// ```
     /// use texcore::RidgeProfile;
-    /// let bevel = RidgeProfile { ridge_width: 0.2, ..RidgeProfile::BEVEL };
+    /// let bevel = RidgeProfile { ridge_width: 0.2, plateau_width: 0.0, ..RidgeProfile::BEVEL };
     /// assert_eq!(bevel.height(0.0), (0.0, 0.0)); // on the edge: the floor
     /// let (h, slope) = bevel.height(0.05); // half-way up the 0.1 bevel
     /// assert!((h - 0.5).abs() < 1e-6 && (slope - 10.0).abs() < 1e-4);
@@ -130,7 +155,7 @@ impl RidgeProfile {
     ///
     /// ```
     /// use texcore::RidgeProfile;
-    /// let bevel = RidgeProfile { ridge_width: 0.2, ..RidgeProfile::BEVEL };
+    /// let bevel = RidgeProfile { ridge_width: 0.2, plateau_width: 0.0, ..RidgeProfile::BEVEL };
     /// assert_eq!(bevel.filtered(0.05, 0.0), bevel.height(0.05));
     /// // A window over the whole seam sees its mean: half joint, half top.
     /// let (h, _) = bevel.filtered(0.0, 0.4);
@@ -162,7 +187,7 @@ mod tests {
 
     #[test]
     fn the_integral_and_the_filtered_height_agree_with_sums() {
-        let profiles = [RidgeProfile::BEVEL, RidgeProfile::MORTAR, RidgeProfile::BEAD, RidgeProfile::GROOVE];
+        let profiles = RidgeProfile::PRESETS.map(|(_, p)| p);
         for profile in profiles.map(|p| RidgeProfile { bottom_slope: 0.7, ..p }) {
             let n = 20_000;
             let d_max = 0.2;
@@ -216,16 +241,21 @@ mod tests {
     }
 
     #[test]
-    fn the_five_shapes_have_their_stated_end_slopes() {
-        let expected = [(1.0, 1.0), (0.0, 0.0), (0.0, 2.0), (2.0, 0.0), (1.0, 1.0)];
-        for ((name, shape), (sb, st)) in RidgeProfile::PRESETS.into_iter().zip(expected) {
+    fn the_named_shapes_are_the_rows_of_figure_6_4() {
+        // (bottom slope, top slope, has a plateau), top row first.
+        let figure = [(1.0, 1.0, true), (0.0, 0.0, true), (0.0, 1.0, true), (-1.0, -1.0, true), (0.0, 0.0, false)];
+        for ((name, shape), (sb, st, plateau)) in RidgeProfile::FIG_6_4.into_iter().zip(figure) {
+            assert_eq!((shape.bottom_slope, shape.top_slope, shape.plateau_width > 0.0), (sb, st, plateau), "{name}");
             let (_, d0) = shape.curve(0.0);
             let (_, d1) = shape.curve(1.0);
             assert!((d0 - sb).abs() < 1e-6 && (d1 - st).abs() < 1e-6, "{name}: {d0}, {d1}");
             assert_eq!(shape.curve(0.0).0, 0.0);
             assert!((shape.curve(1.0).0 - 1.0).abs() < 1e-6);
         }
-        // Mortar is the parabola t², bead is 2t − t².
+        // Row 4's negative slopes dip below the floor and overshoot the top.
+        let lipped = RidgeProfile::LIPPED;
+        assert!(lipped.curve(0.1).0 < 0.0 && lipped.curve(0.9).0 > 1.0);
+        // Mortar is the parabola t², the caulk bead 2t − t².
         for i in 0..=10 {
             let t = i as f32 / 10.0;
             assert!((RidgeProfile::MORTAR.curve(t).0 - t * t).abs() < 1e-6);

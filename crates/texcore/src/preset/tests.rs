@@ -144,3 +144,23 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_named_joint_shape_fills_the_slopes_the_preset_leaves_out() {
+    let layer = |extra: &str| {
+        let text = format!(
+            "format = 1\nname = \"t\"\n[[layers]]\ntexture = \"checker_tiles\"\n[layers.params]\nprofile = \"cove\"\nridge_width = 0.1\n{extra}"
+        );
+        let material = parse_preset(&text, "t.toml").unwrap_or_else(|e| panic!("{e}")).material;
+        let specs = crate::find_texture("checker_tiles").unwrap().params();
+        let params = material.layers[0].params.clone();
+        (params.float(specs, "bottom_slope"), params.float(specs, "top_slope"), params.float(specs, "plateau_width"))
+    };
+    // Cove is Fig. 6.4's third row: slopes 0 and 1, a floor 0.3 of the joint.
+    let (bottom, top, floor) = layer("");
+    assert_eq!((bottom, top), (0.0, 1.0));
+    assert!((floor - 0.03).abs() < 1e-6, "{floor}");
+    // What the preset says itself wins.
+    let (bottom, top, floor) = layer("top_slope = 2.5\nplateau_width = 0.0\n");
+    assert_eq!((bottom, top, floor), (0.0, 2.5, 0.0));
+}

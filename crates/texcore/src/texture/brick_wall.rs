@@ -24,7 +24,7 @@ impl BrickWall {
             ParamSpec::float("variation", "Variation", "Random variation of each brick's color", 0.35, (0.0, 1.0))
                 .limited(0.0, 1.0),
         ];
-        specs.extend(ridge_specs(0.03, 0.01, 3));
+        specs.extend(ridge_specs(0.03, 0.01, 6));
         specs.push(projection_spec());
         Self { specs }
     }

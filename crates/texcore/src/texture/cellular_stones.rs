@@ -27,7 +27,7 @@ impl CellularStones {
             ParamSpec::int("seed", "Seed", "Different seeds give different stones", 0, (0, 1000))
                 .limited(0.0, u32::MAX as f32),
         ];
-        specs.extend(ridge_specs(0.06, 0.01, 4));
+        specs.extend(ridge_specs(0.06, 0.01, 7));
         Self { specs }
     }
 }
@@ -67,7 +67,9 @@ impl Shader for Prepared {
         // Border distance in world units; its gradient is the nearest
         // border's normal (the cell scale cancels in the chain rule).
         let (h, slope) = self.profile.height(c.border * self.size);
-        s.color = self.gap.lerp(vary(self.stone, c.cell_id, self.variation), h);
+        // The profile's dip and overshoot (a lipped joint) shape the height,
+        // not the color.
+        s.color = self.gap.lerp(vary(self.stone, c.cell_id, self.variation), h.clamp(0.0, 1.0));
         s.bump(ctx, h, c.border_grad * slope, self.bump);
     }
 }

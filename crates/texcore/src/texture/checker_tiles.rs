@@ -23,7 +23,7 @@ impl CheckerTiles {
             ParamSpec::float("variation", "Variation", "Random variation of each tile's color", 0.1, (0.0, 1.0))
                 .limited(0.0, 1.0),
         ];
-        specs.extend(ridge_specs(0.04, 0.01, 3));
+        specs.extend(ridge_specs(0.04, 0.01, 6));
         specs.push(projection_spec());
         Self { specs }
     }

@@ -94,7 +94,7 @@ impl<F: Figure> TileShader<F> {
             for i in 0..n {
                 let sample = figure.sample(Vec2::new((i as f32 + 0.37) * step, (j as f32 + 0.61) * step));
                 let h = profile.height(sample.distance).0;
-                color += joint_color.lerp(tile_color(&sample), h);
+                color += joint_color.lerp(tile_color(&sample), h.clamp(0.0, 1.0));
                 height += h;
             }
         }
@@ -149,8 +149,9 @@ impl<F: Figure + Send + Sync> super::Shader for TileShader<F> {
         let sample = self.figure.sample(q);
         let (height, slope) = self.profile.filtered(sample.distance, ctx.footprint);
         // The joint's color follows the bevel: all joint on the floor, all
-        // tile on top.
-        let near = self.joint_color.lerp((self.tile_color)(&sample), height);
+        // tile on top (a lipped profile's dip and overshoot shape the
+        // height, not the color, which would leave the two colors' range).
+        let near = self.joint_color.lerp((self.tile_color)(&sample), height.clamp(0.0, 1.0));
         let far = far_blend(ctx.footprint, self.feature);
         s.color = near.lerp(self.far_color, far);
         // Distance grows away from the edge, against `to_edge`.
