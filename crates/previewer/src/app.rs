@@ -54,6 +54,9 @@ pub struct PatinaApp {
     rng: SplitMix64,
     beyond: f32,
     zoom: f32,
+    /// The widget with keyboard focus last frame (a change ends a typed
+    /// value's undo step).
+    focused: Option<egui::Id>,
     messages: Vec<String>,
     polish: Option<Polish>,
     library: Library,
@@ -134,6 +137,7 @@ impl PatinaApp {
             rng: SplitMix64::new(0x5eed),
             beyond: 0.0,
             zoom: 1.0,
+            focused: None,
             messages,
             polish: None,
             library: Library::new(folders),

@@ -119,13 +119,20 @@ impl Library {
                     (m, scene)
                 })
                 .collect();
-            self.thumbs = Some(Thumbnails::start("library-thumbnails", Some(ctx), items, THUMB));
+            self.thumbs =
+                Some(Thumbnails::start_reusing("library-thumbnails", Some(ctx), items, THUMB, self.thumbs.as_ref()));
             self.scan = Some(scan);
             self.scanning = None;
         }
         if let Some(t) = &mut self.thumbs {
             t.poll(ctx);
         }
+    }
+
+    /// The thumbnails of the last scan.
+    #[must_use]
+    pub fn thumbnails(&self) -> Option<&Thumbnails> {
+        self.thumbs.as_ref()
     }
 
     /// Whether a scan has finished.
@@ -197,6 +204,39 @@ impl Library {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_rescan_renders_only_the_thumbnails_whose_preset_changed() {
+        let dir = tempfile::tempdir().unwrap();
+        let write = |file: &str, name: &str, scale: f32| {
+            let mut m = Material {
+                name: name.into(),
+                layers: vec![texcore::Layer::new("marble").unwrap()],
+                ..Material::default()
+            };
+            m.layers[0].params.set("scale", texcore::ParamValue::Float(scale));
+            texcore::save_preset(&m, &dir.path().join(file)).unwrap();
+        };
+        for (i, file) in ["a.toml", "b.toml", "c.toml"].iter().enumerate() {
+            write(file, file, 1.0 + i as f32);
+        }
+        let ctx = egui::Context::default();
+        let mut library = Library::new(vec![(dir.path().to_path_buf(), true)]);
+        let settle = |library: &mut Library| {
+            let start = std::time::Instant::now();
+            while !(library.scanned() && library.thumbnails().is_some_and(Thumbnails::complete)) {
+                assert!(start.elapsed().as_secs() < 60, "the thumbnails never arrived");
+                library.poll(&ctx);
+                std::thread::sleep(std::time::Duration::from_millis(5));
+            }
+        };
+        settle(&mut library);
+        assert_eq!(library.thumbnails().unwrap().rendering(), 3);
+        write("b.toml", "b.toml", 5.0);
+        library.rescan(None);
+        settle(&mut library);
+        assert_eq!(library.thumbnails().unwrap().rendering(), 1, "only the changed preset renders again");
+    }
 
     #[test]
     fn scans_sort_by_name_skip_what_is_not_a_file_and_report_unreadable_folders() {

@@ -13,7 +13,10 @@ use crate::background::Job;
 pub struct Thumbnails {
     name: &'static str,
     job: Job<(usize, ColorImage), ()>,
+    items: Vec<(Material, Scene)>,
+    size: usize,
     textures: Vec<Option<TextureHandle>>,
+    rendering: usize,
 }
 
 impl Thumbnails {
@@ -21,21 +24,60 @@ impl Thumbnails {
     /// the scene to show it in).
     #[must_use]
     pub fn start(name: &'static str, ctx: Option<&egui::Context>, items: Vec<(Material, Scene)>, size: usize) -> Self {
-        let count = items.len();
+        Self::start_reusing(name, ctx, items, size, None)
+    }
+
+    /// Like [`Thumbnails::start`], but items already rendered in `previous`
+    /// (the same material, scene and size) keep their picture: a rescan of
+    /// the library after one save renders one thumbnail, not all of them.
+    #[must_use]
+    pub fn start_reusing(
+        name: &'static str,
+        ctx: Option<&egui::Context>,
+        items: Vec<(Material, Scene)>,
+        size: usize,
+        previous: Option<&Thumbnails>,
+    ) -> Self {
+        let reused = |item: &(Material, Scene)| {
+            let previous = previous.filter(|p| p.size == size)?;
+            let j = previous.items.iter().position(|old| old == item)?;
+            previous.get(j).cloned()
+        };
+        let textures: Vec<Option<TextureHandle>> = items.iter().map(reused).collect();
+        let work: Vec<(usize, Material, Scene)> = items
+            .iter()
+            .zip(&textures)
+            .enumerate()
+            .filter(|(_, (_, t))| t.is_none())
+            .map(|(i, ((m, scene), _))| (i, m.clone(), *scene))
+            .collect();
+        let rendering = work.len();
         let job = Job::start(name, ctx.cloned(), move |cx| {
-            for (i, (material, scene)) in items.iter().enumerate() {
+            for (i, material, scene) in &work {
                 if cx.cancelled() {
                     return;
                 }
                 let prepared = material.prepare();
                 let image = render_thumbnails(&[(&prepared, *scene)], size, size).remove(0);
                 let bytes = image.to_srgba8();
-                if !cx.send((i, ColorImage::from_rgba_unmultiplied([size, size], &bytes))) {
+                if !cx.send((*i, ColorImage::from_rgba_unmultiplied([size, size], &bytes))) {
                     return;
                 }
             }
         });
-        Self { name, job, textures: vec![None; count] }
+        Self { name, job, items, size, textures, rendering }
+    }
+
+    /// How many thumbnails this set renders (the others were reused).
+    #[must_use]
+    pub fn rendering(&self) -> usize {
+        self.rendering
+    }
+
+    /// Whether every thumbnail has its picture.
+    #[must_use]
+    pub fn complete(&self) -> bool {
+        self.textures.iter().all(Option::is_some)
     }
 
     /// A scene showing `material` on its preferred shape.

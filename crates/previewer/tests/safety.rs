@@ -302,8 +302,17 @@ fn typing_a_value_is_one_undo_step() {
     let mut h = world.app(None);
     h.run_steps(2);
     let original = h.state().material().layers[0].params.get("scale").cloned();
-    // The slider's number box (on the slider's row, right of its bar),
-    // clicked and typed into as a user does.
+    // The slider's number box, clicked and typed into as a user does.
+    type_scale(&mut h, "2.5");
+    assert_eq!(h.state().material().layers[0].params.get("scale"), Some(&ParamValue::Float(2.5)));
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().material().layers[0].params.get("scale").cloned(), original, "one undo takes it all back");
+}
+
+/// The Scale slider's number box: clicked, everything selected, `text`
+/// typed a character per frame, and Enter.
+fn type_scale(h: &mut Harness<'_, PatinaApp>, text: &str) {
     let slider = h.get_by_role_and_label(Role::Slider, "Scale").rect();
     let field = h
         .get_all_by_role(Role::SpinButton)
@@ -314,16 +323,64 @@ fn typing_a_value_is_one_undo_step() {
     h.run_steps(2);
     h.key_press_modifiers(Modifiers::COMMAND, Key::A);
     h.run_steps(1);
-    for text in ["2", ".", "5"] {
-        h.event(egui::Event::Text(text.into()));
+    for c in text.chars() {
+        h.event(egui::Event::Text(c.to_string()));
         h.run_steps(1);
     }
     h.key_press(Key::Enter);
     h.run_steps(2);
-    assert_eq!(h.state().material().layers[0].params.get("scale"), Some(&ParamValue::Float(2.5)));
-    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+}
+
+/// Drags the Scale slider's bar from fraction `from` of its width to `to`,
+/// with the pointer moving over a few frames, then lets go.
+fn drag_scale(h: &mut Harness<'_, PatinaApp>, from: f32, to: f32) {
+    let bar = h.get_by_role_and_label(Role::Slider, "Scale").rect();
+    let at = |t: f32| egui::pos2(bar.left() + t * bar.width(), bar.center().y);
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: Modifiers::NONE,
+    };
+    h.event(egui::Event::PointerMoved(at(from)));
+    h.run_steps(1);
+    h.event(button(at(from), true));
+    h.run_steps(1);
+    for k in 1..=4 {
+        h.event(egui::Event::PointerMoved(at(from + (to - from) * k as f32 / 4.0)));
+        h.run_steps(1);
+    }
+    h.event(button(at(to), false));
     h.run_steps(2);
-    assert_eq!(h.state().material().layers[0].params.get("scale").cloned(), original, "one undo takes it all back");
+}
+
+#[test]
+fn each_drag_and_each_typed_value_is_an_undo_step_of_its_own() {
+    let world = World::new();
+    let mut h = world.app(None);
+    h.run_steps(2);
+    let scale = |h: &Harness<'_, PatinaApp>| h.state().material().layers[0].params.get("scale").cloned();
+    let undo = |h: &mut Harness<'_, PatinaApp>| {
+        h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+        h.run_steps(2);
+    };
+    let original = scale(&h);
+    drag_scale(&mut h, 0.2, 0.4);
+    let first = scale(&h);
+    assert_ne!(first, original, "the drag moved the slider");
+    drag_scale(&mut h, 0.6, 0.8);
+    let second = scale(&h);
+    assert_ne!(second, first);
+    undo(&mut h);
+    assert_eq!(scale(&h), first, "the second drag of the same slider is a step of its own");
+    undo(&mut h);
+    assert_eq!(scale(&h), original, "the first drag is one step");
+
+    type_scale(&mut h, "2.5");
+    type_scale(&mut h, "3");
+    assert_eq!(scale(&h), Some(ParamValue::Float(3.0)));
+    undo(&mut h);
+    assert_eq!(scale(&h), Some(ParamValue::Float(2.5)), "the second typed value is a step of its own");
 }
 
 /// Opens the combo box labelled `label` and clicks its option `option`

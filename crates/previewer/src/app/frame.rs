@@ -47,7 +47,19 @@ impl PatinaApp {
         egui::CentralPanel::default().show(ui, |ui| self.central_panel(ui));
         self.dialogs(&ctx);
         self.window_state(&ctx);
+        self.end_finished_interaction(&ctx);
         self.preview.request_if_changed(self.editor.material());
+    }
+
+    /// A drag ends when the pointer is let go and a typed value when its
+    /// field loses focus: the next edit of the same parameter is then an
+    /// undo step of its own, not merged into the last one.
+    fn end_finished_interaction(&mut self, ctx: &egui::Context) {
+        let focused = ctx.memory(egui::Memory::focused);
+        if ctx.input(|i| i.pointer.any_released()) || focused != self.focused {
+            self.editor.end_interaction();
+        }
+        self.focused = focused;
     }
 
     fn left_panel(&mut self, ui: &mut Ui) {
