@@ -130,8 +130,8 @@ impl Mapping {
             Mapping::Cylinder => (u, &[]),
             Mapping::Plane | Mapping::Mesh(_) => (&[], &[]),
         };
-        sin_cos_all(first, longitude, sin_a, cos_a);
-        sin_cos_all(second, latitude, sin_b, cos_b);
+        sin_cos_all(first, mapping::longitude, sin_a, cos_a);
+        sin_cos_all(second, mapping::latitude, sin_b, cos_b);
     }
 
     /// Appends `f(frame)` to `out` for the analytic mapping's point and
@@ -198,18 +198,6 @@ fn sum_channel(
             add_weighted(slot, value(s, t * per_texel + j), w);
         }
     }
-}
-
-/// The longitude (cylinder angle) of map coordinate u; both start at −X.
-#[inline(always)]
-fn longitude(u: f32) -> f32 {
-    (u - 0.5) * std::f32::consts::TAU
-}
-
-/// The latitude of map coordinate v (row 0 is the north pole).
-#[inline(always)]
-fn latitude(v: f32) -> f32 {
-    (0.5 - v) * std::f32::consts::PI
 }
 
 /// Sines and cosines of the first and second angles of many map positions.
@@ -390,17 +378,10 @@ struct Block {
 impl BakeSpec {
     /// The v coordinate of texel row `y` is `(y + sy) * scale + offset` for
     /// a subsample offset `sy` in the row (0 to 1): `(scale, offset)`.
-    /// Equirectangular maps run pole to pole inclusive: row y sits at
-    /// v = y / (H − 1), so the first and last rows are the poles themselves
-    /// and come out constant; other mappings use texel centres.
+    /// Every mapping samples texel centres, equirectangular maps included
+    /// (row y at latitude 90° − 180°·(y + ½)/H), as renderers read them.
     fn row_v(&self) -> (f32, f32) {
-        match self.mapping {
-            Mapping::Sphere if self.height > 1 => {
-                let scale = 1.0 / (self.height - 1) as f32;
-                (scale, -0.5 * scale)
-            }
-            _ => (1.0 / self.height as f32, 0.0),
-        }
+        (1.0 / self.height as f32, 0.0)
     }
 
     /// The shading context of a surface point, seen along its normal (every
@@ -413,6 +394,7 @@ impl BakeSpec {
             n: sp.n,
             ray_origin: sp.p + sp.n * 4.0,
             ray_dir: -sp.n,
+            // Filled by the caller, which knows the map position.
             uv: Vec2::ZERO,
             time: self.time,
             // One texel's world size: the mapping's stretch over the resolution.
@@ -513,10 +495,16 @@ impl BakeSpec {
         ctxs.clear();
         if matches!(self.mapping, Mapping::Mesh(_)) {
             ctxs.extend(points.iter().map(|sp| self.context(sp, inverse_size)));
+            for (ctx, &i) in ctxs.iter_mut().zip(found.iter()) {
+                ctx.uv = Vec2::new(u[i as usize], v[i as usize]);
+            }
         } else {
             found.clear();
             found.extend(0..u.len() as u32);
             self.mapping.extend_analytic(u, v, trig, ctxs, |sp| self.context(&sp, inverse_size));
+            for (ctx, (&u, &v)) in ctxs.iter_mut().zip(u.iter().zip(v.iter())) {
+                ctx.uv = Vec2::new(u, v);
+            }
             points.clear();
             if channels.contains(&Channel::Normal) {
                 self.mapping.extend_analytic(u, v, trig, points, |sp| sp);
@@ -699,20 +687,27 @@ impl BakeSpec {
     }
 
     /// The texels of every channel of `channels` showing the surface
-    /// points `points`, one sample each (margin texels, which only
-    /// filtering reads): one array per channel, in the order of `points`.
+    /// points `points` at map positions `uvs`, one sample each (margin
+    /// texels, which only filtering reads): one array per channel, in the
+    /// order of `points`.
     #[must_use]
     pub fn texels_at(
         &self,
         material: &PreparedMaterial,
         channels: &[Channel],
         points: &[SurfacePoint],
+        uvs: &[Vec2],
     ) -> Vec<Vec<[f32; 4]>> {
         let inverse_size = Vec2::new(1.0 / self.width as f32, 1.0 / self.height as f32);
         let shaded: Vec<Vec<[f32; 4]>> = points
             .par_chunks(BLOCK_TEXELS)
-            .map(|chunk| {
-                let ctxs: Vec<ShadingContext> = chunk.iter().map(|sp| self.context(sp, inverse_size)).collect();
+            .zip(uvs.par_chunks(BLOCK_TEXELS))
+            .map(|(chunk, uvs)| {
+                let ctxs: Vec<ShadingContext> = chunk
+                    .iter()
+                    .zip(uvs)
+                    .map(|(sp, &uv)| ShadingContext { uv, ..self.context(sp, inverse_size) })
+                    .collect();
                 let mut surfaces = Vec::new();
                 material.shade_batch_into(&ctxs, &mut surfaces);
                 let mut out = Vec::with_capacity(chunk.len() * channels.len());

@@ -270,18 +270,20 @@ pub fn finished_rows_of(
     // depends on that texel alone, so bands and tiles agree.
     if let (Mapping::Mesh(mesh), Some(first)) = (&spec.mapping, grown.first()) {
         let fill = mesh.seam_fill(spec.width, spec.height, margin);
-        let (mut at, mut points) = (Vec::new(), Vec::new());
+        let (mut at, mut points, mut uvs) = (Vec::new(), Vec::new(), Vec::new());
         for (i, (texel, &island)) in first.iter().zip(&in_island).enumerate() {
             let (x, y) = (i % spec.width, rows.start + i / spec.width);
+            let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
             if texel.1
                 && !island
-                && let Some(sp) = fill.point(mesh, Vec2::new(x as f32 + 0.5, y as f32 + 0.5))
+                && let Some(sp) = fill.point(mesh, centre)
             {
                 at.push(i);
                 points.push(sp);
+                uvs.push(centre / Vec2::new(spec.width as f32, spec.height as f32));
             }
         }
-        for (set, values) in grown.iter_mut().zip(spec.texels_at(material, channels, &points)) {
+        for (set, values) in grown.iter_mut().zip(spec.texels_at(material, channels, &points, &uvs)) {
             for (&i, value) in at.iter().zip(values) {
                 set[i].0 = value;
             }

@@ -65,10 +65,18 @@ fn equirectangular_bakes_are_seamless_and_pinch_to_the_poles() {
     let seam: i32 = (0..h).map(|y| diff(img.get_pixel(w - 1, y), img.get_pixel(0, y))).sum();
     let inner: i32 = (0..h).map(|y| diff(img.get_pixel(w / 2, y), img.get_pixel(w / 2 + 1, y))).sum();
     assert!(seam <= inner * 2 + 50, "seam {seam} vs neighbouring columns {inner}");
-    // The pole rows are a tiny circle around the pole: nearly constant.
-    let spread = |y: u32| (1..w).map(|x| diff(img.get_pixel(x, y), img.get_pixel(0, y))).max().unwrap();
-    assert!(spread(0) < spread(h / 2) / 4, "pole row spread {} vs equator {}", spread(0), spread(h / 2));
-    assert!(spread(h - 1) < spread(h / 2) / 4);
+    // Rows sample texel centres, so the first and last rows are tiny
+    // circles half a row from the poles: their colors change along the
+    // row far less than the equator's.
+    let variation = |y: u32| (0..w).map(|x| diff(img.get_pixel(x, y), img.get_pixel((x + 1) % w, y))).sum::<i32>();
+    for pole in [0, h - 1] {
+        assert!(
+            variation(pole) * 8 < variation(h / 2),
+            "row {pole} varies {} along the row, the equator {}",
+            variation(pole),
+            variation(h / 2)
+        );
+    }
 }
 
 #[test]

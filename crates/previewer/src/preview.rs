@@ -4,7 +4,7 @@
 //! (the material as it renders, see `Material::effective`, or the scene).
 
 use eframe::egui::{self, Color32, Slider, TextureHandle, TextureOptions, Ui};
-use texcore::render::{Camera, Geometry, PassReport, Scene};
+use texcore::render::{Camera, Channel, Geometry, MapView, PassReport, Scene, View, map_aspect};
 use texcore::{BumpMethod, Material};
 
 use crate::worker::{Mode, RenderWorker};
@@ -139,14 +139,17 @@ impl Preview {
         }
     }
 
-    /// The preview panel: shape buttons, the image (drag to move the light)
-    /// and the animation controls.
+    /// The preview panel: shape buttons, the view and channel, the image
+    /// (drag to move the light; in the map view drag pans, the wheel zooms
+    /// and Shift+drag moves the light) and the animation controls.
     pub fn ui(&mut self, ui: &mut Ui) {
         let Self { scene, playing, texture, size, clock, .. } = self;
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             for g in Geometry::ALL {
-                ui.selectable_value(&mut scene.geometry, g, g.name());
+                ui.selectable_value(&mut scene.geometry, g, g.name()).on_hover_text(shape_tip(g));
             }
+            ui.separator();
+            view_controls(ui, scene);
             ui.separator();
             let mut naive = scene.bump == BumpMethod::Unprojected;
             ui.checkbox(&mut naive, "unprojected bump")
@@ -159,12 +162,22 @@ impl Preview {
         let pixels = (side * ui.ctx().pixels_per_point()).round() as usize;
         *size = pixels.clamp(64, MAX_PREVIEW_SIZE);
         let (rect, response) = ui.allocate_exact_size(egui::vec2(side, side), egui::Sense::click_and_drag());
-        let response = response.on_hover_text("Drag to move the light");
+        let map = matches!(scene.view, View::Map(_));
+        let response = response.on_hover_text(if map {
+            "Drag to pan, scroll to zoom, Shift+drag to move the light"
+        } else {
+            "Drag to move the light"
+        });
         if let Some(t) = texture {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
             ui.painter().image(t.id(), rect, uv, Color32::WHITE);
         }
-        if (response.dragged() || response.clicked())
+        let shift = ui.input(|i| i.modifiers.shift);
+        if let View::Map(view) = &mut scene.view
+            && !shift
+        {
+            pan_and_zoom(ui, &response, rect, scene.geometry, view);
+        } else if (response.dragged() || response.clicked())
             && let Some(pos) = response.interact_pointer_pos()
         {
             // The pointer's place on a hemisphere facing the viewer.
@@ -186,6 +199,72 @@ impl Preview {
                 *clock = None;
             }
         });
+    }
+}
+
+/// What each preview shape is for.
+fn shape_tip(g: Geometry) -> &'static str {
+    match g {
+        Geometry::Sphere => "A sphere: how the texture wraps a curved surface",
+        Geometry::Plane => "The flat square the flat textures (LED, radar, Mandelbrot) live on",
+        Geometry::Cylinder => "A cylinder with a flat cap",
+        Geometry::Torus => "A torus: curvature of both signs",
+        Geometry::Box => "A box with rounded edges: tiles and bricks on flat faces",
+    }
+}
+
+/// The 3D / map switch, the map's tiling, and the channel shown.
+fn view_controls(ui: &mut Ui, scene: &mut Scene) {
+    let mut map = matches!(scene.view, View::Map(_));
+    ui.selectable_value(&mut map, false, "3D").on_hover_text("The shape, lit");
+    ui.selectable_value(&mut map, true, "map").on_hover_text(
+        "The map the bake writes through this shape's mapping (the box's is the plane's): drag to pan, scroll to zoom",
+    );
+    scene.view = match (map, scene.view) {
+        (true, View::Shape) => View::Map(MapView::default()),
+        (false, View::Map(_)) => View::Shape,
+        (_, view) => view,
+    };
+    if let View::Map(view) = &mut scene.view {
+        ui.checkbox(&mut view.tiled, "tile 2×2").on_hover_text("Repeat the map to check that its edges meet");
+        if ui.button("fit").on_hover_text("Show the whole map again").clicked() {
+            *view = MapView { tiled: view.tiled, ..MapView::default() };
+        }
+    }
+    let label = ui.label("channel");
+    egui::ComboBox::from_id_salt("preview-channel")
+        .selected_text(scene.channel.name())
+        .show_ui(ui, |ui| {
+            for c in Channel::ALL {
+                ui.selectable_value(&mut scene.channel, c, c.name());
+            }
+        })
+        .response
+        .labelled_by(label.id)
+        .on_hover_text("What the preview shows: the lit surface or one of the maps the bake writes");
+}
+
+/// The map view's pan (drag) and zoom (wheel, about the pointer).
+fn pan_and_zoom(ui: &Ui, response: &egui::Response, rect: egui::Rect, geometry: Geometry, view: &mut MapView) {
+    let copies = if view.tiled { 2.0 } else { 1.0 };
+    // Map heights per point at zoom 1, as `MapView::locate` frames it.
+    let per_point = (map_aspect(geometry) * copies).max(copies) / rect.width().max(1.0);
+    if response.dragged() {
+        let d = response.drag_delta();
+        view.pan -= texcore::glam::Vec2::new(d.x, d.y) * per_point / view.zoom;
+    }
+    if response.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0
+            && let Some(pos) = ui.input(|i| i.pointer.hover_pos())
+        {
+            let zoom = (view.zoom * (scroll * 0.005).exp()).clamp(0.25, 64.0);
+            // Keep the map point under the pointer where it is.
+            let offset = pos - rect.center();
+            let offset = texcore::glam::Vec2::new(offset.x, offset.y) * per_point;
+            view.pan += offset * (1.0 / view.zoom - 1.0 / zoom);
+            view.zoom = zoom;
+        }
     }
 }
 

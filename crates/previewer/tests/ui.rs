@@ -284,3 +284,32 @@ fn moving_the_light_relights_the_finished_image_without_shading_again() {
     step_until(&mut h, "the new render", finished);
     assert!(h.state().shown().1.unwrap().new_samples > 0);
 }
+
+#[test]
+fn the_map_view_tiles_and_shows_each_channel_and_the_box_is_a_shape() {
+    use texcore::render::{Channel, Geometry, View};
+    let mut h = harness_for(one_layer("checker_tiles"));
+    h.run_steps(2);
+    h.get_by_label("box").click();
+    h.run_steps(2);
+    assert_eq!(h.state_mut().scene_mut().geometry, Geometry::Box);
+    h.get_by_label("map").click();
+    h.run_steps(2);
+    assert!(matches!(h.state_mut().scene_mut().view, View::Map(m) if !m.tiled));
+    h.get_by_label("tile 2×2").click();
+    h.run_steps(2);
+    assert!(matches!(h.state_mut().scene_mut().view, View::Map(m) if m.tiled));
+    let combo = h.get_by_label("channel");
+    combo.click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Button, "normal").click();
+    h.run_steps(2);
+    assert_eq!(h.state_mut().scene_mut().channel, Channel::Normal);
+    step_until(&mut h, "the map's full refinement", |app| {
+        let (shown, last) = app.shown();
+        shown == app.generation() && last.is_some_and(|r| r.last)
+    });
+    h.get_by_label("3D").click();
+    h.run_steps(2);
+    assert_eq!(h.state_mut().scene_mut().view, View::Shape);
+}

@@ -71,6 +71,7 @@ mod rotation;
 mod shading;
 mod simd;
 mod texture;
+pub mod uv;
 
 pub use bump::{BumpMethod, FieldRidge, RidgeProfile, bump_normal};
 pub use equalize::{

@@ -8,11 +8,13 @@
 //! nearest computed sample. Optional antialiasing passes then add one
 //! jittered subsample per pixel each. A render can keep the shaded surface
 //! of every pixel ([`Shaded`]), so a new light is applied without
-//! evaluating the material again.
+//! evaluating the material again. Besides the lit shape, the preview shows
+//! any shaded channel, and the map view shows the map the bake writes.
 
 mod image;
 mod progressive;
 mod scene;
+mod view;
 
 pub use image::Image;
 pub use progressive::{
@@ -20,3 +22,4 @@ pub use progressive::{
     render_thumbnails,
 };
 pub use scene::{Camera, Geometry, Hit, Light, intersect};
+pub use view::{Channel, HEIGHT_RANGE, MapView, View, into_view, map_aspect, map_point};

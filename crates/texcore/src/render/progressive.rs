@@ -9,9 +9,11 @@ use rayon::prelude::*;
 
 use super::image::Image;
 use super::scene::{Camera, Geometry, Light, intersect};
+use super::view::{Channel, View, into_view, map_point};
 use crate::bump::BumpMethod;
 use crate::material::PreparedMaterial;
 use crate::shading::{ShadingContext, Surface};
+use crate::uv::SurfacePoint;
 
 /// What to render, besides the material.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,11 +26,22 @@ pub struct Scene {
     pub time: f32,
     /// How bump-mapping textures tilt normals.
     pub bump: BumpMethod,
+    /// The shape in 3D, or the map the bake writes through its mapping.
+    pub view: View,
+    /// What the pixels show: the lit surface or one shaded channel.
+    pub channel: Channel,
 }
 
 impl Default for Scene {
     fn default() -> Self {
-        Self { geometry: Geometry::Sphere, light: Light::default(), time: 0.0, bump: BumpMethod::SurfaceGradient }
+        Self {
+            geometry: Geometry::Sphere,
+            light: Light::default(),
+            time: 0.0,
+            bump: BumpMethod::SurfaceGradient,
+            view: View::Shape,
+            channel: Channel::Lit,
+        }
     }
 }
 
@@ -104,6 +117,8 @@ struct Frame<'a> {
     material: &'a PreparedMaterial,
     scene: &'a Scene,
     camera: Camera,
+    /// The camera's right, up and toward-the-viewer directions.
+    basis: [Vec3; 3],
     width: usize,
     height: usize,
 }
@@ -113,16 +128,41 @@ fn background(x: usize, y: usize) -> Vec3 {
     if (x / 12 + y / 12).is_multiple_of(2) { Vec3::splat(0.05) } else { Vec3::splat(0.1) }
 }
 
-impl Frame<'_> {
+impl<'a> Frame<'a> {
+    fn new(material: &'a PreparedMaterial, scene: &'a Scene, width: usize, height: usize) -> Self {
+        let camera = Camera::framing(scene.geometry);
+        let (right, up, forward) = camera.basis();
+        Self { material, scene, camera, basis: [right, up, -forward], width, height }
+    }
+
     /// The shading context of the point (px, py) in pixel coordinates
-    /// (pixel centres at +0.5), or None where the ray misses the shape.
-    fn context(&self, px: f32, py: f32) -> Option<ShadingContext> {
+    /// (pixel centres at +0.5), or None where the ray misses the shape;
+    /// in the map view, also the mapping's frame there.
+    fn context(&self, px: f32, py: f32) -> Option<(ShadingContext, Option<SurfacePoint>)> {
+        if let View::Map(map) = self.scene.view {
+            // As the bake sees a texel: along the normal, with the map's
+            // footprint.
+            let (uv, size) = map.locate(self.scene.geometry, self.width, self.height, px, py)?;
+            let sp = map_point(self.scene.geometry, uv);
+            let ctx = ShadingContext {
+                p: sp.p,
+                n: sp.n,
+                ray_origin: sp.p + sp.n * 4.0,
+                ray_dir: -sp.n,
+                uv,
+                time: self.scene.time,
+                footprint: (sp.scale.x * size.x).max(sp.scale.y * size.y),
+                curvature: sp.curvature,
+                bump: self.scene.bump,
+            };
+            return Some((ctx, Some(sp)));
+        }
         let s = self.width.min(self.height) as f32;
         let nx = (2.0 * px - self.width as f32) / s;
         let ny = (self.height as f32 - 2.0 * py) / s;
         let (origin, dir) = self.camera.ray(nx, ny);
         let hit = intersect(self.scene.geometry, origin, dir)?;
-        Some(ShadingContext {
+        let ctx = ShadingContext {
             p: hit.p,
             n: hit.n,
             ray_origin: origin,
@@ -134,7 +174,8 @@ impl Frame<'_> {
             footprint: hit.distance * self.camera.tan_half_fov * 2.0 / s,
             curvature: Some(hit.curvature),
             bump: self.scene.bump,
-        })
+        };
+        Some((ctx, None))
     }
 
     /// Shades a batch of samples: (pixel index, x, y, point in pixel
@@ -152,23 +193,40 @@ impl Frame<'_> {
         keep: bool,
     ) -> Vec<(usize, Vec3, Option<ShadedPixel>)> {
         let mut ctxs = Vec::with_capacity(samples.len());
+        let mut frames = Vec::with_capacity(samples.len());
         let mut which = Vec::with_capacity(samples.len());
         let mut out: Vec<(usize, Vec3, Option<ShadedPixel>)> =
             samples.iter().map(|&(i, x, y, _, _)| (i, background(x, y), None)).collect();
         for (k, &(_, _, _, px, py)) in samples.iter().enumerate() {
-            if let Some(ctx) = self.context(px, py) {
+            if let Some((ctx, frame)) = self.context(px, py) {
                 ctxs.push(ctx);
+                frames.push(frame);
                 which.push(k);
             }
         }
         let surfaces = self.material.shade_batch(&ctxs);
-        for ((ctx, surface), k) in ctxs.iter().zip(&surfaces).zip(which) {
-            out[k].1 = lit(&self.scene.light, ctx.ray_dir, surface, out[k].1);
+        for (((ctx, surface), frame), k) in ctxs.iter().zip(&surfaces).zip(&frames).zip(which) {
+            let (mut surface, mut ray_dir) = (*surface, ctx.ray_dir);
+            if let Some(sp) = frame {
+                // The map view shows each point facing the viewer.
+                surface.normal = into_view(surface.normal, sp, self.basis);
+                ray_dir = -self.basis[2];
+            }
+            out[k].1 = shown(self.scene, self.basis, ray_dir, &surface, out[k].1);
             if keep {
-                out[k].2 = Some(ShadedPixel { ray_dir: ctx.ray_dir, surface: *surface });
+                out[k].2 = Some(ShadedPixel { ray_dir, surface });
             }
         }
         out
+    }
+}
+
+/// What a pixel shows of `surface` seen along `ray_dir` over the background
+/// `bg`: the lit surface, or the scene's channel.
+fn shown(scene: &Scene, basis: [Vec3; 3], ray_dir: Vec3, surface: &Surface, bg: Vec3) -> Vec3 {
+    match scene.channel {
+        Channel::Lit => lit(&scene.light, ray_dir, surface, bg),
+        channel => channel.value(surface, basis),
     }
 }
 
@@ -207,6 +265,11 @@ pub struct Shaded {
     pub height: usize,
     /// Row-major pixels.
     pub pixels: Vec<Option<ShadedPixel>>,
+    /// The scene they were rendered in (its light is replaced when
+    /// relighting).
+    pub scene: Scene,
+    /// The view's right, up and toward-the-viewer directions.
+    pub basis: [Vec3; 3],
 }
 
 impl Shaded {
@@ -214,12 +277,13 @@ impl Shaded {
     /// material with that light at pixel level (no antialiasing).
     #[must_use]
     pub fn relight(&self, light: &Light) -> Image {
+        let scene = Scene { light: *light, ..self.scene };
         let mut image = Image::new(self.width, self.height);
         let w = self.width.max(1);
         image.pixels.par_chunks_mut(w).zip(self.pixels.par_chunks(w)).enumerate().for_each(|(y, (row, shaded))| {
             for (x, (px, s)) in row.iter_mut().zip(shaded).enumerate() {
                 let bg = background(x, y);
-                *px = s.map_or(bg, |s| lit(light, s.ray_dir, &s.surface, bg));
+                *px = s.map_or(bg, |s| shown(&scene, self.basis, s.ray_dir, &s.surface, bg));
             }
         });
         image
@@ -289,7 +353,7 @@ pub fn render_keeping(
 ) -> Result<(Image, Option<Shaded>), Cancelled> {
     let start = Instant::now();
     let (w, h) = (settings.width.max(1), settings.height.max(1));
-    let frame = Frame { material, scene, camera: Camera::framing(scene.geometry), width: w, height: h };
+    let frame = Frame::new(material, scene, w, h);
     let stale = || cancel.is_some_and(|(g, mine)| g.current() != mine);
     let first_step = settings.first_step.max(1).next_power_of_two().min(w.max(h).next_power_of_two());
     let all_tiles = tiles(w, h);
@@ -337,7 +401,13 @@ pub fn render_keeping(
         let last = (step == 1 && settings.antialias_passes == 0) || stop_here;
         sink(&PassReport { pass, step, new_samples, elapsed: start.elapsed(), last }, &display);
         if stop_here {
-            let shaded = (keep && step == 1).then(|| Shaded { width: w, height: h, pixels: std::mem::take(&mut kept) });
+            let shaded = (keep && step == 1).then(|| Shaded {
+                width: w,
+                height: h,
+                pixels: std::mem::take(&mut kept),
+                scene: *scene,
+                basis: frame.basis,
+            });
             return Ok((display, shaded));
         }
         if step == 1 {
@@ -364,7 +434,7 @@ pub fn render_keeping(
         let last = k == settings.antialias_passes;
         sink(&PassReport { pass, step: 1, new_samples: w * h, elapsed: start.elapsed(), last }, &display);
     }
-    let shaded = keep.then_some(Shaded { width: w, height: h, pixels: kept });
+    let shaded = keep.then_some(Shaded { width: w, height: h, pixels: kept, scene: *scene, basis: frame.basis });
     Ok((display, shaded))
 }
 
@@ -373,7 +443,7 @@ pub fn render_keeping(
 #[must_use]
 pub fn render_once(material: &PreparedMaterial, scene: &Scene, width: usize, height: usize) -> Image {
     let (w, h) = (width.max(1), height.max(1));
-    let frame = Frame { material, scene, camera: Camera::framing(scene.geometry), width: w, height: h };
+    let frame = Frame::new(material, scene, w, h);
     let mut image = Image::new(w, h);
     image.pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
         let todo: Vec<_> = (0..w).map(|x| (x, x, y, x as f32 + 0.5, y as f32 + 0.5)).collect();

@@ -1,10 +1,12 @@
 //! Preview scenes: a shape, a camera that frames it, and a light.
 //!
-//! Shapes sit at the origin (Z up). The sphere, cylinder and torus are seen
-//! from the front and a little above; the plane is the XY plane seen from
+//! Shapes sit at the origin (Z up). The sphere, cylinder, torus and box
+//! are seen from the front and a little above; the plane is the XY plane seen from
 //! above, which is where the flat textures (LED, radar, Mandelbrot) live.
 
 use glam::{Vec2, Vec3};
+
+use crate::uv;
 
 /// The preview shape.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -18,11 +20,15 @@ pub enum Geometry {
     Cylinder,
     /// Torus around Z: ring radius 0.7, tube radius 0.3.
     Torus,
+    /// A box with rounded edges, turned to show two sides and the top:
+    /// flat faces to judge tiles and bricks on.
+    Box,
 }
 
 impl Geometry {
     /// Every shape, for menus.
-    pub const ALL: [Geometry; 4] = [Geometry::Sphere, Geometry::Plane, Geometry::Cylinder, Geometry::Torus];
+    pub const ALL: [Geometry; 5] =
+        [Geometry::Sphere, Geometry::Plane, Geometry::Cylinder, Geometry::Torus, Geometry::Box];
 
     /// Lowercase name, as presets write it.
     #[must_use]
@@ -32,6 +38,7 @@ impl Geometry {
             Geometry::Plane => "plane",
             Geometry::Cylinder => "cylinder",
             Geometry::Torus => "torus",
+            Geometry::Box => "box",
         }
     }
 
@@ -70,7 +77,8 @@ pub struct Hit {
     pub ray: (Vec3, Vec3),
     /// Distance along the ray.
     pub distance: f32,
-    /// Surface parameterization.
+    /// Where the hit is on the shape's map ([`crate::uv`]'s convention: v
+    /// = 0 at the top).
     pub uv: Vec2,
     /// Mean curvature.
     pub curvature: f32,
@@ -131,10 +139,7 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
             (t > 0.0).then(|| {
                 let p = origin + dir * t;
                 let n = p.normalize();
-                let uv = Vec2::new(
-                    n.y.atan2(n.x) / std::f32::consts::TAU + 0.5,
-                    n.z.clamp(-1.0, 1.0).asin() / std::f32::consts::PI + 0.5,
-                );
+                let uv = uv::sphere_uv(n);
                 Hit { p, n, ray: (origin, dir), distance: t, uv, curvature: 1.0 }
             })
         }
@@ -149,7 +154,7 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
                 n: Vec3::Z * -dir.z.signum(),
                 ray: (origin, dir),
                 distance: t,
-                uv: (p.truncate() + Vec2::ONE) * 0.5,
+                uv: uv::plane_uv(p),
                 curvature: 0.0,
             })
         }
@@ -166,7 +171,7 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
                 let p = origin + dir * t;
                 if t > 0.0 && p.z.abs() <= 1.0 {
                     let n = (p.truncate() / r).extend(0.0);
-                    let uv = Vec2::new(p.y.atan2(p.x) / std::f32::consts::TAU + 0.5, (p.z + 1.0) * 0.5);
+                    let uv = uv::cylinder_uv(p);
                     best = Some(Hit { p, n, ray: (origin, dir), distance: t, uv, curvature: 0.5 / r });
                 }
             }
@@ -175,7 +180,7 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
                 let t = (1.0 * origin.z.signum() - origin.z) / dir.z;
                 let p = origin + dir * t;
                 if t > 0.0 && p.truncate().length() <= r && best.is_none_or(|h| t < h.distance) {
-                    let uv = (p.truncate() / r + Vec2::ONE) * 0.5;
+                    let uv = uv::plane_uv(p / r);
                     best = Some(Hit {
                         p,
                         n: Vec3::Z * origin.z.signum(),
@@ -189,20 +194,21 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
             best
         }
         Geometry::Torus => torus(origin, dir),
+        Geometry::Box => rounded_box(origin, dir),
     }
 }
 
-const RING: f32 = 0.7;
-const TUBE: f32 = 0.3;
+const RING: f32 = uv::TORUS_RING;
+const TUBE: f32 = uv::TORUS_TUBE;
 
 fn torus_sdf(p: Vec3) -> f32 {
     Vec2::new(p.truncate().length() - RING, p.z).length() - TUBE
 }
 
-/// Sphere tracing of the torus's exact distance field.
-fn torus(origin: Vec3, dir: Vec3) -> Option<Hit> {
-    // Start where the ray enters the torus's bounding sphere.
-    let bound = RING + TUBE + 0.01;
+/// The distance along the ray (origin, unit dir) to where it first meets
+/// the surface of the exact distance field `sdf`, by sphere tracing from
+/// where it enters the bounding sphere of radius `bound` at the origin.
+fn sphere_trace(origin: Vec3, dir: Vec3, bound: f32, sdf: impl Fn(Vec3) -> f32) -> Option<f32> {
     let b = origin.dot(dir);
     let disc = b * b - (origin.length_squared() - bound * bound);
     if disc < 0.0 {
@@ -211,18 +217,9 @@ fn torus(origin: Vec3, dir: Vec3) -> Option<Hit> {
     let mut t = (-b - disc.sqrt()).max(0.0);
     let t_max = -b + disc.sqrt();
     for _ in 0..128 {
-        let p = origin + dir * t;
-        let d = torus_sdf(p);
+        let d = sdf(origin + dir * t);
         if d < 1e-5 {
-            let ring_dir = p.truncate().normalize_or_zero().extend(0.0);
-            let centre = ring_dir * RING;
-            let n = (p - centre).normalize();
-            // Mean curvature of a torus: (R + 2r cos v) / (2r (R + r cos v)).
-            let cos_v = n.dot(ring_dir);
-            let curvature = (RING + 2.0 * TUBE * cos_v) / (2.0 * TUBE * (RING + TUBE * cos_v));
-            let uv =
-                Vec2::new(p.y.atan2(p.x) / std::f32::consts::TAU + 0.5, n.z.atan2(cos_v) / std::f32::consts::TAU + 0.5);
-            return Some(Hit { p, n, ray: (origin, dir), distance: t, uv, curvature });
+            return Some(t);
         }
         t += d;
         if t > t_max {
@@ -230,6 +227,67 @@ fn torus(origin: Vec3, dir: Vec3) -> Option<Hit> {
         }
     }
     None
+}
+
+/// The torus, sphere traced.
+fn torus(origin: Vec3, dir: Vec3) -> Option<Hit> {
+    let t = sphere_trace(origin, dir, RING + TUBE + 0.01, torus_sdf)?;
+    let p = origin + dir * t;
+    let ring_dir = p.truncate().normalize_or_zero().extend(0.0);
+    let centre = ring_dir * RING;
+    let n = (p - centre).normalize();
+    // Mean curvature of a torus: (R + 2r cos v) / (2r (R + r cos v)).
+    let cos_v = n.dot(ring_dir);
+    let curvature = (RING + 2.0 * TUBE * cos_v) / (2.0 * TUBE * (RING + TUBE * cos_v));
+    Some(Hit { p, n, ray: (origin, dir), distance: t, uv: uv::torus_uv(p), curvature })
+}
+
+/// The rounded box: half the side of its flat faces, and its edges' radius.
+const BOX_HALF: f32 = 0.58;
+const BOX_ROUND: f32 = 0.14;
+/// The box turns this far about Z (radians), so two sides and the top show.
+const BOX_TURN: f32 = 0.5;
+
+/// The box's frame: world to box coordinates and back.
+fn box_turn(p: Vec3, angle: f32) -> Vec3 {
+    let (s, c) = angle.sin_cos();
+    Vec3::new(c * p.x - s * p.y, s * p.x + c * p.y, p.z)
+}
+
+/// Exact distance to the rounded box, in box coordinates.
+fn box_sdf(q: Vec3) -> f32 {
+    let d = q.abs() - Vec3::splat(BOX_HALF);
+    d.max(Vec3::ZERO).length() + d.max_element().min(0.0) - BOX_ROUND
+}
+
+/// Sphere tracing of the rounded box's distance field. Normals are exact
+/// (the direction from the inner box to the point), curvature is 0 on the
+/// faces, 1/(2r) on the edges and 1/r at the corners, and uv is the
+/// dominant face's square.
+fn rounded_box(origin: Vec3, dir: Vec3) -> Option<Hit> {
+    let (o, d) = (box_turn(origin, -BOX_TURN), box_turn(dir, -BOX_TURN));
+    let t = sphere_trace(o, d, (BOX_HALF + BOX_ROUND) * 3f32.sqrt() + 0.01, box_sdf)?;
+    let q = o + d * t;
+    let outside = (q.abs() - Vec3::splat(BOX_HALF)).max(Vec3::ZERO);
+    let n = (outside * q.signum()).normalize_or(Vec3::Z);
+    let rounded = outside.to_array().iter().filter(|&&c| c > 1e-4).count();
+    let curvature = match rounded {
+        0 | 1 => 0.0,
+        2 => 0.5 / BOX_ROUND,
+        _ => 1.0 / BOX_ROUND,
+    };
+    // The dominant face's square, v down from its top edge.
+    let extent = BOX_HALF + BOX_ROUND;
+    let a = n.abs();
+    let (x, y) = if a.z >= a.x && a.z >= a.y {
+        (q.x, q.y)
+    } else if a.x >= a.y {
+        (q.y, q.z)
+    } else {
+        (q.x, q.z)
+    };
+    let uv = Vec2::new((x / extent + 1.0) * 0.5, (1.0 - y / extent) * 0.5);
+    Some(Hit { p: origin + dir * t, n: box_turn(n, BOX_TURN), ray: (origin, dir), distance: t, uv, curvature })
 }
 
 #[cfg(test)]
@@ -259,5 +317,27 @@ mod tests {
         let cam = Camera::framing(Geometry::Sphere);
         let (o, d) = cam.ray(0.99, 0.99);
         assert!(intersect(Geometry::Sphere, o, d).is_none(), "corners miss the sphere");
+    }
+
+    #[test]
+    fn the_box_normal_is_its_distance_gradient_and_its_faces_are_flat() {
+        let cam = Camera::framing(Geometry::Box);
+        let (mut hits, mut flat) = (0, 0);
+        for i in -6..=6 {
+            for j in -6..=6 {
+                let (o, d) = cam.ray(i as f32 * 0.15, j as f32 * 0.15);
+                let Some(h) = intersect(Geometry::Box, o, d) else { continue };
+                hits += 1;
+                let q = box_turn(h.p, -BOX_TURN);
+                assert!(box_sdf(q).abs() < 1e-4, "on the surface");
+                let e = 1e-3;
+                let diff = |axis: Vec3| box_sdf(q + axis * e) - box_sdf(q - axis * e);
+                let gradient = Vec3::new(diff(Vec3::X), diff(Vec3::Y), diff(Vec3::Z)).normalize();
+                assert!((box_turn(gradient, BOX_TURN) - h.n).length() < 1e-2, "{} vs {}", gradient, h.n);
+                assert!(h.n.dot(d) < 0.0 && (0.0..=1.0).contains(&h.uv.x) && (0.0..=1.0).contains(&h.uv.y));
+                flat += usize::from(h.curvature == 0.0);
+            }
+        }
+        assert!(hits > 60 && flat > hits / 2, "{hits} hits, {flat} on flat faces");
     }
 }
