@@ -91,7 +91,8 @@ pub fn param_row(ui: &mut Ui, spec: &ParamSpec, params: &mut ParamSet, locked: &
         let response = match (&spec.kind, &mut value) {
             (ParamKind::Float, ParamValue::Float(v)) => {
                 let (lo, hi) = spec.range.unwrap_or((0.0, 1.0));
-                let mut slider = Slider::new(v, lo..=hi).clamping(SliderClamping::Never);
+                let mut slider =
+                    Slider::new(v, lo..=hi).clamping(SliderClamping::Never).logarithmic(spec.logarithmic());
                 if !spec.unit.is_empty() {
                     slider = slider.suffix(format!(" {}", spec.unit));
                 }

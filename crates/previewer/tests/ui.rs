@@ -313,3 +313,29 @@ fn the_map_view_tiles_and_shows_each_channel_and_the_box_is_a_shape() {
     h.run_steps(2);
     assert_eq!(h.state_mut().scene_mut().view, View::Shape);
 }
+
+#[test]
+fn a_wide_range_slider_moves_logarithmically() {
+    let mut h = harness_for(one_layer("mandelbrot"));
+    h.run_steps(2);
+    // Press and release at the middle of the Zoom slider's bar (0.1 to 1000).
+    let centre = h.get_by_role_and_label(Role::Slider, "Zoom").rect().center();
+    let button = |pressed| egui::Event::PointerButton {
+        pos: centre,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    h.event(egui::Event::PointerMoved(centre));
+    h.run_steps(1);
+    h.event(button(true));
+    h.run_steps(1);
+    h.event(button(false));
+    h.run_steps(2);
+    let Some(&ParamValue::Float(zoom)) = h.state().material().layers[0].params.get("zoom") else {
+        panic!("zoom is a number")
+    };
+    // The middle of a logarithmic 0.1..1000 is √(0.1 · 1000) = 10; a linear
+    // slider would put it at 500.
+    assert!((3.0..30.0).contains(&zoom), "zoom {zoom} at the slider's middle");
+}

@@ -339,6 +339,15 @@ impl ParamSpec {
         }
     }
 
+    /// Whether a slider for this number should move logarithmically: a
+    /// positive suggested range spanning a factor of 100 or more (Mandelbrot
+    /// zoom 0.1 to 1000), where a linear slider spends nearly all its travel
+    /// on the top decade.
+    #[must_use]
+    pub fn logarithmic(&self) -> bool {
+        matches!(self.kind, ParamKind::Float) && self.range.is_some_and(|(lo, hi)| lo > 0.0 && hi >= 100.0 * lo)
+    }
+
     /// This spec with an internal remap.
     #[must_use]
     pub fn remapped(mut self, low: f32, high: f32) -> Self {

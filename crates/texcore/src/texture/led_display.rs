@@ -18,6 +18,11 @@ pub(crate) struct LedDisplay {
 const DIGITS: [u8; 10] = [0x3f, 0x06, 0x5b, 0x4f, 0x66, 0x6d, 0x7d, 0x07, 0x7f, 0x6f];
 /// The minus sign: the middle segment alone.
 const MINUS: u8 = 0x40;
+/// "E", shown first when the number needs more positions than there are.
+const OVERFLOW: u8 = 0x79;
+/// What the positions after the overflow "E" show: the bottom segment, so
+/// the display reads "E___" and never passes for a number.
+const OVERFLOW_REST: u8 = 0x08;
 
 /// Which segments (bit 0 = a … bit 6 = g) are lit for digit `d` (0–9).
 #[must_use]
@@ -65,7 +70,7 @@ impl LedDisplay {
                 ParamSpec::float(
                     "countdown",
                     "Countdown rate",
-                    "Units the number falls per second (stops at 0)",
+                    "Units the number falls per second, toward 0 where it stops: it shows each whole step of its last decimal place once that step has fully elapsed",
                     0.0,
                     (0.0, 10.0),
                 ),
@@ -116,36 +121,45 @@ impl Texture for LedDisplay {
 }
 
 impl Prepared {
-    /// The number at `time`: counting down toward 0 when a rate is set.
-    fn value_at(&self, time: f32) -> f32 {
-        if self.countdown > 0.0 {
-            let v = self.value - self.countdown * time.max(0.0);
-            if self.value >= 0.0 { v.max(0.0) } else { v.min(0.0) }
-        } else {
-            self.value
-        }
+    /// The number shown at `time`, as its magnitude in units of the last
+    /// decimal place and whether it is negative: the value rounded to the
+    /// shown decimals, then counted toward 0 in whole units, each shown
+    /// once it has fully elapsed (a countdown from 9 at one a second shows
+    /// 9 for the whole first second), stopping at 0.
+    fn shown_at(&self, time: f32) -> (u64, bool) {
+        let unit = 10f64.powi(self.decimals as i32);
+        // Beyond 1e18 every display overflows anyway.
+        let start = (f64::from(self.value.abs()) * unit).round().min(1e18);
+        let steps = (f64::from(self.countdown) * f64::from(time.max(0.0)) * unit).floor();
+        let magnitude = if steps.is_finite() { (start - steps).max(0.0) } else { 0.0 } as u64;
+        (magnitude, self.value < 0.0 && magnitude > 0)
     }
 
     /// Segment masks per position (left to right) and the position carrying
-    /// the decimal point.
-    fn masks(&self, value: f32) -> (Vec<u8>, Option<usize>) {
-        let scaled = (f64::from(value.abs()) * 10f64.powi(self.decimals as i32)).round() as u64;
+    /// the decimal point, for a number of `magnitude` units of the last
+    /// decimal place. A number needing more positions than the display has
+    /// (its sign included) shows the overflow sign instead of losing
+    /// digits or its minus.
+    fn masks(&self, magnitude: u64, negative: bool) -> (Vec<u8>, Option<usize>) {
+        let point = (self.decimals > 0 && self.decimals < self.digits).then(|| self.digits - 1 - self.decimals);
+        // Digits down from the first significant one, and at least the
+        // units digit and the decimals.
+        let significant = magnitude.checked_ilog10().map_or(1, |l| l as usize + 1);
+        let needed = significant.max(self.decimals + 1) + usize::from(negative);
         let mut masks = vec![0u8; self.digits];
-        let mut rest = scaled;
-        // Fill from the right; keep leading zeros up to the units digit.
-        for (i, slot) in masks.iter_mut().rev().enumerate() {
-            if rest == 0 && i > self.decimals {
-                break;
-            }
+        if needed > self.digits {
+            masks.fill(OVERFLOW_REST);
+            masks[0] = OVERFLOW;
+            return (masks, None);
+        }
+        let mut rest = magnitude;
+        for slot in masks.iter_mut().rev().take(needed - usize::from(negative)) {
             *slot = DIGITS[(rest % 10) as usize];
             rest /= 10;
         }
-        if value < 0.0
-            && let Some(first_blank) = masks.iter().rposition(|&m| m == 0)
-        {
-            masks[first_blank] = MINUS;
+        if negative {
+            masks[self.digits - needed] = MINUS;
         }
-        let point = (self.decimals > 0 && self.decimals < self.digits).then(|| self.digits - 1 - self.decimals);
         (masks, point)
     }
 }
@@ -162,7 +176,8 @@ impl Shader for Prepared {
         }
         let index = (q.x / PITCH) as usize;
         let local = Vec2::new(q.x - index as f32 * PITCH - 0.5 * (PITCH - CELL_WIDTH), q.y);
-        let (masks, point) = self.masks(self.value_at(ctx.time));
+        let (magnitude, negative) = self.shown_at(ctx.time);
+        let (masks, point) = self.masks(magnitude, negative);
         let mask = masks[index.min(self.digits - 1)];
         // Soft edge one pixel wide (at least a hundredth of a digit).
         let edge = (ctx.footprint / self.height).max(0.01);
@@ -226,6 +241,41 @@ mod tests {
         assert_eq!(segments_of_digit(1), 0b0000110);
     }
 
+    /// The masks of `value` on `digits` positions with `decimals`, at `time`
+    /// with a countdown of `rate`.
+    fn shown(value: f32, digits: i64, decimals: i64, rate: f32, time: f32) -> Vec<u8> {
+        let prepared = Prepared {
+            value,
+            digits: digits as usize,
+            decimals: decimals as usize,
+            countdown: rate,
+            height: 1.0,
+            lit: Vec3::ONE,
+            unlit: Vec3::ZERO,
+            background: Vec3::ZERO,
+            glow: 1.0,
+        };
+        let (magnitude, negative) = prepared.shown_at(time);
+        prepared.masks(magnitude, negative).0
+    }
+
+    #[test]
+    fn numbers_too_long_show_the_overflow_sign_and_the_minus_is_never_dropped() {
+        let d = |k: u8| segments_of_digit(k);
+        assert_eq!(shown(-123.0, 4, 0, 0.0, 0.0), [MINUS, d(1), d(2), d(3)]);
+        assert_eq!(shown(-7.0, 4, 0, 0.0, 0.0), [0, 0, MINUS, d(7)]);
+        assert_eq!(shown(12.5, 4, 1, 0.0, 0.0), [0, d(1), d(2), d(5)]);
+        assert_eq!(shown(0.5, 3, 2, 0.0, 0.0), [d(0), d(5), d(0)], "the units digit and the decimals always show");
+        // Five digits on four positions, or four and a minus: "E___".
+        let overflow = [OVERFLOW, OVERFLOW_REST, OVERFLOW_REST, OVERFLOW_REST];
+        assert_eq!(shown(12345.0, 4, 0, 0.0, 0.0), overflow);
+        assert_eq!(shown(-1234.0, 4, 0, 0.0, 0.0), overflow, "the minus is not dropped to make room");
+        assert_eq!(shown(99.96, 3, 1, 0.0, 0.0), [OVERFLOW, OVERFLOW_REST, OVERFLOW_REST], "rounds up to 100.0");
+        // A negative countdown runs toward 0 too, and 0 has no minus.
+        assert_eq!(shown(-5.0, 2, 0, 1.0, 2.5), [MINUS, d(3)]);
+        assert_eq!(shown(-5.0, 2, 0, 1.0, 10.0), [0, d(0)]);
+    }
+
     #[test]
     fn countdown_counts_down_and_stops_at_zero() {
         let t = LedDisplay::new();
@@ -234,7 +284,9 @@ mod tests {
         p.set("digits", ParamValue::Int(1));
         p.set("countdown", ParamValue::Float(1.0));
         let shader = t.prepare(&p);
-        for (time, digit) in [(0.0, 9u8), (1.0, 8), (4.0, 5), (8.6, 0), (100.0, 0)] {
+        // Each number stays for its whole second (floor of the elapsed
+        // count, not rounding: rounding showed 8 after half a second).
+        for (time, digit) in [(0.0, 9u8), (0.6, 9), (0.99, 9), (1.0, 8), (4.0, 5), (8.6, 1), (9.0, 0), (100.0, 0)] {
             for k in 0..7 {
                 assert_eq!(lit(shader.as_ref(), 1, k, time), segments_of_digit(digit) >> k & 1 == 1, "t={time}");
             }

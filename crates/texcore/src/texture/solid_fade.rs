@@ -1,6 +1,8 @@
 //! Solid color with fade: covers what is below with one color; the fade
 //! sets how much (animate it to fade an image in, or use 10% to tint). A
-//! separate surface opacity makes the surface itself see-through.
+//! separate surface opacity makes the surface itself see-through: it
+//! scales the opacity of what is below, so a tint over a see-through layer
+//! (the gas sphere) keeps it see-through.
 
 use glam::Vec3;
 
@@ -32,8 +34,14 @@ impl SolidFade {
                     0.0,
                     (-1.0, 1.0),
                 ),
-                ParamSpec::float("opacity", "Surface opacity", "1 opaque, 0 fully transparent", 1.0, (0.0, 1.0))
-                    .limited(0.0, 1.0),
+                ParamSpec::float(
+                    "opacity",
+                    "Surface opacity",
+                    "Scales the opacity of the layers below: 1 keeps it, 0 makes the surface fully transparent",
+                    1.0,
+                    (0.0, 1.0),
+                )
+                .limited(0.0, 1.0),
             ],
         }
     }
@@ -68,7 +76,7 @@ impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
         let fade = (self.fade + self.speed * ctx.time).clamp(0.0, 1.0);
         s.color = s.color.lerp(self.color, fade);
-        s.opacity = self.opacity.clamp(0.0, 1.0);
+        s.opacity *= self.opacity.clamp(0.0, 1.0);
     }
 }
 
@@ -76,6 +84,23 @@ impl Shader for Prepared {
 mod tests {
     use super::*;
     use crate::param::ParamValue;
+
+    #[test]
+    fn a_tint_keeps_the_opacity_below_unless_its_own_is_set() {
+        let t = SolidFade::new();
+        let ctx = ShadingContext::at(Vec3::ZERO, Vec3::Z);
+        let shade = |opacity: f32| {
+            let mut params = ParamSet::defaults(&t.specs);
+            params.set("fade", ParamValue::Float(0.1));
+            params.set("opacity", ParamValue::Float(opacity));
+            let mut s = Surface { opacity: 0.4, ..Surface::base(&ctx) };
+            t.prepare(&params).shade(&ctx, &mut s);
+            s.opacity
+        };
+        assert_eq!(shade(1.0), 0.4, "a tint over a see-through layer stays see-through");
+        assert!((shade(0.5) - 0.2).abs() < 1e-6, "its own opacity scales it");
+        assert_eq!(shade(0.0), 0.0);
+    }
 
     #[test]
     fn fade_zero_keeps_and_one_covers() {

@@ -119,3 +119,13 @@ fn equalization_tables_follow_the_noise_not_the_colors() {
     assert!(!std::sync::Arc::ptr_eq(&first, &cache.get(&layer.fractal().unwrap())));
     assert_eq!(cache.len(), 2);
 }
+
+#[test]
+fn wide_positive_ranges_get_logarithmic_sliders() {
+    let logarithmic: Vec<String> = registry()
+        .iter()
+        .flat_map(|t| t.params().iter().filter(|s| s.logarithmic()).map(move |s| format!("{}.{}", t.id(), s.id)))
+        .collect();
+    assert!(logarithmic.contains(&"mandelbrot.zoom".to_string()), "{logarithmic:?}");
+    assert!(!logarithmic.contains(&"marble.scale".to_string()), "{logarithmic:?}");
+}
