@@ -2,6 +2,7 @@
 //! space, interpolate position and normal there, and grow UV islands by a
 //! margin so mip-maps show no seams.
 
+mod curvature;
 mod seams;
 
 use std::path::Path;
@@ -21,6 +22,8 @@ pub struct UvMesh {
     triangles: Vec<[u32; 3]>,
     /// MikkTSpace tangent (xyz) and bitangent sign (w) per triangle corner.
     tangents: Vec<[f32; 4]>,
+    /// Mean curvature per vertex, for textures that look at the geometry.
+    curvature: Vec<f32>,
     /// Which triangles may cover each cell of UV space.
     grid: CellGrid,
     /// Triangles left out for having no area in 3D or in UV space.
@@ -103,6 +106,7 @@ impl UvMesh {
             skipped: total - triangles.len(),
             triangles,
             tangents: vec![],
+            curvature: vec![],
             grid: CellGrid::default(),
             borders: Vec::new(),
             fill: Mutex::new(None),
@@ -120,6 +124,7 @@ impl UvMesh {
         for n in &mut mesh.normals {
             *n = n.try_normalize().unwrap_or(Vec3::Z);
         }
+        mesh.curvature = curvature::mean_curvature(&mesh.positions, &mesh.normals, &mesh.triangles);
         // Smooth tangent frames shared across triangles; where MikkTSpace
         // gives up the per-triangle frame of `point` is used.
         mesh.tangents = vec![[0.0; 4]; mesh.triangles.len() * 3];
@@ -222,7 +227,15 @@ impl UvMesh {
             }
         };
         let bitangent = n.cross(tangent) * sign;
-        SurfacePoint { p, n, tangent, bitangent, curvature: None, scale: Vec2::new(dpdu.length(), dpdv.length()) }
+        let curvature = self.curvature[a] * w1 + self.curvature[b] * w2 + self.curvature[c] * w3;
+        SurfacePoint {
+            p,
+            n,
+            tangent,
+            bitangent,
+            curvature: Some(curvature),
+            scale: Vec2::new(dpdu.length(), dpdv.length()),
+        }
     }
 
     /// Every triangle corner, three per triangle in order: the surface
