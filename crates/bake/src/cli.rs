@@ -244,7 +244,11 @@ pub fn apply_set(material: &mut Material, set: &str) -> Result<()> {
     match v {
         // A named starting point (a ridge shape) sets its parameters too.
         texcore::ParamValue::Choice(i) => material.layers[index].params.choose(texture.params(), spec.id, i),
-        v => material.layers[index].params.set(spec.id, v),
+        v => {
+            // A value given on the command line replaces any keys.
+            material.layers[index].params.set_keys(spec.id, None);
+            material.layers[index].params.set(spec.id, v);
+        }
     }
     Ok(())
 }
@@ -418,7 +422,9 @@ pub fn run(args: &Args) -> Result<String> {
     if rows.is_empty() {
         bail!("tile {:?} of a {height}-row map has no rows; use fewer tiles", args.tile);
     }
-    let prepared = material.prepare();
+    // Keyed parameters take their values at the bake's time (and again at
+    // each frame's).
+    let prepared = material.prepare_at(args.time);
     let spec = BakeSpec {
         mapping,
         channel: channels[0],
@@ -449,6 +455,8 @@ pub fn run(args: &Args) -> Result<String> {
     for f in frame_numbers {
         let time = if args.frames.is_some() { f as f32 / args.fps } else { args.time };
         let spec = BakeSpec { time, ..spec.clone() };
+        let keyed = (material.is_keyed() && args.frames.is_some()).then(|| material.prepare_at(time));
+        let prepared = keyed.as_ref().unwrap_or(&prepared);
         let paths: Vec<PathBuf> = files.iter().map(|(path, _)| path_of_frame(path, f)).collect();
         let maps: Vec<MapFile<'_>> = paths
             .iter()
@@ -457,7 +465,7 @@ pub fn run(args: &Args) -> Result<String> {
             .map(|((path, (_, channel)), &format)| MapFile { path, channel: *channel, format, bits: args.bit_depth })
             .collect();
         let progress = TerminalProgress::new(rows.len(), &interrupted);
-        if let Err(e) = bake_set_to_files(&prepared, &spec, rows.clone(), &maps, args.margin, &progress) {
+        if let Err(e) = bake_set_to_files(prepared, &spec, rows.clone(), &maps, args.margin, &progress) {
             let what = if e.is::<crate::Cancelled>() { "interrupted" } else { "failed" };
             let done = match args.frames {
                 Some(_) if f > first_frame => format!("; frames {first_frame} to {} are complete", f - 1),

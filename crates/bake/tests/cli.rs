@@ -300,3 +300,54 @@ fn exr_bakes_stream_in_bands_and_stitch_exactly() {
     assert_eq!(whole.len(), 32 * 150 * 4);
     assert_eq!(stitched, whole);
 }
+
+#[test]
+fn keyed_parameters_take_their_values_at_each_frame_and_at_the_time() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = dir.path().join("fade-in.toml");
+    // A red solid fading in over black from 0 to 2 s.
+    std::fs::write(
+        &preset,
+        "format = 1\nname = \"fade in\"\n[[layers]]\ntexture = \"solid_fade\"\n[layers.params]\ncolor = [0.0, 0.0, 0.0]\n\
+         [[layers]]\ntexture = \"solid_fade\"\n[layers.params]\ncolor = [1.0, 0.0, 0.0]\n\
+         fade = { keys = [{ time = 0.0, value = 0.0 }, { time = 2.0, value = 1.0 }] }\n",
+    )
+    .unwrap();
+    let out = dir.path().join("f.png");
+    let run = bake(&[
+        preset.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "8x4",
+        "--frames",
+        "0..2",
+        "--fps",
+        "1",
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let red = |f: &str| rgb(&dir.path().join(f)).get_pixel(3, 2).0[0];
+    // sRGB of 0, 0.5 and 1 linear (0.5 is 187.5 of 255, dithered).
+    let half = 187..=188;
+    assert_eq!([red("f.0000.png"), red("f.0002.png")], [0, 255]);
+    assert!(half.contains(&red("f.0001.png")), "{}", red("f.0001.png"));
+    let at = dir.path().join("t.png");
+    let run = bake(&[preset.to_str().unwrap(), "-o", at.to_str().unwrap(), "--size", "8x4", "--time", "1"]);
+    assert!(run.status.success());
+    assert!(half.contains(&red("t.png")), "--time 1 is half way: {}", red("t.png"));
+    // --set replaces the keys with its value.
+    let set = dir.path().join("s.png");
+    let run = bake(&[
+        preset.to_str().unwrap(),
+        "-o",
+        set.to_str().unwrap(),
+        "--size",
+        "8x4",
+        "--time",
+        "1",
+        "--set",
+        "2.fade=1.0",
+    ]);
+    assert!(run.status.success());
+    assert_eq!(red("s.png"), 255);
+}

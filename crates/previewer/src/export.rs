@@ -153,7 +153,7 @@ fn run_export(material: &Material, s: &ExportJob, cx: &JobContext<()>) -> Outcom
         };
         let out = Output { path: &s.path, format, bits: s.bits, margin: s.margin };
         let progress = JobProgress { cx, done: AtomicUsize::new(0), total: s.size.1 };
-        bake::bake_to_file(&material.prepare(), &spec, 0..s.size.1, &out, &progress)
+        bake::bake_to_file(&material.prepare_at(s.time), &spec, 0..s.size.1, &out, &progress)
     })();
     match result {
         Ok(()) => Outcome::Written(s.path.clone()),

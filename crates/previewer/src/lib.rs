@@ -34,7 +34,7 @@ mod worker;
 pub use app::PatinaApp;
 pub use explore::{mutate, randomize};
 pub use gallery::Gallery;
-pub use worker::{RenderWorker, RenderedPass};
+pub use worker::{Mode, RenderWorker, RenderedPass};
 
 use std::path::PathBuf;
 

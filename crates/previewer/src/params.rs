@@ -24,9 +24,11 @@ pub fn tooltip(spec: &ParamSpec) -> String {
     format!("{}\n\nid: {} (bake --set LAYER.{}=…)", spec.doc, spec.id, spec.id)
 }
 
-/// The panel for the selected layer; every change is an undo step (a drag
-/// or a typed value is one).
-pub fn params_panel(ui: &mut Ui, editor: &mut Editor, locks: &mut Locks) {
+/// The panel for the selected layer at animation time `time`; every change
+/// is an undo step (a drag or a typed value is one). A keyed parameter
+/// shows its value at `time`, and editing it keys it there; the key strip
+/// below the parameters moves `time` between keys.
+pub fn params_panel(ui: &mut Ui, editor: &mut Editor, locks: &mut Locks, time: &mut f32) {
     let doc = editor.doc();
     let selected = doc.selected;
     let Some(layer) = doc.selected_layer() else {
@@ -47,18 +49,41 @@ pub fn params_panel(ui: &mut Ui, editor: &mut Editor, locks: &mut Locks) {
         let lock_key = (selected, spec.id.to_string());
         let mut locked = locks.contains(&lock_key);
         let inactive = spec.inactive_reason(&before, texture.params());
-        let row = ui.add_enabled_ui(inactive.is_none(), |ui| param_row(ui, spec, &mut params, &mut locked));
+        // The row shows and edits the value at the current time.
+        let mut shown = params.at(*time).into_owned();
+        let keying = texcore::keys::keyable(spec.kind).then(|| Keying::of(&params, spec.id, *time));
+        let row = ui.add_enabled_ui(inactive.is_none(), |ui| param_row(ui, spec, &mut shown, &mut locked, keying));
         if let Some(why) = inactive {
             row.response.on_disabled_hover_text(why);
         }
-        if row.inner.changed {
+        if row.inner.changed
+            && let Some(value) = shown.get(spec.id).cloned()
+        {
             key = Some(format!("{selected}.{}", spec.id));
             continuing |= row.inner.dragging;
+            if params.keys(spec.id).is_some() {
+                params.key(spec.id, *time, value);
+            } else {
+                params.set(spec.id, value);
+            }
             // A named starting point sets its parameters; editing one of
             // them by hand makes the choice "custom".
             match params.get(spec.id) {
                 Some(&ParamValue::Choice(i)) if !spec.sets.is_empty() => params.choose(texture.params(), spec.id, i),
                 _ => params.edited(texture.params(), spec.id),
+            }
+        }
+        if row.inner.key_toggled
+            && let Some(value) = shown.get(spec.id).cloned()
+        {
+            key = Some(format!("{selected}.{}.keys", spec.id));
+            match params.keys(spec.id) {
+                Some(keys) if keys.has_key_at(*time) => {
+                    let rest = keys.clone().without(*time);
+                    params.set_keys(spec.id, rest);
+                    params.set(spec.id, value);
+                }
+                _ => params.key(spec.id, *time, value),
             }
         }
         if locked {
@@ -67,9 +92,71 @@ pub fn params_panel(ui: &mut Ui, editor: &mut Editor, locks: &mut Locks) {
             locks.remove(&lock_key);
         }
     }
+    key_strip(ui, &params, time);
     if let Some(key) = key {
         editor.edit(&key, continuing, |d| d.material.layers[selected].params = params);
     }
+}
+
+/// A keyable parameter's keys as its row shows them.
+#[derive(Clone, Copy)]
+pub struct Keying {
+    /// The parameter has keys.
+    pub keyed: bool,
+    /// One of them is at the current time.
+    pub here: bool,
+}
+
+impl Keying {
+    fn of(params: &ParamSet, id: &str, time: f32) -> Self {
+        let keys = params.keys(id);
+        Self { keyed: keys.is_some(), here: keys.is_some_and(|k| k.has_key_at(time)) }
+    }
+}
+
+/// The times of the layer's keys on a strip, with buttons that step the
+/// time to the previous and next key.
+fn key_strip(ui: &mut Ui, params: &ParamSet, time: &mut f32) {
+    let mut times: Vec<f32> = params.keyed().flat_map(|(_, k)| k.keys().iter().map(|(t, _)| *t)).collect();
+    if times.is_empty() {
+        return;
+    }
+    times.sort_by(f32::total_cmp);
+    times.dedup_by(|a, b| (*a - *b).abs() < texcore::keys::SAME_TIME);
+    ui.separator();
+    ui.horizontal(|ui| {
+        let previous = times.iter().rev().copied().find(|t| *t < *time - texcore::keys::SAME_TIME);
+        let next = times.iter().copied().find(|t| *t > *time + texcore::keys::SAME_TIME);
+        if ui
+            .add_enabled(previous.is_some(), Button::new("previous key"))
+            .on_hover_text("Go to the previous key")
+            .clicked()
+        {
+            *time = previous.unwrap_or(*time);
+        }
+        let span = times.last().copied().unwrap_or(0.0).max(*time).max(1.0);
+        let (rect, response) = ui.allocate_exact_size(egui::vec2(200.0, 18.0), egui::Sense::click());
+        let painter = ui.painter();
+        painter.rect_filled(rect, 2.0, ui.visuals().extreme_bg_color);
+        let x = |t: f32| rect.left() + rect.width() * (t / span).clamp(0.0, 1.0);
+        for &t in &times {
+            let centre = egui::pos2(x(t), rect.center().y);
+            painter.circle_filled(centre, 4.0, ui.visuals().selection.bg_fill);
+        }
+        painter.vline(x(*time), rect.y_range(), ui.visuals().widgets.active.fg_stroke);
+        if response.clicked()
+            && let Some(pos) = response.interact_pointer_pos()
+        {
+            *time = ((pos.x - rect.left()) / rect.width() * span).max(0.0);
+        }
+        response.on_hover_text(format!(
+            "Keys at {} s; click to set the time",
+            times.iter().map(|t| format!("{t:.2}")).collect::<Vec<_>>().join(", ")
+        ));
+        if ui.add_enabled(next.is_some(), Button::new("next key")).on_hover_text("Go to the next key").clicked() {
+            *time = next.unwrap_or(*time);
+        }
+    });
 }
 
 /// What happened to one parameter this frame.
@@ -79,10 +166,20 @@ pub struct Edit {
     pub changed: bool,
     /// The change is part of a continuing drag (one undo step for all of it).
     pub dragging: bool,
+    /// The key button was clicked: key the value at the current time, or
+    /// remove the key there.
+    pub key_toggled: bool,
 }
 
-/// One parameter row: label, widget, reset and lock.
-pub fn param_row(ui: &mut Ui, spec: &ParamSpec, params: &mut ParamSet, locked: &mut bool) -> Edit {
+/// One parameter row: label, widget, reset, lock, and for a keyable
+/// parameter its key button.
+pub fn param_row(
+    ui: &mut Ui,
+    spec: &ParamSpec,
+    params: &mut ParamSet,
+    locked: &mut bool,
+    keying: Option<Keying>,
+) -> Edit {
     let mut edit = Edit::default();
     let current = params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
     ui.horizontal(|ui| {
@@ -159,6 +256,15 @@ pub fn param_row(ui: &mut Ui, spec: &ParamSpec, params: &mut ParamSet, locked: &
         }
         ui.add(Checkbox::without_text(locked))
             .on_hover_text(format!("Lock {} (randomize, mutate and evolution leave it alone)", spec.label));
+        if let Some(k) = keying {
+            let (text, name) = match (k.keyed, k.here) {
+                (_, true) => ("unkey", format!("Remove the key of {} at this time", spec.label)),
+                (true, false) => ("key", format!("Key {} at this time (it has keys at other times)", spec.label)),
+                (false, _) => ("key", format!("Key {} at this time (animate it)", spec.label)),
+            };
+            let button = ui.add(Button::new(text).small().selected(k.keyed)).accessible_name(&name).on_hover_text(name);
+            edit.key_toggled = button.clicked();
+        }
     });
     if let (ParamKind::ColorSpline, Some(ParamValue::Spline(s))) = (&spec.kind, params.get(spec.id).cloned()) {
         let mut spline = s;

@@ -97,6 +97,10 @@ impl RenderWorker {
                 if job.generation != shared.current() {
                     continue;
                 }
+                // Keyed parameters at the scene's time.
+                if job.material.is_keyed() {
+                    job.material = job.material.at(job.scene.time);
+                }
                 let budget = if job.mode == Mode::Playing { PLAYBACK_BUDGET } else { FIRST_PASS_BUDGET };
                 let settings = RenderSettings {
                     width: job.size,

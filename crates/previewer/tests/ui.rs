@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 
 use eframe::egui::{self, accesskit::Role};
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable as _;
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use previewer::PatinaApp;
 use texcore::{Layer, Material, ParamKind, ParamValue, registry};
 
@@ -338,4 +338,43 @@ fn a_wide_range_slider_moves_logarithmically() {
     // The middle of a logarithmic 0.1..1000 is √(0.1 · 1000) = 10; a linear
     // slider would put it at 500.
     assert!((3.0..30.0).contains(&zoom), "zoom {zoom} at the slider's middle");
+}
+
+#[test]
+fn a_parameter_is_keyed_at_the_current_time_and_stepped_between_keys() {
+    let mut h = harness_for(one_layer("solid_fade"));
+    h.run_steps(2);
+    let fade_keys = |h: &Harness<'_, PatinaApp>| {
+        h.state().material().layers[0].params.keys("fade").map(|k| k.keys().to_vec()).unwrap_or_default()
+    };
+    // Key the fade (1.0) at time 0, then move to 2 s and set it to 0.25:
+    // a keyed parameter keys its new value there.
+    h.get_by_label("Key Fade at this time (animate it)").click();
+    h.run_steps(2);
+    assert_eq!(fade_keys(&h), [(0.0, ParamValue::Float(1.0))]);
+    h.state_mut().scene_mut().time = 2.0;
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "Fade").set_value_accesskit(0.25);
+    h.run_steps(2);
+    assert_eq!(fade_keys(&h), [(0.0, ParamValue::Float(1.0)), (2.0, ParamValue::Float(0.25))]);
+    assert!(h.state().material().animated(), "a keyed material plays");
+    // Half way, the slider shows the keys' value there.
+    h.state_mut().scene_mut().time = 1.0;
+    h.run_steps(2);
+    let shown = h.get_by_role_and_label(Role::Slider, "Fade").accesskit_node().numeric_value();
+    assert!(shown.is_some_and(|v| (v - 0.625).abs() < 1e-6), "{shown:?}");
+    // The key strip steps between keys.
+    h.get_by_label("previous key").click();
+    h.run_steps(2);
+    assert_eq!(h.state_mut().scene_mut().time, 0.0);
+    h.get_by_label("next key").click();
+    h.run_steps(2);
+    assert_eq!(h.state_mut().scene_mut().time, 2.0);
+    // The key there is removed with its button, and undo brings it back.
+    h.get_by_label("Remove the key of Fade at this time").click();
+    h.run_steps(2);
+    assert_eq!(fade_keys(&h).len(), 1);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(fade_keys(&h).len(), 2, "undo restores the key");
 }

@@ -60,6 +60,7 @@ pub mod file;
 mod filtered;
 mod fractal;
 mod hash;
+pub mod keys;
 mod mapping;
 mod material;
 mod noise;
@@ -92,8 +93,8 @@ pub use noise::{
 };
 pub use param::{ChoiceSets, ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
 pub use preset::{
-    FORMAT_VERSION, Parsed, PresetError, load_preset, parse_preset, preset_to_toml, save_preset, value_from_toml,
-    value_to_toml,
+    FORMAT_VERSION, Parsed, PresetError, keys_from_toml, keys_to_toml, load_preset, parse_preset, preset_to_toml,
+    save_preset, value_from_toml, value_to_toml,
 };
 pub use rotation::{MIN_SEPARATION_DEGREES, RotationTable, lattice_separation_degrees};
 pub use shading::{ShadingContext, Surface};

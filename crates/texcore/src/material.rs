@@ -87,9 +87,16 @@ pub struct PreparedMaterial {
 
 impl Material {
     /// Prepares every enabled layer (unknown textures are skipped; presets
-    /// reject them when loading).
+    /// reject them when loading), keyed parameters at time 0.
     #[must_use]
     pub fn prepare(&self) -> PreparedMaterial {
+        self.prepare_at(0.0)
+    }
+
+    /// Prepares the material as it is at `time`: keyed parameters at
+    /// their keys' values then (see [`crate::keys`]).
+    #[must_use]
+    pub fn prepare_at(&self, time: f32) -> PreparedMaterial {
         let mut animated = false;
         let layers = self
             .layers
@@ -97,8 +104,8 @@ impl Material {
             .filter(|l| l.enabled)
             .filter_map(|l| {
                 let t = find_texture(&l.texture)?;
-                animated |= t.animated();
-                let shader = t.prepare(&l.params);
+                animated |= t.animated() || l.params.is_keyed();
+                let shader = t.prepare(&l.params.at(time));
                 let shader: Box<dyn Shader> = match l.roughness {
                     Some(r) => Box::new(WithRoughness { inner: shader, roughness: r.clamp(0.0, 1.0) }),
                     None => shader,
@@ -143,10 +150,32 @@ impl Material {
         Material { layers, preview: self.preview, ..Material::default() }
     }
 
-    /// Whether any enabled layer changes with time.
+    /// Whether any enabled layer changes with time (its texture animates,
+    /// or a parameter is keyed).
     #[must_use]
     pub fn animated(&self) -> bool {
-        self.layers.iter().any(|l| l.enabled && find_texture(&l.texture).is_some_and(|t| t.animated()))
+        self.layers
+            .iter()
+            .any(|l| l.enabled && (l.params.is_keyed() || find_texture(&l.texture).is_some_and(|t| t.animated())))
+    }
+
+    /// Whether any layer has keyed parameters.
+    #[must_use]
+    pub fn is_keyed(&self) -> bool {
+        self.layers.iter().any(|l| l.params.is_keyed())
+    }
+
+    /// The material as it is at `time`: every keyed parameter at its keys'
+    /// value, and no keys.
+    #[must_use]
+    pub fn at(&self, time: f32) -> Material {
+        let mut m = self.clone();
+        for layer in &mut m.layers {
+            if layer.params.is_keyed() {
+                layer.params = layer.params.at(time).into_owned();
+            }
+        }
+        m
     }
 }
 

@@ -6,7 +6,8 @@ use std::fmt;
 
 use glam::Vec3;
 
-use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Remap};
+use crate::keys::Keys;
+use crate::mapping::{ColorSpace, ColorSpline, Interpolation as SplineInterpolation, Remap};
 
 /// What kind of value a parameter holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -560,23 +561,97 @@ fn limits_text(low: f32, high: f32) -> String {
 }
 
 /// The values of a texture's parameters, by id. Missing values read as the
-/// spec's default.
+/// spec's default. A parameter may also carry keys ([`Keys`]): then its
+/// value at a time is the keys', and [`ParamSet::at`] gives the set as it
+/// is at that time.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ParamSet {
     values: BTreeMap<String, ParamValue>,
+    keys: BTreeMap<String, Keys>,
 }
 
 impl ParamSet {
     /// Every parameter at its default.
     #[must_use]
     pub fn defaults(specs: &[ParamSpec]) -> Self {
-        Self { values: specs.iter().map(|s| (s.id.to_string(), s.default.clone())).collect() }
+        Self { values: specs.iter().map(|s| (s.id.to_string(), s.default.clone())).collect(), keys: BTreeMap::new() }
     }
 
     /// Every parameter at a random value (see [`ParamSpec::random`]).
     #[must_use]
     pub fn random(specs: &[ParamSpec], rng: &mut crate::SplitMix64, beyond: f32) -> Self {
-        Self { values: specs.iter().map(|s| (s.id.to_string(), s.random(rng, beyond))).collect() }
+        Self {
+            values: specs.iter().map(|s| (s.id.to_string(), s.random(rng, beyond))).collect(),
+            keys: BTreeMap::new(),
+        }
+    }
+
+    /// The keys of parameter `id`, if it has any.
+    #[must_use]
+    pub fn keys(&self, id: &str) -> Option<&Keys> {
+        self.keys.get(id)
+    }
+
+    /// Every keyed parameter with its keys.
+    pub fn keyed(&self) -> impl Iterator<Item = (&str, &Keys)> {
+        self.keys.iter().map(|(id, k)| (id.as_str(), k))
+    }
+
+    /// Whether any parameter has keys (the set changes with time).
+    #[must_use]
+    pub fn is_keyed(&self) -> bool {
+        !self.keys.is_empty()
+    }
+
+    /// Gives parameter `id` the keys `keys` (None removes them; its value
+    /// is then the one it had at the time they were removed, see
+    /// [`ParamSet::set`]).
+    pub fn set_keys(&mut self, id: &str, keys: Option<Keys>) {
+        match keys {
+            Some(k) => {
+                self.keys.insert(id.to_string(), k);
+            }
+            None => {
+                self.keys.remove(id);
+            }
+        }
+    }
+
+    /// Keys parameter `id` at `time` to `value`: a key added (or replaced)
+    /// among its keys, or its first key.
+    pub fn key(&mut self, id: &str, time: f32, value: ParamValue) {
+        match self.keys.get_mut(id) {
+            Some(keys) => keys.insert(time, value.clone()),
+            None => {
+                if let Ok(keys) = Keys::new(crate::keys::Interpolation::default(), vec![(time, value.clone())]) {
+                    self.keys.insert(id.to_string(), keys);
+                }
+            }
+        }
+        self.values.insert(id.to_string(), value);
+    }
+
+    /// The set as it is at `time`: each keyed parameter at its keys' value,
+    /// and no keys (borrowed as it is when nothing is keyed).
+    ///
+    /// ```
+    /// use texcore::{ParamSet, ParamValue};
+    /// let mut params = ParamSet::default();
+    /// params.key("fade", 0.0, ParamValue::Float(0.0));
+    /// params.key("fade", 2.0, ParamValue::Float(1.0));
+    /// assert_eq!(params.at(1.5).get("fade"), Some(&ParamValue::Float(0.75)));
+    /// assert!(!params.at(1.5).is_keyed());
+    /// ```
+    #[must_use]
+    pub fn at(&self, time: f32) -> std::borrow::Cow<'_, ParamSet> {
+        if self.keys.is_empty() {
+            return std::borrow::Cow::Borrowed(self);
+        }
+        let mut values = self.values.clone();
+        for (id, keys) in &self.keys {
+            values.insert(id.clone(), keys.at(time));
+        }
+        std::borrow::Cow::Owned(ParamSet { values, keys: BTreeMap::new() })
     }
 
     /// Sets `id` to `value` without checking (see [`ParamSpec::check`]).
@@ -707,7 +782,9 @@ impl ParamSet {
     pub fn spline(&self, specs: &[ParamSpec], id: &str) -> ColorSpline {
         match self.get(id).unwrap_or(&find(specs, id).default) {
             ParamValue::Spline(s) => s.clone(),
-            _ => ColorSpline::new(&[(0.0, Vec3::ZERO), (1.0, Vec3::ONE)], Interpolation::Linear, ColorSpace::Oklab),
+            _ => {
+                ColorSpline::new(&[(0.0, Vec3::ZERO), (1.0, Vec3::ONE)], SplineInterpolation::Linear, ColorSpace::Oklab)
+            }
         }
     }
 

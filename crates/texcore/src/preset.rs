@@ -35,6 +35,7 @@ use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
 use crate::color::srgb_to_linear;
+use crate::keys::Keys;
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Knot, Spline};
 use crate::material::{Layer, Material};
 use crate::param::{ParamKind, ParamSet, ParamSpec, ParamValue};
@@ -199,13 +200,28 @@ pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
                     format!("{} has no parameter {:?}; valid: {}", texture.id(), key.get_ref(), valid.join(", ")),
                 ));
             };
-            let v = value_from_toml(spec, value.get_ref()).map_err(|m| cx.error(Some(value.span()), m))?;
-            match spec.check(&v) {
-                Ok(Some(note)) => notes.push(cx.note(value.span(), &note)),
-                Ok(None) => {}
-                Err(e) => return Err(cx.error(Some(value.span()), e.to_string())),
+            let keyed = value.get_ref().as_table().filter(|_| crate::keys::keyable(spec.kind));
+            let values = match keyed {
+                Some(table) => {
+                    let keys = keys_from_toml(spec, table).map_err(|m| cx.error(Some(value.span()), m))?;
+                    let values: Vec<ParamValue> = keys.keys().iter().map(|(_, v)| v.clone()).collect();
+                    params.set(spec.id, keys.at(0.0));
+                    params.set_keys(spec.id, Some(keys));
+                    values
+                }
+                None => {
+                    let v = value_from_toml(spec, value.get_ref()).map_err(|m| cx.error(Some(value.span()), m))?;
+                    params.set(spec.id, v.clone());
+                    vec![v]
+                }
+            };
+            for v in &values {
+                match spec.check(v) {
+                    Ok(Some(note)) => notes.push(cx.note(value.span(), &note)),
+                    Ok(None) => {}
+                    Err(e) => return Err(cx.error(Some(value.span()), e.to_string())),
+                }
             }
-            params.set(spec.id, v);
         }
         // A named starting point (a ridge shape) sets the parameters it is
         // for, except those the preset gives itself.
@@ -389,6 +405,58 @@ pub fn value_to_toml(spec: &ParamSpec, v: &ParamValue) -> toml::Value {
     }
 }
 
+/// A keyed parameter's keys from its preset table:
+/// `{ interpolation = "smooth", keys = [{ time = 0.0, value = 1.0 }, ...] }`
+/// (interpolation optional, linear by default).
+///
+/// # Errors
+/// A message naming what is wrong.
+pub fn keys_from_toml(spec: &ParamSpec, t: &toml::Table) -> Result<Keys, String> {
+    let id = spec.id;
+    let form = "{ interpolation = \"linear\" or \"smooth\", keys = [{ time = 0.0, value = ... }, ...] }";
+    for key in t.keys() {
+        if !["interpolation", "keys"].contains(&key.as_str()) {
+            return Err(format!("{id} has no field {key:?}; keyed values are {form}"));
+        }
+    }
+    let interpolation = match t.get("interpolation") {
+        None => crate::keys::Interpolation::default(),
+        Some(v) => v
+            .as_str()
+            .and_then(crate::keys::Interpolation::from_name)
+            .ok_or_else(|| format!("{id}: interpolation is \"linear\" or \"smooth\", not {v}"))?,
+    };
+    let list = t.get("keys").and_then(toml::Value::as_array).ok_or_else(|| format!("{id}: keyed values are {form}"))?;
+    let mut keys = Vec::with_capacity(list.len());
+    for (i, k) in list.iter().enumerate() {
+        let entry = k.as_table().filter(|e| e.len() == 2 && e.contains_key("time") && e.contains_key("value"));
+        let entry = entry.ok_or_else(|| format!("{id}: key {} is not {{ time = ..., value = ... }}", i + 1))?;
+        let time = finite_f32(&entry["time"], id).map_err(|_| format!("{id}: key {} has no finite time", i + 1))?;
+        let value = value_from_toml(spec, &entry["value"]).map_err(|e| format!("key {}: {e}", i + 1))?;
+        keys.push((time, value));
+    }
+    Keys::new(interpolation, keys).map_err(|e| format!("{id}: {e}"))
+}
+
+/// A keyed parameter's table, as [`keys_from_toml`] reads it.
+#[must_use]
+pub fn keys_to_toml(spec: &ParamSpec, keys: &Keys) -> toml::Value {
+    let mut t = toml::Table::new();
+    t.insert("interpolation".into(), toml::Value::String(keys.interpolation.name().into()));
+    let list = keys
+        .keys()
+        .iter()
+        .map(|(time, value)| {
+            let mut k = toml::Table::new();
+            k.insert("time".into(), float_value(*time));
+            k.insert("value".into(), value_to_toml(spec, value));
+            toml::Value::Table(k)
+        })
+        .collect();
+    t.insert("keys".into(), toml::Value::Array(list));
+    toml::Value::Table(t)
+}
+
 #[derive(Serialize)]
 struct PresetOut<'a> {
     format: i64,
@@ -420,7 +488,9 @@ pub fn preset_to_toml(material: &Material) -> String {
             let mut params = toml::Table::new();
             if let Some(t) = find_texture(&l.texture) {
                 for spec in t.params() {
-                    if let Some(v) = l.params.get(spec.id) {
+                    if let Some(keys) = l.params.keys(spec.id) {
+                        params.insert(spec.id.to_string(), keys_to_toml(spec, keys));
+                    } else if let Some(v) = l.params.get(spec.id) {
                         params.insert(spec.id.to_string(), value_to_toml(spec, v));
                     }
                 }

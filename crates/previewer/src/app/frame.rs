@@ -83,11 +83,11 @@ impl PatinaApp {
             }
             ui.separator();
         }
-        params_panel(ui, &mut self.editor, &mut self.locks);
+        params_panel(ui, &mut self.editor, &mut self.locks, &mut self.preview.scene.time);
         if let Some(layer) = self.editor.doc().selected_layer() {
             ui.separator();
             plots::layer_plots(ui, layer);
-            if texcore::find_texture(&layer.texture).is_some_and(|t| t.animated()) {
+            if layer.params.is_keyed() || texcore::find_texture(&layer.texture).is_some_and(|t| t.animated()) {
                 ui.label("This texture changes with time: press Play under the preview.");
             }
         }

@@ -164,3 +164,50 @@ fn a_named_joint_shape_fills_the_slopes_the_preset_leaves_out() {
     let (bottom, top, floor) = layer("top_slope = 2.5\nplateau_width = 0.0\n");
     assert_eq!((bottom, top, floor), (0.0, 2.5, 0.0));
 }
+
+#[test]
+fn keyed_parameters_round_trip_and_evaluate_through_their_keys() {
+    use crate::keys::{Interpolation, Keys};
+    let mut layer = Layer::new("checker_tiles").unwrap();
+    let floats = vec![(0.0, ParamValue::Float(1.0)), (2.0, ParamValue::Float(-1.0))];
+    layer.params.set_keys("top_slope", Some(Keys::new(Interpolation::Smooth, floats).unwrap()));
+    let colors = vec![(0.5, ParamValue::Color(Vec3::new(0.1, 0.2, 0.3))), (1.5, ParamValue::Color(Vec3::ONE))];
+    layer.params.set_keys("joint_color", Some(Keys::new(Interpolation::Linear, colors).unwrap()));
+    let mut fade = Layer::new("solid_fade").unwrap();
+    fade.params.key("fade", 0.0, ParamValue::Float(0.0));
+    fade.params.key("fade", 3.0, ParamValue::Float(1.0));
+    let m = Material { name: "keys".into(), layers: vec![layer, fade], ..Material::default() };
+    let text = preset_to_toml(&m);
+    let back = parse_preset(&text, "keys.toml").unwrap_or_else(|e| panic!("{e}\n{text}")).material;
+    assert_eq!(back.layers[0].params.keys("top_slope"), m.layers[0].params.keys("top_slope"), "{text}");
+    assert_eq!(back.layers[0].params.keys("joint_color"), m.layers[0].params.keys("joint_color"));
+    assert_eq!(back.layers[1].params.keys("fade"), m.layers[1].params.keys("fade"));
+    assert!(back.animated() && back.is_keyed());
+    // The material at a time is its keys' values there.
+    let specs = crate::find_texture("checker_tiles").unwrap().params();
+    let at = |t: f32| back.at(t).layers[0].params.float(specs, "top_slope");
+    assert_eq!((at(0.0), at(1.0), at(9.0)), (1.0, 0.0, -1.0));
+    assert!(!back.at(1.0).is_keyed());
+}
+
+#[test]
+fn broken_keys_are_located_errors() {
+    let keyed = |value: &str| GOOD.replace("scale = 0.5", &format!("scale = {value}"));
+    let cases = [
+        ("{ keys = [] }", "at least one key"),
+        ("{ keys = [{ time = 0.0, value = \"x\" }] }", "key 1"),
+        ("{ keys = [{ time = 0.0 }] }", "key 1 is not"),
+        ("{ keys = [{ time = 1.0, value = 0.1 }, { time = 1.0, value = 0.2 }] }", "two keys"),
+        ("{ interpolation = \"cubic\", keys = [{ time = 0.0, value = 0.1 }] }", "linear"),
+        ("{ frames = 3 }", "no field"),
+    ];
+    for (value, needle) in cases {
+        let e = error_of(&keyed(value));
+        assert_eq!((e.line, e.column), (Some(7), Some(9)), "{e}");
+        assert!(e.message.contains(needle), "{e} should mention {needle:?}");
+    }
+    // Each key's value is checked like a plain value: out of range is noted.
+    let parsed =
+        parse_preset(&keyed("{ keys = [{ time = 0.0, value = 0.5 }, { time = 1.0, value = 9.0 }] }"), "k.toml");
+    assert_eq!(parsed.unwrap().notes.len(), 1);
+}

@@ -1,0 +1,111 @@
+//! How the live preview feels, measured through the render worker exactly
+//! as the previewer drives it (a request per change, passes drained as
+//! they arrive, sRGB images ready to upload): for each preset and size, the
+//! time from a parameter change to the first pass and to full refinement,
+//! the time to relight after the light moves, and playback frames per
+//! second.
+//!
+//! ```sh
+//! cargo run --release -p previewer --example live_preview [PRESET ...]
+//! ```
+
+use std::time::{Duration, Instant};
+
+use previewer::{Mode, RenderWorker};
+use texcore::render::{Geometry, Light, PassReport, Scene};
+use texcore::{Material, ParamValue};
+
+/// Waits for the passes of `generation`: the time the first arrived and the
+/// time the last arrived, from `start`.
+fn passes(worker: &RenderWorker, generation: u64, start: Instant) -> (Duration, Duration, PassReport) {
+    let mut first = None;
+    loop {
+        if let Some(pass) = worker.latest().filter(|p| p.generation == generation) {
+            let at = start.elapsed();
+            first.get_or_insert(at);
+            if pass.report.last {
+                return (first.unwrap_or(at), at, pass.report);
+            }
+        }
+        std::thread::sleep(Duration::from_micros(200));
+    }
+}
+
+/// The material with its first layer's first float parameter scaled by
+/// `factor`: what a small slider drag does.
+fn nudged(material: &Material, factor: f32) -> Material {
+    let mut m = material.clone();
+    if let Some(layer) = m.layers.first_mut()
+        && let Some(texture) = texcore::find_texture(&layer.texture)
+        && let Some(spec) = texture.params().iter().find(|s| matches!(s.default, ParamValue::Float(_)))
+    {
+        let v = layer.params.float(texture.params(), spec.id);
+        layer.params.set(spec.id, ParamValue::Float(v * factor));
+    }
+    m
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let names: Vec<String> = std::env::args().skip(1).collect();
+    let names = if names.is_empty() {
+        ["marble", "granite", "gas-giant", "brick-wall", "led-countdown"].map(String::from).to_vec()
+    } else {
+        names
+    };
+    let worker = RenderWorker::spawn(None);
+    println!("| preset | size | first pass (ms) | full refinement (ms) | relight (ms) | playback (fps, step) |");
+    println!("|---|---|---|---|---|---|");
+    for name in &names {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../presets/{name}.toml"));
+        let material = texcore::load_preset(&path).unwrap_or_else(|e| panic!("{e}")).material;
+        let scene = Scene { geometry: material.preview.unwrap_or(Geometry::Sphere), ..Scene::default() };
+        for size in [512, 1024] {
+            // Warm up: tables measured, the cost per sample known.
+            for factor in [1.0, 1.01] {
+                let g = worker.request(&nudged(&material, factor), scene, size, Mode::Still);
+                passes(&worker, g, Instant::now());
+            }
+            let (mut firsts, mut fulls, mut relights) = (Vec::new(), Vec::new(), Vec::new());
+            for round in 0..5 {
+                let m = nudged(&material, if round % 2 == 0 { 1.02 } else { 1.0 });
+                let start = Instant::now();
+                let g = worker.request(&m, scene, size, Mode::Still);
+                let (first, full, _) = passes(&worker, g, start);
+                firsts.push(first.as_secs_f64() * 1e3);
+                fulls.push(full.as_secs_f64() * 1e3);
+                // The light moves: the finished surfaces are relit.
+                let moved = Light {
+                    direction: texcore::glam::Vec3::new(0.3 * round as f32, -0.8, 0.5).normalize(),
+                    ..scene.light
+                };
+                let start = Instant::now();
+                let g = worker.request(&m, Scene { light: moved, ..scene }, size, Mode::Still);
+                let (_, relit, report) = passes(&worker, g, start);
+                assert_eq!(report.new_samples, 0, "relit, not rendered again");
+                relights.push(relit.as_secs_f64() * 1e3);
+            }
+            // Playback: one request per frame at the clock's time, as the
+            // previewer does while playing.
+            let (start, mut frames, mut step) = (Instant::now(), 0u32, 0);
+            while start.elapsed() < Duration::from_secs(2) {
+                let time = start.elapsed().as_secs_f32();
+                let g = worker.request(&material, Scene { time, ..scene }, size, Mode::Playing);
+                let (_, _, report) = passes(&worker, g, Instant::now());
+                step = report.step;
+                frames += 1;
+            }
+            let fps = f64::from(frames) / start.elapsed().as_secs_f64();
+            println!(
+                "| {name} | {size}² | {:.0} | {:.0} | {:.1} | {fps:.0}, step {step} |",
+                median(firsts),
+                median(fulls),
+                median(relights)
+            );
+        }
+    }
+}
