@@ -239,6 +239,12 @@ impl PatinaApp {
         self.preview.size()
     }
 
+    /// The preview image's side on screen, in points.
+    #[must_use]
+    pub fn preview_side(&self) -> f32 {
+        self.preview.side()
+    }
+
     /// The generation of the image on screen, and its last pass.
     #[must_use]
     pub fn shown(&self) -> (u64, Option<texcore::render::PassReport>) {

@@ -30,6 +30,8 @@ pub struct Preview {
     last_pass: Option<PassReport>,
     shown_generation: u64,
     size: usize,
+    /// The image's side on screen, in points.
+    side: f32,
 }
 
 impl Preview {
@@ -46,6 +48,7 @@ impl Preview {
             last_pass: None,
             shown_generation: 0,
             size: PREVIEW_SIZE,
+            side: PREVIEW_SIZE as f32,
         }
     }
 
@@ -77,6 +80,12 @@ impl Preview {
     #[must_use]
     pub fn size(&self) -> usize {
         self.size
+    }
+
+    /// The image's side on screen, in points.
+    #[must_use]
+    pub fn side(&self) -> f32 {
+        self.side
     }
 
     /// Uploads the newest pass that has arrived (never waits).
@@ -143,7 +152,7 @@ impl Preview {
     /// (drag to move the light; in the map view drag pans, the wheel zooms
     /// and Shift+drag moves the light) and the animation controls.
     pub fn ui(&mut self, ui: &mut Ui) {
-        let Self { scene, playing, texture, size, clock, .. } = self;
+        let Self { scene, playing, texture, size, clock, side: shown_side, .. } = self;
         ui.horizontal_wrapped(|ui| {
             for g in Geometry::ALL {
                 ui.selectable_value(&mut scene.geometry, g, g.name()).on_hover_text(shape_tip(g));
@@ -160,6 +169,7 @@ impl Preview {
         // Render at the panel's physical pixels, so the image is shown
         // one to one: sharp, with no stretched blocks or stair-stepped rim.
         let pixels = (side * ui.ctx().pixels_per_point()).round() as usize;
+        *shown_side = side;
         *size = pixels.clamp(64, MAX_PREVIEW_SIZE);
         let (rect, response) = ui.allocate_exact_size(egui::vec2(side, side), egui::Sense::click_and_drag());
         let map = matches!(scene.view, View::Map(_));

@@ -65,6 +65,14 @@ pub fn first_step_for(ns_per_sample: Option<f64>, width: usize, height: usize, b
     step
 }
 
+/// The samples of a coarse pass of `step`: pixel (x·step, y·step) of
+/// `image` for every block, one pixel per block.
+fn samples_of(image: &texcore::render::Image, step: usize) -> texcore::render::Image {
+    let (w, h) = (image.width.div_ceil(step), image.height.div_ceil(step));
+    let pixels = (0..h).flat_map(|y| (0..w).map(move |x| image.get(x * step, y * step))).collect();
+    texcore::render::Image { width: w, height: h, pixels }
+}
+
 /// Handle to the render thread. Dropping it stops the thread without
 /// waiting for it.
 pub struct RenderWorker {
@@ -122,8 +130,20 @@ impl RenderWorker {
                         largest = report.new_samples;
                         ns_per_sample = Some(spent.as_secs_f64() * 1e9 / report.new_samples as f64);
                     }
+                    // A coarse pass holds one sample per step × step block:
+                    // send just those samples (the texture shows them as
+                    // blocks), not the full-size image, whose conversion
+                    // cost more than the pass at 1024².
+                    let coarse;
+                    let image = if report.step > 1 {
+                        coarse = samples_of(image, report.step);
+                        &coarse
+                    } else {
+                        image
+                    };
                     let bytes = image.to_srgba8();
-                    let image = eframe::egui::ColorImage::from_rgba_unmultiplied([image.width, image.height], &bytes);
+                    // Opaque, so premultiplied: a copy, not a conversion.
+                    let image = eframe::egui::ColorImage::from_rgba_premultiplied([image.width, image.height], &bytes);
                     let _ = pass_tx.send(RenderedPass { generation: job.generation, report: *report, image });
                     if let Some(ctx) = &repaint {
                         ctx.request_repaint();
@@ -199,6 +219,18 @@ impl Drop for RenderWorker {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_coarse_pass_is_sent_as_its_samples() {
+        let mut image = texcore::render::Image::new(5, 3);
+        for (i, p) in image.pixels.iter_mut().enumerate() {
+            *p = texcore::glam::Vec3::splat(i as f32);
+        }
+        let small = samples_of(&image, 2);
+        assert_eq!((small.width, small.height), (3, 2));
+        let values: Vec<f32> = small.pixels.iter().map(|p| p.x).collect();
+        assert_eq!(values, [0.0, 2.0, 4.0, 10.0, 12.0, 14.0]);
+    }
 
     #[test]
     fn the_first_pass_is_the_finest_that_fits_its_budget() {

@@ -222,26 +222,23 @@ fn a_knot_swatch_opens_on_the_first_click_and_escape_closes_it() {
 
 #[test]
 fn the_preview_renders_at_the_panels_physical_pixels() {
-    let sizes: Vec<usize> = [1.0, 2.0]
-        .into_iter()
-        .map(|ppp| {
-            let app = PatinaApp::new(one_layer("solid_fade"), None, None);
-            let mut h = Harness::builder()
-                .with_size(egui::vec2(1500.0, 1200.0))
-                .with_pixels_per_point(ppp)
-                .build_ui_state(|ui, app: &mut PatinaApp| app.ui(ui), app);
-            h.run_steps(3);
-            let size = h.state().preview_size();
-            // The request carries the size; its passes arrive to the last.
-            step_until(&mut h, "the full refinement", |app| {
-                let (shown, last) = app.shown();
-                shown == app.generation() && last.is_some_and(|r| r.last)
-            });
-            size
-        })
-        .collect();
-    assert!((600..=1100).contains(&sizes[0]), "a panel of about 850 points: {sizes:?}");
-    assert!(sizes[1].abs_diff(2 * sizes[0]) <= 2, "twice the pixels at 2 pixels per point: {sizes:?}");
+    for ppp in [1.0f32, 2.0] {
+        let app = PatinaApp::new(one_layer("solid_fade"), None, None);
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(1500.0, 1200.0))
+            .with_pixels_per_point(ppp)
+            .build_ui_state(|ui, app: &mut PatinaApp| app.ui(ui), app);
+        h.run_steps(3);
+        let (size, side) = (h.state().preview_size(), h.state().preview_side());
+        assert!((600.0..=1100.0).contains(&side), "a panel of about 850 points: {side}");
+        // The image has as many pixels as its panel at this scale.
+        assert_eq!(size, (side * ppp).round() as usize, "at {ppp} pixels per point");
+        // The request carries the size; its passes arrive to the last.
+        step_until(&mut h, "the full refinement", |app| {
+            let (shown, last) = app.shown();
+            shown == app.generation() && last.is_some_and(|r| r.last)
+        });
+    }
 }
 
 #[test]

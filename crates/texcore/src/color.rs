@@ -9,6 +9,24 @@ pub fn linear_to_srgb(c: f32) -> f32 {
     if c <= 0.003_130_8 { 12.92 * c.max(0.0) } else { 1.055 * c.min(1.0).powf(1.0 / 2.4) - 0.055 }
 }
 
+/// The 8-bit sRGB code of linear `c`: `linear_to_srgb(c)` scaled to 255
+/// and rounded, found among the 255 linear values where the code steps up
+/// (a binary search of eight compares instead of a `powf`, which made
+/// converting a 1024² preview pass cost more than rendering it).
+///
+/// ```
+/// use texcore::color::{linear_to_srgb, linear_to_srgb8};
+/// assert_eq!(linear_to_srgb8(0.5), (linear_to_srgb(0.5) * 255.0 + 0.5) as u8);
+/// assert_eq!((linear_to_srgb8(-1.0), linear_to_srgb8(2.0), linear_to_srgb8(f32::NAN)), (0, 255, 0));
+/// ```
+#[must_use]
+pub fn linear_to_srgb8(c: f32) -> u8 {
+    static STEPS: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
+    let steps = STEPS.get_or_init(|| std::array::from_fn(|k| srgb_to_linear((k as f32 + 0.5) / 255.0)));
+    // NaN compares false everywhere and so lands on 0.
+    steps.partition_point(|&step| step <= c) as u8
+}
+
 /// Inverse sRGB transfer function: encoded [0, 1] to linear [0, 1].
 #[must_use]
 pub fn srgb_to_linear(c: f32) -> f32 {
@@ -83,6 +101,21 @@ pub fn hsv_to_rgb(hsv: Vec3) -> Vec3 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn srgb8_codes_equal_rounding_the_curve() {
+        let mut mismatches = 0;
+        for i in 0..=200_000 {
+            let c = i as f32 / 200_000.0;
+            let exact = linear_to_srgb(c) * 255.0 + 0.5;
+            if linear_to_srgb8(c) != exact as u8 {
+                // Only where the curve sits on a rounding edge.
+                assert!((exact - exact.round()).abs() < 1e-3, "{c}: {} vs {exact}", linear_to_srgb8(c));
+                mismatches += 1;
+            }
+        }
+        assert!(mismatches < 20, "{mismatches}");
+    }
+
     use super::*;
 
     #[test]

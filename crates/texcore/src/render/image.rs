@@ -2,7 +2,9 @@
 
 use glam::Vec3;
 
-use crate::color::linear_to_srgb;
+use rayon::prelude::*;
+
+use crate::color::linear_to_srgb8;
 
 /// A rendered image, row 0 at the top, linear RGB.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,16 +30,18 @@ impl Image {
         self.pixels[y * self.width + x]
     }
 
-    /// sRGB-encoded RGBA bytes, row-major (what a screen or PNG wants).
+    /// sRGB-encoded RGBA bytes, row-major (what a screen or PNG wants),
+    /// converted in parallel: the previewer converts every pass.
     #[must_use]
     pub fn to_srgba8(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(self.pixels.len() * 4);
-        for p in &self.pixels {
-            for c in p.to_array() {
-                out.push((linear_to_srgb(c) * 255.0 + 0.5) as u8);
+        let mut out = vec![255u8; self.pixels.len() * 4];
+        out.par_chunks_mut(4 * 1024).zip(self.pixels.par_chunks(1024)).for_each(|(bytes, pixels)| {
+            for (px, p) in bytes.chunks_exact_mut(4).zip(pixels) {
+                px[0] = linear_to_srgb8(p.x);
+                px[1] = linear_to_srgb8(p.y);
+                px[2] = linear_to_srgb8(p.z);
             }
-            out.push(255);
-        }
+        });
         out
     }
 

@@ -263,8 +263,9 @@ pub struct Shaded {
     pub width: usize,
     /// Rows.
     pub height: usize,
-    /// Row-major pixels.
-    pub pixels: Vec<Option<ShadedPixel>>,
+    /// The pixels the shape covers, by row-major index (the others show
+    /// the background), in the order the render shaded them.
+    pub pixels: Vec<(usize, ShadedPixel)>,
     /// The scene they were rendered in (its light is replaced when
     /// relighting).
     pub scene: Scene,
@@ -280,12 +281,19 @@ impl Shaded {
         let scene = Scene { light: *light, ..self.scene };
         let mut image = Image::new(self.width, self.height);
         let w = self.width.max(1);
-        image.pixels.par_chunks_mut(w).zip(self.pixels.par_chunks(w)).enumerate().for_each(|(y, (row, shaded))| {
-            for (x, (px, s)) in row.iter_mut().zip(shaded).enumerate() {
-                let bg = background(x, y);
-                *px = s.map_or(bg, |s| shown(&scene, self.basis, s.ray_dir, &s.surface, bg));
+        image.pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+            for (x, px) in row.iter_mut().enumerate() {
+                *px = background(x, y);
             }
         });
+        let lit: Vec<(usize, Vec3)> = self
+            .pixels
+            .par_iter()
+            .map(|(i, s)| (*i, shown(&scene, self.basis, s.ray_dir, &s.surface, background(i % w, i / w))))
+            .collect();
+        for (i, c) in lit {
+            image.pixels[i] = c;
+        }
         image
     }
 }
@@ -379,7 +387,9 @@ pub fn render_keeping(
             .collect::<Result<Vec<Vec<(usize, Vec3, Option<ShadedPixel>)>>, Cancelled>>()
     };
     let mut samples = vec![Vec3::ZERO; w * h];
-    let mut kept: Vec<Option<ShadedPixel>> = if keep { vec![None; w * h] } else { Vec::new() };
+    // Kept surfaces are gathered as they come: a full-size array of them
+    // (64 bytes a pixel) made up front cost more than a 1024² first pass.
+    let mut kept: Vec<(usize, ShadedPixel)> = Vec::new();
     let mut display = Image::new(w, h);
     let mut step = first_step;
     let mut pass = 0;
@@ -391,8 +401,8 @@ pub fn render_keeping(
             new_samples += tile.len();
             for (i, c, shaded) in tile {
                 samples[i] = c;
-                if keep {
-                    kept[i] = shaded;
+                if let Some(s) = shaded {
+                    kept.push((i, s));
                 }
             }
         }
