@@ -396,6 +396,7 @@ impl BakeSpec {
             ray_dir: -sp.n,
             // Filled by the caller, which knows the map position.
             uv: Vec2::ZERO,
+            uv_scale: sp.scale,
             time: self.time,
             // One texel's world size: the mapping's stretch over the resolution.
             footprint: (sp.scale.x * inverse_size.x).max(sp.scale.y * inverse_size.y),

@@ -41,7 +41,7 @@ fn lists_textures_and_params() {
     let out = bake(&["--list-textures"]);
     assert!(out.status.success());
     let ids = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(ids.lines().count(), 18);
+    assert_eq!(ids.lines().count(), 19);
     assert!(ids.lines().any(|l| l == "marble"));
     let out = bake(&["--list-params", "marble"]);
     let text = String::from_utf8(out.stdout).unwrap();

@@ -237,6 +237,18 @@ pub fn param_row(
                 }
                 any
             }
+            (ParamKind::File, ParamValue::File(path)) => {
+                let r = ui
+                    .add(egui::TextEdit::singleline(path).hint_text("path to a PNG, JPEG or EXR").desired_width(180.0))
+                    .labelled_by(label.id);
+                // Say at once when the picture cannot be used.
+                if !path.is_empty()
+                    && let Err(why) = texcore::picture::Picture::load(std::path::Path::new(path.as_str()))
+                {
+                    ui.colored_label(egui::Color32::from_rgb(230, 140, 80), "!").on_hover_text(why);
+                }
+                Some(r)
+            }
             (ParamKind::ColorSpline, ParamValue::Spline(_)) => None,
             _ => None,
         };

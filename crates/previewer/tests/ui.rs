@@ -54,6 +54,9 @@ fn every_parameter_of_every_texture_has_a_labeled_widget() {
                     let knots = count(&h, Some(Role::Button), |l| l.starts_with(&format!("{} knot", spec.label)));
                     assert!(knots >= 2, "{}.{}: spline knots", texture.id(), spec.id);
                 }
+                ParamKind::File => {
+                    assert!(named(Role::TextInput) >= 1, "{}.{}: path field", texture.id(), spec.id);
+                }
                 ParamKind::Color | ParamKind::Choice(_) => {
                     assert!(count(&h, None, |l| l == spec.label) >= 1, "{}.{}", texture.id(), spec.id);
                 }

@@ -66,6 +66,7 @@ mod material;
 mod noise;
 mod param;
 pub mod pattern;
+pub mod picture;
 mod preset;
 pub mod render;
 mod rotation;
@@ -93,8 +94,8 @@ pub use noise::{
 };
 pub use param::{ChoiceSets, ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
 pub use preset::{
-    FORMAT_VERSION, Parsed, PresetError, keys_from_toml, keys_to_toml, load_preset, parse_preset, preset_to_toml,
-    save_preset, value_from_toml, value_to_toml,
+    FORMAT_VERSION, Parsed, PresetError, keys_from_toml, keys_to_toml, load_preset, parse_preset, parse_preset_in,
+    preset_to_toml, save_preset, value_from_toml, value_to_toml,
 };
 pub use rotation::{MIN_SEPARATION_DEGREES, RotationTable, lattice_separation_degrees};
 pub use shading::{ShadingContext, Surface};

@@ -26,6 +26,9 @@ pub enum ParamKind {
     ColorSpline,
     /// Four transition levels (Fig. 6.2), as fractions 0 to 1.
     Levels,
+    /// A file: an image map's picture. In a preset its path is relative
+    /// to the preset's folder.
+    File,
 }
 
 impl ParamKind {
@@ -40,6 +43,7 @@ impl ParamKind {
             ParamKind::Choice(_) => "choice",
             ParamKind::ColorSpline => "color-spline",
             ParamKind::Levels => "levels",
+            ParamKind::File => "file",
         }
     }
 }
@@ -61,6 +65,8 @@ pub enum ParamValue {
     Spline(ColorSpline),
     /// Four ordered levels.
     Levels([f32; 4]),
+    /// A file's path (empty: none chosen).
+    File(String),
 }
 
 impl fmt::Display for ParamValue {
@@ -72,6 +78,7 @@ impl fmt::Display for ParamValue {
             ParamValue::Color(c) => write!(f, "[{}, {}, {}]", c.x, c.y, c.z),
             ParamValue::Choice(i) => write!(f, "#{i}"),
             ParamValue::Spline(s) => write!(f, "spline of {} knots", s.spline.knots().len()),
+            ParamValue::File(path) => write!(f, "{path:?}"),
             ParamValue::Levels(l) => write!(f, "[{}, {}, {}, {}]", l[0], l[1], l[2], l[3]),
         }
     }
@@ -278,6 +285,24 @@ impl ParamSpec {
         }
     }
 
+    /// A file parameter (an image map's picture), none chosen by default.
+    #[must_use]
+    pub fn file(id: &'static str, label: &'static str, doc: &'static str) -> Self {
+        Self {
+            id,
+            label,
+            doc,
+            kind: ParamKind::File,
+            default: ParamValue::File(String::new()),
+            range: None,
+            limits: UNLIMITED,
+            only_when: None,
+            sets: &[],
+            remap: None,
+            unit: "",
+        }
+    }
+
     /// This spec with hard limits `low` to `high` (see [`ParamSpec::limits`]).
     #[must_use]
     pub fn limited(mut self, low: f32, high: f32) -> Self {
@@ -428,6 +453,7 @@ impl ParamSpec {
                 }
                 Ok(l.iter().find_map(|&v| outside(v)))
             }
+            (ParamKind::File, ParamValue::File(_)) => Ok(None),
             _ => Err(wrong()),
         }
     }
@@ -794,6 +820,15 @@ impl ParamSet {
         match self.get(id).unwrap_or(&find(specs, id).default) {
             ParamValue::Levels(l) => *l,
             _ => [0.25, 0.5, 1.0, 1.0],
+        }
+    }
+
+    /// File parameter `id`'s path (empty when none is chosen).
+    #[must_use]
+    pub fn file(&self, specs: &[ParamSpec], id: &str) -> String {
+        match self.get(id).unwrap_or(&find(specs, id).default) {
+            ParamValue::File(path) => path.clone(),
+            _ => String::new(),
         }
     }
 }

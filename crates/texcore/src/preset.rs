@@ -152,6 +152,16 @@ impl Context<'_> {
 /// # Errors
 /// A [`PresetError`] naming the line and column of the first problem.
 pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
+    parse_preset_in(text, origin, None)
+}
+
+/// [`parse_preset`] for a preset in folder `base`: the paths of its
+/// pictures are relative to it (to the working directory without one),
+/// and each must be a picture that reads.
+///
+/// # Errors
+/// A [`PresetError`] naming the line and column of the first problem.
+pub fn parse_preset_in(text: &str, origin: &str, base: Option<&Path>) -> Result<Parsed, PresetError> {
     let cx = Context { text, origin };
     let file: PresetFile = toml::from_str(text).map_err(|e| cx.error(e.span(), e.message().trim().to_string()))?;
     if *file.format.get_ref() != FORMAT_VERSION {
@@ -210,7 +220,19 @@ pub fn parse_preset(text: &str, origin: &str) -> Result<Parsed, PresetError> {
                     values
                 }
                 None => {
-                    let v = value_from_toml(spec, value.get_ref()).map_err(|m| cx.error(Some(value.span()), m))?;
+                    let mut v = value_from_toml(spec, value.get_ref()).map_err(|m| cx.error(Some(value.span()), m))?;
+                    if let ParamValue::File(path) = &v
+                        && !path.is_empty()
+                    {
+                        let resolved = base.map_or_else(|| Path::new(path).to_path_buf(), |b| b.join(path));
+                        crate::picture::Picture::load(&resolved).map_err(|e| {
+                            cx.error(
+                                Some(value.span()),
+                                format!("{}: cannot read the picture {}: {e}", spec.id, resolved.display()),
+                            )
+                        })?;
+                        v = ParamValue::File(resolved.display().to_string());
+                    }
                     params.set(spec.id, v.clone());
                     vec![v]
                 }
@@ -260,7 +282,10 @@ pub fn load_preset(path: &Path) -> Result<Parsed, PresetError> {
     let bytes =
         crate::file::read_bytes(path, crate::file::PRESET_SIZE_LIMIT).map_err(|e| cannot_read(e.to_string()))?;
     let text = String::from_utf8(bytes).map_err(|_| cannot_read("not UTF-8 text".into()))?;
-    parse_preset(&text, &origin)
+    // Absolute, so the picture paths it resolves outlive a change of the
+    // working directory (a session restored elsewhere).
+    let path = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    parse_preset_in(&text, &origin, Some(path.parent().unwrap_or(Path::new(""))))
 }
 
 const INTERPOLATIONS: [(&str, Interpolation); 4] = [
@@ -334,6 +359,9 @@ pub fn value_from_toml(spec: &ParamSpec, v: &toml::Value) -> Result<ParamValue, 
                 .ok_or_else(|| format!("{id} has no option {s:?}; valid: {}", options.join(", ")))
         }
         ParamKind::Levels => numbers::<4>(v, id).map(ParamValue::Levels),
+        ParamKind::File => {
+            v.as_str().map(|s| ParamValue::File(s.to_string())).ok_or_else(|| format!("{id} takes a file path"))
+        }
         ParamKind::ColorSpline => {
             let t = v.as_table().ok_or_else(|| format!("{id} takes a table {{ interpolation, space, knots }}"))?;
             for key in t.keys() {
@@ -390,6 +418,7 @@ pub fn value_to_toml(spec: &ParamSpec, v: &ParamValue) -> toml::Value {
             _ => V::Integer(*i as i64),
         },
         ParamValue::Levels(l) => floats(l),
+        ParamValue::File(path) => V::String(path.clone()),
         ParamValue::Spline(s) => {
             let mut t = toml::Table::new();
             let interp =
@@ -523,7 +552,29 @@ pub fn preset_to_toml(material: &Material) -> String {
 /// # Errors
 /// The I/O error, with the path in its message.
 pub fn save_preset(material: &Material, path: &Path) -> std::io::Result<()> {
-    crate::file::write_atomically(path, preset_to_toml(material).as_bytes())
+    // Pictures in the preset's folder (or below) are written relative to
+    // it, so the folder moves as a whole.
+    let mut material = material.clone();
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let folder = absolute.parent().unwrap_or(Path::new(""));
+    for layer in &mut material.layers {
+        let files: Vec<(String, String)> = layer
+            .params
+            .iter()
+            .filter_map(|(id, v)| match v {
+                ParamValue::File(f) => Path::new(f)
+                    .strip_prefix(folder)
+                    .ok()
+                    .filter(|_| !folder.as_os_str().is_empty())
+                    .map(|rel| (id.to_string(), rel.display().to_string())),
+                _ => None,
+            })
+            .collect();
+        for (id, rel) in files {
+            layer.params.set(&id, ParamValue::File(rel));
+        }
+    }
+    crate::file::write_atomically(path, preset_to_toml(&material).as_bytes())
 }
 
 #[cfg(test)]

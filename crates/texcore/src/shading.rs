@@ -17,6 +17,10 @@ pub struct ShadingContext {
     pub ray_dir: Vec3,
     /// Surface parameterization, when the geometry has one.
     pub uv: Vec2,
+    /// World length of one unit of `uv`'s u and of its v there (1 where
+    /// unknown): a texture that reads `uv` sees `footprint / uv_scale` of
+    /// its map per pixel.
+    pub uv_scale: Vec2,
     /// Animation time in seconds.
     pub time: f32,
     /// World size of one final pixel at `p` (0: no antialiasing).
@@ -39,6 +43,7 @@ impl ShadingContext {
             ray_origin: p + n * 4.0,
             ray_dir: -n,
             uv: Vec2::ZERO,
+            uv_scale: Vec2::ONE,
             time: 0.0,
             footprint: 0.0,
             curvature: None,

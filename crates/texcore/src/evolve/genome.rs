@@ -65,6 +65,8 @@ impl Genome {
                         ParamValue::Spline(c) if !c.spline.knots().is_empty() => Kind::Spline(c.spline.knots().len()),
                         _ => continue,
                     },
+                    // A picture is the artist's choice, not a gene.
+                    ParamKind::File => continue,
                 };
                 len += match kind {
                     Kind::Color => 3,

@@ -211,3 +211,32 @@ fn broken_keys_are_located_errors() {
         parse_preset(&keyed("{ keys = [{ time = 0.0, value = 0.5 }, { time = 1.0, value = 9.0 }] }"), "k.toml");
     assert_eq!(parsed.unwrap().notes.len(), 1);
 }
+
+#[test]
+fn pictures_are_relative_to_the_preset_and_bad_ones_are_located_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("images")).unwrap();
+    image::RgbaImage::from_pixel(2, 2, image::Rgba([10, 20, 30, 255])).save(dir.path().join("images/p.png")).unwrap();
+    let text = |file: &str| {
+        format!("format = 1\nname = \"x\"\n[[layers]]\ntexture = \"image_map\"\n[layers.params]\nfile = \"{file}\"\n")
+    };
+    let preset = dir.path().join("pic.toml");
+    std::fs::write(&preset, text("images/p.png")).unwrap();
+    let m = load_preset(&preset).unwrap().material;
+    let specs = crate::find_texture("image_map").unwrap().params();
+    let file = m.layers[0].params.file(specs, "file");
+    assert!(Path::new(&file).is_absolute() && file.ends_with("p.png"), "{file}");
+    // Saved beside it, the path is relative again.
+    let copy = dir.path().join("copy.toml");
+    save_preset(&m, &copy).unwrap();
+    assert!(std::fs::read_to_string(&copy).unwrap().contains("file = \"images/p.png\""));
+    assert_eq!(load_preset(&copy).unwrap().material.layers, m.layers);
+    // A missing or broken picture is an error at the value.
+    std::fs::write(dir.path().join("images/broken.png"), b"not a png").unwrap();
+    for file in ["images/missing.png", "images/broken.png"] {
+        std::fs::write(&preset, text(file)).unwrap();
+        let e = load_preset(&preset).unwrap_err();
+        assert_eq!((e.line, e.column), (Some(6), Some(8)), "{e}");
+        assert!(e.message.contains("cannot read the picture"), "{e}");
+    }
+}

@@ -150,6 +150,7 @@ impl<'a> Frame<'a> {
                 ray_origin: sp.p + sp.n * 4.0,
                 ray_dir: -sp.n,
                 uv,
+                uv_scale: sp.scale,
                 time: self.scene.time,
                 footprint: (sp.scale.x * size.x).max(sp.scale.y * size.y),
                 curvature: sp.curvature,
@@ -168,6 +169,7 @@ impl<'a> Frame<'a> {
             ray_origin: origin,
             ray_dir: dir,
             uv: hit.uv,
+            uv_scale: hit.uv_scale,
             time: self.scene.time,
             // One pixel's size at the hit: the view's height at that
             // distance over the image's shorter side.

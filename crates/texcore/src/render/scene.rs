@@ -82,6 +82,8 @@ pub struct Hit {
     pub uv: Vec2,
     /// Mean curvature.
     pub curvature: f32,
+    /// World length of one unit of `uv`'s u and of its v there.
+    pub uv_scale: Vec2,
 }
 
 /// A camera: eye, looking at the origin, and the half-height of the view at
@@ -140,7 +142,8 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
                 let p = origin + dir * t;
                 let n = p.normalize();
                 let uv = uv::sphere_uv(n);
-                Hit { p, n, ray: (origin, dir), distance: t, uv, curvature: 1.0 }
+                let uv_scale = Vec2::new(std::f32::consts::TAU * n.truncate().length().max(1e-3), std::f32::consts::PI);
+                Hit { p, n, ray: (origin, dir), distance: t, uv, curvature: 1.0, uv_scale }
             })
         }
         Geometry::Plane => {
@@ -156,6 +159,7 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
                 distance: t,
                 uv: uv::plane_uv(p),
                 curvature: 0.0,
+                uv_scale: Vec2::splat(2.0),
             })
         }
         Geometry::Cylinder => {
@@ -172,7 +176,8 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
                 if t > 0.0 && p.z.abs() <= 1.0 {
                     let n = (p.truncate() / r).extend(0.0);
                     let uv = uv::cylinder_uv(p);
-                    best = Some(Hit { p, n, ray: (origin, dir), distance: t, uv, curvature: 0.5 / r });
+                    let uv_scale = Vec2::new(std::f32::consts::TAU * r, 2.0);
+                    best = Some(Hit { p, n, ray: (origin, dir), distance: t, uv, curvature: 0.5 / r, uv_scale });
                 }
             }
             // The top cap.
@@ -188,6 +193,7 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
                         distance: t,
                         uv,
                         curvature: 0.0,
+                        uv_scale: Vec2::splat(2.0 * r),
                     });
                 }
             }
@@ -239,7 +245,8 @@ fn torus(origin: Vec3, dir: Vec3) -> Option<Hit> {
     // Mean curvature of a torus: (R + 2r cos v) / (2r (R + r cos v)).
     let cos_v = n.dot(ring_dir);
     let curvature = (RING + 2.0 * TUBE * cos_v) / (2.0 * TUBE * (RING + TUBE * cos_v));
-    Some(Hit { p, n, ray: (origin, dir), distance: t, uv: uv::torus_uv(p), curvature })
+    let uv_scale = Vec2::new(std::f32::consts::TAU * (RING + TUBE * cos_v), std::f32::consts::TAU * TUBE);
+    Some(Hit { p, n, ray: (origin, dir), distance: t, uv: uv::torus_uv(p), curvature, uv_scale })
 }
 
 /// The rounded box: half the side of its flat faces, and its edges' radius.
@@ -287,7 +294,16 @@ fn rounded_box(origin: Vec3, dir: Vec3) -> Option<Hit> {
         (q.x, q.z)
     };
     let uv = Vec2::new((x / extent + 1.0) * 0.5, (1.0 - y / extent) * 0.5);
-    Some(Hit { p: origin + dir * t, n: box_turn(n, BOX_TURN), ray: (origin, dir), distance: t, uv, curvature })
+    let uv_scale = Vec2::splat(2.0 * extent);
+    Some(Hit {
+        p: origin + dir * t,
+        n: box_turn(n, BOX_TURN),
+        ray: (origin, dir),
+        distance: t,
+        uv,
+        curvature,
+        uv_scale,
+    })
 }
 
 #[cfg(test)]

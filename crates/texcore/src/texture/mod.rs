@@ -15,6 +15,7 @@ mod gamma;
 mod gas_sphere;
 mod hex_tiles;
 mod hue_rotate;
+mod image_map;
 mod led_display;
 mod mandelbrot;
 mod marble;
@@ -116,6 +117,7 @@ pub fn registry() -> &'static [Box<dyn Texture>] {
             Box::new(basketball::Basketball::new()),
             Box::new(time_noise::TimeNoise::new()),
             Box::new(dragon_scales::DragonScales::new()),
+            Box::new(image_map::ImageMap::new()),
         ]
     })
 }

@@ -27,10 +27,10 @@ fn random_context(rng: &mut SplitMix64) -> ShadingContext {
 #[test]
 fn ids_are_unique_and_specs_are_sane() {
     let mut ids: Vec<&str> = registry().iter().map(|t| t.id()).collect();
-    assert_eq!(ids.len(), 18, "the chapter's texture library has 18 textures");
+    assert_eq!(ids.len(), 19, "the chapter's texture library has 18 textures, and the image map");
     ids.sort_unstable();
     ids.dedup();
-    assert_eq!(ids.len(), 18, "texture ids are unique");
+    assert_eq!(ids.len(), 19, "texture ids are unique");
     for t in registry() {
         let mut names: Vec<&str> = t.params().iter().map(|p| p.id).collect();
         names.sort_unstable();
