@@ -153,21 +153,31 @@ fn default_limits((low, _): (f32, f32)) -> (f32, f32) {
 const UNLIMITED: (f32, f32) = (f32::NEG_INFINITY, f32::INFINITY);
 
 impl ParamSpec {
-    /// A float parameter with a suggested range.
-    #[must_use]
-    pub fn float(id: &'static str, label: &'static str, doc: &'static str, default: f32, range: (f32, f32)) -> Self {
+    /// A parameter of `kind` defaulting to `default`: no suggested range,
+    /// no limits, always relevant.
+    fn of_kind(id: &'static str, label: &'static str, doc: &'static str, kind: ParamKind, default: ParamValue) -> Self {
         Self {
             id,
             label,
             doc,
-            kind: ParamKind::Float,
-            default: ParamValue::Float(default),
-            range: Some(range),
-            limits: default_limits(range),
+            kind,
+            default,
+            range: None,
+            limits: UNLIMITED,
             only_when: None,
             sets: &[],
             remap: None,
             unit: "",
+        }
+    }
+
+    /// A float parameter with a suggested range.
+    #[must_use]
+    pub fn float(id: &'static str, label: &'static str, doc: &'static str, default: f32, range: (f32, f32)) -> Self {
+        Self {
+            range: Some(range),
+            limits: default_limits(range),
+            ..Self::of_kind(id, label, doc, ParamKind::Float, ParamValue::Float(default))
         }
     }
 
@@ -175,54 +185,22 @@ impl ParamSpec {
     #[must_use]
     pub fn int(id: &'static str, label: &'static str, doc: &'static str, default: i64, range: (i64, i64)) -> Self {
         Self {
-            id,
-            label,
-            doc,
-            kind: ParamKind::Int,
-            default: ParamValue::Int(default),
             range: Some((range.0 as f32, range.1 as f32)),
             limits: default_limits((range.0 as f32, range.1 as f32)),
-            only_when: None,
-            sets: &[],
-            remap: None,
-            unit: "",
+            ..Self::of_kind(id, label, doc, ParamKind::Int, ParamValue::Int(default))
         }
     }
 
     /// An on/off parameter.
     #[must_use]
     pub fn bool(id: &'static str, label: &'static str, doc: &'static str, default: bool) -> Self {
-        Self {
-            id,
-            label,
-            doc,
-            kind: ParamKind::Bool,
-            default: ParamValue::Bool(default),
-            range: None,
-            limits: UNLIMITED,
-            only_when: None,
-            sets: &[],
-            remap: None,
-            unit: "",
-        }
+        Self::of_kind(id, label, doc, ParamKind::Bool, ParamValue::Bool(default))
     }
 
     /// A color parameter (linear RGB default).
     #[must_use]
     pub fn color(id: &'static str, label: &'static str, doc: &'static str, default: Vec3) -> Self {
-        Self {
-            id,
-            label,
-            doc,
-            kind: ParamKind::Color,
-            default: ParamValue::Color(default),
-            range: None,
-            limits: UNLIMITED,
-            only_when: None,
-            sets: &[],
-            remap: None,
-            unit: "",
-        }
+        Self::of_kind(id, label, doc, ParamKind::Color, ParamValue::Color(default))
     }
 
     /// A choice among `options`.
@@ -234,73 +212,29 @@ impl ParamSpec {
         options: &'static [&'static str],
         default: usize,
     ) -> Self {
-        Self {
-            id,
-            label,
-            doc,
-            kind: ParamKind::Choice(options),
-            default: ParamValue::Choice(default),
-            range: None,
-            limits: UNLIMITED,
-            only_when: None,
-            sets: &[],
-            remap: None,
-            unit: "",
-        }
+        Self::of_kind(id, label, doc, ParamKind::Choice(options), ParamValue::Choice(default))
     }
 
     /// A color spline parameter.
     #[must_use]
     pub fn spline(id: &'static str, label: &'static str, doc: &'static str, default: ColorSpline) -> Self {
-        Self {
-            id,
-            label,
-            doc,
-            kind: ParamKind::ColorSpline,
-            default: ParamValue::Spline(default),
-            range: None,
-            limits: UNLIMITED,
-            only_when: None,
-            sets: &[],
-            remap: None,
-            unit: "",
-        }
+        Self::of_kind(id, label, doc, ParamKind::ColorSpline, ParamValue::Spline(default))
     }
 
     /// Four transition levels, as fractions of the surface.
     #[must_use]
     pub fn levels(id: &'static str, label: &'static str, doc: &'static str, default: [f32; 4]) -> Self {
         Self {
-            id,
-            label,
-            doc,
-            kind: ParamKind::Levels,
-            default: ParamValue::Levels(default),
             range: Some((0.0, 1.0)),
             limits: (0.0, 1.0),
-            only_when: None,
-            sets: &[],
-            remap: None,
-            unit: "",
+            ..Self::of_kind(id, label, doc, ParamKind::Levels, ParamValue::Levels(default))
         }
     }
 
     /// A file parameter (an image map's picture), none chosen by default.
     #[must_use]
     pub fn file(id: &'static str, label: &'static str, doc: &'static str) -> Self {
-        Self {
-            id,
-            label,
-            doc,
-            kind: ParamKind::File,
-            default: ParamValue::File(String::new()),
-            range: None,
-            limits: UNLIMITED,
-            only_when: None,
-            sets: &[],
-            remap: None,
-            unit: "",
-        }
+        Self::of_kind(id, label, doc, ParamKind::File, ParamValue::File(String::new()))
     }
 
     /// This spec with hard limits `low` to `high` (see [`ParamSpec::limits`]).
