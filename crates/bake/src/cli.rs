@@ -333,7 +333,7 @@ pub fn set_path(output: &Path, pattern: &str, channel: Channel) -> Result<PathBu
 }
 
 /// Whether writing `output` would replace the existing file `input`.
-fn same_file(output: &Path, input: &Path) -> bool {
+pub(crate) fn same_file(output: &Path, input: &Path) -> bool {
     match (std::fs::canonicalize(output), std::fs::canonicalize(input)) {
         (Ok(a), Ok(b)) => a == b,
         _ => false,

@@ -14,6 +14,7 @@ pub mod mapping;
 pub mod mesh;
 pub mod obj;
 pub mod shapes;
+pub mod stitch;
 pub mod write;
 
 use std::ops::Range;
@@ -136,7 +137,22 @@ pub fn bake_set_to_files(
     let mut pngs: Vec<Option<PngStream>> = Vec::new();
     for m in maps {
         pngs.push(match m.format {
-            Format::Png => Some(PngStream::create(m.path, width, band_height, m.channel, m.bits)?),
+            Format::Png => {
+                let layout = write::PngLayout {
+                    width,
+                    height: band_height,
+                    gray: m.channel.components() == 1,
+                    sixteen: m.bits == 16,
+                    srgb: matches!(m.channel, Channel::Color | Channel::Emission),
+                };
+                // A band of a larger map says which, for `stitch`.
+                let piece = (rows.len() < spec.height).then_some(write::Piece {
+                    start: rows.start,
+                    end: rows.end,
+                    height: spec.height,
+                });
+                Some(PngStream::create_as(m.path, layout, piece)?)
+            }
             Format::Exr => None,
         });
     }

@@ -172,16 +172,36 @@ impl PngStream {
     /// # Errors
     /// When the temporary file cannot be created or the header written.
     pub fn create(path: &Path, width: usize, height: usize, channel: Channel, bits: u8) -> Result<Self> {
+        let layout = PngLayout {
+            width,
+            height,
+            gray: channel.components() == 1,
+            sixteen: bits == 16,
+            srgb: matches!(channel, Channel::Color | Channel::Emission),
+        };
+        Self::create_as(path, layout, None)
+    }
+
+    /// Starts a PNG of `layout`, with `piece` (rows A..B of a map H rows
+    /// tall) recorded in a text chunk when it is a band of a larger map,
+    /// for `stitch`.
+    ///
+    /// # Errors
+    /// When the temporary file cannot be created or the header written.
+    pub fn create_as(path: &Path, layout: PngLayout, piece: Option<Piece>) -> Result<Self> {
         let tmp = temp_beside(path)?;
         // A second handle writes; `tmp` keeps the name for the final rename.
         let file = tmp.reopen().with_context(|| format!("{}: cannot write there", path.display()))?;
-        let mut encoder = png::Encoder::new(file, width as u32, height as u32);
-        encoder.set_color(if channel.components() == 1 { png::ColorType::Grayscale } else { png::ColorType::Rgb });
-        encoder.set_depth(if bits == 16 { png::BitDepth::Sixteen } else { png::BitDepth::Eight });
+        let mut encoder = png::Encoder::new(file, layout.width as u32, layout.height as u32);
+        encoder.set_color(if layout.gray { png::ColorType::Grayscale } else { png::ColorType::Rgb });
+        encoder.set_depth(if layout.sixteen { png::BitDepth::Sixteen } else { png::BitDepth::Eight });
         // Fast deflate: baking, not compression, should be the cost of a bake.
         encoder.set_compression(png::Compression::Fast);
-        if matches!(channel, Channel::Color | Channel::Emission) {
+        if layout.srgb {
             encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        }
+        if let Some(piece) = piece {
+            encoder.add_text_chunk(PIECE_KEYWORD.into(), piece.to_string()).context("writing the piece's rows")?;
         }
         let writer = encoder.write_header().context("writing the PNG header")?;
         let writer = writer.into_stream_writer().context("starting the PNG stream")?;
@@ -213,6 +233,59 @@ impl PngStream {
     pub fn finish_pending(self) -> Result<PendingFile> {
         self.writer.finish().context("finishing the PNG")?;
         Ok(self.tmp)
+    }
+}
+
+/// How a PNG map is laid out: what `stitch` must match to write the bytes
+/// a whole bake writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PngLayout {
+    /// Pixels per row.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// One gray sample a pixel (else RGB).
+    pub gray: bool,
+    /// 16 bits a sample (else 8).
+    pub sixteen: bool,
+    /// Marked sRGB (color and emission maps).
+    pub srgb: bool,
+}
+
+/// The PNG text keyword naming which rows of the whole map a piece holds.
+pub const PIECE_KEYWORD: &str = "patina-piece";
+
+/// Rows `start..end` of a map `height` rows tall: a band baked with
+/// `--tile`, which `stitch` puts in its place.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Piece {
+    /// First row.
+    pub start: usize,
+    /// One past the last row.
+    pub end: usize,
+    /// Rows of the whole map.
+    pub height: usize,
+}
+
+impl std::fmt::Display for Piece {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "rows {}..{} of {}", self.start, self.end, self.height)
+    }
+}
+
+impl std::str::FromStr for Piece {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("{s:?} is not \"rows A..B of H\"");
+        let rest = s.strip_prefix("rows ").ok_or_else(bad)?;
+        let (range, height) = rest.split_once(" of ").ok_or_else(bad)?;
+        let (a, b) = range.split_once("..").ok_or_else(bad)?;
+        let n = |t: &str| t.parse::<usize>().map_err(|_| bad());
+        let piece = Piece { start: n(a)?, end: n(b)?, height: n(height)? };
+        if piece.start >= piece.end || piece.end > piece.height {
+            return Err(bad());
+        }
+        Ok(piece)
     }
 }
 

@@ -1,0 +1,81 @@
+//! `stitch` puts a farm's bands back together: byte for byte the map one
+//! machine bakes, and nothing written from a set of pieces that is not one
+//! whole map.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bake(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bake")).args(args).output().expect("bake runs")
+}
+
+fn stitch(out: &Path, pieces: &[PathBuf]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_stitch")).arg("-o").arg(out).args(pieces).output().expect("stitch runs")
+}
+
+fn preset(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets").join(name).display().to_string()
+}
+
+/// Bakes `extra` whole and as `n` bands into `dir`; returns the whole map
+/// and the bands.
+fn whole_and_bands(dir: &Path, name: &str, extra: &[&str], n: usize) -> (PathBuf, Vec<PathBuf>) {
+    let run = |out: &Path, more: &[&str]| {
+        let mut args = vec![preset("granite.toml"), "-o".into(), out.display().to_string()];
+        args.extend(extra.iter().chain(more).map(|s| s.to_string()));
+        let r = bake(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    };
+    let whole = dir.join(format!("{name}.png"));
+    run(&whole, &[]);
+    let bands = (1..=n)
+        .map(|i| {
+            let band = dir.join(format!("{name}.band{i}.png"));
+            run(&band, &["--tile", &format!("{i}/{n}")]);
+            band
+        })
+        .collect();
+    (whole, bands)
+}
+
+#[test]
+fn stitched_bands_are_the_whole_map_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, extra) in [
+        ("color", &["--size", "96x50", "--samples", "2"][..]),
+        ("normal16", &["--size", "64x30", "--channel", "normal", "--bit-depth", "16"][..]),
+        ("roughness16", &["--size", "64x30", "--channel", "roughness", "--bit-depth", "16"][..]),
+    ] {
+        let (whole, mut bands) = whole_and_bands(dir.path(), name, extra, 4);
+        bands.reverse(); // any order
+        let out = dir.path().join(format!("{name}.stitched.png"));
+        let r = stitch(&out, &bands);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        assert!(std::fs::read(&out).unwrap() == std::fs::read(&whole).unwrap(), "{name}: stitched bytes differ");
+    }
+}
+
+#[test]
+fn a_set_that_is_not_one_map_is_refused_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, bands) = whole_and_bands(dir.path(), "a", &["--size", "64x30"], 3);
+    let (_, other) = whole_and_bands(dir.path(), "b", &["--size", "64x40"], 3);
+    let out = dir.path().join("out.png");
+    let cases: [(Vec<PathBuf>, &str); 5] = [
+        (vec![bands[0].clone(), bands[2].clone()], "missing"),
+        (vec![bands[0].clone(), bands[1].clone(), bands[1].clone(), bands[2].clone()], "both hold"),
+        (vec![bands[0].clone(), bands[1].clone(), other[2].clone()], "different maps"),
+        (vec![whole.clone()], "not a piece"),
+        (vec![bands[0].clone(), dir.path().join("nowhere.png")], "cannot read"),
+    ];
+    for (pieces, needle) in cases {
+        let r = stitch(&out, &pieces);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{needle}: {err}");
+        assert!(err.contains(needle) && err.lines().count() == 1, "{needle}: {err}");
+        assert!(!out.exists(), "{needle}: nothing is written");
+    }
+    // Nor may the output replace a piece.
+    let r = stitch(&bands[0], &bands);
+    assert_eq!(r.status.code(), Some(2));
+}
