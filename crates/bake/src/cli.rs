@@ -13,7 +13,7 @@ use crate::mesh::UvMesh;
 use crate::{MapFile, bake_set_to_files};
 
 /// Bake Patina presets into PNG and OpenEXR maps.
-#[derive(Parser, Debug)]
+#[derive(Parser, Debug, Clone)]
 #[command(name = "bake", version, about)]
 pub struct Args {
     /// The preset to bake.
@@ -61,6 +61,23 @@ pub struct Args {
     /// Bake only horizontal band I of N (1-based); the bands stitch to the whole map.
     #[arg(long, value_parser = parse_tile)]
     pub tile: Option<(usize, usize)>,
+    /// Split the map into N horizontal bands for a farm: with --task, each
+    /// task bakes one band of one frame (files named NAME.tileIofN.EXT,
+    /// which `stitch` assembles).
+    #[arg(long, value_name = "N", value_parser = parse_tiles)]
+    pub tiles: Option<usize>,
+    /// Bake only task K (0-based) of the plan: each frame's bands in turn
+    /// (see --plan); in a job array, K is the array's task index.
+    #[arg(long, value_name = "K", conflicts_with = "task_env")]
+    pub task: Option<usize>,
+    /// Like --task, with K read from this environment variable
+    /// (SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX).
+    #[arg(long, value_name = "VAR")]
+    pub task_env: Option<String>,
+    /// Print the pieces --task picks from (JSON lines: first the count,
+    /// then one line per task) and bake nothing.
+    #[arg(long)]
+    pub plan: bool,
     /// PNG bits per sample.
     #[arg(long, default_value_t = 8, value_parser = parse_bits)]
     pub bit_depth: u8,
@@ -180,6 +197,99 @@ fn parse_tile(s: &str) -> Result<(usize, usize), String> {
         (Ok(i), Ok(n)) if n >= 1 && (1..=n).contains(&i) => Ok((i, n)),
         _ => Err(format!("tile {s:?}: I and N must satisfy 1 <= I <= N")),
     }
+}
+
+fn parse_tiles(s: &str) -> Result<usize, String> {
+    s.trim()
+        .parse::<usize>()
+        .ok()
+        .filter(|n| (1..=4096).contains(n))
+        .ok_or_else(|| format!("tiles {s:?}: a whole number of bands from 1 to 4096"))
+}
+
+/// One piece of a farm's plan: a frame (None without --frames) and a band.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Task {
+    /// The frame.
+    pub frame: Option<i64>,
+    /// Band I of N (1-based).
+    pub tile: (usize, usize),
+}
+
+/// Every piece of the farm plan of `args`, in task order: for each frame,
+/// each band.
+#[must_use]
+pub fn plan(args: &Args) -> Vec<Task> {
+    let n = args.tiles.unwrap_or(1);
+    let frames: Vec<Option<i64>> = match args.frames {
+        Some((a, b)) => (a..=b).map(Some).collect(),
+        None => vec![None],
+    };
+    frames.into_iter().flat_map(|frame| (1..=n).map(move |i| Task { frame, tile: (i, n) })).collect()
+}
+
+/// The file task `task` writes for `output`: the band's name before the
+/// extension when the map is split (then the frame number, as usual).
+#[must_use]
+pub fn task_output(output: &Path, task: Task) -> PathBuf {
+    let (i, n) = task.tile;
+    let path = if n > 1 {
+        let stem = output.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        let ext = output.extension().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        output.with_file_name(format!("{stem}.tile{i}of{n}.{ext}"))
+    } else {
+        output.to_path_buf()
+    };
+    task.frame.map_or(path.clone(), |f| frame_path(&path, f))
+}
+
+/// The arguments of the one piece `--task` (or `--task-env`) picks, as a
+/// plain bake of one frame and one band; `args` itself without a task.
+///
+/// # Errors
+/// When the task index is missing, not a number, or past the plan.
+pub fn for_task(args: &Args) -> Result<Args> {
+    let index = match (&args.task, &args.task_env) {
+        (Some(k), _) => *k,
+        (None, Some(var)) => {
+            let value = std::env::var(var).map_err(|_| anyhow!("--task-env {var}: the variable is not set"))?;
+            value.trim().parse().map_err(|_| anyhow!("--task-env {var}: {value:?} is not a task index"))?
+        }
+        (None, None) => return Ok(args.clone()),
+    };
+    let pieces = plan(args);
+    let task = *pieces.get(index).ok_or_else(|| {
+        anyhow!("task {index}: the plan has {} tasks, 0 to {} (see --plan)", pieces.len(), pieces.len() - 1)
+    })?;
+    let output = args.output.as_ref().ok_or_else(|| anyhow!("no output given; add -o OUT.png or -o OUT.exr"))?;
+    let (i, n) = task.tile;
+    Ok(Args {
+        output: Some(task_output(output, Task { frame: None, ..task })),
+        frames: task.frame.map(|f| (f, f)),
+        tile: (n > 1).then_some((i, n)),
+        tiles: None,
+        task: None,
+        task_env: None,
+        ..args.clone()
+    })
+}
+
+/// `--plan`: the task count, then each task's frame, band and files, as
+/// JSON lines.
+fn plan_text(args: &Args) -> Result<String> {
+    let output = args.output.as_ref().ok_or_else(|| anyhow!("no output given; add -o OUT.png or -o OUT.exr"))?;
+    let pieces = plan(args);
+    let mut text = format!("{{\"tasks\":{}}}\n", pieces.len());
+    let quote = |p: &Path| format!("{:?}", p.display().to_string());
+    for (k, task) in pieces.iter().enumerate() {
+        let frame = task.frame.map_or_else(|| "null".to_string(), |f| f.to_string());
+        let (i, n) = task.tile;
+        text += &format!(
+            "{{\"task\":{k},\"frame\":{frame},\"tile\":[{i},{n}],\"output\":{}}}\n",
+            quote(&task_output(output, *task))
+        );
+    }
+    Ok(text)
 }
 
 fn parse_bits(s: &str) -> Result<u8, String> {
@@ -369,6 +479,17 @@ pub fn run(args: &Args) -> Result<String> {
     if let Some(id) = &args.list_params {
         return list_params(id);
     }
+    if args.plan {
+        return plan_text(args);
+    }
+    if args.tiles.is_some() && args.task.is_none() && args.task_env.is_none() {
+        bail!("--tiles splits the map for --task (or --task-env); for one band give --tile I/N");
+    }
+    if args.tile.is_some() && args.tiles.is_some() {
+        bail!("give --tile I/N or --tiles N with --task, not both");
+    }
+    let task_args = for_task(args)?;
+    let args = &task_args;
     let preset = args.preset.as_ref().ok_or_else(|| anyhow!("no preset given; usage: bake PRESET.toml -o OUT.png"))?;
     let output = args.output.as_ref().ok_or_else(|| anyhow!("no output given; add -o OUT.png or -o OUT.exr"))?;
     let channels = &args.channel.0;

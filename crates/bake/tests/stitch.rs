@@ -79,3 +79,58 @@ fn a_set_that_is_not_one_map_is_refused_and_nothing_is_written() {
     let r = stitch(&bands[0], &bands);
     assert_eq!(r.status.code(), Some(2));
 }
+
+#[test]
+fn a_job_array_of_tasks_bakes_every_band_of_every_frame_and_stitches_to_each_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("led.png");
+    let common = |more: &[&str]| {
+        let mut a = vec![preset("led-countdown.toml"), "-o".into(), out.display().to_string()];
+        a.extend(["--mapping", "plane", "--size", "48x30", "--frames", "1..2", "--fps", "2"].map(String::from));
+        a.extend(more.iter().map(|s| s.to_string()));
+        a
+    };
+    let run = |a: Vec<String>| bake(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    // The plan: frames × bands, frame by frame.
+    let plan = run(common(&["--tiles", "3", "--plan"]));
+    assert!(plan.status.success(), "{}", String::from_utf8_lossy(&plan.stderr));
+    let text = String::from_utf8(plan.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], r#"{"tasks":6}"#);
+    assert!(
+        lines[5].contains(r#""task":4,"frame":2,"tile":[2,3]"#) && lines[5].contains("led.tile2of3.0002.png"),
+        "{text}"
+    );
+    // Every task, the way a job array runs them (one through the environment).
+    for k in 0..6 {
+        let r = if k == 4 {
+            Command::new(env!("CARGO_BIN_EXE_bake"))
+                .args(common(&["--tiles", "3", "--task-env", "PATINA_TEST_TASK"]))
+                .env("PATINA_TEST_TASK", "4")
+                .output()
+                .unwrap()
+        } else {
+            run(common(&["--tiles", "3", "--task", &k.to_string()]))
+        };
+        assert!(r.status.success(), "task {k}: {}", String::from_utf8_lossy(&r.stderr));
+    }
+    // Each frame's bands stitch to that frame baked whole.
+    for frame in [1, 2] {
+        let bands: Vec<PathBuf> = (1..=3).map(|i| dir.path().join(format!("led.tile{i}of3.{frame:04}.png"))).collect();
+        let stitched = dir.path().join(format!("stitched.{frame:04}.png"));
+        assert!(stitch(&stitched, &bands).status.success());
+        let whole = dir.path().join("whole.png");
+        let mut a = common(&[]);
+        a[2] = whole.display().to_string();
+        a[8] = format!("{frame}..{frame}");
+        assert!(run(a).status.success());
+        let whole = dir.path().join(format!("whole.{frame:04}.png"));
+        assert!(std::fs::read(&stitched).unwrap() == std::fs::read(&whole).unwrap(), "frame {frame}");
+    }
+    // A task past the plan, or bands without tasks, say so.
+    let r = run(common(&["--tiles", "3", "--task", "6"]));
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("the plan has 6 tasks"));
+    let r = run(common(&["--tiles", "3"]));
+    assert_eq!(r.status.code(), Some(2));
+}
