@@ -155,6 +155,13 @@ impl PatinaApp {
         if let Some(s) = session {
             let scene = &mut app.preview.scene;
             scene.geometry = Geometry::from_name(&s.geometry).unwrap_or_default();
+            scene.view = if s.map_view {
+                texcore::render::View::Map(texcore::render::MapView { tiled: s.tiled, ..Default::default() })
+            } else {
+                texcore::render::View::Shape
+            };
+            scene.channel =
+                texcore::render::Channel::ALL.into_iter().find(|c| c.name() == s.channel).unwrap_or_default();
             scene.light.direction = texcore::glam::Vec3::from_array(s.light);
             scene.time = s.time;
             scene.bump = if s.naive_bump { BumpMethod::Unprojected } else { BumpMethod::SurfaceGradient };
@@ -183,6 +190,9 @@ impl PatinaApp {
             path: doc.file.clone(),
             selected: doc.selected,
             geometry: scene.geometry.name().into(),
+            map_view: matches!(scene.view, texcore::render::View::Map(_)),
+            tiled: matches!(scene.view, texcore::render::View::Map(m) if m.tiled),
+            channel: scene.channel.name().into(),
             light: scene.light.direction.to_array(),
             time: scene.time,
             naive_bump: scene.bump == BumpMethod::Unprojected,

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use texcore::glam::Vec3;
-use texcore::render::{Geometry, Light};
+use texcore::render::{Channel, Geometry, Light};
 
 /// The session file's name in the data folder.
 pub const SESSION_FILE: &str = "session.toml";
@@ -30,6 +30,12 @@ pub struct Session {
     pub selected: usize,
     /// Preview shape name.
     pub geometry: String,
+    /// Showing the map the bake writes instead of the shape.
+    pub map_view: bool,
+    /// The map view repeated 2×2.
+    pub tiled: bool,
+    /// The channel shown ("lit", "color", ...).
+    pub channel: String,
     /// Direction toward the light.
     pub light: [f32; 3],
     /// Animation time.
@@ -49,6 +55,9 @@ impl Default for Session {
             path: None,
             selected: 0,
             geometry: Geometry::Sphere.name().into(),
+            map_view: false,
+            tiled: false,
+            channel: Channel::Lit.name().into(),
             light: Light::default().direction.to_array(),
             time: 0.0,
             naive_bump: false,
@@ -85,6 +94,9 @@ impl Session {
         self.beyond = if self.beyond.is_finite() { self.beyond.clamp(0.0, 1.0) } else { 0.0 };
         if Geometry::from_name(&self.geometry).is_none() {
             self.geometry = d.geometry;
+        }
+        if !Channel::ALL.iter().any(|c| c.name() == self.channel) {
+            self.channel = d.channel;
         }
         self
     }
@@ -175,6 +187,8 @@ mod tests {
 
     #[test]
     fn values_that_would_crash_or_mislead_are_replaced() {
+        let unknown = Session { channel: "infrared".into(), ..Session::default() }.validated();
+        assert_eq!(unknown.channel, "lit", "an unknown channel shows the lit surface");
         for zoom in [0.0, f32::NAN, 1e6, -1.0] {
             assert_eq!(Session { zoom, ..Session::default() }.validated().zoom, 1.0, "zoom {zoom}");
         }

@@ -250,6 +250,23 @@ fn a_broken_session_is_reported_kept_and_never_crashes_the_start() {
 }
 
 #[test]
+fn the_preview_s_view_and_channel_come_back_with_the_session() {
+    use texcore::render::{Channel, MapView, View};
+    let world = World::new();
+    let data = world.paths.data.clone().unwrap();
+    let mut h = world.app(None);
+    h.run_steps(2);
+    let scene = h.state_mut().scene_mut();
+    scene.view = View::Map(MapView { tiled: true, ..MapView::default() });
+    scene.channel = Channel::Normal;
+    h.state().session().save(&data).unwrap();
+    let mut again = world.app(None);
+    let scene = again.state_mut().scene_mut();
+    assert!(matches!(scene.view, View::Map(m) if m.tiled), "{:?}", scene.view);
+    assert_eq!(scene.channel, Channel::Normal);
+}
+
+#[test]
 fn edits_that_change_nothing_in_the_image_do_not_restart_it_and_are_greyed() {
     let mut m = Material { name: "n".into(), layers: vec![Layer::new("noise_color").unwrap()], ..Material::default() };
     m.layers[0].params.set("mapping", ParamValue::Choice(1)); // spline: the levels' color does nothing
