@@ -24,7 +24,8 @@ pub fn randomize(material: &mut Material, locks: &BTreeSet<(usize, String)>, rng
     });
 }
 
-/// Replaces every unlocked parameter's value by `change(spec, current)`.
+/// Replaces every unlocked parameter's value by `change(spec, current)`;
+/// files (an image map's picture) are the artist's choice and never drawn.
 fn for_each_unlocked(
     material: &mut Material,
     locks: &BTreeSet<(usize, String)>,
@@ -32,7 +33,7 @@ fn for_each_unlocked(
 ) {
     for (i, layer) in material.layers.iter_mut().enumerate() {
         let Some(t) = find_texture(&layer.texture) else { continue };
-        for spec in t.params() {
+        for spec in t.params().iter().filter(|s| s.kind != ParamKind::File) {
             if !locks.contains(&(i, spec.id.to_string())) {
                 let current = layer.params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
                 layer.params.set(spec.id, change(spec, current));
@@ -85,6 +86,16 @@ mod tests {
         for spec in t.params().iter().filter(|s| !locks.contains(&(0, s.id.to_string()))) {
             assert_ne!(before.layers[0].params.get(spec.id), m.layers[0].params.get(spec.id), "{} changes", spec.id);
         }
+    }
+
+    #[test]
+    fn randomize_and_mutate_keep_an_image_map_s_picture() {
+        let mut layer = texcore::Layer::new("image_map").unwrap();
+        layer.params.set("file", ParamValue::File("photo.png".into()));
+        let mut m = Material { layers: vec![layer], ..Material::default() };
+        randomize(&mut m, &BTreeSet::new(), &mut SplitMix64::new(5), 0.5);
+        mutate(&mut m, &BTreeSet::new(), &mut SplitMix64::new(6));
+        assert_eq!(m.layers[0].params.get("file"), Some(&ParamValue::File("photo.png".into())));
     }
 
     #[test]
