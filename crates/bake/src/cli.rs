@@ -180,14 +180,28 @@ fn parse_channels(s: &str) -> Result<Channels, String> {
 /// tip when there is one, and where to look for more.
 #[must_use]
 pub fn one_line_error(e: &clap::Error) -> String {
+    one_line_error_of(e, "bake")
+}
+
+/// [`one_line_error`] for the command `command` (`bake` or `stitch`).
+#[must_use]
+pub fn one_line_error_of(e: &clap::Error, command: &str) -> String {
     let text = e.render().to_string();
     let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
     let first = lines.next().unwrap_or("invalid arguments");
     let message = first.strip_prefix("error: ").unwrap_or(first);
+    // "…were not provided:" lists what is missing on the next lines.
+    let listed: Vec<&str> = if message.ends_with(':') {
+        lines.take_while(|l| !l.starts_with("Usage:") && !l.starts_with("tip:")).collect()
+    } else {
+        Vec::new()
+    };
+    let message =
+        if listed.is_empty() { message.to_string() } else { format!("{message} {}", listed.join(", ")) };
     let tip = text.lines().map(str::trim).find_map(|l| l.strip_prefix("tip: "));
     match tip {
-        Some(tip) => format!("{message}; {tip} (see bake --help)"),
-        None => format!("{message} (see bake --help)"),
+        Some(tip) => format!("{message}; {tip} (see {command} --help)"),
+        None => format!("{message} (see {command} --help)"),
     }
 }
 

@@ -12,9 +12,13 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-/// Assemble bake bands into the whole map.
+/// Assemble the PNG bands of `bake --tile` into the whole map.
 #[derive(Parser)]
-#[command(version, about)]
+#[command(
+    name = "stitch",
+    version,
+    about = "Assemble the PNG bands of `bake --tile` (or --tiles with --task) into the whole map, byte for byte what one machine bakes"
+)]
 struct Args {
     /// The whole map to write.
     #[arg(short, long)]
@@ -29,7 +33,7 @@ fn main() -> ExitCode {
         Ok(args) => args,
         Err(e) if !e.use_stderr() => e.exit(),
         Err(e) => {
-            eprintln!("stitch: {}", bake::cli::one_line_error(&e));
+            eprintln!("stitch: {}", bake::cli::one_line_error_of(&e, "stitch"));
             return ExitCode::from(2);
         }
     };
