@@ -196,8 +196,7 @@ pub fn one_line_error_of(e: &clap::Error, command: &str) -> String {
     } else {
         Vec::new()
     };
-    let message =
-        if listed.is_empty() { message.to_string() } else { format!("{message} {}", listed.join(", ")) };
+    let message = if listed.is_empty() { message.to_string() } else { format!("{message} {}", listed.join(", ")) };
     let tip = text.lines().map(str::trim).find_map(|l| l.strip_prefix("tip: "));
     match tip {
         Some(tip) => format!("{message}; {tip} (see {command} --help)"),
