@@ -45,7 +45,7 @@ stop() {
   pkill -x slurmd 2>/dev/null || true
   pkill -x slurmctld 2>/dev/null || true
   pkill -x munged 2>/dev/null || true
-  for _ in $(seq 20); do pgrep -x 'slurmd|slurmctld|slurmstepd|munged' >/dev/null || break; sleep 0.5; done
+  for _ in $(seq 20); do pgrep -x slurmd >/dev/null || pgrep -x slurmctld >/dev/null || pgrep -x munged >/dev/null || break; sleep 0.5; done
 }
 trap stop EXIT
 stop
