@@ -66,6 +66,29 @@ fn srgb_8bit_in(table: &[f32], v: f32) -> f32 {
     table[i] + t * (table[i + 1] - table[i])
 }
 
+/// [`srgb_8bit_in`] for a value about to be quantized by
+/// [`quantize_unclamped`]: below 0 it reads past the curve's start instead
+/// of clamping (and NaN stays NaN), which the saturating byte conversion
+/// turns into the byte clamping gives, 0; above 1 it reads the curve's end.
+/// The same bytes in fewer instructions (a third of a color map's writing).
+#[inline(always)]
+fn srgb_8bit_unclamped(table: &[f32; SRGB_INTERVALS + 1], v: f32) -> f32 {
+    let x = v * SRGB_INTERVALS as f32;
+    // Not `min`, which would take NaN to the end of the curve.
+    let x = if x > SRGB_INTERVALS as f32 { SRGB_INTERVALS as f32 } else { x };
+    // Saturating: negative and NaN give 0, large values the last interval.
+    let i = (x as u32).min(SRGB_INTERVALS as u32 - 1) as usize;
+    let t = x - i as f32;
+    table[i] + t * (table[i + 1] - table[i])
+}
+
+/// The 8-bit level of `value` (0..1) dithered by `d`: the same byte as
+/// clamping to 0..1 first, since `as u8` saturates (and takes NaN to 0).
+#[inline(always)]
+fn quantize_unclamped(value: f32, d: f32) -> u8 {
+    (value * 255.0 + 0.5 + d) as u8
+}
+
 /// A texel's components as PNG stores them, in 0..1 (`bits` 8 reads the
 /// sRGB curve from its table).
 fn png_components(channel: Channel, bits: u8, v: [f32; 4]) -> [f32; 3] {
@@ -119,17 +142,16 @@ pub fn png_row_into(channel: Channel, bits: u8, y: usize, texels: &[Texel], out:
         return;
     }
     let row = row_hash(y);
-    let quantize = |value: f32, d: f32| (value.clamp(0.0, 1.0) * 255.0 + 0.5 + d).clamp(0.0, 255.0) as u8;
     let start = out.len();
     out.resize(start + texels.len() * comps, 0);
     let bytes = &mut out[start..];
     match channel {
         Channel::Color | Channel::Emission => {
-            let table = srgb_table();
+            let table: &[f32; SRGB_INTERVALS + 1] = srgb_table().try_into().expect("the table's length");
             for (x, ((v, _), px)) in texels.iter().zip(bytes.chunks_exact_mut(3)).enumerate() {
                 let d = dither(x, row);
                 for k in 0..3 {
-                    px[k] = quantize(srgb_8bit_in(table, v[k]), d[k]);
+                    px[k] = quantize_unclamped(srgb_8bit_unclamped(table, v[k]), d[k]);
                 }
             }
         }
@@ -137,18 +159,18 @@ pub fn png_row_into(channel: Channel, bits: u8, y: usize, texels: &[Texel], out:
             for (x, ((v, _), px)) in texels.iter().zip(bytes.chunks_exact_mut(3)).enumerate() {
                 let d = dither(x, row);
                 for k in 0..3 {
-                    px[k] = quantize(v[k] * 0.5 + 0.5, d[k]);
+                    px[k] = quantize_unclamped(v[k] * 0.5 + 0.5, d[k]);
                 }
             }
         }
         Channel::Height => {
             for (x, ((v, _), b)) in texels.iter().zip(bytes.iter_mut()).enumerate() {
-                *b = quantize(0.5 + HEIGHT_SCALE * v[0], dither(x, row)[0]);
+                *b = quantize_unclamped(0.5 + HEIGHT_SCALE * v[0], dither(x, row)[0]);
             }
         }
         Channel::Opacity | Channel::Roughness => {
             for (x, ((v, _), b)) in texels.iter().zip(bytes.iter_mut()).enumerate() {
-                *b = quantize(v[0], dither(x, row)[0]);
+                *b = quantize_unclamped(v[0], dither(x, row)[0]);
             }
         }
     }
@@ -387,6 +409,26 @@ mod tests {
         let all: Vec<f32> = (0..10_000).flat_map(|x| dither(x, row_hash(3))).collect();
         assert!(all.iter().all(|d| (-0.5..0.5).contains(d)));
         assert!((all.iter().sum::<f32>() / all.len() as f32).abs() < 0.01);
+    }
+
+    #[test]
+    fn unclamped_quantizing_gives_the_clamped_bytes() {
+        // The byte the map used to store: clamp, read the table, clamp,
+        // round with the dither.
+        let clamped = |v: f32, d: f32, srgb: bool| {
+            let value = if srgb { srgb_8bit(v) } else { v };
+            (value.clamp(0.0, 1.0) * 255.0 + 0.5 + d).clamp(0.0, 255.0) as u8
+        };
+        let table: &[f32; SRGB_INTERVALS + 1] = srgb_table().try_into().unwrap();
+        let specials =
+            [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -1e30, -1.0, -1e-9, 0.0, 1.0, 1.0 + 1e-7, 2.0, 1e30];
+        let sweep = (-2000..=22_000).map(|i| i as f32 / 20_000.0);
+        for v in specials.into_iter().chain(sweep) {
+            for d in [-0.5, -0.25, 0.0, 0.2, 0.499_999_9] {
+                assert_eq!(quantize_unclamped(srgb_8bit_unclamped(table, v), d), clamped(v, d, true), "sRGB {v} {d}");
+                assert_eq!(quantize_unclamped(v, d), clamped(v, d, false), "{v} {d}");
+            }
+        }
     }
 
     #[test]
