@@ -20,6 +20,8 @@ pub enum Mapping {
     Cylinder,
     /// The square [−1, 1]² of the XY plane.
     Plane,
+    /// The plane's square, made to repeat seamlessly (see [`texcore::tile`]).
+    Tile,
     /// A mesh's own UVs.
     Mesh(Arc<UvMesh>),
 }
@@ -34,14 +36,16 @@ pub enum MappingKind {
     Cylinder,
     /// The XY plane's [−1, 1]² square.
     Plane,
+    /// The plane's square, repeating seamlessly edge to edge.
+    Tile,
     /// A mesh's UVs (needs a mesh file).
     Mesh,
 }
 
 impl MappingKind {
     /// Every mapping, in menu order.
-    pub const ALL: [MappingKind; 4] =
-        [MappingKind::Sphere, MappingKind::Cylinder, MappingKind::Plane, MappingKind::Mesh];
+    pub const ALL: [MappingKind; 5] =
+        [MappingKind::Sphere, MappingKind::Cylinder, MappingKind::Plane, MappingKind::Tile, MappingKind::Mesh];
 
     /// The name on the command line.
     #[must_use]
@@ -50,6 +54,7 @@ impl MappingKind {
             MappingKind::Sphere => "sphere",
             MappingKind::Cylinder => "cylinder",
             MappingKind::Plane => "plane",
+            MappingKind::Tile => "tile",
             MappingKind::Mesh => "mesh",
         }
     }
@@ -62,6 +67,7 @@ impl MappingKind {
             MappingKind::Sphere => Some(Mapping::Sphere),
             MappingKind::Cylinder => Some(Mapping::Cylinder),
             MappingKind::Plane => Some(Mapping::Plane),
+            MappingKind::Tile => Some(Mapping::Tile),
             MappingKind::Mesh => None,
         }
     }
@@ -75,6 +81,7 @@ impl Mapping {
             Mapping::Sphere => MappingKind::Sphere,
             Mapping::Cylinder => MappingKind::Cylinder,
             Mapping::Plane => MappingKind::Plane,
+            Mapping::Tile => MappingKind::Tile,
             Mapping::Mesh(_) => MappingKind::Mesh,
         }
     }
@@ -85,7 +92,7 @@ impl Mapping {
         match self {
             Mapping::Sphere => Some(mapping::sphere(uv)),
             Mapping::Cylinder => Some(mapping::cylinder(uv)),
-            Mapping::Plane => Some(mapping::plane(uv)),
+            Mapping::Plane | Mapping::Tile => Some(mapping::plane(uv)),
             Mapping::Mesh(m) => m.point(uv),
         }
     }
@@ -128,7 +135,7 @@ impl Mapping {
         let (first, second): (&[f32], &[f32]) = match self {
             Mapping::Sphere => (u, v),
             Mapping::Cylinder => (u, &[]),
-            Mapping::Plane | Mapping::Mesh(_) => (&[], &[]),
+            Mapping::Plane | Mapping::Tile | Mapping::Mesh(_) => (&[], &[]),
         };
         sin_cos_all(first, mapping::longitude, sin_a, cos_a);
         sin_cos_all(second, mapping::latitude, sin_b, cos_b);
@@ -152,7 +159,9 @@ impl Mapping {
             Mapping::Cylinder => {
                 out.extend(sin_a.iter().zip(cos_a).zip(v).map(|((&s, &c), &v)| f(mapping::cylinder_frame(s, c, v))));
             }
-            Mapping::Plane => out.extend(u.iter().zip(v).map(|(&u, &v)| f(mapping::plane(Vec2::new(u, v))))),
+            Mapping::Plane | Mapping::Tile => {
+                out.extend(u.iter().zip(v).map(|(&u, &v)| f(mapping::plane(Vec2::new(u, v)))))
+            }
             Mapping::Mesh(_) => {}
         }
     }
@@ -511,7 +520,11 @@ impl BakeSpec {
                 self.mapping.extend_analytic(u, v, trig, points, |sp| sp);
             }
         }
-        material.shade_batch_into(ctxs, surfaces);
+        if matches!(self.mapping, Mapping::Tile) {
+            material.shade_tiled_into(ctxs, surfaces);
+        } else {
+            material.shade_batch_into(ctxs, surfaces);
+        }
         // Channel c's sums are sums[c * len..(c + 1) * len], one per texel.
         let len = xs.len();
         sums.clear();

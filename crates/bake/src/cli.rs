@@ -644,7 +644,7 @@ fn pending_gltf(
                 .map_err(|e| anyhow!(e))?;
             &generated
         }
-        Mapping::Plane => {
+        Mapping::Plane | Mapping::Tile => {
             generated = UvMesh::from_obj(crate::shapes::TriMesh::plane(1).to_obj_mesh()).map_err(|e| anyhow!(e))?;
             &generated
         }

@@ -73,6 +73,7 @@ mod rotation;
 mod shading;
 mod simd;
 mod texture;
+pub mod tile;
 pub mod uv;
 
 pub use bump::{BumpMethod, FieldRidge, RidgeProfile, bump_normal};
