@@ -103,3 +103,47 @@ fn the_ship_hull_weathering_darkens_and_brightens_the_plates() {
     let n = a.len() as f32;
     assert!(darker as f32 > 0.3 * n && lighter as f32 > 0.3 * n, "darker {darker}, lighter {lighter} of {n}");
 }
+
+/// The largest mean step between neighbouring pixel columns or rows of
+/// `image` among `lines` (a step at line k is between k − 1 and k).
+fn line_steps(image: &texcore::render::Image, lines: impl Iterator<Item = usize> + Clone) -> f32 {
+    let (w, h) = (image.width, image.height);
+    let px = |x: usize, y: usize| image.pixels[y * w + x];
+    let column = |x: usize| (0..h).map(|y| (px(x, y) - px(x - 1, y)).abs().element_sum()).sum::<f32>() / h as f32;
+    let row = |y: usize| (0..w).map(|x| (px(x, y) - px(x, y - 1)).abs().element_sum()).sum::<f32>() / w as f32;
+    lines.map(|k| column(k).max(row(k))).fold(0.0, f32::max)
+}
+
+#[test]
+fn the_tiling_views_show_no_seam_where_tiles_meet() {
+    use texcore::render::{Channel, Geometry, MapView, View};
+    // The map view tiled 2 × 2 at 256 px shows 128-px copies of the tile
+    // map; the 3D tile shape shows four copies over its square. Where the
+    // copies meet, pixels change no more than across any line inside a
+    // copy, for textures, figures and bumps (color and normal channels).
+    for name in ["granite", "brick-wall", "marble", "mortared-tiles", "canyon-lands"] {
+        let material = load_preset(&workspace_root().join(format!("presets/{name}.toml"))).unwrap().material.prepare();
+        for channel in [Channel::Color, Channel::Normal] {
+            let map = View::Map(MapView { tiled: true, ..MapView::default() });
+            let scene = Scene { geometry: Geometry::Tile, view: map, channel, ..Scene::default() };
+            let image = render_once(&material, &scene, 256, 256);
+            let meet = line_steps(&image, [128].into_iter());
+            let inner = line_steps(&image, (1..256).filter(|k| k % 128 != 0));
+            assert!(meet <= inner * 1.05 + 1e-4, "{name} {channel:?} map: {meet} where copies meet, {inner} inside");
+        }
+        // The 3D square spans the whole square image; its copies meet in
+        // the middle.
+        let scene = Scene { geometry: Geometry::Tile, channel: Channel::Color, ..Scene::default() };
+        let image = render_once(&material, &scene, 256, 256);
+        let meet = line_steps(&image, [128].into_iter());
+        let inner = line_steps(&image, (40..216usize).filter(|k| k.abs_diff(128) > 2));
+        assert!(meet <= inner * 1.05 + 1e-4, "{name} 3D: {meet} where copies meet, {inner} inside");
+    }
+    // The plane's own square, repeated the same way, does show its seam.
+    let granite = load_preset(&workspace_root().join("presets/granite.toml")).unwrap().material.prepare();
+    let map = View::Map(MapView { tiled: true, ..MapView::default() });
+    let plane = Scene { geometry: Geometry::Plane, view: map, channel: Channel::Color, ..Scene::default() };
+    let image = render_once(&granite, &plane, 256, 256);
+    let (meet, inner) = (line_steps(&image, [128].into_iter()), line_steps(&image, (1..256).filter(|k| k % 128 != 0)));
+    assert!(meet > inner * 1.5, "the plane's seam: {meet} vs {inner}");
+}

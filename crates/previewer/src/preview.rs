@@ -220,6 +220,9 @@ fn shape_tip(g: Geometry) -> &'static str {
         Geometry::Cylinder => "A cylinder with a flat cap",
         Geometry::Torus => "A torus: curvature of both signs",
         Geometry::Box => "A box with rounded edges: tiles and bricks on flat faces",
+        Geometry::Tile => {
+            "The tile mapping's square, four copies edge to edge: the maps `bake --mapping tile` writes repeat without seams"
+        }
     }
 }
 

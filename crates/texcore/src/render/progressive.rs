@@ -206,7 +206,12 @@ impl<'a> Frame<'a> {
                 which.push(k);
             }
         }
-        let surfaces = self.material.shade_batch(&ctxs);
+        let mut surfaces = Vec::new();
+        if self.scene.geometry == Geometry::Tile {
+            self.material.shade_tiled_into(&ctxs, &mut surfaces);
+        } else {
+            self.material.shade_batch_into(&ctxs, &mut surfaces);
+        }
         for (((ctx, surface), frame), k) in ctxs.iter().zip(&surfaces).zip(&frames).zip(which) {
             let (mut surface, mut ray_dir) = (*surface, ctx.ray_dir);
             if let Some(sp) = frame {

@@ -23,12 +23,16 @@ pub enum Geometry {
     /// A box with rounded edges, turned to show two sides and the top:
     /// flat faces to judge tiles and bricks on.
     Box,
+    /// The tile mapping's square ([`crate::tile`]), four copies laid edge
+    /// to edge over [−2, 2]² of the XY plane: where the copies meet shows
+    /// whether the maps repeat seamlessly.
+    Tile,
 }
 
 impl Geometry {
     /// Every shape, for menus.
-    pub const ALL: [Geometry; 5] =
-        [Geometry::Sphere, Geometry::Plane, Geometry::Cylinder, Geometry::Torus, Geometry::Box];
+    pub const ALL: [Geometry; 6] =
+        [Geometry::Sphere, Geometry::Plane, Geometry::Cylinder, Geometry::Torus, Geometry::Box, Geometry::Tile];
 
     /// Lowercase name, as presets write it.
     #[must_use]
@@ -39,6 +43,7 @@ impl Geometry {
             Geometry::Cylinder => "cylinder",
             Geometry::Torus => "torus",
             Geometry::Box => "box",
+            Geometry::Tile => "tile",
         }
     }
 
@@ -104,6 +109,8 @@ impl Camera {
     pub fn framing(geometry: Geometry) -> Self {
         match geometry {
             Geometry::Plane => Self { eye: Vec3::new(0.0, 0.0, 4.5), up: Vec3::Y, tan_half_fov: 0.98 / 4.5 },
+            // The same view of a square twice as wide.
+            Geometry::Tile => Self { eye: Vec3::new(0.0, 0.0, 9.0), up: Vec3::Y, tan_half_fov: 0.98 / 4.5 },
             _ => Self { eye: Vec3::new(0.0, -4.2, 1.4), up: Vec3::Z, tan_half_fov: 1.12 / 4.43 },
         }
     }
@@ -156,6 +163,26 @@ pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
                 p,
                 n: Vec3::Z * -dir.z.signum(),
                 ray: (origin, dir),
+                distance: t,
+                uv: uv::plane_uv(p),
+                curvature: 0.0,
+                uv_scale: Vec2::splat(2.0),
+            })
+        }
+        Geometry::Tile => {
+            // The 2 × 2 copies: a hit on any of them is the same point of
+            // the one tile.
+            if dir.z.abs() < 1e-6 {
+                return None;
+            }
+            let t = -origin.z / dir.z;
+            let on = origin + dir * t;
+            let wrap = |c: f32| (c + 1.0).rem_euclid(2.0) - 1.0;
+            let p = Vec3::new(wrap(on.x), wrap(on.y), 0.0);
+            (t > 0.0 && on.x.abs() <= 2.0 && on.y.abs() <= 2.0).then(|| Hit {
+                p,
+                n: Vec3::Z * -dir.z.signum(),
+                ray: (origin + (p - on), dir),
                 distance: t,
                 uv: uv::plane_uv(p),
                 curvature: 0.0,

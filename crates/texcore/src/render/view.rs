@@ -122,7 +122,7 @@ impl Channel {
 #[must_use]
 pub fn map_aspect(geometry: Geometry) -> f32 {
     match geometry {
-        Geometry::Plane | Geometry::Box => 1.0,
+        Geometry::Plane | Geometry::Box | Geometry::Tile => 1.0,
         Geometry::Sphere | Geometry::Cylinder | Geometry::Torus => 2.0,
     }
 }
@@ -134,7 +134,7 @@ pub fn map_point(geometry: Geometry, uv: Vec2) -> SurfacePoint {
     match geometry {
         Geometry::Sphere => uv::sphere(uv),
         Geometry::Cylinder => uv::cylinder(uv),
-        Geometry::Plane | Geometry::Box => uv::plane(uv),
+        Geometry::Plane | Geometry::Box | Geometry::Tile => uv::plane(uv),
         Geometry::Torus => uv::torus(uv),
     }
 }
