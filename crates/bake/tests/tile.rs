@@ -64,3 +64,20 @@ fn without_the_crossfade_the_plane_does_not_tile() {
     let (wrap, inner) = wrap_and_inner(&spec.rows(&material, 0..size), size);
     assert!(wrap > inner * 1.5, "wrap {wrap}, inner {inner}");
 }
+
+#[test]
+fn tile_bands_stitch_to_the_whole_map() {
+    // Bands baked apart (as `--tile I/N` does) are the whole map's rows,
+    // crossfade band included, with antialiasing.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/brick-wall.toml");
+    let material = texcore::load_preset(&path).unwrap().material.prepare();
+    let size = 96;
+    let spec = BakeSpec { mapping: Mapping::Tile, width: size, height: size, samples: 2, ..BakeSpec::default() };
+    let whole = spec.rows_of(&material, &[Channel::Color, Channel::Normal], 0..size);
+    for (start, end) in [(0, 37), (37, 72), (72, 96)] {
+        let band = spec.rows_of(&material, &[Channel::Color, Channel::Normal], start..end);
+        for (b, w) in band.iter().zip(&whole) {
+            assert!(b[..] == w[start * size..end * size], "rows {start}..{end}");
+        }
+    }
+}
