@@ -1,0 +1,65 @@
+//! Where a material set's extra time goes, on the bake benchmark's workload
+//! (`benches/support/workload.rs`): shading and summing every channel
+//! against the color map alone (in memory, fastest of 10 alternating runs),
+//! then the time to encode each map from baked bands (one thread).
+//!
+//! cargo run --release -p bake --example material_set_cost
+//! RAYON_NUM_THREADS=1 cargo run --release -p bake --example material_set_cost
+
+#[path = "../benches/support/workload.rs"]
+#[allow(dead_code)]
+mod workload;
+
+use std::time::Instant;
+
+use bake::bake::{Channel, Texel};
+
+fn main() {
+    let (spec, material) = workload::workload();
+    let bands = || (0..spec.height).step_by(bake::BAND).map(|start| start..(start + bake::BAND).min(spec.height));
+    let sets = [vec![Channel::Color], Channel::ALL.to_vec()];
+    // Tables are measured on first use: once before timing.
+    let _ = spec.rows_of(&material, &sets[1], 0..bake::BAND);
+    let mut best = [f64::MAX; 2];
+    for _ in 0..10 {
+        for (k, channels) in sets.iter().enumerate() {
+            let t = Instant::now();
+            for rows in bands() {
+                std::hint::black_box(spec.rows_of(&material, channels, rows));
+            }
+            best[k] = best[k].min(t.elapsed().as_secs_f64());
+        }
+    }
+    println!(
+        "shading and summing: color {:.0} ms, all six channels {:.0} ms ({:.2}x)",
+        best[0] * 1e3,
+        best[1] * 1e3,
+        best[1] / best[0]
+    );
+
+    let baked: Vec<Vec<Vec<Texel>>> = bands().map(|rows| spec.rows_of(&material, &Channel::ALL, rows)).collect();
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    for (c, channel) in Channel::ALL.into_iter().enumerate() {
+        let png = dir.path().join(format!("{}.png", channel.name()));
+        let t = Instant::now();
+        let mut stream = bake::write::PngStream::create(&png, spec.width, spec.height, channel, 8).expect("writable");
+        for (b, band) in baked.iter().enumerate() {
+            let mut bytes = Vec::new();
+            for (k, row) in band[c].chunks(spec.width).enumerate() {
+                bake::write::png_row_into(channel, 8, b * bake::BAND + k, row, &mut bytes);
+            }
+            stream.write_rows(&bytes).expect("written");
+        }
+        stream.finish().expect("finished");
+        let png_ms = t.elapsed().as_secs_f64() * 1e3;
+        let exr = dir.path().join(format!("{}.exr", channel.name()));
+        let t = Instant::now();
+        let band = |rows: std::ops::Range<usize>| baked[rows.start / bake::BAND][c].clone();
+        bake::write::write_exr_pending(&exr, spec.width, spec.height, channel, bake::BAND, &band)
+            .expect("written")
+            .commit()
+            .expect("renamed");
+        let exr_ms = t.elapsed().as_secs_f64() * 1e3;
+        println!("encoding {:9}: 8-bit PNG {png_ms:4.0} ms, EXR {exr_ms:4.0} ms", channel.name());
+    }
+}
