@@ -558,7 +558,10 @@ pub fn run(args: &Args) -> Result<String> {
     }
     // Keyed parameters take their values at the bake's time (and again at
     // each frame's).
-    let prepared = material.prepare_at(args.time);
+    let (prepared, snapped) = crate::prepare_for(&material, &mapping, args.time);
+    for note in snapped {
+        eprintln!("bake: tile: {note}");
+    }
     let spec = BakeSpec {
         mapping,
         channel: channels[0],
@@ -589,7 +592,8 @@ pub fn run(args: &Args) -> Result<String> {
     for f in frame_numbers {
         let time = if args.frames.is_some() { f as f32 / args.fps } else { args.time };
         let spec = BakeSpec { time, ..spec.clone() };
-        let keyed = (material.is_keyed() && args.frames.is_some()).then(|| material.prepare_at(time));
+        let keyed = (material.is_keyed() && args.frames.is_some())
+            .then(|| crate::prepare_for(&material, &spec.mapping, time).0);
         let prepared = keyed.as_ref().unwrap_or(&prepared);
         let paths: Vec<PathBuf> = files.iter().map(|(path, _)| path_of_frame(path, f)).collect();
         let maps: Vec<MapFile<'_>> = paths

@@ -103,6 +103,17 @@ pub fn bake_to_file(
     bake_set_to_files(material, spec, rows, &[map], out.margin, progress)
 }
 
+/// The material prepared at `time` for baking through `mapping`, and for
+/// the tile mapping how its figures were snapped to a whole number per
+/// tile (see [`texcore::Material::prepare_tiled_at`]).
+#[must_use]
+pub fn prepare_for(material: &texcore::Material, mapping: &Mapping, time: f32) -> (PreparedMaterial, Vec<String>) {
+    match mapping {
+        Mapping::Tile => material.prepare_tiled_at(time, texcore::tile::SIDE),
+        _ => (material.prepare_at(time), Vec::new()),
+    }
+}
+
 /// The largest margin that can matter on a map: beyond it every texel an
 /// island can reach is covered.
 fn useful_margin(spec: &BakeSpec, margin: usize) -> usize {

@@ -153,7 +153,8 @@ fn run_export(material: &Material, s: &ExportJob, cx: &JobContext<()>) -> Outcom
         };
         let out = Output { path: &s.path, format, bits: s.bits, margin: s.margin };
         let progress = JobProgress { cx, done: AtomicUsize::new(0), total: s.size.1 };
-        bake::bake_to_file(&material.prepare_at(s.time), &spec, 0..s.size.1, &out, &progress)
+        let prepared = bake::prepare_for(material, &spec.mapping, s.time).0;
+        bake::bake_to_file(&prepared, &spec, 0..s.size.1, &out, &progress)
     })();
     match result {
         Ok(()) => Outcome::Written(s.path.clone()),

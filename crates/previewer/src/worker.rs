@@ -171,7 +171,13 @@ impl RenderWorker {
                     send(&report, &image);
                     continue;
                 }
-                let prepared = job.material.prepare();
+                // The tile shape shows what `bake --mapping tile` writes:
+                // figures snapped to a whole number per tile.
+                let prepared = if job.scene.geometry == texcore::render::Geometry::Tile {
+                    job.material.prepare_tiled_at(0.0, texcore::tile::SIDE).0
+                } else {
+                    job.material.prepare()
+                };
                 let keep = job.mode == Mode::Still;
                 if let Ok((_, Some(shaded))) = render_keeping(&prepared, &job.scene, &settings, cancel, &mut send, keep)
                 {

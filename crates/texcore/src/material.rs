@@ -97,15 +97,39 @@ impl Material {
     /// their keys' values then (see [`crate::keys`]).
     #[must_use]
     pub fn prepare_at(&self, time: f32) -> PreparedMaterial {
+        self.prepare_for(time, None).0
+    }
+
+    /// Prepares the material at `time` for the tile mapping's square,
+    /// `tile` world units on a side ([`crate::tile`]): layers made of
+    /// figures snap them to a whole number per tile so they repeat
+    /// exactly. Also returns what each such layer changed, as
+    /// "LAYER_NUMBER TEXTURE: CHANGE" lines.
+    #[must_use]
+    pub fn prepare_tiled_at(&self, time: f32, tile: f32) -> (PreparedMaterial, Vec<String>) {
+        self.prepare_for(time, Some(tile))
+    }
+
+    fn prepare_for(&self, time: f32, tile: Option<f32>) -> (PreparedMaterial, Vec<String>) {
         let mut animated = false;
+        let mut notes = Vec::new();
         let layers = self
             .layers
             .iter()
-            .filter(|l| l.enabled)
-            .filter_map(|l| {
+            .enumerate()
+            .filter(|(_, l)| l.enabled)
+            .filter_map(|(i, l)| {
                 let t = find_texture(&l.texture)?;
                 animated |= t.animated() || l.params.is_keyed();
-                let shader = t.prepare(&l.params.at(time));
+                let params = l.params.at(time);
+                let shader = match tile {
+                    Some(tile) => {
+                        let (shader, note) = t.prepare_tiled(&params, tile);
+                        notes.extend(note.map(|n| format!("layer {} {}: {n}", i + 1, l.texture)));
+                        shader
+                    }
+                    None => t.prepare(&params),
+                };
                 let shader: Box<dyn Shader> = match l.roughness {
                     Some(r) => Box::new(WithRoughness { inner: shader, roughness: r.clamp(0.0, 1.0) }),
                     None => shader,
@@ -113,7 +137,7 @@ impl Material {
                 Some((shader, l.opacity.clamp(0.0, 1.0)))
             })
             .collect();
-        PreparedMaterial { layers, animated }
+        (PreparedMaterial { layers, animated }, notes)
     }
 
     /// Prepares the material at once, with provisional equalization tables

@@ -21,7 +21,8 @@
 //! sample there, one elsewhere; and where two unrelated parts of a noise
 //! are mixed, the band has a little less contrast (at its middle the mix of
 //! two independent values has 0.71 of their spread). A texture that
-//! repeats every tile by itself (a figure snapped to a whole number per
+//! repeats every tile by itself (figures, which
+//! [`crate::Material::prepare_tiled_at`] snaps to a whole number per
 //! tile) mixes with itself and looks unchanged.
 //!
 //! ```
@@ -40,6 +41,9 @@ use glam::{Vec2, Vec3};
 
 use crate::material::PreparedMaterial;
 use crate::shading::{ShadingContext, Surface};
+
+/// The tile's side in world units: the plane's square [−1, 1]².
+pub const SIDE: f32 = 2.0;
 
 /// The width of the crossfade band at the right and bottom edges, as a
 /// fraction of the tile.

@@ -6,10 +6,12 @@
 mod brick;
 mod checker;
 mod hexagon;
+mod periodic;
 
 pub use brick::Brick;
 pub use checker::Checker;
 pub use hexagon::Hexagon;
+pub use periodic::{Periodic, Representative, bricks, checkers, hexagons};
 
 use glam::{Vec2, Vec3};
 

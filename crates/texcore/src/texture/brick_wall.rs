@@ -6,7 +6,7 @@ use super::common::{ridge_specs, vary};
 use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
-use crate::pattern::Brick;
+use crate::pattern::{Brick, Figure};
 
 pub(crate) struct BrickWall {
     specs: Vec<ParamSpec>,
@@ -35,11 +35,31 @@ impl Texture for BrickWall {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
+        let figure = Brick { width: params.float(s, "brick_width"), height: params.float(s, "brick_height") };
+        self.shader(figure, params)
+    }
+
+    fn prepare_tiled(&self, params: &ParamSet, tile: f32) -> (Box<dyn Shader>, Option<String>) {
+        let s = &self.specs;
+        let (width, height) = (params.float(s, "brick_width"), params.float(s, "brick_height"));
+        let figure = crate::pattern::bricks(width, height, tile);
+        let note = format!(
+            "{} per course, {} courses per tile (brick length {width:.3} -> {:.3}, course height {height:.3} -> {:.3})",
+            figure.counts[0], figure.counts[1], figure.figure.width, figure.figure.height
+        );
+        (self.shader(figure, params), Some(note))
+    }
+}
+
+impl BrickWall {
+    fn shader<F: Figure + Send + Sync + 'static>(&self, figure: F, params: &ParamSet) -> Box<dyn Shader> {
+        let s = &self.specs;
         let color = params.color(s, "brick_color");
         let variation = params.float(s, "variation");
+        let feature = params.float(s, "brick_width").abs().min(params.float(s, "brick_height").abs());
         Box::new(TileShader::from_params(
-            Brick { width: params.float(s, "brick_width"), height: params.float(s, "brick_height") },
-            params.float(s, "brick_width").abs().min(params.float(s, "brick_height").abs()),
+            figure,
+            feature,
             params,
             s,
             Box::new(move |t| vary(color, t.cell_id, variation)),

@@ -7,7 +7,7 @@ use super::common::{ridge_specs, vary};
 use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
-use crate::pattern::Checker;
+use crate::pattern::{Checker, Figure};
 
 pub(crate) struct CheckerTiles {
     specs: Vec<ParamSpec>,
@@ -37,11 +37,29 @@ impl Texture for CheckerTiles {
     );
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        self.shader(Checker { size: self.specs_size(params) }, params)
+    }
+
+    fn prepare_tiled(&self, params: &ParamSet, tile: f32) -> (Box<dyn Shader>, Option<String>) {
+        let size = self.specs_size(params);
+        let figure = crate::pattern::checkers(size, tile);
+        let note =
+            format!("{0} × {0} squares per tile (size {size:.3} -> {1:.3})", figure.counts[0], figure.figure.size);
+        (self.shader(figure, params), Some(note))
+    }
+}
+
+impl CheckerTiles {
+    fn specs_size(&self, params: &ParamSet) -> f32 {
+        params.float(&self.specs, "size")
+    }
+
+    fn shader<F: Figure + Send + Sync + 'static>(&self, figure: F, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         let (a, b) = (params.color(s, "color_a"), params.color(s, "color_b"));
         let variation = params.float(s, "variation");
         Box::new(TileShader::from_params(
-            Checker { size: params.float(s, "size") },
+            figure,
             params.float(s, "size"),
             params,
             s,

@@ -6,7 +6,7 @@ use super::common::{ridge_specs, vary};
 use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
-use crate::pattern::Hexagon;
+use crate::pattern::{Figure, Hexagon};
 
 pub(crate) struct HexTiles {
     specs: Vec<ParamSpec>,
@@ -39,11 +39,27 @@ impl Texture for HexTiles {
     texture_info!("hex_tiles", "Hexagon mesh", "Hexagonal tiles with ridged joints");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
+        self.shader(Hexagon { size: params.float(&self.specs, "size") }, params)
+    }
+
+    fn prepare_tiled(&self, params: &ParamSet, tile: f32) -> (Box<dyn Shader>, Option<String>) {
+        let size = params.float(&self.specs, "size");
+        let figure = crate::pattern::hexagons(size, tile);
+        let note = format!(
+            "{} across, {} rows per tile (size {size:.3} -> {:.3}, rows stretched {:.3}x)",
+            figure.counts[0], figure.counts[1], figure.figure.size, figure.stretch
+        );
+        (self.shader(figure, params), Some(note))
+    }
+}
+
+impl HexTiles {
+    fn shader<F: Figure + Send + Sync + 'static>(&self, figure: F, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         let colors = [params.color(s, "color_a"), params.color(s, "color_b"), params.color(s, "color_c")];
         let variation = params.float(s, "variation");
         Box::new(TileShader::from_params(
-            Hexagon { size: params.float(s, "size") },
+            figure,
             params.float(s, "size"),
             params,
             s,

@@ -71,6 +71,14 @@ pub trait Texture: Send + Sync {
     /// Derives everything needed to shade (tables, rotations, spatial
     /// indices) once from `params`.
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader>;
+    /// The shader for the tile mapping's square, `tile` world units on a
+    /// side ([`crate::tile`]), and what it changed for it: textures made
+    /// of figures snap them to a whole number per tile, so they repeat
+    /// exactly. Others are prepared as always.
+    fn prepare_tiled(&self, params: &ParamSet, tile: f32) -> (Box<dyn Shader>, Option<String>) {
+        let _ = tile;
+        (self.prepare(params), None)
+    }
     /// Whether the texture changes with time (the previewer offers play).
     fn animated(&self) -> bool {
         false
