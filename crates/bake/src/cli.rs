@@ -78,6 +78,22 @@ pub struct Args {
     /// then one line per task) and bake nothing.
     #[arg(long)]
     pub plan: bool,
+    /// Bake K variants with different seeds (every layer's seed plus 0 to
+    /// K − 1), named NAME.seedK.EXT; a piece of the plan each.
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = parse_variants)]
+    pub variants: usize,
+    /// Sweep a parameter: N values from A to B, e.g. 1.scale=0.5..2:4;
+    /// several sweeps bake every combination, each named by its values
+    /// (NAME.scale0.5.EXT) and listed in NAME.manifest.json.
+    #[arg(long = "sweep", value_name = "LAYER.PARAM=A..B:N", value_parser = crate::variants::parse_sweep, allow_hyphen_values = true)]
+    pub sweeps: Vec<crate::variants::Sweep>,
+    /// Add N to every layer's seed: another variant of the same look.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub seed_offset: u32,
+    /// Write the sweep's manifest (NAME.manifest.json: every variant's
+    /// parameters and files) and bake nothing; a farm's last job runs it.
+    #[arg(long)]
+    pub manifest: bool,
     /// PNG bits per sample.
     #[arg(long, default_value_t = 8, value_parser = parse_bits)]
     pub bit_depth: u8,
@@ -220,31 +236,85 @@ fn parse_tiles(s: &str) -> Result<usize, String> {
         .ok_or_else(|| format!("tiles {s:?}: a whole number of bands from 1 to 4096"))
 }
 
-/// One piece of a farm's plan: a frame (None without --frames) and a band.
+fn parse_variants(s: &str) -> Result<usize, String> {
+    s.trim()
+        .parse::<usize>()
+        .ok()
+        .filter(|n| (1..=crate::variants::MAX_VARIANTS).contains(n))
+        .ok_or_else(|| format!("variants {s:?}: a whole number from 1 to {}", crate::variants::MAX_VARIANTS))
+}
+
+/// One piece of a farm's plan: a variant, a frame (None without --frames)
+/// and a band.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Task {
+    /// The variant (0 without --variants or --sweep).
+    pub variant: usize,
     /// The frame.
     pub frame: Option<i64>,
     /// Band I of N (1-based).
     pub tile: (usize, usize),
 }
 
-/// Every piece of the farm plan of `args`, in task order: for each frame,
-/// each band.
-#[must_use]
-pub fn plan(args: &Args) -> Vec<Task> {
+/// The variants of `args`' sweep, in plan order (one, with nothing
+/// changed, without --variants or --sweep).
+///
+/// # Errors
+/// When there are too many.
+pub fn variants_of(args: &Args) -> Result<Vec<crate::variants::Variant>> {
+    crate::variants::variants(args.variants, &args.sweeps)
+}
+
+/// The part of variant `v`'s file names (empty for a plan of one variant).
+fn label_of(args: &Args, v: &crate::variants::Variant) -> String {
+    if args.variants > 1 || !args.sweeps.is_empty() { v.label(args.variants > 1) } else { String::new() }
+}
+
+/// Every piece of the farm plan of `args`, in task order: for each
+/// variant, each frame, each band.
+///
+/// # Errors
+/// When the sweep has too many variants.
+pub fn plan(args: &Args) -> Result<Vec<Task>> {
     let n = args.tiles.unwrap_or(1);
     let frames: Vec<Option<i64>> = match args.frames {
         Some((a, b)) => (a..=b).map(Some).collect(),
         None => vec![None],
     };
-    frames.into_iter().flat_map(|frame| (1..=n).map(move |i| Task { frame, tile: (i, n) })).collect()
+    let variants = variants_of(args)?.len();
+    let pieces = variants.checked_mul(frames.len()).and_then(|p| p.checked_mul(n));
+    if pieces.is_none_or(|p| p > 100_000_000) {
+        bail!("the plan would have more than 100,000,000 pieces; bake fewer variants, frames or bands at a time");
+    }
+    Ok((0..variants)
+        .flat_map(|variant| {
+            let frames = frames.clone();
+            frames.into_iter().flat_map(move |frame| (1..=n).map(move |i| Task { variant, frame, tile: (i, n) }))
+        })
+        .collect())
+}
+
+/// The arguments of variant `v` alone: its values added to the `--set`s,
+/// its seed offset, its name on the output.
+fn for_variant(args: &Args, v: &crate::variants::Variant) -> Args {
+    let label = label_of(args, v);
+    let mut sets = args.sets.clone();
+    sets.extend(v.sets());
+    Args {
+        output: args.output.as_ref().map(|o| crate::variants::variant_output(o, &label)),
+        sets,
+        seed_offset: args.seed_offset + v.seed_offset,
+        variants: 1,
+        sweeps: Vec::new(),
+        ..args.clone()
+    }
 }
 
 /// The file task `task` writes for `output`: the band's name before the
 /// extension when the map is split (then the frame number, as usual).
 #[must_use]
 pub fn task_output(output: &Path, task: Task) -> PathBuf {
+    // The variant's name is already on `output` (see `for_variant`).
     let (i, n) = task.tile;
     let path = if n > 1 {
         let stem = output.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
@@ -270,10 +340,12 @@ pub fn for_task(args: &Args) -> Result<Args> {
         }
         (None, None) => return Ok(args.clone()),
     };
-    let pieces = plan(args);
+    let pieces = plan(args)?;
     let task = *pieces.get(index).ok_or_else(|| {
         anyhow!("task {index}: the plan has {} tasks, 0 to {} (see --plan)", pieces.len(), pieces.len() - 1)
     })?;
+    let variant = &variants_of(args)?[task.variant];
+    let args = &for_variant(args, variant);
     let output = args.output.as_ref().ok_or_else(|| anyhow!("no output given; add -o OUT.png or -o OUT.exr"))?;
     let (i, n) = task.tile;
     Ok(Args {
@@ -291,15 +363,21 @@ pub fn for_task(args: &Args) -> Result<Args> {
 /// JSON lines.
 fn plan_text(args: &Args) -> Result<String> {
     let output = args.output.as_ref().ok_or_else(|| anyhow!("no output given; add -o OUT.png or -o OUT.exr"))?;
-    let pieces = plan(args);
+    let pieces = plan(args)?;
+    let variants = variants_of(args)?;
     let mut text = format!("{{\"tasks\":{}}}\n", pieces.len());
     let quote = |p: &Path| format!("{:?}", p.display().to_string());
     for (k, task) in pieces.iter().enumerate() {
         let frame = task.frame.map_or_else(|| "null".to_string(), |f| f.to_string());
         let (i, n) = task.tile;
+        let variant = &variants[task.variant];
+        let output = crate::variants::variant_output(output, &label_of(args, variant));
+        let sets = serde_json::to_string(&variant.sets()).unwrap_or_default();
         text += &format!(
-            "{{\"task\":{k},\"frame\":{frame},\"tile\":[{i},{n}],\"output\":{}}}\n",
-            quote(&task_output(output, *task))
+            "{{\"task\":{k},\"frame\":{frame},\"tile\":[{i},{n}],\"variant\":{},\"sets\":{sets},\"seed_offset\":{},\"output\":{}}}\n",
+            task.variant,
+            variant.seed_offset,
+            quote(&task_output(&output, *task))
         );
     }
     Ok(text)
@@ -455,6 +533,39 @@ pub fn set_path(output: &Path, pattern: &str, channel: Channel) -> Result<PathBu
     Ok(output.with_file_name(name))
 }
 
+/// The maps a bake writes per frame: the output itself for one channel,
+/// the --names pattern beside it for a set.
+fn map_files(args: &Args, output: &Path) -> Result<Vec<(PathBuf, Channel)>> {
+    match args.channel.0[..] {
+        [channel] => Ok(vec![(output.to_path_buf(), channel)]),
+        ref channels => channels.iter().map(|&c| Ok((set_path(output, &args.names, c)?, c))).collect(),
+    }
+}
+
+/// Writes the manifest of `args`' sweep (every variant's parameters and
+/// whole-map files, every frame) beside the output; returns the line the
+/// command prints.
+fn write_sweep_manifest(args: &Args) -> Result<String> {
+    let preset = args.preset.as_ref().ok_or_else(|| anyhow!("no preset given; usage: bake PRESET.toml -o OUT.png"))?;
+    let output = args.output.as_ref().ok_or_else(|| anyhow!("no output given; add -o OUT.png or -o OUT.exr"))?;
+    let mut entries = Vec::new();
+    for variant in variants_of(args)? {
+        let one = for_variant(args, &variant);
+        let out = one.output.as_ref().unwrap_or(output);
+        let mut files = Vec::new();
+        for (path, _) in map_files(&one, out)? {
+            match args.frames {
+                Some((a, b)) => files.extend((a..=b).map(|f| frame_path(&path, f))),
+                None => files.push(path),
+            }
+        }
+        entries.push((variant, files));
+    }
+    let path = crate::variants::manifest_path(output);
+    crate::variants::write_manifest(&path, &crate::variants::manifest(preset, args.variants > 1, &entries))?;
+    Ok(format!("{}\n", path.display()))
+}
+
 /// Whether writing `output` would replace the existing file `input`.
 pub(crate) fn same_file(output: &Path, input: &Path) -> bool {
     match (std::fs::canonicalize(output), std::fs::canonicalize(input)) {
@@ -495,30 +606,49 @@ pub fn run(args: &Args) -> Result<String> {
     if args.plan {
         return plan_text(args);
     }
+    let sweep = args.variants > 1 || !args.sweeps.is_empty();
+    if args.manifest {
+        if !sweep {
+            bail!("--manifest lists a sweep's variants; add --variants K or --sweep LAYER.PARAM=A..B:N");
+        }
+        return write_sweep_manifest(args);
+    }
     if args.tiles.is_some() && args.task.is_none() && args.task_env.is_none() {
         bail!("--tiles splits the map for --task (or --task-env); for one band give --tile I/N");
     }
     if args.tile.is_some() && args.tiles.is_some() {
         bail!("give --tile I/N or --tiles N with --task, not both");
     }
+    if sweep && args.task.is_none() && args.task_env.is_none() {
+        // The whole sweep here, one variant after another, then its
+        // manifest; every variant's values are checked before any bakes.
+        if let Some(preset) = &args.preset {
+            let material = texcore::load_preset(preset).map_err(|e| anyhow!("{e}"))?.material;
+            for variant in variants_of(args)? {
+                let mut m = material.clone();
+                for set in args.sets.iter().chain(&variant.sets()) {
+                    apply_set(&mut m, set)?;
+                }
+            }
+        }
+        for variant in variants_of(args)? {
+            run(&for_variant(args, &variant))?;
+        }
+        return write_sweep_manifest(args);
+    }
     let task_args = for_task(args)?;
     let args = &task_args;
     let preset = args.preset.as_ref().ok_or_else(|| anyhow!("no preset given; usage: bake PRESET.toml -o OUT.png"))?;
     let output = args.output.as_ref().ok_or_else(|| anyhow!("no output given; add -o OUT.png or -o OUT.exr"))?;
     let channels = &args.channel.0;
-    // The maps written per frame: the output itself for one channel, the
-    // --names pattern beside it for a set.
-    let files: Vec<(PathBuf, Channel)> = if let [channel] = channels[..] {
-        vec![(output.clone(), channel)]
-    } else {
-        channels.iter().map(|&c| Ok((set_path(output, &args.names, c)?, c))).collect::<Result<_>>()?
-    };
+    let files = map_files(args, output)?;
     let formats = files.iter().map(|(path, _)| crate::write::Format::of(path)).collect::<Result<Vec<_>>>()?;
     let parsed = texcore::load_preset(preset).map_err(|e| anyhow!("{e}"))?;
     let mut material = parsed.material;
     for set in &args.sets {
         apply_set(&mut material, set)?;
     }
+    crate::variants::offset_seeds(&mut material, args.seed_offset);
     let mapping = match args.mapping.analytic() {
         Some(m) => m,
         None => {

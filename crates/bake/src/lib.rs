@@ -15,6 +15,7 @@ pub mod mesh;
 pub mod obj;
 pub mod shapes;
 pub mod stitch;
+pub mod variants;
 pub mod write;
 
 use std::ops::Range;
