@@ -134,3 +134,34 @@ fn a_job_array_of_tasks_bakes_every_band_of_every_frame_and_stitches_to_each_fra
     let r = run(common(&["--tiles", "3"]));
     assert_eq!(r.status.code(), Some(2));
 }
+
+#[test]
+fn bands_from_machines_with_different_instruction_sets_stitch_to_the_same_bytes() {
+    // A farm's nodes differ: each band baked at another SIMD level (as far
+    // as this processor has them; the kernels round alike at every level)
+    // stitches to the map one machine bakes.
+    let dir = tempfile::tempdir().unwrap();
+    let levels = ["scalar", "avx2", "avx512"];
+    let run = |out: &Path, more: &[&str], simd: Option<&str>| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_bake"));
+        cmd.arg(preset("granite.toml")).arg("-o").arg(out).args(["--size", "96x48", "--samples", "2"]).args(more);
+        if let Some(level) = simd {
+            cmd.env("PATINA_SIMD", level);
+        }
+        let r = cmd.output().unwrap();
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    };
+    let whole = dir.path().join("whole.png");
+    run(&whole, &[], None);
+    let bands: Vec<PathBuf> = (1..=3)
+        .map(|i| {
+            let band = dir.path().join(format!("band{i}.png"));
+            run(&band, &["--tile", &format!("{i}/3")], Some(levels[i - 1]));
+            band
+        })
+        .collect();
+    let out = dir.path().join("stitched.png");
+    let r = stitch(&out, &bands);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(std::fs::read(&out).unwrap() == std::fs::read(&whole).unwrap(), "stitched bytes differ");
+}
