@@ -55,7 +55,7 @@ fn main() {
         let exr = dir.path().join(format!("{}.exr", channel.name()));
         let t = Instant::now();
         let band = |rows: std::ops::Range<usize>| baked[rows.start / bake::BAND][c].clone();
-        bake::write::write_exr_pending(&exr, spec.width, spec.height, channel, bake::BAND, &band)
+        bake::write::write_exr_pending(&exr, spec.width, spec.height, channel, bake::BAND, &band, None)
             .expect("written")
             .commit()
             .expect("renamed");

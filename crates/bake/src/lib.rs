@@ -147,6 +147,9 @@ pub fn bake_set_to_files(
     // PNG files are opened here, so that a folder that cannot be written
     // fails before any baking.
     let mut pngs: Vec<Option<PngStream>> = Vec::new();
+    // A band of a larger map says which, for `stitch`.
+    let piece =
+        (rows.len() < spec.height).then_some(write::Piece { start: rows.start, end: rows.end, height: spec.height });
     for m in maps {
         pngs.push(match m.format {
             Format::Png => {
@@ -157,12 +160,6 @@ pub fn bake_set_to_files(
                     sixteen: m.bits == 16,
                     srgb: matches!(m.channel, Channel::Color | Channel::Emission),
                 };
-                // A band of a larger map says which, for `stitch`.
-                let piece = (rows.len() < spec.height).then_some(write::Piece {
-                    start: rows.start,
-                    end: rows.end,
-                    height: spec.height,
-                });
                 Some(PngStream::create_as(m.path, layout, piece)?)
             }
             Format::Exr => None,
@@ -204,7 +201,7 @@ pub fn bake_set_to_files(
                             let next = bands.lock().unwrap_or_else(std::sync::PoisonError::into_inner).recv();
                             next.unwrap_or_else(|_| vec![([0.0; 4], false); r.len() * width])
                         };
-                        write_exr_pending(m.path, width, band_height, m.channel, rows_per_band, &band)
+                        write_exr_pending(m.path, width, band_height, m.channel, rows_per_band, &band, piece)
                     }
                 }
             }));

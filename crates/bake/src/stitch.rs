@@ -1,9 +1,10 @@
-//! Stitching: the bands a farm baked with `--tile`, each PNG saying which
-//! rows of the whole map it holds, assembled into the whole map a row at a
-//! time (memory bounded by one row), in exactly the bytes a one-machine
-//! bake writes. A set of pieces that does not make one map — a band
-//! missing or given twice, pieces of different maps, a file that is not a
-//! piece — is refused before anything is written.
+//! Stitching: the bands a farm baked with `--tile`, each PNG or EXR saying
+//! which rows of the whole map it holds, assembled into the whole map (PNG
+//! a row at a time, EXR a band at a time, so memory is bounded by one
+//! piece), in exactly the bytes a one-machine bake writes. A set of pieces
+//! that does not make one map — a band missing or given twice, pieces of
+//! different maps, a file that is not a piece — is refused before anything
+//! is written.
 
 use std::fs::File;
 use std::io::BufReader;
@@ -25,9 +26,6 @@ fn open(path: &Path) -> Result<Opened> {
     let meta = std::fs::metadata(path).with_context(|| format!("{}: cannot read", path.display()))?;
     if !meta.is_file() {
         bail!("{}: not a regular file", path.display());
-    }
-    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("exr")) {
-        bail!("{}: stitching EXR pieces is not supported yet; bake the bands as PNG", path.display());
     }
     let file = File::open(path).with_context(|| format!("{}: cannot read", path.display()))?;
     let mut decoder = png::Decoder::new(BufReader::new(file));
@@ -57,7 +55,67 @@ fn open(path: &Path) -> Result<Opened> {
     Ok(Opened { path: path.to_path_buf(), piece, layout, reader })
 }
 
-/// Stitches `pieces` (in any order) into the whole map at `out`.
+/// One EXR piece, read up to its pixels.
+struct OpenedExr {
+    path: PathBuf,
+    piece: Piece,
+    width: usize,
+    /// Channel names, sorted as EXR stores them.
+    channels: Vec<String>,
+}
+
+fn open_exr(path: &Path) -> Result<OpenedExr> {
+    use exr::meta::attribute::{AttributeValue, Text};
+    let meta = std::fs::metadata(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    if !meta.is_file() {
+        bail!("{}: not a regular file", path.display());
+    }
+    let meta = exr::meta::MetaData::read_from_file(path, false)
+        .map_err(|e| anyhow::anyhow!("{}: not an EXR ({e})", path.display()))?;
+    let [header] = &meta.headers[..] else { bail!("{}: not a bake's EXR (several layers)", path.display()) };
+    let text = match header.own_attributes.other.get(&Text::from(PIECE_KEYWORD)) {
+        Some(AttributeValue::Text(t)) => t.to_string(),
+        _ => bail!("{}: not a piece of a map (bake it with --tile)", path.display()),
+    };
+    let piece: Piece = text.parse().map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    if header.layer_size.height() != piece.end - piece.start {
+        bail!("{}: holds {} rows but says {piece}", path.display(), header.layer_size.height());
+    }
+    let channels = header.channels.list.iter().map(|c| c.name.to_string()).collect();
+    Ok(OpenedExr { path: path.to_path_buf(), piece, width: header.layer_size.width(), channels })
+}
+
+/// Checks that `pieces` (path, rows, what kind of map) sorted by their first
+/// row make exactly one map, and that none is `out`.
+fn check_one_map<K: PartialEq>(pieces: &[(&Path, Piece, K)], out: &Path) -> Result<usize> {
+    let (first, height, like) = (pieces[0].0, pieces[0].1.height, &pieces[0].2);
+    for (path, piece, kind) in pieces {
+        if kind != like || piece.height != height {
+            bail!("{} and {} are pieces of different maps", first.display(), path.display());
+        }
+        if crate::cli::same_file(out, path) {
+            bail!("{}: the output would overwrite a piece", out.display());
+        }
+    }
+    let mut next = 0;
+    for (i, (path, piece, _)) in pieces.iter().enumerate() {
+        if piece.start < next {
+            let other = pieces[i - 1].0;
+            bail!("{} and {} both hold rows {}..{}", other.display(), path.display(), piece.start, next);
+        }
+        if piece.start > next {
+            bail!("rows {next}..{} of {height} are missing", piece.start);
+        }
+        next = piece.end;
+    }
+    if next != height {
+        bail!("rows {next}..{height} of {height} are missing");
+    }
+    Ok(height)
+}
+
+/// Stitches `pieces` (in any order) into the whole map at `out`: PNG
+/// bands into a PNG, EXR bands into an EXR.
 ///
 /// # Errors
 /// When the pieces do not make exactly one map, or a file cannot be read
@@ -66,32 +124,19 @@ pub fn stitch(pieces: &[PathBuf], out: &Path) -> Result<()> {
     if pieces.is_empty() {
         bail!("no pieces given");
     }
+    let exr = |p: &Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+    if let Some(other) = pieces.iter().find(|p| exr(p) != exr(&pieces[0])) {
+        bail!("{} and {} are pieces of different maps", pieces[0].display(), other.display());
+    }
+    if exr(&pieces[0]) {
+        return stitch_exr(pieces, out);
+    }
     let mut opened = pieces.iter().map(|p| open(p)).collect::<Result<Vec<_>>>()?;
     opened.sort_by_key(|o| o.piece.start);
-    let first = &opened[0];
-    let (height, like) = (first.piece.height, PngLayout { height: 0, ..first.layout });
-    for o in &opened {
-        if (PngLayout { height: 0, ..o.layout }) != like || o.piece.height != height {
-            bail!("{} and {} are pieces of different maps", first.path.display(), o.path.display());
-        }
-        if crate::cli::same_file(out, &o.path) {
-            bail!("{}: the output would overwrite a piece", out.display());
-        }
-    }
-    let mut next = 0;
-    for (i, o) in opened.iter().enumerate() {
-        if o.piece.start < next {
-            let other = &opened[i - 1];
-            bail!("{} and {} both hold rows {}..{}", other.path.display(), o.path.display(), o.piece.start, next);
-        }
-        if o.piece.start > next {
-            bail!("rows {next}..{} of {height} are missing", o.piece.start);
-        }
-        next = o.piece.end;
-    }
-    if next != height {
-        bail!("rows {next}..{height} of {height} are missing");
-    }
+    let like = PngLayout { height: 0, ..opened[0].layout };
+    let kinds: Vec<_> =
+        opened.iter().map(|o| (o.path.as_path(), o.piece, PngLayout { height: 0, ..o.layout })).collect();
+    let height = check_one_map(&kinds, out)?;
     let mut whole = PngStream::create_as(out, PngLayout { height, ..like }, None)?;
     for o in &mut opened {
         while let Some(row) = o.reader.next_row().with_context(|| format!("{}: cannot decode", o.path.display()))? {
@@ -99,4 +144,76 @@ pub fn stitch(pieces: &[PathBuf], out: &Path) -> Result<()> {
         }
     }
     whole.finish()
+}
+
+/// [`stitch`] for EXR pieces: each read whole when the encoder reaches its
+/// rows (one piece in memory at a time) and written through the bake's own
+/// EXR writer, so the bytes are the one-machine bake's.
+fn stitch_exr(pieces: &[PathBuf], out: &Path) -> Result<()> {
+    use crate::bake::{Channel, Texel};
+    let mut opened = pieces.iter().map(|p| open_exr(p)).collect::<Result<Vec<_>>>()?;
+    opened.sort_by_key(|o| o.piece.start);
+    let kinds: Vec<_> = opened.iter().map(|o| (o.path.as_path(), o.piece, (o.width, o.channels.clone()))).collect();
+    let height = check_one_map(&kinds, out)?;
+    let width = opened[0].width;
+    let names: Vec<&str> = opened[0].channels.iter().map(String::as_str).collect();
+    // The bake writes R, G, B, A (color), R, G, B (normal, emission) or Y
+    // (height, opacity, roughness); one channel of each layout writes it.
+    let (channel, order): (Channel, &[&str]) = match names[..] {
+        ["A", "B", "G", "R"] => (Channel::Color, &["R", "G", "B", "A"]),
+        ["B", "G", "R"] => (Channel::Normal, &["R", "G", "B"]),
+        ["Y"] => (Channel::Height, &["Y"]),
+        _ => bail!("{}: channels {names:?} are not a bake's", opened[0].path.display()),
+    };
+    struct Loaded {
+        index: usize,
+        texels: Vec<Texel>,
+    }
+    let loaded = std::sync::Mutex::new(Loaded { index: usize::MAX, texels: Vec::new() });
+    let failed = std::sync::Mutex::new(None);
+    let row = |rows: std::ops::Range<usize>| -> Vec<Texel> {
+        let y = rows.start;
+        let index = opened.iter().position(|o| (o.piece.start..o.piece.end).contains(&y)).unwrap_or(0);
+        let piece = &opened[index];
+        let mut cache = loaded.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if cache.index != index {
+            cache.index = index;
+            cache.texels = match read_exr_texels(&piece.path, order) {
+                Ok(texels) => texels,
+                Err(e) => {
+                    *failed.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(e);
+                    vec![([0.0; 4], false); width * (piece.piece.end - piece.piece.start)]
+                }
+            };
+        }
+        let start = (y - piece.piece.start) * width;
+        cache.texels[start..start + width * rows.len()].to_vec()
+    };
+    let pending = crate::write::write_exr_pending(out, width, height, channel, 1, &row, None)?;
+    if let Some(e) = failed.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner) {
+        return Err(e);
+    }
+    pending.commit().with_context(|| format!("{}: cannot replace", out.display()))
+}
+
+/// The pixels of an EXR piece as texels, channels in `order`.
+fn read_exr_texels(path: &Path, order: &[&str]) -> Result<Vec<crate::bake::Texel>> {
+    let image = exr::prelude::read_first_flat_layer_from_file(path)
+        .map_err(|e| anyhow::anyhow!("{}: cannot decode ({e})", path.display()))?;
+    let channels = &image.layer_data.channel_data.list;
+    let n = image.layer_data.size.area();
+    let mut texels = vec![([0.0f32, 0.0, 0.0, 1.0], true); n];
+    for (k, name) in order.iter().enumerate() {
+        let channel = channels
+            .iter()
+            .find(|c| c.name.to_string() == *name)
+            .ok_or_else(|| anyhow::anyhow!("{}: no channel {name}", path.display()))?;
+        let exr::prelude::FlatSamples::F32(samples) = &channel.sample_data else {
+            bail!("{}: channel {name} is not 32-bit float, not a bake's", path.display());
+        };
+        for (t, &v) in texels.iter_mut().zip(samples) {
+            t.0[k] = v;
+        }
+    }
+    Ok(texels)
 }

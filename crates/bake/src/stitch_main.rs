@@ -1,4 +1,4 @@
-//! `stitch`: assembles the PNG bands a farm baked with `bake --tile I/N`
+//! `stitch`: assembles the PNG or EXR bands a farm baked with `bake --tile I/N`
 //! into the whole map, byte for byte what one machine would have baked.
 //!
 //! ```sh
@@ -12,12 +12,12 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-/// Assemble the PNG bands of `bake --tile` into the whole map.
+/// Assemble the PNG or EXR bands of `bake --tile` into the whole map.
 #[derive(Parser)]
 #[command(
     name = "stitch",
     version,
-    about = "Assemble the PNG bands of `bake --tile` (or --tiles with --task) into the whole map, byte for byte what one machine bakes"
+    about = "Assemble the PNG or EXR bands of `bake --tile` (or --tiles with --task) into the whole map, byte for byte what one machine bakes"
 )]
 struct Args {
     /// The whole map to write.

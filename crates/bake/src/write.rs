@@ -315,8 +315,10 @@ impl std::str::FromStr for Piece {
 /// of rows at a time: the encoder asks for pixels in row order and only the
 /// current band is held, so memory stays bounded at any size. Channels: R,
 /// G, B, A for color; R, G, B for normal and emission; a single Y for
-/// height, opacity and roughness. The complete file waits beside `path`,
-/// to be committed with the other maps of its bake.
+/// height, opacity and roughness. A band of a larger map records its
+/// `piece` in a text attribute (as PNG bands do), for `stitch`. The
+/// complete file waits beside `path`, to be committed with the other maps
+/// of its bake.
 ///
 /// # Errors
 /// On a write error; the target is untouched.
@@ -327,7 +329,9 @@ pub fn write_exr_pending(
     channel: Channel,
     rows_per_band: usize,
     band: &(dyn Fn(std::ops::Range<usize>) -> Vec<Texel> + Sync),
+    piece: Option<Piece>,
 ) -> Result<PendingFile> {
+    use exr::meta::attribute::{AttributeValue, Text};
     use exr::prelude::*;
     struct Cached {
         rows: std::ops::Range<usize>,
@@ -347,35 +351,44 @@ pub fn write_exr_pending(
     };
     let mut pending = temp_beside(path)?;
     let size = (width, height);
+    let mut attributes = LayerAttributes::default();
+    if let Some(piece) = piece {
+        attributes
+            .other
+            .insert(Text::from(PIECE_KEYWORD), AttributeValue::Text(Text::from(piece.to_string().as_str())));
+    }
     let mut out = BufWriter::new(pending.file());
     let result = match channel {
-        Channel::Color => Image::from_encoded_channels(
+        Channel::Color => Image::from_layer(Layer::new(
             size,
+            attributes,
             Encoding::FAST_LOSSLESS,
             SpecificChannels::rgba(|p: Vec2<usize>| {
                 let v = at(p);
                 (v[0], v[1], v[2], v[3])
             }),
-        )
+        ))
         .write()
         .non_parallel()
         .to_buffered(&mut out),
-        Channel::Normal | Channel::Emission => Image::from_encoded_channels(
+        Channel::Normal | Channel::Emission => Image::from_layer(Layer::new(
             size,
+            attributes,
             Encoding::FAST_LOSSLESS,
             SpecificChannels::rgb(|p: Vec2<usize>| {
                 let v = at(p);
                 (v[0], v[1], v[2])
             }),
-        )
+        ))
         .write()
         .non_parallel()
         .to_buffered(&mut out),
-        Channel::Height | Channel::Opacity | Channel::Roughness => Image::from_encoded_channels(
+        Channel::Height | Channel::Opacity | Channel::Roughness => Image::from_layer(Layer::new(
             size,
+            attributes,
             Encoding::FAST_LOSSLESS,
             SpecificChannels::build().with_channel("Y").with_pixel_fn(|p: Vec2<usize>| (at(p)[0],)),
-        )
+        ))
         .write()
         .non_parallel()
         .to_buffered(&mut out),

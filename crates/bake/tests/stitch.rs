@@ -20,17 +20,22 @@ fn preset(name: &str) -> String {
 /// Bakes `extra` whole and as `n` bands into `dir`; returns the whole map
 /// and the bands.
 fn whole_and_bands(dir: &Path, name: &str, extra: &[&str], n: usize) -> (PathBuf, Vec<PathBuf>) {
+    whole_and_bands_as(dir, name, "png", extra, n)
+}
+
+/// [`whole_and_bands`] in format `ext`.
+fn whole_and_bands_as(dir: &Path, name: &str, ext: &str, extra: &[&str], n: usize) -> (PathBuf, Vec<PathBuf>) {
     let run = |out: &Path, more: &[&str]| {
         let mut args = vec![preset("granite.toml"), "-o".into(), out.display().to_string()];
         args.extend(extra.iter().chain(more).map(|s| s.to_string()));
         let r = bake(&args.iter().map(String::as_str).collect::<Vec<_>>());
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     };
-    let whole = dir.join(format!("{name}.png"));
+    let whole = dir.join(format!("{name}.{ext}"));
     run(&whole, &[]);
     let bands = (1..=n)
         .map(|i| {
-            let band = dir.join(format!("{name}.band{i}.png"));
+            let band = dir.join(format!("{name}.band{i}.{ext}"));
             run(&band, &["--tile", &format!("{i}/{n}")]);
             band
         })
@@ -164,4 +169,39 @@ fn bands_from_machines_with_different_instruction_sets_stitch_to_the_same_bytes(
     let r = stitch(&out, &bands);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(std::fs::read(&out).unwrap() == std::fs::read(&whole).unwrap(), "stitched bytes differ");
+}
+
+#[test]
+fn exr_bands_stitch_to_the_whole_map_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, extra) in [
+        ("color", &["--size", "96x50", "--samples", "2"][..]),
+        ("normal", &["--size", "64x30", "--channel", "normal"][..]),
+        ("height", &["--size", "64x30", "--channel", "height"][..]),
+    ] {
+        let (whole, mut bands) = whole_and_bands_as(dir.path(), name, "exr", extra, 3);
+        bands.swap(0, 2); // any order
+        let out = dir.path().join(format!("{name}.stitched.exr"));
+        let r = stitch(&out, &bands);
+        assert!(r.status.success(), "{name}: {}", String::from_utf8_lossy(&r.stderr));
+        assert!(std::fs::read(&out).unwrap() == std::fs::read(&whole).unwrap(), "{name}: stitched bytes differ");
+    }
+    // Bad sets of EXR pieces are refused like PNG ones.
+    let (whole, bands) = whole_and_bands_as(dir.path(), "a", "exr", &["--size", "64x30"], 3);
+    let (_, pngs) = whole_and_bands(dir.path(), "p", &["--size", "64x30"], 3);
+    let (_, taller) = whole_and_bands_as(dir.path(), "b", "exr", &["--size", "64x40"], 3);
+    let out = dir.path().join("out.exr");
+    for (pieces, needle) in [
+        (vec![bands[0].clone(), bands[2].clone()], "missing"),
+        (vec![bands[0].clone(), bands[1].clone(), bands[1].clone(), bands[2].clone()], "both hold"),
+        (vec![bands[0].clone(), bands[1].clone(), taller[2].clone()], "different maps"),
+        (vec![bands[0].clone(), bands[1].clone(), pngs[2].clone()], "different maps"),
+        (vec![whole.clone()], "not a piece"),
+    ] {
+        let r = stitch(&out, &pieces);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{needle}: {err}");
+        assert!(err.contains(needle) && err.lines().count() == 1, "{needle}: {err}");
+        assert!(!out.exists(), "{needle}: nothing is written");
+    }
 }
