@@ -5,7 +5,7 @@
 //! name = "Sky, 20% clouds"
 //! description = "Fair-weather cumulus over blue"
 //! tags = ["sky"]
-//! preview = "sphere"     # optional: sphere, plane, cylinder or torus
+//! preview = "sphere"     # optional: sphere, plane, cylinder, torus, box or tile
 //!
 //! [[layers]]
 //! texture = "noise_color"
