@@ -11,7 +11,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use fastnoise_lite::{FastNoiseLite, FractalType, NoiseType};
 use noise::{Fbm, MultiFractal, NoiseFn, Perlin};
 use std::hint::black_box;
-use texcore::{Basis, Footprint, Fractal, Noise, SplitMix64};
+use texcore::{Basis, CellularConfig, CellularOutput, Footprint, Fractal, Noise, SplitMix64, cellular3};
 
 const POINTS: usize = 4096;
 
@@ -122,5 +122,67 @@ fn fbm8(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, gradient_noise, fbm8);
+/// Batch values, and values with gradients, of one basis over the points
+/// (4D adds a fourth coordinate from the same generator).
+fn basis_group(c: &mut Criterion, name: &str, noise: &Noise, dims: usize) {
+    let p = points();
+    let w: Vec<f32> = p.x.iter().zip(&p.y).map(|(x, y)| (x - y) * 0.5).collect();
+    let mut out = vec![0.0f32; POINTS];
+    let mut g: [Vec<f32>; 4] = std::array::from_fn(|_| vec![0.0; POINTS]);
+    let mut group = c.benchmark_group(name);
+    group.throughput(Throughput::Elements(POINTS as u64));
+    group.bench_function(BenchmarkId::new("patina", "batch"), |b| {
+        b.iter(|| {
+            if dims == 3 {
+                noise.values3_batch(&p.x, &p.y, &p.z, black_box(&mut out));
+            } else {
+                noise.values4_batch(&p.x, &p.y, &p.z, &w, black_box(&mut out));
+            }
+        });
+    });
+    group.bench_function(BenchmarkId::new("patina", "batch+gradient"), |b| {
+        b.iter(|| {
+            let [gx, gy, gz, gw] = &mut g;
+            if dims == 3 {
+                noise.samples3_batch(&p.x, &p.y, &p.z, &mut out, [gx, gy, gz]);
+            } else {
+                noise.samples4_batch([&p.x, &p.y, &p.z, &w], &mut out, [gx, gy, gz, gw]);
+            }
+            black_box(&out);
+        });
+    });
+    group.finish();
+}
+
+/// Cellular F1 and F2 − F1 (Euclidean), simplex, value and 4D gradient noise.
+fn bases(c: &mut Criterion) {
+    let cellular = |output| Basis::Cellular(CellularConfig { output, ..CellularConfig::default() });
+    basis_group(c, "cellular3 F1", &Noise::new(cellular(CellularOutput::F1), 1), 3);
+    basis_group(c, "cellular3 F2-F1", &Noise::new(cellular(CellularOutput::F2MinusF1), 1), 3);
+    basis_group(c, "cellular4 F1", &Noise::new(cellular(CellularOutput::F1), 1), 4);
+    basis_group(c, "simplex3", &Noise::new(Basis::Simplex, 1), 3);
+    basis_group(c, "value3", &Noise::new(Basis::Value, 1), 3);
+    basis_group(c, "gradient4", &Noise::new(Basis::Gradient, 1), 4);
+}
+
+/// The exact distance to a cell's border (stones, paving and scales put
+/// their joints on it), per point: it needs every neighbour's bisector.
+fn cellular_border(c: &mut Criterion) {
+    let p = points();
+    let cfg = CellularConfig::default();
+    let mut out = vec![0.0f32; POINTS];
+    let mut group = c.benchmark_group("cellular3 border");
+    group.throughput(Throughput::Elements(POINTS as u64));
+    group.bench_function(BenchmarkId::new("patina", "per-point"), |b| {
+        b.iter(|| {
+            for i in 0..POINTS {
+                out[i] = cellular3(texcore::glam::Vec3::new(p.x[i], p.y[i], p.z[i]), 1, &cfg).border;
+            }
+            black_box(&out);
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(benches, gradient_noise, fbm8, bases, cellular_border);
 criterion_main!(benches);

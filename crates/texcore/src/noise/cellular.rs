@@ -176,16 +176,23 @@ fn site<const N: usize>(seed: i32, cell: [i32; N], jitter: f32) -> ([f32; N], i3
 }
 
 #[inline(always)]
-fn cellular<const N: usize, const CELLS: usize>(seed: i32, p: [f32; N], cfg: &CellularConfig) -> Raw<N> {
+fn cellular<const N: usize, const CELLS: usize, const BORDER: bool>(
+    seed: i32,
+    p: [f32; N],
+    cfg: &CellularConfig,
+) -> Raw<N> {
     match cfg.metric {
-        Metric::Euclidean => cellular_in::<N, CELLS, EUCLIDEAN>(seed, p, cfg),
-        Metric::Manhattan => cellular_in::<N, CELLS, MANHATTAN>(seed, p, cfg),
-        Metric::Chebyshev => cellular_in::<N, CELLS, CHEBYSHEV>(seed, p, cfg),
+        Metric::Euclidean => cellular_in::<N, CELLS, EUCLIDEAN, BORDER>(seed, p, cfg),
+        Metric::Manhattan => cellular_in::<N, CELLS, MANHATTAN, BORDER>(seed, p, cfg),
+        Metric::Chebyshev => cellular_in::<N, CELLS, CHEBYSHEV, BORDER>(seed, p, cfg),
     }
 }
 
+/// The search at one point; `BORDER` computes the exact distance to the
+/// cell's border (Euclidean), which needs every neighbour's bisector and
+/// which the fractal basis never reads.
 #[inline(always)]
-fn cellular_in<const N: usize, const CELLS: usize, const M: u8>(
+fn cellular_in<const N: usize, const CELLS: usize, const M: u8, const BORDER: bool>(
     seed: i32,
     p: [f32; N],
     cfg: &CellularConfig,
@@ -232,7 +239,9 @@ fn cellular_in<const N: usize, const CELLS: usize, const M: u8>(
     };
     let ((f1, grad_f1), (f2, grad_f2)) = (winner(which1, near1), winner(which2, near2));
     let nearest = sites[which1];
-    let (border, border_grad) = if M == EUCLIDEAN {
+    let (border, border_grad) = if !BORDER {
+        (0.0, [0.0; N])
+    } else if M == EUCLIDEAN {
         // Distance to the cell's boundary = distance to the nearest bisector
         // plane with any other site (the cell is their intersection). Its
         // gradient is that plane's unit normal, from the other site toward
@@ -279,7 +288,7 @@ fn cellular_in<const N: usize, const CELLS: usize, const M: u8>(
 /// ```
 #[must_use]
 pub fn cellular3(p: Vec3, seed: u32, cfg: &CellularConfig) -> CellSample3 {
-    let r = cellular::<3, 27>(crate::hash::spread_seed(seed), p.to_array(), cfg);
+    let r = cellular::<3, 27, true>(crate::hash::spread_seed(seed), p.to_array(), cfg);
     CellSample3 {
         f1: r.f1,
         f2: r.f2,
@@ -295,7 +304,7 @@ pub fn cellular3(p: Vec3, seed: u32, cfg: &CellularConfig) -> CellSample3 {
 /// Cellular noise at a 4D point (for animated cells).
 #[must_use]
 pub fn cellular4(p: Vec4, seed: u32, cfg: &CellularConfig) -> CellSample4 {
-    let r = cellular::<4, 81>(crate::hash::spread_seed(seed), p.to_array(), cfg);
+    let r = cellular::<4, 81, true>(crate::hash::spread_seed(seed), p.to_array(), cfg);
     CellSample4 {
         f1: r.f1,
         f2: r.f2,
@@ -308,13 +317,19 @@ pub fn cellular4(p: Vec4, seed: u32, cfg: &CellularConfig) -> CellSample4 {
     }
 }
 
-/// Points whose per-lane state (cell, two nearest) sits on the stack at once.
-const LANES: usize = 64;
+/// Points searched together: one AVX-512 register of f32 per coordinate.
+/// Fixed-size blocks let every lane loop vectorize with no epilogue.
+const LANES: usize = 16;
 
 /// Metrics as constants, so each gets its own branch-free inner loop.
 const EUCLIDEAN: u8 = 0;
 const MANHATTAN: u8 = 1;
 const CHEBYSHEV: u8 = 2;
+
+/// Outputs as constants, so a search tracks only what its output reads.
+const OUT_F1: u8 = 0;
+const OUT_F2: u8 = 1;
+const OUT_F2_MINUS_F1: u8 = 2;
 
 /// What orders feature points by nearness in metric `M`: the distance
 /// itself, squared for Euclidean (the square root is taken for the two
@@ -329,10 +344,11 @@ fn nearness<const N: usize, const M: u8>(d: [f32; N]) -> f32 {
 }
 
 /// The fractal basis value (and, when `G`, `back` of its gradient) at every
-/// lane of `q`, equal to [`cellular_basis3`] / [`cellular_basis4`] there up
-/// to ties. The neighbour loop is outside and the lane loop inside, so the
-/// search for the two nearest points is branch-free and vectorizes; only
-/// the two winners get their distance and gradient computed.
+/// lane of `q`, bit for bit [`cellular_basis3`] / [`cellular_basis4`]
+/// there. Points are searched [`LANES`] at a time with the neighbour loop
+/// outside and the lane loop inside, so the search is branch-free and
+/// vectorizes; a values-only F1 tracks the nearest distance alone, and only
+/// the winners get their distance and gradient computed.
 #[inline(always)]
 pub(crate) fn cellular_lanes<const N: usize, const CELLS: usize, const G: bool>(
     seed: i32,
@@ -342,90 +358,204 @@ pub(crate) fn cellular_lanes<const N: usize, const CELLS: usize, const G: bool>(
     grad: [&mut [f32]; N],
     back: impl Fn([f32; N]) -> [f32; N],
 ) {
-    match cfg.metric {
-        Metric::Euclidean => lanes_in::<N, CELLS, G, EUCLIDEAN>(seed, cfg, q, value, grad, back),
-        Metric::Manhattan => lanes_in::<N, CELLS, G, MANHATTAN>(seed, cfg, q, value, grad, back),
-        Metric::Chebyshev => lanes_in::<N, CELLS, G, CHEBYSHEV>(seed, cfg, q, value, grad, back),
+    macro_rules! run {
+        ($m:expr, $o:expr) => {
+            lanes_in::<N, CELLS, G, { $m }, { $o }>(seed, cfg.jitter, q, value, grad, back)
+        };
+    }
+    match (cfg.metric, cfg.output) {
+        (Metric::Euclidean, CellularOutput::F1) => run!(EUCLIDEAN, OUT_F1),
+        (Metric::Euclidean, CellularOutput::F2) => run!(EUCLIDEAN, OUT_F2),
+        (Metric::Euclidean, CellularOutput::F2MinusF1) => run!(EUCLIDEAN, OUT_F2_MINUS_F1),
+        (Metric::Manhattan, CellularOutput::F1) => run!(MANHATTAN, OUT_F1),
+        (Metric::Manhattan, CellularOutput::F2) => run!(MANHATTAN, OUT_F2),
+        (Metric::Manhattan, CellularOutput::F2MinusF1) => run!(MANHATTAN, OUT_F2_MINUS_F1),
+        (Metric::Chebyshev, CellularOutput::F1) => run!(CHEBYSHEV, OUT_F1),
+        (Metric::Chebyshev, CellularOutput::F2) => run!(CHEBYSHEV, OUT_F2),
+        (Metric::Chebyshev, CellularOutput::F2MinusF1) => run!(CHEBYSHEV, OUT_F2_MINUS_F1),
     }
 }
 
+/// [`cellular_lanes`] for one metric and output: whole blocks in place, the
+/// last partial block through a padded copy.
 #[inline(always)]
-fn lanes_in<const N: usize, const CELLS: usize, const G: bool, const M: u8>(
+fn lanes_in<const N: usize, const CELLS: usize, const G: bool, const M: u8, const O: u8>(
     seed: i32,
-    cfg: &CellularConfig,
+    jitter: f32,
     q: [&[f32]; N],
     value: &mut [f32],
     grad: [&mut [f32]; N],
     back: impl Fn([f32; N]) -> [f32; N],
 ) {
-    let jitter = cfg.jitter.clamp(0.0, 1.0);
+    let jitter = jitter.clamp(0.0, 1.0);
     let total = value.len();
     let mut start = 0;
     while start < total {
         let k = (total - start).min(LANES);
-        let p: [&[f32]; N] = q.map(|c| &c[start..start + k]);
-        let mut base_store = [[0i32; LANES]; N];
+        let mut p = [[0.0f32; LANES]; N];
         for a in 0..N {
-            for (b, &c) in base_store[a][..k].iter_mut().zip(p[a]) {
-                *b = floor_to_int(c);
-            }
+            p[a][..k].copy_from_slice(&q[a][start..start + k]);
         }
-        let base = base_store.each_ref().map(|b| &b[..k]);
-        // Nearness and neighbour index of the nearest and second nearest.
-        let (mut near1, mut near2) = ([f32::INFINITY; LANES], [f32::INFINITY; LANES]);
-        let (mut which1, mut which2) = ([0u32; LANES], [0u32; LANES]);
-        let (n1, n2, w1, w2) = (&mut near1[..k], &mut near2[..k], &mut which1[..k], &mut which2[..k]);
-        for n in 0..CELLS {
-            let off = offsets::<N>(n);
+        let mut v = [0.0f32; LANES];
+        let mut g = [[0.0f32; LANES]; N];
+        search_block::<N, CELLS, G, M, O>(seed, jitter, &p, &mut v, &mut g);
+        value[start..start + k].copy_from_slice(&v[..k]);
+        if G {
             for l in 0..k {
-                let (s, _) = site::<N>(seed, std::array::from_fn(|a| base[a][l] + off[a]), jitter);
-                let d = nearness::<N, M>(std::array::from_fn(|a| p[a][l] - s[a]));
-                let (closest, second) = (d < n1[l], d < n2[l]);
-                n2[l] = if closest {
-                    n1[l]
-                } else if second {
-                    d
-                } else {
-                    n2[l]
-                };
-                w2[l] = if closest {
-                    w1[l]
-                } else if second {
-                    n as u32
-                } else {
-                    w2[l]
-                };
-                n1[l] = if closest { d } else { n1[l] };
-                w1[l] = if closest { n as u32 } else { w1[l] };
-            }
-        }
-        let metric = cfg.metric;
-        for l in 0..k {
-            // A winner's distance and gradient, as the per-point search
-            // computes them; none found (NaN input) reads as infinitely far.
-            let winner = |which: u32, found: bool| {
-                let off = offsets::<N>(which as usize);
-                let (s, _) = site::<N>(seed, std::array::from_fn(|a| base[a][l] + off[a]), jitter);
-                let (dist, g) = distance(metric, std::array::from_fn(|a| p[a][l] - s[a]));
-                if found { (dist, g) } else { (f32::INFINITY, [0.0; N]) }
-            };
-            let (f1, g1) = winner(w1[l], n1[l] < f32::INFINITY);
-            let (f2, g2) = winner(w2[l], n2[l] < f32::INFINITY);
-            let (v, g) = match cfg.output {
-                CellularOutput::F1 => (f1, g1),
-                CellularOutput::F2 => (f2, g2),
-                CellularOutput::F2MinusF1 => (f2 - f1, std::array::from_fn(|a| g2[a] - g1[a])),
-            };
-            value[start + l] = v;
-            if G {
-                let g = back(g);
+                let gl = back(std::array::from_fn(|a| g[a][l]));
                 for a in 0..N {
-                    grad[a][start + l] = g[a];
+                    grad[a][start + l] = gl[a];
                 }
             }
         }
         start += k;
     }
+}
+
+/// One block's search: the value of output `O` (and its gradient when `G`)
+/// at each of the [`LANES`] points `p`.
+#[inline(always)]
+fn search_block<const N: usize, const CELLS: usize, const G: bool, const M: u8, const O: u8>(
+    seed: i32,
+    jitter: f32,
+    p: &[[f32; LANES]; N],
+    value: &mut [f32; LANES],
+    grad: &mut [[f32; LANES]; N],
+) {
+    // Per axis and neighbour offset (−1, 0, 1): the cell coordinate times
+    // its prime (what the hash mixes) and the cell's centre (what the
+    // jittered point is placed from), as `site` computes them.
+    let mut hashed = [[[0i32; LANES]; 3]; N];
+    let mut centre = [[[0.0f32; LANES]; 3]; N];
+    for a in 0..N {
+        for l in 0..LANES {
+            let base = floor_to_int(p[a][l]);
+            for o in 0..3 {
+                let cell = base + o as i32 - 1;
+                hashed[a][o][l] = cell.wrapping_mul(PRIMES[a]);
+                centre[a][o][l] = cell as f32 + 0.5;
+            }
+        }
+    }
+    // The F2 search also keeps the second nearest; gradients need to know
+    // which neighbours won.
+    let second = O != OUT_F1;
+    let (mut near1, mut near2) = ([f32::INFINITY; LANES], [f32::INFINITY; LANES]);
+    // With gradients, the winners' offsets p − site ride along (selects are
+    // cheaper than finding the winners' points again after the search).
+    let (mut to1, mut to2) = ([[0.0f32; LANES]; N], [[0.0f32; LANES]; N]);
+    for n in 0..CELLS {
+        let off = offsets::<N>(n).map(|o| (o + 1) as usize);
+        for l in 0..LANES {
+            let to = site_offset::<N>(seed, jitter, p, &hashed, &centre, off, l);
+            let d = nearness::<N, M>(to);
+            let closest = d < near1[l];
+            if second {
+                let nearer = d < near2[l];
+                near2[l] = if closest {
+                    near1[l]
+                } else if nearer {
+                    d
+                } else {
+                    near2[l]
+                };
+                if G {
+                    // Axis by axis rather than in a loop over axes, which
+                    // LLVM would vectorize instead of the lanes.
+                    let pick = |a: usize, to2: &mut [[f32; LANES]; N]| {
+                        to2[a][l] = if closest {
+                            to1[a][l]
+                        } else if nearer {
+                            to[a]
+                        } else {
+                            to2[a][l]
+                        };
+                    };
+                    pick(0, &mut to2);
+                    pick(1, &mut to2);
+                    pick(2, &mut to2);
+                    if N > 3 {
+                        pick(N - 1, &mut to2);
+                    }
+                }
+            }
+            if G {
+                let pick = |a: usize, to1: &mut [[f32; LANES]; N]| {
+                    to1[a][l] = if closest { to[a] } else { to1[a][l] };
+                };
+                pick(0, &mut to1);
+                pick(1, &mut to1);
+                pick(2, &mut to1);
+                if N > 3 {
+                    pick(N - 1, &mut to1);
+                }
+            }
+            near1[l] = if closest { d } else { near1[l] };
+        }
+    }
+    // The distance from the ordering value: the same operations `distance`
+    // does (for Chebyshev the largest |component| is that component's).
+    let dist = |near: f32| if M == EUCLIDEAN { near.sqrt() } else { near };
+    if !G {
+        for l in 0..LANES {
+            value[l] = match O {
+                OUT_F1 => dist(near1[l]),
+                OUT_F2 => dist(near2[l]),
+                _ => dist(near2[l]) - dist(near1[l]),
+            };
+        }
+        return;
+    }
+    let metric = match M {
+        EUCLIDEAN => Metric::Euclidean,
+        MANHATTAN => Metric::Manhattan,
+        _ => Metric::Chebyshev,
+    };
+    for l in 0..LANES {
+        // A winner's distance and gradient, as the per-point search
+        // computes them; none found (NaN input) reads as infinitely far.
+        let winner = |to: &[[f32; LANES]; N], near: f32| {
+            let (dist, g) = distance(metric, std::array::from_fn(|a| to[a][l]));
+            if near < f32::INFINITY { (dist, g) } else { (f32::INFINITY, [0.0; N]) }
+        };
+        let (f1, g1) = winner(&to1, near1[l]);
+        let (v, g) = match O {
+            OUT_F1 => (f1, g1),
+            _ => {
+                let (f2, g2) = winner(&to2, near2[l]);
+                if O == OUT_F2 { (f2, g2) } else { (f2 - f1, std::array::from_fn(|a| g2[a] - g1[a])) }
+            }
+        };
+        value[l] = v;
+        for a in 0..N {
+            grad[a][l] = g[a];
+        }
+    }
+}
+
+/// Point `l` minus the feature point of its neighbour cell at offset
+/// `off` (0..3 per axis): the same operations as [`site`], from the
+/// block's per-axis cell products and centres.
+#[inline(always)]
+fn site_offset<const N: usize>(
+    seed: i32,
+    jitter: f32,
+    p: &[[f32; LANES]; N],
+    hashed: &[[[i32; LANES]; 3]; N],
+    centre: &[[[f32; LANES]; 3]; N],
+    off: [usize; N],
+    l: usize,
+) -> [f32; N] {
+    let mut hp = 0i32;
+    for a in 0..N {
+        hp ^= hashed[a][off[a]][l];
+    }
+    let h = mix(seed, hp);
+    let h2 = if N > 3 { mix(h, PRIME_W) } else { 0 };
+    std::array::from_fn(|a| {
+        let r = if a < 3 { bits_to_unit(h, 10 * a as u32) } else { bits_to_unit(h2, 0) };
+        p[a][l] - (centre[a][off[a]][l] + (r - 0.5) * jitter)
+    })
 }
 
 #[inline(always)]
@@ -440,11 +570,11 @@ fn pick<const N: usize>(r: &Raw<N>, output: CellularOutput) -> (f32, [f32; N]) {
 /// The value and gradient cellular noise gives as a fractal basis (3D).
 #[inline(always)]
 pub(crate) fn cellular_basis3(seed: i32, p: [f32; 3], cfg: &CellularConfig) -> (f32, [f32; 3]) {
-    pick(&cellular::<3, 27>(seed, p, cfg), cfg.output)
+    pick(&cellular::<3, 27, false>(seed, p, cfg), cfg.output)
 }
 
 /// The value and gradient cellular noise gives as a fractal basis (4D).
 #[inline(always)]
 pub(crate) fn cellular_basis4(seed: i32, p: [f32; 4], cfg: &CellularConfig) -> (f32, [f32; 4]) {
-    pick(&cellular::<4, 81>(seed, p, cfg), cfg.output)
+    pick(&cellular::<4, 81, false>(seed, p, cfg), cfg.output)
 }

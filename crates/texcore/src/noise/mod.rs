@@ -455,54 +455,29 @@ impl Noise {
     }
 }
 
+// Each batch is the kernel's lane loop (vectorized blocks, and the kernels
+// that have one use their own: AVX-512 gradient values, cellular searches).
 multiversion! {
     fn values3_kernel<K: Kernel>(k: &K, p: [&[f32]; 3], out: &mut [f32]) {
-        let n = out.len();
-        let [x, y, z] = p.map(|c| &c[..n]);
-        for i in 0..n {
-            out[i] = k.eval3::<false>([x[i], y[i], z[i]]).value;
-        }
+        k.eval_lanes::<3, false>(p, out, [&mut [], &mut [], &mut []], |g| g);
     }
 }
 
 multiversion! {
     fn samples3_kernel<K: Kernel>(k: &K, p: [&[f32]; 3], value: &mut [f32], grad: [&mut [f32]; 3]) {
-        let n = value.len();
-        let [x, y, z] = p.map(|c| &c[..n]);
-        let [gx, gy, gz] = grad.map(|g| &mut g[..n]);
-        for i in 0..n {
-            let d = k.eval3::<true>([x[i], y[i], z[i]]);
-            value[i] = d.value;
-            gx[i] = d.grad[0];
-            gy[i] = d.grad[1];
-            gz[i] = d.grad[2];
-        }
+        k.eval_lanes::<3, true>(p, value, grad, |g| g);
     }
 }
 
 multiversion! {
     fn values4_kernel<K: Kernel>(k: &K, p: [&[f32]; 4], out: &mut [f32]) {
-        let n = out.len();
-        let [x, y, z, w] = p.map(|c| &c[..n]);
-        for i in 0..n {
-            out[i] = k.eval4::<false>([x[i], y[i], z[i], w[i]]).value;
-        }
+        k.eval_lanes::<4, false>(p, out, [&mut [], &mut [], &mut [], &mut []], |g| g);
     }
 }
 
 multiversion! {
     fn samples4_kernel<K: Kernel>(k: &K, p: [&[f32]; 4], value: &mut [f32], grad: [&mut [f32]; 4]) {
-        let n = value.len();
-        let [x, y, z, w] = p.map(|c| &c[..n]);
-        let [gx, gy, gz, gw] = grad.map(|g| &mut g[..n]);
-        for i in 0..n {
-            let d = k.eval4::<true>([x[i], y[i], z[i], w[i]]);
-            value[i] = d.value;
-            gx[i] = d.grad[0];
-            gy[i] = d.grad[1];
-            gz[i] = d.grad[2];
-            gw[i] = d.grad[3];
-        }
+        k.eval_lanes::<4, true>(p, value, grad, |g| g);
     }
 }
 
