@@ -569,7 +569,7 @@ impl BakeSpec {
     /// same bits (`every_instruction_set_bakes_the_same_texels`).
     fn locate(&self, y: usize, xs: Range<usize>, block: &mut Block) {
         #[cfg(target_arch = "x86_64")]
-        if texcore::simd_level() == texcore::SimdLevel::Avx512 {
+        if texcore::avx512_active() {
             // SAFETY: simd_level reports Avx512 only on processors with these features.
             unsafe { self.locate_avx512(y, xs, block) };
             return;

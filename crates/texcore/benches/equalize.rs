@@ -1,5 +1,6 @@
 //! Equalization table rebuild: 250,000 samples of an 8-octave fBm, sorted
-//! into a percentile table (target <= 30 ms on 2 cores), and the lookup
+//! into a percentile table (target <= 30 ms on 2 cores), 2-octave gradient
+//! and cellular tables side by side, and the lookup
 //! every shaded sample pays (percentile of a noise value).
 //!
 //! cargo bench -p texcore --bench equalize
@@ -15,6 +16,17 @@ fn rebuild(c: &mut Criterion) {
     group.bench_function("rebuild 250k samples, 8-octave fBm", |b| {
         b.iter(|| black_box(Equalizer::build(&fractal, DEFAULT_SAMPLES, 1)));
     });
+    // A 2-octave cellular fBm (stones, paving) against a gradient one: the
+    // cellular table should cost at most 3x the gradient table.
+    for (name, basis) in [
+        ("gradient", texcore::Basis::Gradient),
+        ("cellular", texcore::Basis::Cellular(texcore::CellularConfig::default())),
+    ] {
+        let fractal = Fractal { octaves: 2.0, basis, ..Fractal::default() };
+        group.bench_function(format!("rebuild 250k samples, 2-octave {name} fBm"), |b| {
+            b.iter(|| black_box(Equalizer::build(&fractal, DEFAULT_SAMPLES, 1)));
+        });
+    }
     group.finish();
 }
 

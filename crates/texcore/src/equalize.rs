@@ -226,7 +226,7 @@ impl Equalizer {
         let buckets: &[u32; BUCKETS] = self.buckets[..].try_into().expect("index size");
         // AVX-512 processors take the leading multiple of 16 lanes.
         #[cfg(target_arch = "x86_64")]
-        let done = if crate::simd::current_level() == crate::simd::SimdLevel::Avx512 {
+        let done = if crate::simd::avx512_active() {
             // SAFETY: the level is only Avx512 when the processor has AVX-512F.
             unsafe { fractions_avx512(q, buckets, self.bucket_scale, values, out) }
         } else {

@@ -100,5 +100,5 @@ pub use preset::{
 };
 pub use rotation::{MIN_SEPARATION_DEGREES, RotationTable, lattice_separation_degrees};
 pub use shading::{ShadingContext, Surface};
-pub use simd::{SimdLevel, available_levels, simd_level};
+pub use simd::{SimdLevel, available_levels, avx512_active, simd_level};
 pub use texture::{Shader, Texture, find_texture, registry, segments_of_digit};

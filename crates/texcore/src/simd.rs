@@ -48,23 +48,54 @@ fn requested() -> SimdLevel {
     }
 }
 
+/// The features each level's functions are compiled with: exactly the
+/// lists in [`multiversion!`]'s and the AVX-512 kernels'
+/// `#[target_feature(enable = ...)]` attributes (an attribute takes only a
+/// literal), all checked before the level is chosen.
+const AVX512_FEATURES: [&str; 8] = ["avx512f", "avx512vl", "avx512bw", "avx512dq", "avx2", "fma", "bmi1", "bmi2"];
+const AVX2_FEATURES: [&str; 4] = ["avx2", "fma", "bmi1", "bmi2"];
+
 fn detect() -> SimdLevel {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if is_x86_feature_detected!("avx512f")
-            && is_x86_feature_detected!("avx512vl")
-            && is_x86_feature_detected!("avx512bw")
-            && is_x86_feature_detected!("avx512dq")
-            && is_x86_feature_detected!("avx2")
-            && is_x86_feature_detected!("fma")
-        {
-            return SimdLevel::Avx512;
-        }
-        if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
-            return SimdLevel::Avx2;
-        }
+    if AVX512_FEATURES.iter().all(|f| has_feature(f)) {
+        return SimdLevel::Avx512;
+    }
+    if AVX2_FEATURES.iter().all(|f| has_feature(f)) {
+        return SimdLevel::Avx2;
     }
     SimdLevel::Scalar
+}
+
+/// Whether the processor has feature `name` (one of the lists above).
+fn has_feature(name: &str) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        match name {
+            "avx512f" => is_x86_feature_detected!("avx512f"),
+            "avx512vl" => is_x86_feature_detected!("avx512vl"),
+            "avx512bw" => is_x86_feature_detected!("avx512bw"),
+            "avx512dq" => is_x86_feature_detected!("avx512dq"),
+            "avx2" => is_x86_feature_detected!("avx2"),
+            "fma" => is_x86_feature_detected!("fma"),
+            "bmi1" => is_x86_feature_detected!("bmi1"),
+            "bmi2" => is_x86_feature_detected!("bmi2"),
+            _ => false,
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = name;
+        false
+    }
+}
+
+/// Whether batch calls run their AVX-512 code right now: the one test
+/// every hand-written AVX-512 entry point (texcore's and the bake's)
+/// makes before its `unsafe` call. It is true only when the processor has
+/// every feature those functions enable ([`AVX512_FEATURES`]).
+#[inline]
+#[must_use]
+pub fn avx512_active() -> bool {
+    current_level() == SimdLevel::Avx512
 }
 
 /// The level batch calls run at right now: [`simd_level`], or in tests the
@@ -136,4 +167,47 @@ pub(crate) use multiversion;
 #[must_use]
 pub fn available_levels() -> Vec<SimdLevel> {
     [SimdLevel::Scalar, SimdLevel::Avx2, SimdLevel::Avx512].into_iter().filter(|&l| l <= detect()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The features listed in every target-feature attribute of `source`
+    /// (its comma-separated literal).
+    fn enabled_features(source: &str) -> Vec<Vec<String>> {
+        // Built from pieces so that this line is not itself a match.
+        let marker = ["#[", "target_feature(enable = \""].concat();
+        source
+            .match_indices(&marker)
+            .map(|(at, _)| {
+                let rest = &source[at + marker.len()..];
+                rest[..rest.find('"').expect("a closing quote")].split(',').map(str::to_owned).collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_multiversioned_function_enables_only_checked_features() {
+        // An AVX-512 function that enabled a feature `detect` does not
+        // check could run, and fault, on a processor without it.
+        let sources = [
+            include_str!("simd.rs"),
+            include_str!("noise/gradient_avx512.rs"),
+            include_str!("equalize.rs"),
+            include_str!("../../bake/src/bake.rs"),
+        ];
+        let mut attributes = 0;
+        for source in sources {
+            for features in enabled_features(source) {
+                attributes += 1;
+                let checked: &[&str] =
+                    if features.iter().any(|f| f.starts_with("avx512")) { &AVX512_FEATURES } else { &AVX2_FEATURES };
+                for f in &features {
+                    assert!(checked.contains(&f.as_str()), "{f} is enabled but not checked ({features:?})");
+                }
+            }
+        }
+        assert!(attributes >= 10, "found {attributes} attributes");
+    }
 }

@@ -647,10 +647,7 @@ impl PreparedFractal {
     pub fn values3_batch(&self, p: [&[f32]; 3], footprint: Footprint<'_>, out: &mut [f32]) {
         check_batch(&p.map(<[f32]>::len), footprint, &[out.len()]);
         #[cfg(target_arch = "x86_64")]
-        if self.basis == Basis::Gradient
-            && self.kind == FractalKind::Fbm
-            && crate::simd::current_level() == crate::simd::SimdLevel::Avx512
-        {
+        if self.basis == Basis::Gradient && self.kind == FractalKind::Fbm && crate::simd::avx512_active() {
             self.gradient_fbm3_avx512::<false>(p, footprint, out, [&mut [], &mut [], &mut []]);
             return;
         }
@@ -665,10 +662,7 @@ impl PreparedFractal {
         let lens = grad.each_ref().map(|g| g.len());
         check_batch(&p.map(<[f32]>::len), footprint, &[value.len(), lens[0], lens[1], lens[2]]);
         #[cfg(target_arch = "x86_64")]
-        if self.basis == Basis::Gradient
-            && self.kind == FractalKind::Fbm
-            && crate::simd::current_level() == crate::simd::SimdLevel::Avx512
-        {
+        if self.basis == Basis::Gradient && self.kind == FractalKind::Fbm && crate::simd::avx512_active() {
             self.gradient_fbm3_avx512::<true>(p, footprint, value, grad);
             return;
         }

@@ -265,11 +265,7 @@ impl Kernel for GradientKernel {
         back: impl Fn([f32; D]) -> [f32; D],
     ) {
         #[cfg(target_arch = "x86_64")]
-        if D == 3
-            && !G
-            && value.len() >= gradient_avx512::WIDTH
-            && crate::simd::current_level() == crate::simd::SimdLevel::Avx512
-        {
+        if D == 3 && !G && value.len() >= gradient_avx512::WIDTH && crate::simd::avx512_active() {
             // SAFETY: the level is only Avx512 when the processor has AVX-512F.
             let done = unsafe { gradient_avx512::values3(self.0, [q[0], q[1], q[2]], value) };
             let rest = value.len().min(q[0].len());
