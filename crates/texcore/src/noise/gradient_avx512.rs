@@ -56,6 +56,35 @@ pub(crate) unsafe fn values3(seed: i32, [x, y, z]: [&[f32]; 3], out: &mut [f32])
     full
 }
 
+/// Gradient noise values and gradients at the points `(x[l], y[l], z[l])`
+/// into `value[l]` and `grad[..][l]` for every whole vector of lanes;
+/// returns how many lanes it did. Equal to `gradient3::<true>` per point.
+///
+/// # Safety
+/// The processor must support AVX-512F.
+#[target_feature(enable = "avx512f")]
+pub(crate) unsafe fn samples3(seed: i32, [x, y, z]: [&[f32]; 3], value: &mut [f32], grad: [&mut [f32]; 3]) -> usize {
+    let n = value.len().min(x.len()).min(y.len()).min(z.len()).min(grad.iter().map(|g| g.len()).min().unwrap_or(0));
+    let full = n - n % WIDTH;
+    // SAFETY (loads): the tables are 16 floats.
+    let tables = unsafe { [GRADIENT_X, GRADIENT_Y, GRADIENT_Z].map(|t| _mm512_loadu_ps(t.as_ptr())) };
+    let [gx, gy, gz] = grad;
+    let mut start = 0;
+    while start < full {
+        // SAFETY: start + 16 <= full <= every slice's length.
+        unsafe {
+            let p = [x, y, z].map(|c| _mm512_loadu_ps(c.as_ptr().add(start)));
+            let d = block::<true>(seed, p, tables);
+            _mm512_storeu_ps(value.as_mut_ptr().add(start), d.value);
+            _mm512_storeu_ps(gx.as_mut_ptr().add(start), d.grad[0]);
+            _mm512_storeu_ps(gy.as_mut_ptr().add(start), d.grad[1]);
+            _mm512_storeu_ps(gz.as_mut_ptr().add(start), d.grad[2]);
+        }
+        start += WIDTH;
+    }
+    full
+}
+
 /// One octave of an fBm sum, as [`fbm3`] needs it.
 #[derive(Clone, Copy, Default)]
 pub(crate) struct FbmOctave {

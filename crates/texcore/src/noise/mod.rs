@@ -273,6 +273,27 @@ impl Kernel for GradientKernel {
             eval_lanes_portable::<Self, D, G>(self, q.map(|c| &c[done..rest]), value, grad, back);
             return;
         }
+        #[cfg(target_arch = "x86_64")]
+        if D == 3 && G && value.len() >= gradient_avx512::WIDTH && crate::simd::avx512_active() {
+            let mut grad = grad;
+            let done = {
+                let (gx, others) = grad.split_first_mut().expect("three axes");
+                let (gy, others) = others.split_first_mut().expect("three axes");
+                // SAFETY: as above.
+                unsafe { gradient_avx512::samples3(self.0, [q[0], q[1], q[2]], value, [gx, gy, &mut others[0]]) }
+            };
+            // The kernel leaves lattice gradients; bring them back.
+            for l in 0..done {
+                let g = back(std::array::from_fn(|a| grad[a][l]));
+                for a in 0..D {
+                    grad[a][l] = g[a];
+                }
+            }
+            let rest = value.len().min(q[0].len());
+            let grad = grad.map(|g| &mut g[done..rest]);
+            eval_lanes_portable::<Self, D, G>(self, q.map(|c| &c[done..rest]), &mut value[done..rest], grad, back);
+            return;
+        }
         eval_lanes_portable::<Self, D, G>(self, q, value, grad, back);
     }
 }
