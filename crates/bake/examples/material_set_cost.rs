@@ -37,6 +37,20 @@ fn main() {
         best[1] / best[0]
     );
 
+    // What each map adds to the color map's shading and summing.
+    for channel in Channel::ALL.into_iter().skip(1) {
+        let pair = [Channel::Color, channel];
+        let mut best_pair = f64::MAX;
+        for _ in 0..5 {
+            let t = Instant::now();
+            for rows in bands() {
+                std::hint::black_box(spec.rows_of(&material, &pair, rows));
+            }
+            best_pair = best_pair.min(t.elapsed().as_secs_f64());
+        }
+        println!("  color + {:9}: {:.0} ms (+{:.0} ms)", channel.name(), best_pair * 1e3, (best_pair - best[0]) * 1e3);
+    }
+
     let baked: Vec<Vec<Vec<Texel>>> = bands().map(|rows| spec.rows_of(&material, &Channel::ALL, rows)).collect();
     let dir = tempfile::tempdir().expect("a temporary folder");
     for (c, channel) in Channel::ALL.into_iter().enumerate() {
