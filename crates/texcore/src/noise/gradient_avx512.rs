@@ -180,9 +180,9 @@ pub(crate) unsafe fn fbm3<const G: bool>(
 
 /// A vector of noise values and, when `G`, their gradients.
 #[derive(Clone, Copy)]
-struct Dual16 {
-    value: __m512,
-    grad: [__m512; 3],
+pub(crate) struct Dual16 {
+    pub(crate) value: __m512,
+    pub(crate) grad: [__m512; 3],
 }
 
 /// One vector of points: locate the cell, hash its corners, blend.
@@ -228,7 +228,7 @@ fn block<const G: bool>(seed: i32, [x, y, z]: [__m512; 3], tables: [__m512; 3]) 
 /// them: clamped to ±2^30 first (NaN to -2^30, as `f32::max` does).
 #[inline]
 #[target_feature(enable = "avx512f")]
-fn floor_and_fraction(x: __m512) -> (__m512i, __m512) {
+pub(crate) fn floor_and_fraction(x: __m512) -> (__m512i, __m512) {
     // maxps returns its second operand when the first is NaN.
     let clamped = _mm512_min_ps(_mm512_max_ps(x, _mm512_set1_ps(-COORD_LIMIT)), _mm512_set1_ps(COORD_LIMIT));
     let floor = _mm512_roundscale_ps::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(clamped);
@@ -243,7 +243,13 @@ fn floor_and_fraction(x: __m512) -> (__m512i, __m512) {
 /// rounding); with `G`, the gradient itself.
 #[inline]
 #[target_feature(enable = "avx512f")]
-fn corner<const G: bool>(hashed: __m512i, dx: __m512, dy: __m512, dz: __m512, [tx, ty, tz]: [__m512; 3]) -> Dual16 {
+pub(crate) fn corner<const G: bool>(
+    hashed: __m512i,
+    dx: __m512,
+    dy: __m512,
+    dz: __m512,
+    [tx, ty, tz]: [__m512; 3],
+) -> Dual16 {
     let h = _mm512_mullo_epi32(hashed, _mm512_set1_epi32(MIX_MULTIPLIER));
     let h = _mm512_xor_si512(h, _mm512_srli_epi32::<15>(h));
     // permutexvar reads only the low four bits of each index: h & 15.

@@ -18,6 +18,8 @@ mod gradient;
 pub(crate) mod gradient_avx512;
 pub(crate) mod lattice;
 mod simplex;
+#[cfg(target_arch = "x86_64")]
+mod simplex_avx512;
 mod value;
 mod wave;
 
@@ -238,8 +240,67 @@ macro_rules! lattice_kernel {
     };
 }
 
+/// A hand-written AVX-512 batch of a 3D basis: values, and with gradients
+/// the lattice gradients too, for every whole vector of lanes; returns how
+/// many lanes it did. Without gradients the gradient slices are empty.
+#[cfg(target_arch = "x86_64")]
+type Avx512Lanes3 = unsafe fn(i32, [&[f32]; 3], &mut [f32], [&mut [f32]; 3]) -> usize;
+
+/// [`Kernel::eval_lanes`] for a kernel with AVX-512 batches (`values`,
+/// `samples`): 3D points run them where the processor has AVX-512 (same
+/// bits as the portable loop, which does the lanes left over and every
+/// other case).
+#[inline(always)]
+fn eval_lanes_with_avx512<K: Kernel, const D: usize, const G: bool>(
+    k: &K,
+    #[cfg(target_arch = "x86_64")] [values, samples]: [Avx512Lanes3; 2],
+    #[cfg(target_arch = "x86_64")] seed: i32,
+    q: [&[f32]; D],
+    value: &mut [f32],
+    grad: [&mut [f32]; D],
+    back: impl Fn([f32; D]) -> [f32; D],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if D == 3 && value.len() >= gradient_avx512::WIDTH && crate::simd::avx512_active() {
+        let mut grad = grad;
+        let p = [q[0], q[1], q[2]];
+        let done = if G {
+            let (gx, others) = grad.split_first_mut().expect("three axes");
+            let (gy, others) = others.split_first_mut().expect("three axes");
+            // SAFETY: AVX-512 is active only where the processor has it.
+            unsafe { samples(seed, p, value, [gx, gy, &mut others[0]]) }
+        } else {
+            // SAFETY: as above.
+            unsafe { values(seed, p, value, [&mut [], &mut [], &mut []]) }
+        };
+        if G {
+            // The kernels leave lattice gradients; bring them back.
+            for l in 0..done {
+                let g = back(std::array::from_fn(|a| grad[a][l]));
+                for a in 0..D {
+                    grad[a][l] = g[a];
+                }
+            }
+        }
+        let rest = value.len().min(q[0].len());
+        // Without gradients the slices are empty and stay so.
+        let grad = if G { grad.map(|g| &mut g[done..rest]) } else { grad };
+        eval_lanes_portable::<K, D, G>(k, q.map(|c| &c[done..rest]), &mut value[done..rest], grad, back);
+        return;
+    }
+    eval_lanes_portable::<K, D, G>(k, q, value, grad, back);
+}
+
 #[derive(Clone, Copy)]
 pub(crate) struct GradientKernel(pub i32);
+
+/// [`gradient_avx512::values3`] as an [`Avx512Lanes3`].
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn gradient_values3(seed: i32, p: [&[f32]; 3], value: &mut [f32], _: [&mut [f32]; 3]) -> usize {
+    // SAFETY: the caller's.
+    unsafe { gradient_avx512::values3(seed, p, value) }
+}
 
 impl Kernel for GradientKernel {
     #[inline(always)]
@@ -254,8 +315,6 @@ impl Kernel for GradientKernel {
     fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4> {
         gradient::gradient4::<G>(self.0, p[0], p[1], p[2], p[3])
     }
-    /// 3D values, the fractal sums' commonest case, run the AVX-512 kernel
-    /// where the processor has it (same bits as the portable loop).
     #[inline(always)]
     fn eval_lanes<const D: usize, const G: bool>(
         &self,
@@ -264,41 +323,58 @@ impl Kernel for GradientKernel {
         grad: [&mut [f32]; D],
         back: impl Fn([f32; D]) -> [f32; D],
     ) {
-        #[cfg(target_arch = "x86_64")]
-        if D == 3 && !G && value.len() >= gradient_avx512::WIDTH && crate::simd::avx512_active() {
-            // SAFETY: the level is only Avx512 when the processor has AVX-512F.
-            let done = unsafe { gradient_avx512::values3(self.0, [q[0], q[1], q[2]], value) };
-            let rest = value.len().min(q[0].len());
-            let (value, grad) = (&mut value[done..rest], grad);
-            eval_lanes_portable::<Self, D, G>(self, q.map(|c| &c[done..rest]), value, grad, back);
-            return;
-        }
-        #[cfg(target_arch = "x86_64")]
-        if D == 3 && G && value.len() >= gradient_avx512::WIDTH && crate::simd::avx512_active() {
-            let mut grad = grad;
-            let done = {
-                let (gx, others) = grad.split_first_mut().expect("three axes");
-                let (gy, others) = others.split_first_mut().expect("three axes");
-                // SAFETY: as above.
-                unsafe { gradient_avx512::samples3(self.0, [q[0], q[1], q[2]], value, [gx, gy, &mut others[0]]) }
-            };
-            // The kernel leaves lattice gradients; bring them back.
-            for l in 0..done {
-                let g = back(std::array::from_fn(|a| grad[a][l]));
-                for a in 0..D {
-                    grad[a][l] = g[a];
-                }
-            }
-            let rest = value.len().min(q[0].len());
-            let grad = grad.map(|g| &mut g[done..rest]);
-            eval_lanes_portable::<Self, D, G>(self, q.map(|c| &c[done..rest]), &mut value[done..rest], grad, back);
-            return;
-        }
-        eval_lanes_portable::<Self, D, G>(self, q, value, grad, back);
+        eval_lanes_with_avx512::<Self, D, G>(
+            self,
+            #[cfg(target_arch = "x86_64")]
+            [gradient_values3, gradient_avx512::samples3],
+            #[cfg(target_arch = "x86_64")]
+            self.0,
+            q,
+            value,
+            grad,
+            back,
+        );
+    }
+}
+
+#[derive(Clone, Copy)]
+pub(crate) struct SimplexKernel(pub i32);
+
+impl Kernel for SimplexKernel {
+    #[inline(always)]
+    fn reseed(&self, seed: i32) -> Self {
+        Self(seed)
+    }
+    #[inline(always)]
+    fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3> {
+        simplex::simplex3::<G>(self.0, p[0], p[1], p[2])
+    }
+    #[inline(always)]
+    fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4> {
+        simplex::simplex4::<G>(self.0, p[0], p[1], p[2], p[3])
+    }
+    #[inline(always)]
+    fn eval_lanes<const D: usize, const G: bool>(
+        &self,
+        q: [&[f32]; D],
+        value: &mut [f32],
+        grad: [&mut [f32]; D],
+        back: impl Fn([f32; D]) -> [f32; D],
+    ) {
+        eval_lanes_with_avx512::<Self, D, G>(
+            self,
+            #[cfg(target_arch = "x86_64")]
+            [simplex_avx512::samples3::<false>, simplex_avx512::samples3::<true>],
+            #[cfg(target_arch = "x86_64")]
+            self.0,
+            q,
+            value,
+            grad,
+            back,
+        );
     }
 }
 lattice_kernel!(ValueKernel, value, value3, value4);
-lattice_kernel!(SimplexKernel, simplex, simplex3, simplex4);
 
 #[derive(Clone, Copy)]
 pub(crate) struct CellularKernel(pub i32, pub CellularConfig);

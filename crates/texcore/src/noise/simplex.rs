@@ -10,9 +10,9 @@ use super::gradient::{corner3, corner4};
 use super::lattice::Dual;
 use crate::hash::{PRIME_W, PRIME_X, PRIME_Y, PRIME_Z, floor_to_int, hash3, hash4};
 
-const RADIUS2: f32 = 0.5;
+pub(crate) const RADIUS2: f32 = 0.5;
 /// Brings the 3D sum into [-1, 1] (measured max |v| 0.91 over 2M points).
-const SCALE3: f32 = 70.0;
+pub(crate) const SCALE3: f32 = 70.0;
 /// Brings the 4D sum into [-1, 1] (measured max |v| 0.92 over 2M points).
 const SCALE4: f32 = 58.0;
 
@@ -51,8 +51,8 @@ fn add_corner4<const G: bool>(acc: &mut Dual<4>, d: [f32; 4], corner: Dual<4>) {
     }
 }
 
-const F3: f32 = 1.0 / 3.0;
-const G3: f32 = 1.0 / 6.0;
+pub(crate) const F3: f32 = 1.0 / 3.0;
+pub(crate) const G3: f32 = 1.0 / 6.0;
 const F4: f32 = 0.309_017; // (sqrt 5 - 1) / 4
 const G4: f32 = 0.138_196_6; // (5 - sqrt 5) / 20
 
