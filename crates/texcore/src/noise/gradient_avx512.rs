@@ -38,22 +38,9 @@ pub(crate) const GRADIENT_Z: [f32; 16] = [0., 0., 0., 0., 1., 1., -1., -1., 1., 
 /// # Safety
 /// The processor must support AVX-512F.
 #[target_feature(enable = "avx512f")]
-pub(crate) unsafe fn values3(seed: i32, [x, y, z]: [&[f32]; 3], out: &mut [f32]) -> usize {
-    let n = out.len().min(x.len()).min(y.len()).min(z.len());
-    let full = n - n % WIDTH;
-    // SAFETY (loads): the tables are 16 floats.
-    let tables = unsafe { [GRADIENT_X, GRADIENT_Y, GRADIENT_Z].map(|t| _mm512_loadu_ps(t.as_ptr())) };
-    let mut start = 0;
-    while start < full {
-        // SAFETY: start + 16 <= full <= every slice's length.
-        unsafe {
-            let p = [x, y, z].map(|c| _mm512_loadu_ps(c.as_ptr().add(start)));
-            let v = block::<false>(seed, p, tables).value;
-            _mm512_storeu_ps(out.as_mut_ptr().add(start), v);
-        }
-        start += WIDTH;
-    }
-    full
+pub(crate) unsafe fn values3(seed: i32, p: [&[f32]; 3], out: &mut [f32]) -> usize {
+    // SAFETY: the caller's.
+    unsafe { lanes3::<false>(p, out, [&mut [], &mut [], &mut []], |p, tables| block::<false>(seed, p, tables)) }
 }
 
 /// Gradient noise values and gradients at the points `(x[l], y[l], z[l])`
@@ -63,22 +50,46 @@ pub(crate) unsafe fn values3(seed: i32, [x, y, z]: [&[f32]; 3], out: &mut [f32])
 /// # Safety
 /// The processor must support AVX-512F.
 #[target_feature(enable = "avx512f")]
-pub(crate) unsafe fn samples3(seed: i32, [x, y, z]: [&[f32]; 3], value: &mut [f32], grad: [&mut [f32]; 3]) -> usize {
-    let n = value.len().min(x.len()).min(y.len()).min(z.len()).min(grad.iter().map(|g| g.len()).min().unwrap_or(0));
+pub(crate) unsafe fn samples3(seed: i32, p: [&[f32]; 3], value: &mut [f32], grad: [&mut [f32]; 3]) -> usize {
+    // SAFETY: the caller's.
+    unsafe { lanes3::<true>(p, value, grad, |p, tables| block::<true>(seed, p, tables)) }
+}
+
+/// `block` (of 16 points and the gradient tables) at every whole vector of
+/// lanes of `p`, its values into `value` and with `G` its gradients into
+/// `grad` (which may be empty without); returns how many lanes it did.
+///
+/// # Safety
+/// The processor must support AVX-512F.
+#[inline]
+#[target_feature(enable = "avx512f")]
+pub(crate) unsafe fn lanes3<const G: bool>(
+    [x, y, z]: [&[f32]; 3],
+    value: &mut [f32],
+    grad: [&mut [f32]; 3],
+    block: impl Fn([__m512; 3], [__m512; 3]) -> Dual16,
+) -> usize {
+    let mut n = value.len().min(x.len()).min(y.len()).min(z.len());
+    if G {
+        n = n.min(grad.iter().map(|g| g.len()).min().unwrap_or(0));
+    }
     let full = n - n % WIDTH;
     // SAFETY (loads): the tables are 16 floats.
     let tables = unsafe { [GRADIENT_X, GRADIENT_Y, GRADIENT_Z].map(|t| _mm512_loadu_ps(t.as_ptr())) };
     let [gx, gy, gz] = grad;
     let mut start = 0;
     while start < full {
-        // SAFETY: start + 16 <= full <= every slice's length.
+        // SAFETY: start + 16 <= full <= every slice's length (the gradient
+        // slices' too when they are written).
         unsafe {
             let p = [x, y, z].map(|c| _mm512_loadu_ps(c.as_ptr().add(start)));
-            let d = block::<true>(seed, p, tables);
+            let d = block(p, tables);
             _mm512_storeu_ps(value.as_mut_ptr().add(start), d.value);
-            _mm512_storeu_ps(gx.as_mut_ptr().add(start), d.grad[0]);
-            _mm512_storeu_ps(gy.as_mut_ptr().add(start), d.grad[1]);
-            _mm512_storeu_ps(gz.as_mut_ptr().add(start), d.grad[2]);
+            if G {
+                _mm512_storeu_ps(gx.as_mut_ptr().add(start), d.grad[0]);
+                _mm512_storeu_ps(gy.as_mut_ptr().add(start), d.grad[1]);
+                _mm512_storeu_ps(gz.as_mut_ptr().add(start), d.grad[2]);
+            }
         }
         start += WIDTH;
     }

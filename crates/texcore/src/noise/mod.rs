@@ -219,41 +219,20 @@ pub(crate) fn lane<const D: usize>(p: &[&[f32]; D], l: usize) -> [f32; D] {
     q
 }
 
-macro_rules! lattice_kernel {
-    ($name:ident, $module:ident, $f3:ident, $f4:ident) => {
-        #[derive(Clone, Copy)]
-        pub(crate) struct $name(pub i32);
-        impl Kernel for $name {
-            #[inline(always)]
-            fn reseed(&self, seed: i32) -> Self {
-                Self(seed)
-            }
-            #[inline(always)]
-            fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3> {
-                $module::$f3::<G>(self.0, p[0], p[1], p[2])
-            }
-            #[inline(always)]
-            fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4> {
-                $module::$f4::<G>(self.0, p[0], p[1], p[2], p[3])
-            }
-        }
-    };
-}
-
 /// A hand-written AVX-512 batch of a 3D basis: values, and with gradients
 /// the lattice gradients too, for every whole vector of lanes; returns how
 /// many lanes it did. Without gradients the gradient slices are empty.
 #[cfg(target_arch = "x86_64")]
 type Avx512Lanes3 = unsafe fn(i32, [&[f32]; 3], &mut [f32], [&mut [f32]; 3]) -> usize;
 
-/// [`Kernel::eval_lanes`] for a kernel with AVX-512 batches (`values`,
-/// `samples`): 3D points run them where the processor has AVX-512 (same
+/// [`Kernel::eval_lanes`] for a kernel with AVX-512 batches (`fast`:
+/// values, samples): 3D points run them where the processor has AVX-512 (same
 /// bits as the portable loop, which does the lanes left over and every
 /// other case).
 #[inline(always)]
 fn eval_lanes_with_avx512<K: Kernel, const D: usize, const G: bool>(
     k: &K,
-    #[cfg(target_arch = "x86_64")] [values, samples]: [Avx512Lanes3; 2],
+    #[cfg(target_arch = "x86_64")] fast: Option<[Avx512Lanes3; 2]>,
     #[cfg(target_arch = "x86_64")] seed: i32,
     q: [&[f32]; D],
     value: &mut [f32],
@@ -261,7 +240,11 @@ fn eval_lanes_with_avx512<K: Kernel, const D: usize, const G: bool>(
     back: impl Fn([f32; D]) -> [f32; D],
 ) {
     #[cfg(target_arch = "x86_64")]
-    if D == 3 && value.len() >= gradient_avx512::WIDTH && crate::simd::avx512_active() {
+    if let Some([values, samples]) = fast
+        && D == 3
+        && value.len() >= gradient_avx512::WIDTH
+        && crate::simd::avx512_active()
+    {
         let mut grad = grad;
         let p = [q[0], q[1], q[2]];
         let done = if G {
@@ -291,8 +274,49 @@ fn eval_lanes_with_avx512<K: Kernel, const D: usize, const G: bool>(
     eval_lanes_portable::<K, D, G>(k, q, value, grad, back);
 }
 
-#[derive(Clone, Copy)]
-pub(crate) struct GradientKernel(pub i32);
+/// A lattice kernel `$name` of `$module`'s per-point functions; `$fast`
+/// is `Some([values, samples])` ([`Avx512Lanes3`]) for one whose 3D
+/// batches run AVX-512 lanes where the processor has them.
+macro_rules! lattice_kernel {
+    ($name:ident, $module:ident, $f3:ident, $f4:ident, $fast:expr) => {
+        #[derive(Clone, Copy)]
+        pub(crate) struct $name(pub i32);
+        impl Kernel for $name {
+            #[inline(always)]
+            fn reseed(&self, seed: i32) -> Self {
+                Self(seed)
+            }
+            #[inline(always)]
+            fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3> {
+                $module::$f3::<G>(self.0, p[0], p[1], p[2])
+            }
+            #[inline(always)]
+            fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4> {
+                $module::$f4::<G>(self.0, p[0], p[1], p[2], p[3])
+            }
+            #[inline(always)]
+            fn eval_lanes<const D: usize, const G: bool>(
+                &self,
+                q: [&[f32]; D],
+                value: &mut [f32],
+                grad: [&mut [f32]; D],
+                back: impl Fn([f32; D]) -> [f32; D],
+            ) {
+                eval_lanes_with_avx512::<Self, D, G>(
+                    self,
+                    #[cfg(target_arch = "x86_64")]
+                    $fast,
+                    #[cfg(target_arch = "x86_64")]
+                    self.0,
+                    q,
+                    value,
+                    grad,
+                    back,
+                );
+            }
+        }
+    };
+}
 
 /// [`gradient_avx512::values3`] as an [`Avx512Lanes3`].
 #[cfg(target_arch = "x86_64")]
@@ -302,79 +326,15 @@ unsafe fn gradient_values3(seed: i32, p: [&[f32]; 3], value: &mut [f32], _: [&mu
     unsafe { gradient_avx512::values3(seed, p, value) }
 }
 
-impl Kernel for GradientKernel {
-    #[inline(always)]
-    fn reseed(&self, seed: i32) -> Self {
-        Self(seed)
-    }
-    #[inline(always)]
-    fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3> {
-        gradient::gradient3::<G>(self.0, p[0], p[1], p[2])
-    }
-    #[inline(always)]
-    fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4> {
-        gradient::gradient4::<G>(self.0, p[0], p[1], p[2], p[3])
-    }
-    #[inline(always)]
-    fn eval_lanes<const D: usize, const G: bool>(
-        &self,
-        q: [&[f32]; D],
-        value: &mut [f32],
-        grad: [&mut [f32]; D],
-        back: impl Fn([f32; D]) -> [f32; D],
-    ) {
-        eval_lanes_with_avx512::<Self, D, G>(
-            self,
-            #[cfg(target_arch = "x86_64")]
-            [gradient_values3, gradient_avx512::samples3],
-            #[cfg(target_arch = "x86_64")]
-            self.0,
-            q,
-            value,
-            grad,
-            back,
-        );
-    }
-}
-
-#[derive(Clone, Copy)]
-pub(crate) struct SimplexKernel(pub i32);
-
-impl Kernel for SimplexKernel {
-    #[inline(always)]
-    fn reseed(&self, seed: i32) -> Self {
-        Self(seed)
-    }
-    #[inline(always)]
-    fn eval3<const G: bool>(&self, p: [f32; 3]) -> Dual<3> {
-        simplex::simplex3::<G>(self.0, p[0], p[1], p[2])
-    }
-    #[inline(always)]
-    fn eval4<const G: bool>(&self, p: [f32; 4]) -> Dual<4> {
-        simplex::simplex4::<G>(self.0, p[0], p[1], p[2], p[3])
-    }
-    #[inline(always)]
-    fn eval_lanes<const D: usize, const G: bool>(
-        &self,
-        q: [&[f32]; D],
-        value: &mut [f32],
-        grad: [&mut [f32]; D],
-        back: impl Fn([f32; D]) -> [f32; D],
-    ) {
-        eval_lanes_with_avx512::<Self, D, G>(
-            self,
-            #[cfg(target_arch = "x86_64")]
-            [simplex_avx512::samples3::<false>, simplex_avx512::samples3::<true>],
-            #[cfg(target_arch = "x86_64")]
-            self.0,
-            q,
-            value,
-            grad,
-            back,
-        );
-    }
-}
-lattice_kernel!(ValueKernel, value, value3, value4);
+lattice_kernel!(GradientKernel, gradient, gradient3, gradient4, Some([gradient_values3, gradient_avx512::samples3]));
+lattice_kernel!(
+    SimplexKernel,
+    simplex,
+    simplex3,
+    simplex4,
+    Some([simplex_avx512::samples3::<false>, simplex_avx512::samples3::<true>])
+);
+lattice_kernel!(ValueKernel, value, value3, value4, None);
 
 #[derive(Clone, Copy)]
 pub(crate) struct CellularKernel(pub i32, pub CellularConfig);

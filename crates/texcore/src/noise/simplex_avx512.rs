@@ -9,12 +9,14 @@
 
 use std::arch::x86_64::{
     __m512, __m512i, __mmask16, _CMP_GT_OQ, _mm512_add_epi32, _mm512_add_ps, _mm512_cmp_ps_mask,
-    _mm512_cmpge_epi32_mask, _mm512_cvtepi32_ps, _mm512_loadu_ps, _mm512_mask_add_epi32, _mm512_maskz_mov_epi32,
-    _mm512_maskz_mov_ps, _mm512_max_ps, _mm512_mul_ps, _mm512_mullo_epi32, _mm512_set1_epi32, _mm512_set1_ps,
-    _mm512_setzero_ps, _mm512_storeu_ps, _mm512_sub_ps, _mm512_xor_si512,
+    _mm512_cmpge_epi32_mask, _mm512_cvtepi32_ps, _mm512_mask_add_epi32, _mm512_maskz_mov_epi32, _mm512_maskz_mov_ps,
+    _mm512_max_ps, _mm512_mul_ps, _mm512_mullo_epi32, _mm512_set1_epi32, _mm512_set1_ps, _mm512_setzero_ps,
+    _mm512_sub_ps, _mm512_xor_si512,
 };
 
-use super::gradient_avx512::{Dual16, GRADIENT_X, GRADIENT_Y, GRADIENT_Z, WIDTH, corner, floor_and_fraction};
+#[cfg(test)]
+use super::gradient_avx512::WIDTH;
+use super::gradient_avx512::{Dual16, corner, floor_and_fraction, lanes3};
 use super::simplex::{F3, G3, RADIUS2, SCALE3};
 use crate::hash::{PRIME_X, PRIME_Y, PRIME_Z};
 
@@ -29,35 +31,12 @@ use crate::hash::{PRIME_X, PRIME_Y, PRIME_Z};
 #[target_feature(enable = "avx512f")]
 pub(crate) unsafe fn samples3<const G: bool>(
     seed: i32,
-    [x, y, z]: [&[f32]; 3],
+    p: [&[f32]; 3],
     value: &mut [f32],
     grad: [&mut [f32]; 3],
 ) -> usize {
-    let mut n = value.len().min(x.len()).min(y.len()).min(z.len());
-    if G {
-        n = n.min(grad.iter().map(|g| g.len()).min().unwrap_or(0));
-    }
-    let full = n - n % WIDTH;
-    // SAFETY (loads): the tables are 16 floats.
-    let tables = unsafe { [GRADIENT_X, GRADIENT_Y, GRADIENT_Z].map(|t| _mm512_loadu_ps(t.as_ptr())) };
-    let [gx, gy, gz] = grad;
-    let mut start = 0;
-    while start < full {
-        // SAFETY: start + 16 <= full <= every slice's length (the gradient
-        // slices' too when they are written).
-        unsafe {
-            let p = [x, y, z].map(|c| _mm512_loadu_ps(c.as_ptr().add(start)));
-            let d = block::<G>(seed, p, tables);
-            _mm512_storeu_ps(value.as_mut_ptr().add(start), d.value);
-            if G {
-                _mm512_storeu_ps(gx.as_mut_ptr().add(start), d.grad[0]);
-                _mm512_storeu_ps(gy.as_mut_ptr().add(start), d.grad[1]);
-                _mm512_storeu_ps(gz.as_mut_ptr().add(start), d.grad[2]);
-            }
-        }
-        start += WIDTH;
-    }
-    full
+    // SAFETY: the caller's.
+    unsafe { lanes3::<G>(p, value, grad, |p, tables| block::<G>(seed, p, tables)) }
 }
 
 /// One vector of points: skew to the simplex lattice, rank the offsets to
