@@ -11,7 +11,9 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use fastnoise_lite::{FastNoiseLite, FractalType, NoiseType};
 use noise::{Fbm, MultiFractal, NoiseFn, Perlin};
 use std::hint::black_box;
-use texcore::{Basis, CellularConfig, CellularOutput, Footprint, Fractal, Noise, SplitMix64, cellular3};
+use texcore::{
+    Basis, CellularConfig, CellularOutput, Footprint, Fractal, Noise, SplitMix64, cellular3, cellular3_batch,
+};
 
 const POINTS: usize = 4096;
 
@@ -165,8 +167,9 @@ fn bases(c: &mut Criterion) {
     basis_group(c, "gradient4", &Noise::new(Basis::Gradient, 1), 4);
 }
 
-/// The exact distance to a cell's border (stones, paving and scales put
-/// their joints on it), per point: it needs every neighbour's bisector.
+/// Everything cellular noise knows, the exact distance to a cell's border
+/// included (stones, paving and scales put their joints on it; it needs
+/// every neighbour's bisector), per point and in batches.
 fn cellular_border(c: &mut Criterion) {
     let p = points();
     let cfg = CellularConfig::default();
@@ -179,6 +182,13 @@ fn cellular_border(c: &mut Criterion) {
                 out[i] = cellular3(texcore::glam::Vec3::new(p.x[i], p.y[i], p.z[i]), 1, &cfg).border;
             }
             black_box(&out);
+        });
+    });
+    let mut samples = vec![cellular3(texcore::glam::Vec3::ZERO, 1, &cfg); POINTS];
+    group.bench_function(BenchmarkId::new("patina", "batch"), |b| {
+        b.iter(|| {
+            cellular3_batch([&p.x, &p.y, &p.z], 1, &cfg, &mut samples);
+            black_box(&samples);
         });
     });
     group.finish();

@@ -91,7 +91,7 @@ pub use mapping::{
 pub use material::{Layer, Material, PreparedMaterial};
 pub use noise::{
     Basis, CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, Noise, Sample3, Sample4, WaveTable,
-    cellular3, cellular4,
+    cellular3, cellular3_batch, cellular4,
 };
 pub use param::{ChoiceSets, ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
 pub use preset::{

@@ -249,7 +249,8 @@ fn cellular_in<const N: usize, const CELLS: usize, const M: u8, const BORDER: bo
         let (mut border, mut grad) = (f32::INFINITY, [0.0; N]);
         let plane_to = |j: usize, border: &mut f32, grad: &mut [f32; N]| {
             let s = sites[j];
-            let sep: f32 = (0..N).map(|a| (s[a] - nearest[a]).powi(2)).sum::<f32>().sqrt();
+            // Squares as products (what powi(2) is), which vectorize.
+            let sep: f32 = (0..N).map(|a| (s[a] - nearest[a]) * (s[a] - nearest[a])).sum::<f32>().sqrt();
             if sep > 0.0 {
                 let plane = (nearness_of[j] - near1) / (2.0 * sep);
                 if plane < *border {
@@ -577,4 +578,194 @@ pub(crate) fn cellular_basis3(seed: i32, p: [f32; 3], cfg: &CellularConfig) -> (
 #[inline(always)]
 pub(crate) fn cellular_basis4(seed: i32, p: [f32; 4], cfg: &CellularConfig) -> (f32, [f32; 4]) {
     pick(&cellular::<4, 81, false>(seed, p, cfg), cfg.output)
+}
+
+/// [`cellular3`] at many points (structure of arrays) into `out`, equal to
+/// it per point bit for bit, exact border distance included: the
+/// Euclidean search and border run 16 points at a time with the per-point
+/// search's operations, in its order, as masked updates instead of
+/// branches; the other metrics (whose border is (F2 − F1) / 2) take the
+/// per-point search.
+///
+/// ```
+/// use texcore::glam::Vec3;
+/// use texcore::{CellularConfig, cellular3, cellular3_batch};
+/// let (x, y, z) = ([0.3, 5.5], [1.7, -2.0], [-2.2, 0.25]);
+/// let cfg = CellularConfig::default();
+/// let mut out = [cellular3(Vec3::ZERO, 0, &cfg); 2];
+/// cellular3_batch([&x, &y, &z], 7, &cfg, &mut out);
+/// assert_eq!(out[1], cellular3(Vec3::new(5.5, -2.0, 0.25), 7, &cfg));
+/// ```
+///
+/// # Panics
+/// When the slices differ in length.
+pub fn cellular3_batch(p: [&[f32]; 3], seed: u32, cfg: &CellularConfig, out: &mut [CellSample3]) {
+    assert!(
+        p.iter().all(|c| c.len() == out.len()),
+        "batch slices must all have the same length ({:?} points, {} outputs)",
+        p.map(<[f32]>::len),
+        out.len()
+    );
+    if cfg.metric != Metric::Euclidean {
+        for (l, o) in out.iter_mut().enumerate() {
+            *o = cellular3(Vec3::new(p[0][l], p[1][l], p[2][l]), seed, cfg);
+        }
+        return;
+    }
+    samples3_euclidean(p, crate::hash::spread_seed(seed), cfg.jitter.clamp(0.0, 1.0), out);
+}
+
+crate::simd::multiversion! {
+    fn samples3_euclidean<>(p: [&[f32]; 3], seed: i32, jitter: f32, out: &mut [CellSample3]) {
+        let mut start = 0;
+        while start < out.len() {
+            let k = (out.len() - start).min(LANES);
+            let mut q = [[0.0f32; LANES]; 3];
+            for a in 0..3 {
+                q[a][..k].copy_from_slice(&p[a][start..start + k]);
+            }
+            let block = full_block(seed, jitter, &q);
+            out[start..start + k].copy_from_slice(&block[..k]);
+            start += k;
+        }
+    }
+}
+
+/// Everything [`cellular_in`] finds (Euclidean, with the border) at
+/// [`LANES`] points.
+#[inline(always)]
+fn full_block(seed: i32, jitter: f32, p: &[[f32; LANES]; 3]) -> [CellSample3; LANES] {
+    const CELLS: usize = 27;
+    let mut base = [[0i32; LANES]; 3];
+    let mut hashed = [[[0i32; LANES]; 3]; 3];
+    let mut centre = [[[0.0f32; LANES]; 3]; 3];
+    for a in 0..3 {
+        for l in 0..LANES {
+            base[a][l] = floor_to_int(p[a][l]);
+            for o in 0..3 {
+                let cell = base[a][l] + o as i32 - 1;
+                hashed[a][o][l] = cell.wrapping_mul(PRIMES[a]);
+                centre[a][o][l] = cell as f32 + 0.5;
+            }
+        }
+    }
+    // The feature points of neighbour `n` at every lane and their cells'
+    // hashes, as `site` computes them.
+    let sites_of = |n: usize, sites: &mut [[f32; LANES]; 3], hashes: &mut [i32; LANES]| {
+        let off = offsets::<3>(n).map(|o| (o + 1) as usize);
+        for l in 0..LANES {
+            let h = mix(seed, hashed[0][off[0]][l] ^ hashed[1][off[1]][l] ^ hashed[2][off[2]][l]);
+            hashes[l] = h;
+            sites[0][l] = centre[0][off[0]][l] + (bits_to_unit(h, 0) - 0.5) * jitter;
+            sites[1][l] = centre[1][off[1]][l] + (bits_to_unit(h, 10) - 0.5) * jitter;
+            sites[2][l] = centre[2][off[2]][l] + (bits_to_unit(h, 20) - 0.5) * jitter;
+        }
+    };
+    let (mut sites, mut hashes) = ([[0.0f32; LANES]; 3], [0i32; LANES]);
+    let (mut near1, mut near2) = ([f32::INFINITY; LANES], [f32::INFINITY; LANES]);
+    let (mut which1, mut which2) = ([0u32; LANES], [0u32; LANES]);
+    // The search keeps the winners' neighbour indices only (few selects,
+    // so it vectorizes); their points are found again after it. Where
+    // nothing is found (NaN points) both are neighbour 0, as per point.
+    for n in 0..CELLS {
+        sites_of(n, &mut sites, &mut hashes);
+        for l in 0..LANES {
+            let to = [p[0][l] - sites[0][l], p[1][l] - sites[1][l], p[2][l] - sites[2][l]];
+            let d = nearness::<3, EUCLIDEAN>(to);
+            let (closest, second) = (d < near1[l], d < near2[l]);
+            near2[l] = if closest {
+                near1[l]
+            } else if second {
+                d
+            } else {
+                near2[l]
+            };
+            which2[l] = if closest {
+                which1[l]
+            } else if second {
+                n as u32
+            } else {
+                which2[l]
+            };
+            near1[l] = if closest { d } else { near1[l] };
+            which1[l] = if closest { n as u32 } else { which1[l] };
+        }
+    }
+    // The point and hash of neighbour `which[l]` at each lane, from its
+    // cell (base + offset), with `site`'s operations.
+    let winners = |which: &[u32; LANES]| {
+        let (mut site, mut hash) = ([[0.0f32; LANES]; 3], [0i32; LANES]);
+        for l in 0..LANES {
+            let w = which[l] as i32;
+            let cell = [base[0][l] + w % 3 - 1, base[1][l] + (w / 3) % 3 - 1, base[2][l] + w / 9 - 1];
+            let h = mix(
+                seed,
+                cell[0].wrapping_mul(PRIMES[0]) ^ cell[1].wrapping_mul(PRIMES[1]) ^ cell[2].wrapping_mul(PRIMES[2]),
+            );
+            hash[l] = h;
+            site[0][l] = cell[0] as f32 + 0.5 + (bits_to_unit(h, 0) - 0.5) * jitter;
+            site[1][l] = cell[1] as f32 + 0.5 + (bits_to_unit(h, 10) - 0.5) * jitter;
+            site[2][l] = cell[2] as f32 + 0.5 + (bits_to_unit(h, 20) - 0.5) * jitter;
+        }
+        (site, hash)
+    };
+    let (site1, hash1) = winners(&which1);
+    let (site2, _) = winners(&which2);
+    let mut f1 = [0.0f32; LANES];
+    for l in 0..LANES {
+        f1[l] = if near1[l] < f32::INFINITY { near1[l].sqrt() } else { f32::INFINITY };
+    }
+    // The border: the second nearest's bisector first, then every other
+    // neighbour's that the per-point search does not skip, as masked
+    // updates (a skipped plane cannot be nearer, but skipping it exactly
+    // where that search does keeps the bits of near-ties).
+    let (mut border, mut bgrad) = ([f32::INFINITY; LANES], [[0.0f32; LANES]; 3]);
+    // `pruned`: whether the per-point search's skip applies (every plane but
+    // the second nearest's): the winners' own, and planes that cannot be
+    // nearer than the border found so far.
+    let mut plane_to = |l: usize, s: [f32; 3], nearness: f32, pruned: Option<u32>| {
+        let reach = 2.0 * border[l] + f1[l];
+        let take = pruned.is_none_or(|n| !(n == which1[l] || n == which2[l] || nearness >= reach * reach));
+        let gap = [s[0] - site1[0][l], s[1] - site1[1][l], s[2] - site1[2][l]];
+        let sep = (gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2]).sqrt();
+        let plane = (nearness - near1[l]) / (2.0 * sep);
+        let update = take && sep > 0.0 && plane < border[l];
+        border[l] = if update { plane } else { border[l] };
+        bgrad[0][l] = if update { (site1[0][l] - s[0]) / sep } else { bgrad[0][l] };
+        bgrad[1][l] = if update { (site1[1][l] - s[1]) / sep } else { bgrad[1][l] };
+        bgrad[2][l] = if update { (site1[2][l] - s[2]) / sep } else { bgrad[2][l] };
+    };
+    for l in 0..LANES {
+        plane_to(l, [site2[0][l], site2[1][l], site2[2][l]], near2[l], None);
+    }
+    for n in 0..CELLS {
+        sites_of(n, &mut sites, &mut hashes);
+        for l in 0..LANES {
+            let s = [sites[0][l], sites[1][l], sites[2][l]];
+            let nearness = nearness::<3, EUCLIDEAN>([p[0][l] - s[0], p[1][l] - s[1], p[2][l] - s[2]]);
+            plane_to(l, s, nearness, Some(n as u32));
+        }
+    }
+    std::array::from_fn(|l| {
+        let winner = |site: [f32; 3], near: f32| {
+            if near < f32::INFINITY {
+                distance(Metric::Euclidean, std::array::from_fn(|a| p[a][l] - site[a]))
+            } else {
+                (f32::INFINITY, [0.0; 3])
+            }
+        };
+        let s1 = [site1[0][l], site1[1][l], site1[2][l]];
+        let (f1, grad_f1) = winner(s1, near1[l]);
+        let (f2, grad_f2) = winner([site2[0][l], site2[1][l], site2[2][l]], near2[l]);
+        CellSample3 {
+            f1,
+            f2,
+            grad_f1: Vec3::from_array(grad_f1),
+            grad_f2: Vec3::from_array(grad_f2),
+            site: Vec3::from_array(s1),
+            cell_id: hash1[l] as u32,
+            border: border[l],
+            border_grad: Vec3::from_array([bgrad[0][l], bgrad[1][l], bgrad[2][l]]),
+        }
+    })
 }

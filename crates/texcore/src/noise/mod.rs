@@ -23,7 +23,9 @@ mod simplex_avx512;
 mod value;
 mod wave;
 
-pub use cellular::{CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, cellular3, cellular4};
+pub use cellular::{
+    CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, cellular3, cellular3_batch, cellular4,
+};
 pub use wave::WaveTable;
 
 use glam::{Vec3, Vec4};

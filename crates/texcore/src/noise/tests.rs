@@ -288,3 +288,42 @@ fn cellular_f1_is_the_nearest_site_and_ids_are_stable() {
         assert_eq!(cellular3(q, 9, &cfg).cell_id, s.cell_id);
     }
 }
+
+#[test]
+fn cellular_batches_equal_the_per_point_search_with_its_border() {
+    let mut rng = SplitMix64::new(31);
+    let n = 16 * 20 + 7;
+    let mut p: [Vec<f32>; 3] = std::array::from_fn(|_| (0..n).map(|_| rng.range(-30.0, 30.0)).collect());
+    // Lattice points, cell borders and non-finite coordinates.
+    let specials = [0.0, -0.0, 1.0, -3.0, 0.5, 1.0e9, f32::INFINITY, f32::NEG_INFINITY, f32::NAN];
+    for (i, &s) in specials.iter().enumerate() {
+        p[i % 3][i * 5] = s;
+        (p[0][200 + i], p[1][200 + i], p[2][200 + i]) = (i as f32 * 0.5, 0.5, -(i as f32));
+    }
+    for metric in [Metric::Euclidean, Metric::Manhattan, Metric::Chebyshev] {
+        for jitter in [0.0, 0.9, 1.0] {
+            let cfg = CellularConfig { metric, jitter, ..CellularConfig::default() };
+            for level in available_levels() {
+                let mut out = vec![cellular3(Vec3::ZERO, 0, &cfg); n];
+                super::batch_at(level, || cellular3_batch([&p[0], &p[1], &p[2]], 5, &cfg, &mut out));
+                for (l, o) in out.iter().enumerate() {
+                    let e = cellular3(Vec3::new(p[0][l], p[1][l], p[2][l]), 5, &cfg);
+                    let bits = |s: &CellSample3| {
+                        [s.f1, s.f2, s.border]
+                            .into_iter()
+                            .chain(s.grad_f1.to_array())
+                            .chain(s.grad_f2.to_array())
+                            .chain(s.site.to_array())
+                            .chain(s.border_grad.to_array())
+                            .map(f32::to_bits)
+                            .collect::<Vec<_>>()
+                    };
+                    assert!(
+                        bits(o) == bits(&e) && o.cell_id == e.cell_id,
+                        "{metric:?} {jitter} {level:?} lane {l}: {o:?} vs {e:?}"
+                    );
+                }
+            }
+        }
+    }
+}

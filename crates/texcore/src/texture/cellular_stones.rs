@@ -6,7 +6,7 @@ use glam::Vec3;
 use super::common::{ridge, ridge_specs, vary};
 use super::{Shader, Texture, texture_info};
 use crate::bump::RidgeProfile;
-use crate::noise::{CellularConfig, cellular3};
+use crate::noise::{CellSample3, CellularConfig, cellular3, cellular3_batch};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -61,9 +61,9 @@ impl Texture for CellularStones {
     }
 }
 
-impl Shader for Prepared {
-    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
-        let c = cellular3(ctx.p / self.size, self.seed, &self.cells);
+impl Prepared {
+    /// The surface at `ctx` from its cell sample `c`.
+    fn shade_cell(&self, ctx: &ShadingContext, c: &CellSample3, s: &mut Surface) {
         // Border distance in world units; its gradient is the nearest
         // border's normal (the cell scale cancels in the chain rule).
         let (h, slope) = self.profile.height(c.border * self.size);
@@ -72,4 +72,31 @@ impl Shader for Prepared {
         s.color = self.gap.lerp(vary(self.stone, c.cell_id, self.variation), h.clamp(0.0, 1.0));
         s.bump(ctx, h, c.border_grad * slope, self.bump);
     }
+}
+
+impl Shader for Prepared {
+    fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        self.shade_cell(ctx, &cellular3(ctx.p / self.size, self.seed, &self.cells), s);
+    }
+
+    /// The cells of the whole batch from one vectorized search.
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        let cells = cells_batch(ctxs.iter().map(|c| c.p / self.size), self.seed, &self.cells);
+        for ((ctx, s), c) in ctxs.iter().zip(surfaces).zip(&cells) {
+            self.shade_cell(ctx, c, s);
+        }
+    }
+}
+
+/// [`cellular3_batch`] at `points`.
+pub(crate) fn cells_batch(points: impl Iterator<Item = Vec3>, seed: u32, cfg: &CellularConfig) -> Vec<CellSample3> {
+    let (mut x, mut y, mut z) = (Vec::new(), Vec::new(), Vec::new());
+    for q in points {
+        x.push(q.x);
+        y.push(q.y);
+        z.push(q.z);
+    }
+    let mut out = vec![cellular3(Vec3::ZERO, seed, cfg); x.len()];
+    cellular3_batch([&x, &y, &z], seed, cfg, &mut out);
+    out
 }

@@ -10,10 +10,11 @@
 
 use glam::Vec3;
 
+use super::cellular_stones::cells_batch;
 use super::common::vary;
 use super::{Shader, Texture, texture_info};
 use crate::bump::RidgeProfile;
-use crate::noise::{CellularConfig, cellular3};
+use crate::noise::{CellSample3, CellularConfig, CellularOutput, Metric, cellular3};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -83,9 +84,17 @@ impl Texture for DragonScales {
 impl Prepared {
     /// Color, height and height gradient of the scales of one size level.
     fn scales_at(&self, p: Vec3, level: u32) -> (Vec3, f32, Vec3, u32) {
-        let size = self.size / (1u32 << level.min(16)) as f32;
-        let cfg = CellularConfig { jitter: 0.8, ..CellularConfig::default() };
-        let c = cellular3(p / size, self.seed.wrapping_add(level), &cfg);
+        let size = self.level_size(level);
+        self.scales_of(&cellular3(p / size, self.seed.wrapping_add(level), &CELLS), size)
+    }
+
+    /// The scale size at `level`.
+    fn level_size(&self, level: u32) -> f32 {
+        self.size / (1u32 << level.min(16)) as f32
+    }
+
+    /// [`Prepared::scales_at`] from the point's cell sample at its level.
+    fn scales_of(&self, c: &CellSample3, size: f32) -> (Vec3, f32, Vec3, u32) {
         // Each scale a convex bead from its rim inward.
         let bead = RidgeProfile { ridge_width: 1.0, plateau_width: 0.0, ..RidgeProfile::BEAD };
         let (h, slope) = bead.height(c.border);
@@ -101,20 +110,60 @@ impl Prepared {
     }
 }
 
+/// The cells scales are cut from.
+const CELLS: CellularConfig = CellularConfig { jitter: 0.8, metric: Metric::Euclidean, output: CellularOutput::F1 };
+
+/// The two size levels' scales blended by the fraction `t` of the way to
+/// the finer one.
+fn blend_levels(
+    (c0, h0, g0, _): (Vec3, f32, Vec3, u32),
+    finer: impl FnOnce() -> (Vec3, f32, Vec3, u32),
+    t: f32,
+) -> (Vec3, f32, Vec3) {
+    if t > 0.0 {
+        let (c1, h1, g1, _) = finer();
+        (c0.lerp(c1, t), h0 + t * (h1 - h0), g0.lerp(g1, t))
+    } else {
+        (c0, h0, g0)
+    }
+}
+
 impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
         let level = size_level(self.size, self.response, ctx.curvature);
         let base = level.floor();
-        let t = level - base;
-        let (c0, h0, g0, _) = self.scales_at(ctx.p, base as u32);
-        let (color, h, g) = if t > 0.0 {
-            let (c1, h1, g1, _) = self.scales_at(ctx.p, base as u32 + 1);
-            (c0.lerp(c1, t), h0 + t * (h1 - h0), g0.lerp(g1, t))
-        } else {
-            (c0, h0, g0)
-        };
+        let coarse = self.scales_at(ctx.p, base as u32);
+        let (color, h, g) = blend_levels(coarse, || self.scales_at(ctx.p, base as u32 + 1), level - base);
         s.color = color;
         s.bump(ctx, h, g, self.bump);
+    }
+
+    /// Where the whole batch is at one size level (any surface of even
+    /// curvature), its cells come from one vectorized search per level.
+    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
+        let levels: Vec<f32> = ctxs.iter().map(|c| size_level(self.size, self.response, c.curvature)).collect();
+        let base = levels.first().map_or(0.0, |l| l.floor());
+        if levels.iter().any(|l| l.floor() != base) {
+            for (ctx, s) in ctxs.iter().zip(surfaces) {
+                self.shade(ctx, s);
+            }
+            return;
+        }
+        let cells_at = |level: u32| {
+            let size = self.level_size(level);
+            (cells_batch(ctxs.iter().map(|c| c.p / size), self.seed.wrapping_add(level), &CELLS), size)
+        };
+        let (coarse, coarse_size) = cells_at(base as u32);
+        let finer = levels.iter().any(|&l| l - base > 0.0).then(|| cells_at(base as u32 + 1));
+        for (k, (ctx, s)) in ctxs.iter().zip(surfaces).enumerate() {
+            let finer_scales = || {
+                let (cells, size) = finer.as_ref().expect("a finer level where t > 0");
+                self.scales_of(&cells[k], *size)
+            };
+            let (color, h, g) = blend_levels(self.scales_of(&coarse[k], coarse_size), finer_scales, levels[k] - base);
+            s.color = color;
+            s.bump(ctx, h, g, self.bump);
+        }
     }
 }
 

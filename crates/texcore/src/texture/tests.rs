@@ -104,6 +104,30 @@ fn batch_shading_equals_per_point_shading() {
 }
 
 #[test]
+fn batches_at_one_curvature_equal_per_point_shading() {
+    // Textures that batch by curvature level (dragon scales) take their
+    // fast path only where a batch shares one; the random contexts above
+    // rarely do.
+    let mut rng = SplitMix64::new(8);
+    for id in ["dragon_scales", "cellular_stones"] {
+        let t = registry().iter().find(|t| t.id() == id).expect("registered");
+        for curvature in [None, Some(1.0), Some(3.3), Some(-7.5)] {
+            let params = ParamSet::defaults(t.params());
+            let shader = t.prepare(&params);
+            let ctxs: Vec<ShadingContext> =
+                (0..70).map(|_| ShadingContext { curvature, ..random_context(&mut rng) }).collect();
+            let incoming: Vec<Surface> = ctxs.iter().map(Surface::base).collect();
+            let mut batch = incoming.clone();
+            shader.shade_batch(&ctxs, &mut batch);
+            for ((ctx, mut one), b) in ctxs.iter().zip(incoming).zip(&batch) {
+                shader.shade(ctx, &mut one);
+                assert_eq!(one, *b, "{id} at curvature {curvature:?}");
+            }
+        }
+    }
+}
+
+#[test]
 fn equalization_tables_follow_the_noise_not_the_colors() {
     use crate::param::ParamValue;
     use crate::{EqualizationCache, Layer};
