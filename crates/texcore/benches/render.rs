@@ -15,7 +15,12 @@ use texcore::{Equalizer, PROVISIONAL_SAMPLES};
 
 fn presets(c: &mut Criterion) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets");
-    let mut files: Vec<_> = std::fs::read_dir(&dir).expect("presets/").map(|e| e.expect("entry").path()).collect();
+    // Presets only: the folder also holds their pictures (presets/images).
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("presets/")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
     files.sort();
     let settings = RenderSettings { width: 512, height: 512, ..RenderSettings::default() };
     let mut group = c.benchmark_group("render512");
