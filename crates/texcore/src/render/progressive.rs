@@ -270,8 +270,8 @@ pub struct Shaded {
     pub width: usize,
     /// Rows.
     pub height: usize,
-    /// The pixels the shape covers, by row-major index (the others show
-    /// the background), in the order the render shaded them.
+    /// The pixels the shape covers, by row-major index, ascending (the
+    /// others show the background).
     pub pixels: Vec<(usize, ShadedPixel)>,
     /// The scene they were rendered in (its light is replaced when
     /// relighting).
@@ -281,6 +281,13 @@ pub struct Shaded {
 }
 
 impl Shaded {
+    /// The kept surfaces `pixels` (in any order) of a `width` × `height`
+    /// render in `scene`.
+    fn new(width: usize, height: usize, mut pixels: Vec<(usize, ShadedPixel)>, scene: Scene, basis: [Vec3; 3]) -> Self {
+        pixels.sort_unstable_by_key(|(i, _)| *i);
+        Self { width, height, pixels, scene, basis }
+    }
+
     /// The image under `light`: equal, bit for bit, to rendering the
     /// material with that light at pixel level (no antialiasing).
     #[must_use]
@@ -288,19 +295,19 @@ impl Shaded {
         let scene = Scene { light: *light, ..self.scene };
         let mut image = Image::new(self.width, self.height);
         let w = self.width.max(1);
+        // Row by row, each row's covered pixels (a run of the sorted list)
+        // lit in place: one pass over the kept surfaces and the image.
         image.pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
             for (x, px) in row.iter_mut().enumerate() {
                 *px = background(x, y);
             }
+            let start = self.pixels.partition_point(|(i, _)| *i < y * w);
+            let end = self.pixels.partition_point(|(i, _)| *i < (y + 1) * w);
+            for (i, s) in &self.pixels[start..end] {
+                let x = i - y * w;
+                row[x] = shown(&scene, self.basis, s.ray_dir, &s.surface, row[x]);
+            }
         });
-        let lit: Vec<(usize, Vec3)> = self
-            .pixels
-            .par_iter()
-            .map(|(i, s)| (*i, shown(&scene, self.basis, s.ray_dir, &s.surface, background(i % w, i / w))))
-            .collect();
-        for (i, c) in lit {
-            image.pixels[i] = c;
-        }
         image
     }
 }
@@ -418,13 +425,7 @@ pub fn render_keeping(
         let last = (step == 1 && settings.antialias_passes == 0) || stop_here;
         sink(&PassReport { pass, step, new_samples, elapsed: start.elapsed(), last }, &display);
         if stop_here {
-            let shaded = (keep && step == 1).then(|| Shaded {
-                width: w,
-                height: h,
-                pixels: std::mem::take(&mut kept),
-                scene: *scene,
-                basis: frame.basis,
-            });
+            let shaded = (keep && step == 1).then(|| Shaded::new(w, h, std::mem::take(&mut kept), *scene, frame.basis));
             return Ok((display, shaded));
         }
         if step == 1 {
@@ -451,7 +452,7 @@ pub fn render_keeping(
         let last = k == settings.antialias_passes;
         sink(&PassReport { pass, step: 1, new_samples: w * h, elapsed: start.elapsed(), last }, &display);
     }
-    let shaded = keep.then_some(Shaded { width: w, height: h, pixels: kept, scene: *scene, basis: frame.basis });
+    let shaded = keep.then(|| Shaded::new(w, h, kept, *scene, frame.basis));
     Ok((display, shaded))
 }
 
