@@ -11,8 +11,11 @@ pub fn linear_to_srgb(c: f32) -> f32 {
 
 /// The 8-bit sRGB code of linear `c`: `linear_to_srgb(c)` scaled to 255
 /// and rounded, found among the 255 linear values where the code steps up
-/// (a binary search of eight compares instead of a `powf`, which made
-/// converting a 1024² preview pass cost more than rendering it).
+/// (instead of a `powf`, which made converting a 1024² preview pass cost
+/// more than rendering it): a table over 4096 equal intervals of [0, 1]
+/// gives the count of steps below `c`'s interval, and at most a few
+/// compares finish it (a binary search's eight unpredictable branches
+/// were most of a relight's time).
 ///
 /// ```
 /// use texcore::color::{linear_to_srgb, linear_to_srgb8};
@@ -21,10 +24,39 @@ pub fn linear_to_srgb(c: f32) -> f32 {
 /// ```
 #[must_use]
 pub fn linear_to_srgb8(c: f32) -> u8 {
-    static STEPS: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
-    let steps = STEPS.get_or_init(|| std::array::from_fn(|k| srgb_to_linear((k as f32 + 0.5) / 255.0)));
-    // NaN compares false everywhere and so lands on 0.
-    steps.partition_point(|&step| step <= c) as u8
+    let (steps, starts) = srgb8_tables();
+    // NaN, negatives and 0 are below every step; 1 and above past all.
+    if !(c > 0.0) {
+        return 0;
+    }
+    if c >= 1.0 {
+        return 255;
+    }
+    let i = ((c * SRGB8_INTERVALS as f32) as usize).min(SRGB8_INTERVALS - 1);
+    let mut k = usize::from(starts[i]);
+    while k < steps.len() && steps[k] <= c {
+        k += 1;
+    }
+    k as u8
+}
+
+/// Intervals of [0, 1] in [`linear_to_srgb8`]'s table.
+const SRGB8_INTERVALS: usize = 4096;
+
+/// The 255 linear values where the 8-bit code steps up, and for each
+/// interval of [0, 1] how many steps lie at or below the start of the
+/// interval before it (one interval early, so that `c`'s interval, however
+/// `c * 4096` rounds, never counts a step above `c`).
+fn srgb8_tables() -> &'static ([f32; 255], [u8; SRGB8_INTERVALS]) {
+    static TABLES: std::sync::OnceLock<([f32; 255], [u8; SRGB8_INTERVALS])> = std::sync::OnceLock::new();
+    TABLES.get_or_init(|| {
+        let steps: [f32; 255] = std::array::from_fn(|k| srgb_to_linear((k as f32 + 0.5) / 255.0));
+        let starts = std::array::from_fn(|i| {
+            let below = i.saturating_sub(1) as f32 / SRGB8_INTERVALS as f32;
+            steps.partition_point(|&step| step <= below) as u8
+        });
+        (steps, starts)
+    })
 }
 
 /// Inverse sRGB transfer function: encoded [0, 1] to linear [0, 1].
@@ -117,6 +149,21 @@ mod tests {
     }
 
     use super::*;
+
+    #[test]
+    fn srgb8_codes_equal_the_search_among_the_steps() {
+        let steps: [f32; 255] = std::array::from_fn(|k| srgb_to_linear((k as f32 + 0.5) / 255.0));
+        let reference = |c: f32| steps.partition_point(|&step| step <= c) as u8;
+        let mut values: Vec<f32> = (0..=200_000).map(|i| i as f32 / 200_000.0).collect();
+        // Every step itself and its neighbouring floats, the edges, non-finite.
+        for &s in &steps {
+            values.extend([s, f32::from_bits(s.to_bits() - 1), f32::from_bits(s.to_bits() + 1)]);
+        }
+        values.extend([-0.0, -1.0, 1.0, 1.5, f32::MIN_POSITIVE, f32::INFINITY, f32::NEG_INFINITY, f32::NAN]);
+        for c in values {
+            assert_eq!(linear_to_srgb8(c), reference(c), "{c:e}");
+        }
+    }
 
     #[test]
     fn srgb_round_trip_and_knots() {

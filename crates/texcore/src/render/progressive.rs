@@ -278,14 +278,30 @@ pub struct Shaded {
     pub scene: Scene,
     /// The view's right, up and toward-the-viewer directions.
     pub basis: [Vec3; 3],
+    /// Where each row's pixels start in `pixels` (one more entry than
+    /// rows, the last the count): relighting lights each row's run in
+    /// place.
+    row_starts: Vec<usize>,
 }
 
 impl Shaded {
     /// The kept surfaces `pixels` (in any order) of a `width` × `height`
     /// render in `scene`.
-    fn new(width: usize, height: usize, mut pixels: Vec<(usize, ShadedPixel)>, scene: Scene, basis: [Vec3; 3]) -> Self {
-        pixels.sort_unstable_by_key(|(i, _)| *i);
-        Self { width, height, pixels, scene, basis }
+    fn new(width: usize, height: usize, shaded: Vec<(usize, ShadedPixel)>, scene: Scene, basis: [Vec3; 3]) -> Self {
+        // Into row-major order by each pixel's place (a pass, where a sort
+        // of a 1024² render's surfaces cost more than relighting them).
+        let mut slots = vec![u32::MAX; width * height];
+        for (k, (i, _)) in shaded.iter().enumerate() {
+            slots[*i] = k as u32;
+        }
+        let mut pixels = Vec::with_capacity(shaded.len());
+        let mut row_starts = Vec::with_capacity(height + 1);
+        for row in slots.chunks(width.max(1)) {
+            row_starts.push(pixels.len());
+            pixels.extend(row.iter().filter(|&&k| k != u32::MAX).map(|&k| shaded[k as usize]));
+        }
+        row_starts.resize(height + 1, pixels.len());
+        Self { width, height, pixels, scene, basis, row_starts }
     }
 
     /// The image under `light`: equal, bit for bit, to rendering the
@@ -301,9 +317,7 @@ impl Shaded {
             for (x, px) in row.iter_mut().enumerate() {
                 *px = background(x, y);
             }
-            let start = self.pixels.partition_point(|(i, _)| *i < y * w);
-            let end = self.pixels.partition_point(|(i, _)| *i < (y + 1) * w);
-            for (i, s) in &self.pixels[start..end] {
+            for (i, s) in &self.pixels[self.row_starts[y]..self.row_starts[y + 1]] {
                 let x = i - y * w;
                 row[x] = shown(&scene, self.basis, s.ray_dir, &s.surface, row[x]);
             }
