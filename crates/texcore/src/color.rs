@@ -26,7 +26,7 @@ pub fn linear_to_srgb(c: f32) -> f32 {
 pub fn linear_to_srgb8(c: f32) -> u8 {
     let (steps, starts) = srgb8_tables();
     // NaN, negatives and 0 are below every step; 1 and above past all.
-    if !(c > 0.0) {
+    if c.is_nan() || c <= 0.0 {
         return 0;
     }
     if c >= 1.0 {
