@@ -209,6 +209,50 @@ fn sum_channel(
     }
 }
 
+/// Every channel's weighted sums over one texel's subsamples
+/// ([`BakeSpec::sum_set`]); opacity is color's fourth component, and the
+/// constant 1 of height, emission, roughness and the normal sums to the
+/// weight total (`1 · w` is `w`, added in the same order).
+#[derive(Default)]
+struct SetSum {
+    color: [f32; 4],
+    normal: [f32; 3],
+    emission: [f32; 3],
+    height: f32,
+    roughness: f32,
+    total: f32,
+}
+
+impl SetSum {
+    /// Adds the surface's components other than the normal (which needs
+    /// the frame) with weight `w`.
+    #[inline(always)]
+    fn add(&mut self, s: &Surface, w: f32) {
+        for (acc, c) in self.color.iter_mut().zip([s.color.x, s.color.y, s.color.z, s.opacity]) {
+            *acc += c * w;
+        }
+        for (acc, c) in self.emission.iter_mut().zip([s.emission.x, s.emission.y, s.emission.z]) {
+            *acc += c * w;
+        }
+        self.height += s.height * w;
+        self.roughness += s.roughness * w;
+        self.total += w;
+    }
+
+    /// The sum [`sum_channel`] gives for `channel`.
+    fn of(&self, channel: Channel) -> [f32; 4] {
+        let opacity = self.color[3];
+        match channel {
+            Channel::Color => self.color,
+            Channel::Opacity => [opacity, 0.0, 0.0, self.total],
+            Channel::Height => [self.height, 0.0, 0.0, self.total],
+            Channel::Roughness => [self.roughness, 0.0, 0.0, self.total],
+            Channel::Emission => [self.emission[0], self.emission[1], self.emission[2], self.total],
+            Channel::Normal => [self.normal[0], self.normal[1], self.normal[2], self.total],
+        }
+    }
+}
+
 /// Sines and cosines of the first and second angles of many map positions.
 #[derive(Default)]
 struct Trig([Vec<f32>; 4]);
@@ -535,6 +579,10 @@ impl BakeSpec {
             // t's are the t-th run, summed in the same order as below, a
             // channel at a time, each with its own loop (the channel is
             // known inside it, so nothing is matched per sample).
+            if channels.len() > 1 {
+                self.sum_set(channels, sums, surfaces, weight, points);
+                return;
+            }
             for (c, &channel) in channels.iter().enumerate() {
                 let (slots, points) = (&mut sums[c * len..(c + 1) * len], &*points);
                 match channel {
@@ -558,6 +606,41 @@ impl BakeSpec {
                 for (c, &channel) in channels.iter().enumerate() {
                     add_weighted(&mut sums[c * len + t], self.value(channel, s, points.get(k)), weight[i as usize]);
                 }
+            }
+        }
+    }
+
+    /// The sums of [`BakeSpec::shade_located`]'s analytic branch for a
+    /// material set: one pass over each texel's subsamples adds up every
+    /// channel's components at once (the surfaces are read once, not once
+    /// per map, and the weight total once), in the same order as the
+    /// per-channel loops, so each map's sums have the same bits as when it
+    /// is baked alone (`all_channels_write_every_map_equal_to_single_bakes`).
+    fn sum_set(
+        &self,
+        channels: &[Channel],
+        sums: &mut [([f32; 4], f32)],
+        surfaces: &[Surface],
+        weight: &[f32],
+        points: &[SurfacePoint],
+    ) {
+        let len = sums.len() / channels.len();
+        let per_texel = weight.len() / len.max(1);
+        let normals = channels.contains(&Channel::Normal);
+        let runs = surfaces.chunks_exact(per_texel).zip(weight.chunks_exact(per_texel));
+        for (t, (run, weights)) in runs.enumerate() {
+            let mut set = SetSum::default();
+            for (j, (s, &w)) in run.iter().zip(weights).enumerate() {
+                set.add(s, w);
+                if normals {
+                    let n = self.value_of::<NORMAL>(s, points.get(t * per_texel + j));
+                    for (acc, c) in set.normal.iter_mut().zip(n) {
+                        *acc += c * w;
+                    }
+                }
+            }
+            for (c, &channel) in channels.iter().enumerate() {
+                sums[c * len + t] = (set.of(channel), set.total);
             }
         }
     }
