@@ -184,25 +184,27 @@ impl<'a> Frame<'a> {
     /// coordinates). The material sees all hits at once, so textures can
     /// vectorize across them.
     fn shade_samples(&self, samples: &[(usize, usize, usize, f32, f32)]) -> Vec<(usize, Vec3)> {
-        self.shade_samples_keeping(samples, false).into_iter().map(|(i, c, _)| (i, c)).collect()
+        self.shade_samples_keeping(samples, None)
     }
 
-    /// [`Frame::shade_samples`], also returning each hit's view direction
-    /// and surface when `keep` is set (for relighting).
+    /// [`Frame::shade_samples`], also pushing each hit's view direction
+    /// and surface onto `kept` when given (for relighting). The colors and
+    /// the kept surfaces are separate arrays, so a render that keeps
+    /// nothing moves 24 bytes a sample, not the 100 of a kept one.
     fn shade_samples_keeping(
         &self,
         samples: &[(usize, usize, usize, f32, f32)],
-        keep: bool,
-    ) -> Vec<(usize, Vec3, Option<ShadedPixel>)> {
+        mut kept: Option<&mut Vec<(usize, ShadedPixel)>>,
+    ) -> Vec<(usize, Vec3)> {
         let mut ctxs = Vec::with_capacity(samples.len());
-        let mut frames = Vec::with_capacity(samples.len());
+        // Only the map view has frames, and then every hit has one.
+        let mut frames = Vec::new();
         let mut which = Vec::with_capacity(samples.len());
-        let mut out: Vec<(usize, Vec3, Option<ShadedPixel>)> =
-            samples.iter().map(|&(i, x, y, _, _)| (i, background(x, y), None)).collect();
+        let mut out: Vec<(usize, Vec3)> = samples.iter().map(|&(i, x, y, _, _)| (i, background(x, y))).collect();
         for (k, &(_, _, _, px, py)) in samples.iter().enumerate() {
             if let Some((ctx, frame)) = self.context(px, py) {
                 ctxs.push(ctx);
-                frames.push(frame);
+                frames.extend(frame);
                 which.push(k);
             }
         }
@@ -212,16 +214,16 @@ impl<'a> Frame<'a> {
         } else {
             self.material.shade_batch_into(&ctxs, &mut surfaces);
         }
-        for (((ctx, surface), frame), k) in ctxs.iter().zip(&surfaces).zip(&frames).zip(which) {
+        for (j, ((ctx, surface), k)) in ctxs.iter().zip(&surfaces).zip(which).enumerate() {
             let (mut surface, mut ray_dir) = (*surface, ctx.ray_dir);
-            if let Some(sp) = frame {
+            if let Some(sp) = frames.get(j) {
                 // The map view shows each point facing the viewer.
                 surface.normal = into_view(surface.normal, sp, self.basis);
                 ray_dir = -self.basis[2];
             }
             out[k].1 = shown(self.scene, self.basis, ray_dir, &surface, out[k].1);
-            if keep {
-                out[k].2 = Some(ShadedPixel { ray_dir, surface });
+            if let Some(kept) = kept.as_deref_mut() {
+                kept.push((out[k].0, ShadedPixel { ray_dir, surface }));
             }
         }
         out
@@ -395,7 +397,7 @@ pub fn render_keeping(
     let all_tiles = tiles(w, h);
     // Shades, tile by tile in parallel, the pixels `pick` places a sample in
     // (and where in the pixel); stops between tiles once stale.
-    let shade_tiles = |pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync)| {
+    let shade_tiles = |pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync), keep: bool| {
         all_tiles
             .par_iter()
             .map(|&(x0, y0)| {
@@ -410,9 +412,11 @@ pub fn render_keeping(
                         }
                     }
                 }
-                Ok(frame.shade_samples_keeping(&todo, keep))
+                let mut kept = Vec::new();
+                let colors = frame.shade_samples_keeping(&todo, keep.then_some(&mut kept));
+                Ok((colors, kept))
             })
-            .collect::<Result<Vec<Vec<(usize, Vec3, Option<ShadedPixel>)>>, Cancelled>>()
+            .collect::<Result<Vec<_>, Cancelled>>()
     };
     let mut samples = vec![Vec3::ZERO; w * h];
     // Kept surfaces are gathered as they come: a full-size array of them
@@ -423,16 +427,14 @@ pub fn render_keeping(
     let mut pass = 0;
     loop {
         let first = pass == 0;
-        let results = shade_tiles(&|x, y| new_at(x, y, step, first).then_some((x as f32 + 0.5, y as f32 + 0.5)))?;
+        let results = shade_tiles(&|x, y| new_at(x, y, step, first).then_some((x as f32 + 0.5, y as f32 + 0.5)), keep)?;
         let mut new_samples = 0;
-        for tile in results {
-            new_samples += tile.len();
-            for (i, c, shaded) in tile {
+        for (colors, shaded) in results {
+            new_samples += colors.len();
+            for (i, c) in colors {
                 samples[i] = c;
-                if let Some(s) = shaded {
-                    kept.push((i, s));
-                }
             }
+            kept.extend(shaded);
         }
         fill(&mut display, &samples, step);
         let stop_here = settings.max_passes.is_some_and(|m| pass + 1 >= m);
@@ -452,12 +454,15 @@ pub fn render_keeping(
     let mut sums = samples.clone();
     for k in 1..=settings.antialias_passes {
         pass += 1;
-        let results = shade_tiles(&|x, y| {
-            let (jx, jy) = crate::pixel_jitter(x, y, k);
-            Some((x as f32 + jx, y as f32 + jy))
-        })?;
-        for tile in results {
-            for (i, c, _) in tile {
+        let results = shade_tiles(
+            &|x, y| {
+                let (jx, jy) = crate::pixel_jitter(x, y, k);
+                Some((x as f32 + jx, y as f32 + jy))
+            },
+            false,
+        )?;
+        for (colors, _) in results {
+            for (i, c) in colors {
                 sums[i] += c;
             }
         }
