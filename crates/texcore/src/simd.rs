@@ -91,7 +91,7 @@ fn has_feature(name: &str) -> bool {
 /// Whether batch calls run their AVX-512 code right now: the one test
 /// every hand-written AVX-512 entry point (texcore's and the bake's)
 /// makes before its `unsafe` call. It is true only when the processor has
-/// every feature those functions enable ([`AVX512_FEATURES`]).
+/// every feature those functions enable (the `AVX512_FEATURES` list).
 #[inline]
 #[must_use]
 pub fn avx512_active() -> bool {
