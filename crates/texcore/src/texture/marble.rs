@@ -1,4 +1,6 @@
-//! Marble: a sine of the position along an axis, perturbed by turbulence,
+//! Marble: a sine of the position along an axis (the grain: x stands the
+//! veins pole to pole on the sphere, z lays them down as strata or growth
+//! rings seen from the side), perturbed by turbulence,
 //! through a color spline; the veins (where the sine crosses zero) are
 //! raised out of the stone by a ridge on that scalar field.
 //!
@@ -25,6 +27,10 @@ pub(crate) struct Marble {
     specs: Vec<ParamSpec>,
 }
 
+/// The grain axes, in the order of [`AXES`]' names.
+const AXES: &[&str] = &["x", "y", "z"];
+const AXIS_VECTORS: [Vec3; 3] = [Vec3::X, Vec3::Y, Vec3::Z];
+
 impl Marble {
     pub(crate) fn new() -> Self {
         let mut specs = noise_specs(0.8, 6.0);
@@ -35,6 +41,13 @@ impl Marble {
                 "Veins per world unit along the grain",
                 2.0,
                 (0.2, 8.0),
+            ),
+            ParamSpec::choice(
+                "grain",
+                "Grain axis",
+                "The axis the veins cross: x stands them pole to pole on the sphere, z lays them down as strata",
+                AXES,
+                0,
             ),
             ParamSpec::float("turbulence", "Turbulence", "How far the noise bends the veins", 1.5, (0.0, 4.0)),
             ParamSpec::float(
@@ -75,6 +88,8 @@ struct Prepared {
     noise: PreparedFractal,
     table: FilteredEqualizer,
     frequency: f32,
+    /// The unit vector along the grain.
+    grain: Vec3,
     turbulence: f32,
     ridge: FieldRidge,
     colors: PreparedColorSpline,
@@ -91,6 +106,7 @@ impl Texture for Marble {
             noise: f.prepare(),
             table: FilteredEqualizer::new(&f, Space::Three),
             frequency: params.float(s, "vein_frequency"),
+            grain: AXIS_VECTORS[params.choice(s, "grain").min(AXIS_VECTORS.len() - 1)],
             turbulence: params.float(s, "turbulence"),
             ridge: FieldRidge {
                 low: 0.0,
@@ -117,8 +133,8 @@ impl FieldShader for Prepared {
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
         let tau = std::f32::consts::TAU;
         let value = self.table.mean_preserving_at(&self.noise, n.value, ctx.footprint);
-        let phase = tau * self.frequency * ctx.p.x + self.turbulence * tau * value;
-        let phase_grad = Vec3::X * (tau * self.frequency) + n.grad * (self.turbulence * tau);
+        let phase = tau * self.frequency * ctx.p.dot(self.grain) + self.turbulence * tau * value;
+        let phase_grad = self.grain * (tau * self.frequency) + n.grad * (self.turbulence * tau);
         let field = Sample3 { value: phase.sin(), grad: phase_grad * phase.cos() };
         // |sin| runs from 0 in a vein to 1 between veins; the spline sets
         // how wide and dark the veins look.
@@ -127,5 +143,42 @@ impl FieldShader for Prepared {
         let (h, grad) = self.ridge.eval(field);
         // Raised veins: the height is high where the ridge is low.
         s.bump(ctx, 1.0 - h, -grad, self.bump);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::param::ParamValue;
+
+    /// The color of marble without turbulence at `p`, veins crossing `grain`.
+    fn color_at(grain: usize, p: Vec3) -> Vec3 {
+        let marble = Marble::new();
+        let mut params = ParamSet::defaults(&marble.specs);
+        params.set("grain", ParamValue::Choice(grain));
+        params.set("turbulence", ParamValue::Float(0.0));
+        let shader = marble.prepare(&params);
+        let ctx = ShadingContext::at(p, Vec3::Z);
+        let mut s = Surface::base(&ctx);
+        shader.shade(&ctx, &mut s);
+        s.color
+    }
+
+    #[test]
+    fn the_grain_axis_is_the_one_the_veins_cross() {
+        // Unperturbed, the color changes only along the grain: z strata
+        // are the same color at every x and y of one height.
+        for (axis, along) in [(0, Vec3::X), (1, Vec3::Y), (2, Vec3::Z)] {
+            let base = Vec3::new(0.13, -0.21, 0.37);
+            for across in [Vec3::X, Vec3::Y, Vec3::Z].into_iter().filter(|&a| a != along) {
+                let moved = color_at(axis, base + across * 0.4);
+                assert!((moved - color_at(axis, base)).abs().max_element() < 1e-5, "axis {axis}: {moved}");
+            }
+            let quarter_vein = along * (0.25 / 2.0);
+            assert!(
+                (color_at(axis, base + quarter_vein) - color_at(axis, base)).abs().max_element() > 0.05,
+                "axis {axis}"
+            );
+        }
     }
 }
