@@ -54,6 +54,14 @@ fn every_preset_renders_a_non_constant_deterministic_image() {
 /// Surfaces of `material` at the points a `size`² preview of the sphere
 /// sees, with the preview's footprints.
 fn sphere_surfaces(material: &texcore::Material, size: usize) -> Vec<texcore::Surface> {
+    sphere_points_and_surfaces(material, size).into_iter().map(|(_, s)| s).collect()
+}
+
+/// [`sphere_surfaces`] with the point each surface is at.
+fn sphere_points_and_surfaces(
+    material: &texcore::Material,
+    size: usize,
+) -> Vec<(texcore::glam::Vec3, texcore::Surface)> {
     use texcore::ShadingContext;
     use texcore::glam::Vec3;
     let mut ctxs = Vec::new();
@@ -68,7 +76,61 @@ fn sphere_surfaces(material: &texcore::Material, size: usize) -> Vec<texcore::Su
             }
         }
     }
-    material.prepare().shade_batch(&ctxs)
+    let surfaces = material.prepare().shade_batch(&ctxs);
+    ctxs.iter().map(|c| c.p).zip(surfaces).collect()
+}
+
+/// How banded `preset` is across `axis` on the sphere's visible side: the
+/// variance of the mean luminance of 48 slices across the axis over the
+/// mean variance within a slice (about 0 for a look with no direction).
+fn banding(preset: &str, axis: texcore::glam::Vec3) -> f32 {
+    let material = load_preset(&workspace_root().join("presets").join(preset)).unwrap().material;
+    let mut slices = vec![Vec::new(); 48];
+    for (p, s) in sphere_points_and_surfaces(&material, 256) {
+        let k = (((p.dot(axis) + 1.0) * 0.5 * 48.0) as usize).min(47);
+        slices[k].push(luminance(s.color));
+    }
+    let stats = |v: &[f32]| {
+        let mean = v.iter().sum::<f32>() / v.len() as f32;
+        (mean, v.iter().map(|x| (x - mean).powi(2)).sum::<f32>() / v.len() as f32)
+    };
+    let filled: Vec<(f32, f32)> = slices.iter().filter(|v| v.len() > 20).map(|v| stats(v)).collect();
+    let means: Vec<f32> = filled.iter().map(|m| m.0).collect();
+    let between = stats(&means).1;
+    let within = filled.iter().map(|m| m.1).sum::<f32>() / filled.len() as f32;
+    between / within
+}
+
+#[test]
+fn strata_dunes_and_grain_run_across_their_axis() {
+    use texcore::glam::Vec3;
+    // Rock strata are horizontal bands: they change with height, not
+    // around the sphere; dunes and wood grain change along x.
+    for (preset, across, along) in [
+        ("rock-strata.toml", Vec3::Z, Vec3::X),
+        ("sand-dunes.toml", Vec3::X, Vec3::Z),
+        ("weathered-wood.toml", Vec3::X, Vec3::Z),
+    ] {
+        let (a, b) = (banding(preset, across), banding(preset, along));
+        assert!(a > 8.0 * b, "{preset}: banding {a} across its grain, {b} along it");
+        // A look without a direction is banded about as much either way.
+        let (c, d) = (banding("granite.toml", across), banding("granite.toml", along));
+        assert!(c < 3.0 * d && d < 3.0 * c, "granite: {c} across {across}, {d} along {along}");
+    }
+}
+
+#[test]
+fn the_planet_is_mostly_ocean_with_land_and_snow() {
+    let material = load_preset(&workspace_root().join("presets/planet-surface.toml")).unwrap().material;
+    let surfaces = sphere_surfaces(&material, 256);
+    let n = surfaces.len() as f32;
+    let share = |f: &dyn Fn(texcore::glam::Vec3) -> bool| surfaces.iter().filter(|s| f(s.color)).count() as f32 / n;
+    let ocean = share(&|c| c.z > 2.0 * c.x && c.z > c.y);
+    let land = share(&|c| c.z < c.y && luminance(c) < 0.4);
+    let snow = share(&|c| luminance(c) > 0.6);
+    assert!((0.5..0.85).contains(&ocean), "ocean covers {ocean}");
+    assert!(land > 0.1, "land covers {land}");
+    assert!(snow > 0.005, "snow covers {snow}");
 }
 
 fn luminance(c: texcore::glam::Vec3) -> f32 {
