@@ -430,27 +430,14 @@ pub fn apply_set(material: &mut Material, set: &str) -> Result<()> {
             anyhow!("--set {set:?}: no layer uses texture {layer:?}; layers: {}", present.join(", "))
         })?,
     };
-    let texture = find_texture(&material.layers[index].texture).ok_or_else(|| anyhow!("unknown texture"))?;
-    let spec = texture.params().iter().find(|s| s.id == param).ok_or_else(|| {
-        let valid: Vec<&str> = texture.params().iter().map(|s| s.id).collect();
-        anyhow!("--set {set:?}: {} has no parameter {param:?}; valid: {}", texture.id(), valid.join(", "))
-    })?;
+    let (_, spec) = material.param_spec(index, param).map_err(|e| anyhow!("--set {set:?}: {e}"))?;
     // The value is TOML (1.5, true, [0.2, 0.3, 0.4], "#ff8800"); a bare word is a string.
     let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
         .ok()
         .and_then(|mut t| t.remove("v"))
         .unwrap_or_else(|| toml::Value::String(value.to_string()));
     let v = value_from_toml(spec, &parsed).map_err(|e| anyhow!("--set {set:?}: {e}"))?;
-    spec.check(&v).map_err(|e| anyhow!("--set {set:?}: {e}"))?;
-    match v {
-        // A named starting point (a ridge shape) sets its parameters too.
-        texcore::ParamValue::Choice(i) => material.layers[index].params.choose(texture.params(), spec.id, i),
-        v => {
-            // A value given on the command line replaces any keys.
-            material.layers[index].params.set_keys(spec.id, None);
-            material.layers[index].params.set(spec.id, v);
-        }
-    }
+    material.set_param(index, param, v).map_err(|e| anyhow!("--set {set:?}: {e}"))?;
     Ok(())
 }
 

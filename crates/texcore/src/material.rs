@@ -3,9 +3,9 @@
 //! over theirs; utility textures (weathering, gamma, fade, hue rotation)
 //! modify what arrives.
 
-use crate::param::ParamSet;
+use crate::param::{ParamError, ParamSet, ParamSpec, ParamValue};
 use crate::shading::{ShadingContext, Surface};
-use crate::texture::{Shader, find_texture};
+use crate::texture::{Shader, Texture, find_texture};
 
 /// One layer of a material.
 #[derive(Clone, Debug, PartialEq)]
@@ -86,6 +86,60 @@ pub struct PreparedMaterial {
 }
 
 impl Material {
+    /// Sets parameter `id` of layer `layer` (from 0) to `value`, as every
+    /// way of editing a material outside the sliders does (`bake --set`
+    /// and scripts): the value is checked against the parameter's kind and
+    /// hard limits, replaces any keys the parameter had, and a named
+    /// starting point (a ridge shape) sets the parameters it names too.
+    /// Returns the check's note when a number lies outside the suggested
+    /// range (allowed, but worth telling).
+    ///
+    /// # Errors
+    /// [`ParamError::NoLayer`], [`ParamError::UnknownTexture`],
+    /// [`ParamError::UnknownParam`] (listing the valid ids) or what
+    /// [`crate::ParamSpec::check`] finds wrong with the value; the
+    /// material is unchanged.
+    ///
+    /// ```
+    /// use texcore::{Layer, Material, ParamError, ParamValue};
+    /// let mut m = Material::default();
+    /// m.layers.push(Layer::new("marble").unwrap());
+    /// m.set_param(0, "turbulence", ParamValue::Float(0.5)).unwrap();
+    /// let typo = m.set_param(0, "turbulance", ParamValue::Float(0.5));
+    /// assert!(matches!(typo, Err(ParamError::UnknownParam { .. })));
+    /// ```
+    pub fn set_param(&mut self, layer: usize, id: &str, value: ParamValue) -> Result<Option<String>, ParamError> {
+        let (texture, spec) = self.param_spec(layer, id)?;
+        let note = spec.check(&value)?;
+        let target = &mut self.layers[layer];
+        target.params.set_keys(spec.id, None);
+        match value {
+            ParamValue::Choice(i) => target.params.choose(texture.params(), spec.id, i),
+            v => target.params.set(spec.id, v),
+        }
+        Ok(note)
+    }
+
+    /// The texture of layer `layer` (from 0) and its parameter `id`'s spec:
+    /// what a value for it must be, for reading one before
+    /// [`Material::set_param`].
+    ///
+    /// # Errors
+    /// [`ParamError::NoLayer`], [`ParamError::UnknownTexture`] or
+    /// [`ParamError::UnknownParam`] (listing the valid ids).
+    pub fn param_spec(&self, layer: usize, id: &str) -> Result<(&'static dyn Texture, &'static ParamSpec), ParamError> {
+        let count = self.layers.len();
+        let target = self.layers.get(layer).ok_or(ParamError::NoLayer { layer, count })?;
+        let texture = find_texture(&target.texture)
+            .ok_or_else(|| ParamError::UnknownTexture { texture: target.texture.clone() })?;
+        let spec = texture.params().iter().find(|s| s.id == id).ok_or_else(|| ParamError::UnknownParam {
+            texture: texture.id().to_string(),
+            param: id.to_string(),
+            valid: texture.params().iter().map(|s| s.id).collect::<Vec<_>>().join(", "),
+        })?;
+        Ok((texture, spec))
+    }
+
     /// Prepares every enabled layer (unknown textures are skipped; presets
     /// reject them when loading), keyed parameters at time 0.
     #[must_use]
@@ -284,6 +338,48 @@ impl PreparedMaterial {
 mod tests {
     use super::*;
     use glam::Vec3;
+
+    #[test]
+    fn set_param_checks_the_value_and_leaves_the_material_unchanged_when_wrong() {
+        let mut m = Material::default();
+        m.layers.push(Layer::new("cellular_stones").unwrap());
+        let before = m.clone();
+        let unknown = m.set_param(0, "jiter", ParamValue::Float(0.5)).unwrap_err();
+        assert!(matches!(&unknown, ParamError::UnknownParam { param, .. } if param == "jiter"));
+        assert!(unknown.to_string().contains("valid: size, jitter"), "{unknown}");
+        assert!(matches!(
+            m.set_param(1, "size", ParamValue::Float(0.5)),
+            Err(ParamError::NoLayer { layer: 1, count: 1 })
+        ));
+        assert!(matches!(m.set_param(0, "size", ParamValue::Bool(true)), Err(ParamError::WrongKind { .. })));
+        assert!(matches!(m.set_param(0, "size", ParamValue::Float(f32::NAN)), Err(ParamError::NotFinite { .. })));
+        assert_eq!(m, before, "refused values change nothing");
+        m.layers[0].texture = "no_such_texture".into();
+        assert!(matches!(m.set_param(0, "size", ParamValue::Float(0.5)), Err(ParamError::UnknownTexture { .. })));
+    }
+
+    #[test]
+    fn set_param_replaces_keys_and_a_named_shape_sets_its_parameters() {
+        let mut m = Material::default();
+        m.layers.push(Layer::new("cellular_stones").unwrap());
+        let keys = crate::keys::Keys::new(
+            crate::keys::Interpolation::Linear,
+            vec![(0.0, ParamValue::Float(0.2)), (1.0, ParamValue::Float(0.6))],
+        )
+        .unwrap();
+        m.layers[0].params.set_keys("size", Some(keys));
+        let note = m.set_param(0, "size", ParamValue::Float(0.3)).unwrap();
+        assert_eq!(note, None, "inside the suggested range");
+        assert!(m.layers[0].params.keys("size").is_none(), "a set value replaces the keys");
+        assert_eq!(m.layers[0].params.get("size"), Some(&ParamValue::Float(0.3)));
+        // Beyond the suggested range is allowed, with a note.
+        assert!(m.set_param(0, "size", ParamValue::Float(3.0)).unwrap().is_some());
+        // "straight bevel" (option 1) is a starting point: it sets the slopes.
+        m.set_param(0, "profile", ParamValue::Choice(1)).unwrap();
+        let specs = find_texture("cellular_stones").unwrap().params();
+        assert_eq!(m.layers[0].params.float(specs, "bottom_slope"), 1.0);
+        assert_eq!(m.layers[0].params.float(specs, "top_slope"), 1.0);
+    }
 
     #[test]
     fn layers_apply_in_order_with_opacity() {

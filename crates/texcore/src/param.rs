@@ -498,6 +498,20 @@ pub enum ParamError {
         /// The upper limit.
         high: f32,
     },
+    /// A layer number past the material's layers (numbered from 0).
+    #[error("layer {} does not exist; the material has layers 1 to {count}", layer + 1)]
+    NoLayer {
+        /// The layer, from 0.
+        layer: usize,
+        /// How many layers there are.
+        count: usize,
+    },
+    /// A layer whose texture is not in the library.
+    #[error("unknown texture {texture:?}")]
+    UnknownTexture {
+        /// The texture id.
+        texture: String,
+    },
     /// A parameter the texture does not have.
     #[error("{texture} has no parameter {param:?}; valid: {valid}")]
     UnknownParam {
