@@ -4,7 +4,7 @@
 
 use eframe::egui::Ui;
 use egui_plot::{Bar, BarChart, Line, Plot, PlotPoints};
-use texcore::{EqualizationCache, Layer, Ramp, Transition};
+use texcore::{EqualizationCache, Layer};
 
 fn small_plot(id: &str) -> Plot<'static> {
     Plot::new(id.to_string())
@@ -17,12 +17,7 @@ fn small_plot(id: &str) -> Plot<'static> {
 
 /// Plots for the selected layer, whichever apply.
 pub fn layer_plots(ui: &mut Ui, layer: &Layer) {
-    if let Some(texcore::ParamValue::Levels([a, b, c, d])) = layer.params.get("levels") {
-        let ramp = match layer.params.get("ramp") {
-            Some(texcore::ParamValue::Choice(1)) => Ramp::Linear,
-            _ => Ramp::Smooth,
-        };
-        let t = Transition { t1_begin: *a, t1_end: *b, t2_begin: *c, t2_end: *d, ramp };
+    if let Some(t) = layer.transition() {
         let points: Vec<[f64; 2]> =
             t.curve(0.0, 1.0, 200).into_iter().map(|[x, y]| [f64::from(x), f64::from(y)]).collect();
         ui.label("Transition mapping (Fig. 6.2): coverage in % of the surface to strength");

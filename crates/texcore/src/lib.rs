@@ -53,6 +53,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bump;
+mod choice;
 pub mod color;
 mod equalize;
 pub mod evolve;
@@ -77,6 +78,7 @@ pub mod tile;
 pub mod uv;
 
 pub use bump::{BumpMethod, FieldRidge, RidgeProfile, bump_normal};
+pub use choice::Choice;
 pub use equalize::{
     DEFAULT_SAMPLES, DistributionKey, EqualizationCache, Equalizer, Gaussian, PROVISIONAL_SAMPLES, Space,
     TABLE_INTERVALS, erf, erf_inv, with_provisional_tables,

@@ -25,26 +25,25 @@ pub struct Layer {
 }
 
 impl Layer {
-    /// The fractal noise this layer sums, for textures with the standard
-    /// noise parameters (for histograms and equalization plots).
+    /// The fractal noise this layer sums, for textures built on one (for
+    /// histograms and equalization plots); see [`Texture::fractal`].
     #[must_use]
     pub fn fractal(&self) -> Option<crate::Fractal> {
-        let t = find_texture(&self.texture)?;
-        t.params()
-            .iter()
-            .any(|s| s.id == "amplitude_ratio")
-            .then(|| crate::texture::fractal_of_params(&self.params, t.params()))
+        find_texture(&self.texture)?.fractal(&self.params)
     }
 
     /// The ridge profile of this layer's joints, for textures with ridged
-    /// joints (for the profile plot).
+    /// joints (for the profile plot); see [`Texture::ridge_profile`].
     #[must_use]
     pub fn ridge_profile(&self) -> Option<crate::RidgeProfile> {
-        let t = find_texture(&self.texture)?;
-        t.params()
-            .iter()
-            .any(|s| s.id == "ridge_width")
-            .then(|| crate::texture::ridge_of_params(&self.params, t.params()))
+        find_texture(&self.texture)?.ridge_profile(&self.params)
+    }
+
+    /// The transition mapping this layer applies, for textures that use one
+    /// (for the transition plot); see [`Texture::transition`].
+    #[must_use]
+    pub fn transition(&self) -> Option<crate::Transition> {
+        find_texture(&self.texture)?.transition(&self.params)
     }
 
     /// A layer of texture `id` at its default parameters (None for an

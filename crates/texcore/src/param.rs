@@ -6,6 +6,7 @@ use std::fmt;
 
 use glam::Vec3;
 
+use crate::choice::Choice;
 use crate::keys::Keys;
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation as SplineInterpolation, Remap};
 
@@ -69,6 +70,14 @@ pub enum ParamValue {
     File(String),
 }
 
+impl ParamValue {
+    /// The value choosing option `option` of a choice parameter.
+    #[must_use]
+    pub fn of_choice<C: Choice>(option: C) -> Self {
+        ParamValue::Choice(option.index())
+    }
+}
+
 impl fmt::Display for ParamValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -108,7 +117,7 @@ pub struct ParamSpec {
     /// The parameter matters only while the choice parameter `.0` is one of
     /// the names in `.1` (the levels only with the levels mapping); the
     /// previewer greys it out otherwise and edits to it do not re-render.
-    pub only_when: Option<(&'static str, &'static [&'static str])>,
+    pub only_when: Option<(&'static str, Vec<&'static str>)>,
     /// An internal remap of the user's value, L + x(H − L).
     pub remap: Option<Remap>,
     /// The unit shown after the value ("world units", "°", "").
@@ -203,16 +212,11 @@ impl ParamSpec {
         Self::of_kind(id, label, doc, ParamKind::Color, ParamValue::Color(default))
     }
 
-    /// A choice among `options`.
+    /// A choice among the options of `C` ([`Choice`]), read back as `C`
+    /// by [`ParamSet::choice`].
     #[must_use]
-    pub fn choice(
-        id: &'static str,
-        label: &'static str,
-        doc: &'static str,
-        options: &'static [&'static str],
-        default: usize,
-    ) -> Self {
-        Self::of_kind(id, label, doc, ParamKind::Choice(options), ParamValue::Choice(default))
+    pub fn choice<C: Choice>(id: &'static str, label: &'static str, doc: &'static str, default: C) -> Self {
+        Self::of_kind(id, label, doc, ParamKind::Choice(C::NAMES), ParamValue::Choice(default.index()))
     }
 
     /// A color spline parameter.
@@ -258,10 +262,10 @@ impl ParamSpec {
         self
     }
 
-    /// This spec, relevant only while choice `choice` is one of `names`.
+    /// This spec, relevant only while choice `choice` is one of `options`.
     #[must_use]
-    pub fn only_when(mut self, choice: &'static str, names: &'static [&'static str]) -> Self {
-        self.only_when = Some((choice, names));
+    pub fn only_when<C: Choice>(mut self, choice: &'static str, options: &[C]) -> Self {
+        self.only_when = Some((choice, options.iter().map(|o| o.name()).collect()));
         self
     }
 
@@ -269,10 +273,10 @@ impl ParamSpec {
     /// (of the texture whose table is `specs`), or None when it matters.
     #[must_use]
     pub fn inactive_reason(&self, params: &ParamSet, specs: &[ParamSpec]) -> Option<String> {
-        let (choice, names) = self.only_when?;
-        let gate = specs.iter().find(|s| s.id == choice)?;
+        let (choice, names) = self.only_when.as_ref()?;
+        let gate = specs.iter().find(|s| s.id == *choice)?;
         let ParamKind::Choice(options) = gate.kind else { return None };
-        let current = options.get(params.choice(specs, choice)).copied().unwrap_or("");
+        let current = options.get(params.choice_index(specs, choice)).copied().unwrap_or("");
         (!names.contains(&current))
             .then(|| format!("Used only when {} is {}; it is {current} now", gate.label, names.join(" or ")))
     }
@@ -665,7 +669,7 @@ impl ParamSet {
     /// nothing ("custom"), so the choice and the sliders always agree.
     pub fn edited(&mut self, specs: &[ParamSpec], id: &str) {
         for spec in specs.iter().filter(|s| s.sets.iter().any(|set| set.param == id)) {
-            let option = self.choice(specs, spec.id);
+            let option = self.choice_index(specs, spec.id);
             let matches = spec.sets.iter().filter(|set| set.param == id).all(|set| {
                 let v = set.values.get(option).copied().unwrap_or(f32::NAN);
                 let scale = set.times.map_or(1.0, |other| self.float(specs, other));
@@ -734,9 +738,22 @@ impl ParamSet {
         }
     }
 
-    /// Index of the chosen option of `id`.
+    /// The chosen option of choice `id`, declared with options `C`
+    /// ([`ParamSpec::choice`]).
     #[must_use]
-    pub fn choice(&self, specs: &[ParamSpec], id: &str) -> usize {
+    pub fn choice<C: Choice>(&self, specs: &[ParamSpec], id: &str) -> C {
+        debug_assert!(
+            matches!(find(specs, id).kind, ParamKind::Choice(names) if names == C::NAMES),
+            "choice {id} is not declared with the options of {}",
+            std::any::type_name::<C>()
+        );
+        C::from_index(self.choice_index(specs, id)).unwrap_or(C::ALL[0])
+    }
+
+    /// The index of the chosen option of choice `id` (its position among
+    /// the spec's option names).
+    #[must_use]
+    pub fn choice_index(&self, specs: &[ParamSpec], id: &str) -> usize {
         let spec = find(specs, id);
         let n = match spec.kind {
             ParamKind::Choice(o) => o.len(),
@@ -790,12 +807,33 @@ fn find<'a>(specs: &'a [ParamSpec], id: &str) -> &'a ParamSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::choice::choice;
+
+    choice! {
+        /// Two bases for the tests.
+        enum TestBasis {
+            /// The first.
+            Gradient = "gradient",
+            /// The second.
+            Value = "value",
+        }
+    }
+
+    choice! {
+        /// Two mappings for the tests.
+        enum TestMapping {
+            /// Gates the color.
+            Levels = "levels",
+            /// Leaves it unused.
+            Spline = "spline",
+        }
+    }
 
     fn specs() -> Vec<ParamSpec> {
         vec![
             ParamSpec::float("squigginess", "Squigginess", "How squiggly", 0.5, (0.0, 1.0)).remapped(55.0, 107.0),
             ParamSpec::int("seed", "Seed", "Random seed", 3, (0, 1000)),
-            ParamSpec::choice("basis", "Basis", "Noise basis", &["gradient", "value"], 1),
+            ParamSpec::choice("basis", "Basis", "Noise basis", TestBasis::Value),
             ParamSpec::color("tint", "Tint", "Tint color", Vec3::ONE),
             ParamSpec::levels("levels", "Levels", "Transition levels", [0.1, 0.2, 0.8, 0.9]),
         ]
@@ -807,7 +845,8 @@ mod tests {
         let set = ParamSet::defaults(&s);
         assert_eq!(set.float(&s, "squigginess"), 81.0);
         assert_eq!(set.int(&s, "seed"), 3);
-        assert_eq!(set.choice(&s, "basis"), 1);
+        assert_eq!(set.choice::<TestBasis>(&s, "basis"), TestBasis::Value);
+        assert_eq!(set.choice_index(&s, "basis"), 1);
         assert_eq!(set.color(&s, "tint"), Vec3::ONE);
         assert_eq!(ParamSet::default().float(&s, "squigginess"), 81.0, "unset reads the default");
     }
@@ -877,12 +916,12 @@ mod tests {
     #[test]
     fn a_parameter_gated_by_a_choice_says_why_it_is_inactive() {
         let specs = vec![
-            ParamSpec::choice("mapping", "Mapping", "", &["levels", "spline"], 0),
-            ParamSpec::color("color", "Color", "", Vec3::ONE).only_when("mapping", &["levels"]),
+            ParamSpec::choice("mapping", "Mapping", "", TestMapping::Levels),
+            ParamSpec::color("color", "Color", "", Vec3::ONE).only_when("mapping", &[TestMapping::Levels]),
         ];
         let mut p = ParamSet::defaults(&specs);
         assert_eq!(specs[1].inactive_reason(&p, &specs), None);
-        p.set("mapping", ParamValue::Choice(1));
+        p.set("mapping", ParamValue::of_choice(TestMapping::Spline));
         assert_eq!(
             specs[1].inactive_reason(&p, &specs).as_deref(),
             Some("Used only when Mapping is levels; it is spline now")

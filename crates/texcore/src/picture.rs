@@ -29,13 +29,14 @@ pub const MAX_FILE_BYTES: u64 = 256 << 20;
 /// The largest side of a picture.
 pub const MAX_SIDE: u32 = 16384;
 
-/// What a lookup outside [0, 1)² sees.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Wrap {
-    /// The picture repeats.
-    Tile,
-    /// The edge texels extend.
-    Clamp,
+crate::choice::choice! {
+    /// What a lookup outside [0, 1)² sees.
+    pub enum Wrap {
+        /// The picture repeats.
+        Tile = "tile",
+        /// The edge texels extend.
+        Clamp = "clamp",
+    }
 }
 
 /// One mip level: linear RGBA, row 0 at the top.

@@ -251,7 +251,7 @@ pub fn parse_preset_in(text: &str, origin: &str, base: Option<&Path>) -> Result<
             let given = |id: &str| layer.params.keys().any(|k| k.get_ref() == id);
             if given(spec.id) {
                 let mut chosen = params.clone();
-                chosen.choose(texture.params(), spec.id, params.choice(texture.params(), spec.id));
+                chosen.choose(texture.params(), spec.id, params.choice_index(texture.params(), spec.id));
                 for set in spec.sets.iter().filter(|set| !given(set.param)) {
                     if let Some(v) = chosen.get(set.param) {
                         params.set(set.param, v.clone());

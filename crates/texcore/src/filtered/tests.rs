@@ -6,8 +6,9 @@ use crate::material::{Layer, Material};
 use crate::param::ParamValue;
 use crate::shading::ShadingContext;
 
-const BASES: [&str; 5] = ["gradient", "value", "simplex", "cellular", "wave"];
-const KINDS: [&str; 3] = ["fbm", "turbulence", "ridged"];
+use crate::choice::Choice;
+use crate::mapping::Ramp;
+use crate::texture::{BasisChoice, FractalChoice};
 
 /// How a map of `width` texels lays its footprints on points.
 #[derive(Clone, Copy, Debug)]
@@ -45,13 +46,13 @@ fn contexts(map: Map, width: usize, seed: u64) -> Vec<ShadingContext> {
 
 /// A white noise-color layer over the mid-gray base whose levels step from
 /// nothing to full at `level`.
-fn stepping_at(basis: usize, kind: usize, level: f32) -> Material {
+fn stepping_at(basis: BasisChoice, kind: FractalChoice, level: f32) -> Material {
     let mut layer = Layer::new("noise_color").unwrap();
     let p = &mut layer.params;
-    p.set("basis", ParamValue::Choice(basis));
-    p.set("fractal", ParamValue::Choice(kind));
+    p.set("basis", ParamValue::of_choice(basis));
+    p.set("fractal", ParamValue::of_choice(kind));
     p.set("levels", ParamValue::Levels([level, level, 1.0, 1.0]));
-    p.set("ramp", ParamValue::Choice(1));
+    p.set("ramp", ParamValue::of_choice(Ramp::Linear));
     p.set("color", ParamValue::Color(Vec3::ONE));
     p.set("seed", ParamValue::Int(7));
     Material { layers: vec![layer], ..Material::default() }
@@ -64,19 +65,22 @@ fn coverage_holds_at_every_footprint_for_every_basis_and_kind() {
     // 4096 texels across (every octave resolved or nearly) to 64 (two
     // octaves left), for every basis and kind.
     let mut worst = (0.0f32, String::new());
-    for (b, basis) in BASES.iter().enumerate() {
-        for (k, kind) in KINDS.iter().enumerate() {
-            let materials: Vec<_> = [0.2, 0.5, 0.8].map(|l| (l, stepping_at(b, k, l).prepare())).into();
+    for &basis in BasisChoice::ALL {
+        for &kind in FractalChoice::ALL {
+            let materials: Vec<_> = [0.2, 0.5, 0.8].map(|l| (l, stepping_at(basis, kind, l).prepare())).into();
             for map in [Map::Plane, Map::Sphere] {
                 for width in [64, 256, 1024, 4096] {
-                    let ctxs = contexts(map, width, (b * 3 + k) as u64);
+                    let ctxs = contexts(map, width, (basis.index() * 3 + kind.index()) as u64);
                     for (level, material) in &materials {
                         let surfaces = material.shade_batch(&ctxs);
                         let strength = surfaces.iter().map(|s| (s.color.x - 0.5) / 0.5).sum::<f32>();
                         let coverage = strength / surfaces.len() as f32;
                         let error = (coverage - (1.0 - level)).abs();
                         if error > worst.0 {
-                            worst = (error, format!("{basis} {kind} {map:?} {width} at {level}: {coverage}"));
+                            worst = (
+                                error,
+                                format!("{} {} {map:?} {width} at {level}: {coverage}", basis.name(), kind.name()),
+                            );
                         }
                     }
                 }

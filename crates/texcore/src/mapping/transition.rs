@@ -3,14 +3,16 @@
 //! across T2. Setting begin = end gives a step; moving the levels gives
 //! gradients, steps and band-pass shapes.
 
-/// The shape of each rise and fall.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum Ramp {
-    /// Straight ramps.
-    Linear,
-    /// Smoothstep ramps, 3t² − 2t³: no kinks at the levels.
-    #[default]
-    Smooth,
+crate::choice::choice! {
+    /// The shape of each rise and fall.
+    #[derive(Default)]
+    pub enum Ramp {
+        /// Smoothstep ramps, 3t² − 2t³: no kinks at the levels.
+        #[default]
+        Smooth = "smooth",
+        /// Straight ramps.
+        Linear = "linear",
+    }
 }
 
 /// Four levels, in the units of the mapped scalar (equalized percentages in

@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 
-use super::common::{ridge_specs, vary};
+use super::common::{JointShape, ridge, ridge_specs, vary};
 use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
@@ -24,7 +24,7 @@ impl BrickWall {
             ParamSpec::float("variation", "Variation", "Random variation of each brick's color", 0.35, (0.0, 1.0))
                 .limited(0.0, 1.0),
         ];
-        specs.extend(ridge_specs(0.03, 0.01, 6));
+        specs.extend(ridge_specs(0.03, 0.01, JointShape::Mortar));
         specs.push(projection_spec());
         Self { specs }
     }
@@ -32,6 +32,10 @@ impl BrickWall {
 
 impl Texture for BrickWall {
     texture_info!("bricks", "Bricks", "Running-bond bricks with ridged mortar");
+
+    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::RidgeProfile> {
+        Some(ridge(params, &self.specs))
+    }
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;

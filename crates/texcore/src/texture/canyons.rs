@@ -58,6 +58,10 @@ struct Prepared {
 impl Texture for Canyons {
     texture_info!("canyons", "Canyons", "Fractal noise cut into squiggly canyons by a ridge on the noise field");
 
+    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+        Some(fractal(params, &self.specs))
+    }
+
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         let floor = params.float(s, "floor_width").max(0.0);

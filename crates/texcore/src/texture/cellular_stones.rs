@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 
-use super::common::{ridge, ridge_specs, vary};
+use super::common::{JointShape, ridge, ridge_specs, vary};
 use super::{Shader, Texture, texture_info};
 use crate::bump::RidgeProfile;
 use crate::noise::{CellSample3, CellularConfig, cellular3, cellular3_batch};
@@ -27,7 +27,7 @@ impl CellularStones {
             ParamSpec::int("seed", "Seed", "Different seeds give different stones", 0, (0, 1000))
                 .limited(0.0, u32::MAX as f32),
         ];
-        specs.extend(ridge_specs(0.06, 0.01, 7));
+        specs.extend(ridge_specs(0.06, 0.01, JointShape::CaulkBead));
         Self { specs }
     }
 }
@@ -45,6 +45,10 @@ struct Prepared {
 
 impl Texture for CellularStones {
     texture_info!("cellular_stones", "Stones", "Worley cells as stones or paving with per-stone color and ridged gaps");
+
+    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::RidgeProfile> {
+        Some(ridge(params, &self.specs))
+    }
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;

@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 
-use super::common::{ridge_specs, vary};
+use super::common::{JointShape, ridge, ridge_specs, vary};
 use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
@@ -23,7 +23,7 @@ impl CheckerTiles {
             ParamSpec::float("variation", "Variation", "Random variation of each tile's color", 0.1, (0.0, 1.0))
                 .limited(0.0, 1.0),
         ];
-        specs.extend(ridge_specs(0.04, 0.01, 6));
+        specs.extend(ridge_specs(0.04, 0.01, JointShape::Mortar));
         specs.push(projection_spec());
         Self { specs }
     }
@@ -35,6 +35,10 @@ impl Texture for CheckerTiles {
         "Checker tiles",
         "A checkerboard of tiles with ridged joints (mortar, grout, bevels)"
     );
+
+    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::RidgeProfile> {
+        Some(ridge(params, &self.specs))
+    }
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         self.shader(Checker { size: self.specs_size(params) }, params)

@@ -4,26 +4,73 @@
 use glam::Vec3;
 
 use crate::bump::RidgeProfile;
+use crate::choice::{Choice, choice};
 use crate::fractal::{DEFAULT_SIZE_RATIO, Fractal, FractalKind, MAX_OCTAVES};
 use crate::noise::{Basis, CellularConfig, WaveTable};
 use crate::param::{ChoiceSets, ParamSet, ParamSpec};
 
-/// Basis names, in the order of [`basis_of`].
-pub(crate) const BASES: &[&str] = &["gradient", "value", "simplex", "cellular", "wave"];
-/// Fractal kinds, in the order of [`fractal_of`].
-pub(crate) const FRACTALS: &[&str] = &["fbm", "turbulence", "ridged"];
+choice! {
+    /// The noise basis a fractal sums.
+    pub(crate) enum BasisChoice {
+        /// Perlin's gradient noise.
+        Gradient = "gradient",
+        /// Value noise.
+        Value = "value",
+        /// Simplex noise.
+        Simplex = "simplex",
+        /// Worley's cellular noise, F1 Euclidean.
+        Cellular = "cellular",
+        /// Sums of sine waves.
+        Wave = "wave",
+    }
+}
+
+impl BasisChoice {
+    /// The basis, at its default settings.
+    pub(crate) fn basis(self) -> Basis {
+        match self {
+            BasisChoice::Gradient => Basis::Gradient,
+            BasisChoice::Value => Basis::Value,
+            BasisChoice::Simplex => Basis::Simplex,
+            BasisChoice::Cellular => Basis::Cellular(CellularConfig::default()),
+            BasisChoice::Wave => Basis::Wave(WaveTable::sine()),
+        }
+    }
+}
+
+choice! {
+    /// How the octaves are summed.
+    pub(crate) enum FractalChoice {
+        /// Plain sum.
+        Fbm = "fbm",
+        /// Sum of |N|.
+        Turbulence = "turbulence",
+        /// Sharp crests.
+        Ridged = "ridged",
+    }
+}
+
+impl FractalChoice {
+    /// The fractal kind.
+    pub(crate) fn kind(self) -> FractalKind {
+        match self {
+            FractalChoice::Fbm => FractalKind::Fbm,
+            FractalChoice::Turbulence => FractalKind::Turbulence,
+            FractalChoice::Ridged => FractalKind::RIDGED,
+        }
+    }
+}
 
 /// The parameters of a fractal noise: basis, kind, scale, octaves, ratios,
 /// seed and rotation.
 pub(crate) fn noise_specs(scale: f32, octaves: f32) -> Vec<ParamSpec> {
     vec![
-        ParamSpec::choice("basis", "Noise basis", "The function summed in every octave", BASES, 0),
+        ParamSpec::choice("basis", "Noise basis", "The function summed in every octave", BasisChoice::Gradient),
         ParamSpec::choice(
             "fractal",
             "Fractal",
             "fbm: plain sum; turbulence: sum of |N|; ridged: sharp crests",
-            FRACTALS,
-            0,
+            FractalChoice::Fbm,
         ),
         ParamSpec::float("scale", "Scale", "Size of the largest features", scale, (0.05, 4.0)).with_unit("world units"),
         ParamSpec::float(
@@ -56,31 +103,11 @@ pub(crate) fn noise_specs(scale: f32, octaves: f32) -> Vec<ParamSpec> {
     ]
 }
 
-/// The basis chosen by index.
-pub(crate) fn basis_of(index: usize) -> Basis {
-    match index {
-        1 => Basis::Value,
-        2 => Basis::Simplex,
-        3 => Basis::Cellular(CellularConfig::default()),
-        4 => Basis::Wave(WaveTable::sine()),
-        _ => Basis::Gradient,
-    }
-}
-
-/// The fractal kind chosen by index.
-pub(crate) fn fractal_of(index: usize) -> FractalKind {
-    match index {
-        1 => FractalKind::Turbulence,
-        2 => FractalKind::RIDGED,
-        _ => FractalKind::Fbm,
-    }
-}
-
 /// The fractal the [`noise_specs`] block describes.
 pub(crate) fn fractal(params: &ParamSet, specs: &[ParamSpec]) -> Fractal {
     Fractal {
-        basis: basis_of(params.choice(specs, "basis")),
-        kind: fractal_of(params.choice(specs, "fractal")),
+        basis: params.choice::<BasisChoice>(specs, "basis").basis(),
+        kind: params.choice::<FractalChoice>(specs, "fractal").kind(),
         scale: params.float(specs, "scale"),
         size_ratio: params.float(specs, "size_ratio"),
         amplitude_ratio: params.float(specs, "amplitude_ratio"),
@@ -90,13 +117,39 @@ pub(crate) fn fractal(params: &ParamSet, specs: &[ParamSpec]) -> Fractal {
     }
 }
 
-/// Names of the ridge shapes: "custom" keeps the slopes as they are, the
-/// others are starting points that set the slopes and the floor width
-/// (Fig. 6.4's five rows, then the mortar and the caulk bead).
-pub(crate) const PROFILES: &[&str] =
-    &["custom", "straight bevel", "soft bevel", "cove", "lipped", "smooth step", "mortar", "caulk bead"];
+choice! {
+    /// The ridge shapes: custom keeps the slopes as they are, the others
+    /// are starting points that set the slopes and the floor width (Fig.
+    /// 6.4's five rows, then the mortar and the caulk bead), named as in
+    /// [`RidgeProfile::PRESETS`].
+    pub(crate) enum JointShape {
+        /// The sliders as they are.
+        Custom = "custom",
+        /// Fig. 6.4, first row.
+        StraightBevel = "straight bevel",
+        /// Fig. 6.4, second row.
+        SoftBevel = "soft bevel",
+        /// Fig. 6.4, third row.
+        Cove = "cove",
+        /// Fig. 6.4, fourth row.
+        Lipped = "lipped",
+        /// Fig. 6.4, fifth row.
+        SmoothStep = "smooth step",
+        /// Recessed mortar.
+        Mortar = "mortar",
+        /// A raised bead of caulk.
+        CaulkBead = "caulk bead",
+    }
+}
 
-/// What choosing each of [`PROFILES`] sets (NaN: custom leaves it): the
+impl JointShape {
+    /// The named profile this shape starts from (None for custom).
+    pub(crate) fn profile(self) -> Option<RidgeProfile> {
+        RidgeProfile::PRESETS.iter().find(|(name, _)| *name == self.name()).map(|&(_, p)| p)
+    }
+}
+
+/// What choosing each [`JointShape`] sets (NaN: custom leaves it): the
 /// slopes, and the floor as the same fraction of the joint's width as the
 /// named shape has (`the_profile_choices_set_the_named_shapes` checks them
 /// against [`RidgeProfile::PRESETS`]).
@@ -111,16 +164,15 @@ const PROFILE_SETS: &[ChoiceSets] = &[
 ];
 
 /// The parameters of a ridge profile along figure edges; `shape` is the
-/// index in [`PROFILES`] whose slopes and floor are the defaults, and
-/// `plateau` the default floor width.
-pub(crate) fn ridge_specs(width: f32, plateau: f32, shape: usize) -> Vec<ParamSpec> {
-    let named = RidgeProfile::PRESETS[shape.clamp(1, 7) - 1].1;
+/// named shape whose slopes and floor are the defaults, and `plateau` the
+/// default floor width.
+pub(crate) fn ridge_specs(width: f32, plateau: f32, shape: JointShape) -> Vec<ParamSpec> {
+    let named = shape.profile().unwrap_or(RidgeProfile::BEVEL);
     vec![
         ParamSpec::choice(
             "profile",
             "Joint shape",
             "A starting point (Fig. 6.4's rows, mortar, caulk bead) that sets the slopes and floor width below",
-            PROFILES,
             shape,
         )
         .sets(PROFILE_SETS),
@@ -195,11 +247,12 @@ mod profile_tests {
     #[test]
     fn the_profile_choices_set_the_named_shapes() {
         let specs = find_texture("checker_tiles").unwrap().params();
-        for (i, (name, shape)) in RidgeProfile::PRESETS.iter().enumerate() {
-            assert_eq!(PROFILES[i + 1], *name);
+        for (name, shape) in RidgeProfile::PRESETS {
+            let named = JointShape::from_name(name).unwrap_or_else(|| panic!("{name} is a joint shape"));
+            assert_eq!(named.profile(), Some(shape));
             let mut params = ParamSet::defaults(specs);
             params.set("ridge_width", crate::ParamValue::Float(shape.ridge_width));
-            params.choose(specs, "profile", i + 1);
+            params.choose(specs, "profile", named.index());
             let chosen = ridge(&params, specs);
             assert!((chosen.plateau_width - shape.plateau_width).abs() < 1e-6, "{name}");
             assert_eq!((chosen.bottom_slope, chosen.top_slope), (shape.bottom_slope, shape.top_slope), "{name}");
@@ -210,28 +263,29 @@ mod profile_tests {
         // Custom leaves the sliders alone.
         let mut params = ParamSet::defaults(specs);
         params.set("bottom_slope", crate::ParamValue::Float(0.4));
-        params.choose(specs, "profile", 0);
+        params.choose(specs, "profile", JointShape::Custom.index());
         assert_eq!(ridge(&params, specs).bottom_slope, 0.4);
+        assert_eq!(JointShape::Custom.profile(), None);
     }
 
     #[test]
     fn editing_a_slope_by_hand_makes_the_shape_custom() {
         let specs = find_texture("checker_tiles").unwrap().params();
-        let cove = 3;
+        let cove = JointShape::Cove;
         let mut params = ParamSet::defaults(specs);
-        params.choose(specs, "profile", cove);
+        params.choose(specs, "profile", cove.index());
         // The joint's width is not the shape's: the choice stays.
         params.set("ridge_width", crate::ParamValue::Float(0.2));
         params.edited(specs, "ridge_width");
-        assert_eq!(params.choice(specs, "profile"), cove);
+        assert_eq!(params.choice::<JointShape>(specs, "profile"), cove);
         // A slope set to the shape's own value keeps it too.
         params.set("top_slope", crate::ParamValue::Float(1.0));
         params.edited(specs, "top_slope");
-        assert_eq!(params.choice(specs, "profile"), cove);
+        assert_eq!(params.choice::<JointShape>(specs, "profile"), cove);
         // Another value is no longer a cove.
         params.set("top_slope", crate::ParamValue::Float(0.5));
         params.edited(specs, "top_slope");
-        assert_eq!(PROFILES[params.choice(specs, "profile")], "custom");
+        assert_eq!(params.choice::<JointShape>(specs, "profile"), JointShape::Custom);
         assert_eq!(ridge(&params, specs).top_slope, 0.5);
     }
 }

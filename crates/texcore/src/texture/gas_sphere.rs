@@ -65,6 +65,10 @@ impl Texture for GasSphere {
         "Integrates a fractal density along the ray's chord through a sphere, as emission"
     );
 
+    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+        Some(fractal(params, &self.specs))
+    }
+
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         let f = fractal(params, s);

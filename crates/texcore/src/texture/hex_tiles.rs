@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 
-use super::common::{ridge_specs, vary};
+use super::common::{JointShape, ridge, ridge_specs, vary};
 use super::tiles::{TileShader, projection_spec};
 use super::{Shader, Texture, texture_info};
 use crate::param::{ParamSet, ParamSpec};
@@ -29,7 +29,7 @@ impl HexTiles {
             ParamSpec::float("variation", "Variation", "Random variation of each tile's color", 0.1, (0.0, 1.0))
                 .limited(0.0, 1.0),
         ];
-        specs.extend(ridge_specs(0.04, 0.0, 1));
+        specs.extend(ridge_specs(0.04, 0.0, JointShape::StraightBevel));
         specs.push(projection_spec());
         Self { specs }
     }
@@ -37,6 +37,10 @@ impl HexTiles {
 
 impl Texture for HexTiles {
     texture_info!("hex_tiles", "Hexagon mesh", "Hexagonal tiles with ridged joints");
+
+    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::RidgeProfile> {
+        Some(ridge(params, &self.specs))
+    }
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         self.shader(Hexagon { size: params.float(&self.specs, "size") }, params)

@@ -13,13 +13,25 @@ use std::sync::Arc;
 use glam::{Vec2, Vec3};
 
 use super::{Shader, Texture, texture_info};
+use crate::choice::choice;
 use crate::param::{ParamSet, ParamSpec};
 use crate::picture::{Picture, Wrap};
 use crate::shading::{ShadingContext, Surface};
 use crate::uv;
 
-/// Projections, in the order of the choice.
-const PROJECTIONS: &[&str] = &["uv", "planar", "cylindrical", "spherical"];
+choice! {
+    /// How the picture is laid on the surface.
+    enum Projection {
+        /// The surface's own map (a mesh's UVs).
+        Uv = "uv",
+        /// Onto XY.
+        Planar = "planar",
+        /// Around Z.
+        Cylindrical = "cylindrical",
+        /// From the origin.
+        Spherical = "spherical",
+    }
+}
 
 pub(crate) struct ImageMap {
     specs: Vec<ParamSpec>,
@@ -38,19 +50,17 @@ impl ImageMap {
                     "projection",
                     "Projection",
                     "uv: the surface's own map (a mesh's UVs); planar onto XY; cylindrical around Z; spherical from the origin",
-                    PROJECTIONS,
-                    0,
+                    Projection::Uv,
                 ),
                 ParamSpec::float("size", "Size", "World size of one repeat of the picture (planar)", 2.0, (0.05, 10.0))
                     .limited(1e-4, f32::INFINITY)
                     .with_unit("world units")
-                    .only_when("projection", &["planar"]),
+                    .only_when("projection", &[Projection::Planar]),
                 ParamSpec::choice(
                     "wrap",
                     "Edges",
                     "Past its edges the picture repeats or its edge extends",
-                    &["tile", "clamp"],
-                    0,
+                    Wrap::Tile,
                 ),
             ],
         }
@@ -59,7 +69,7 @@ impl ImageMap {
 
 struct Prepared {
     picture: Option<Arc<Picture>>,
-    projection: usize,
+    projection: Projection,
     size: f32,
     wrap: Wrap,
 }
@@ -80,7 +90,7 @@ impl Texture for ImageMap {
             picture: (!file.is_empty()).then(|| Picture::load(Path::new(&file)).ok()).flatten(),
             projection: params.choice(s, "projection"),
             size: params.float(s, "size").abs().max(1e-4),
-            wrap: if params.choice(s, "wrap") == 1 { Wrap::Clamp } else { Wrap::Tile },
+            wrap: params.choice(s, "wrap"),
         })
     }
 }
@@ -91,17 +101,19 @@ impl Prepared {
     fn locate(&self, ctx: &ShadingContext) -> (Vec2, Vec2) {
         let (tau, pi) = (std::f32::consts::TAU, std::f32::consts::PI);
         match self.projection {
-            1 => (Vec2::new(ctx.p.x / self.size + 0.5, 0.5 - ctx.p.y / self.size), Vec2::splat(self.size)),
-            2 => {
+            Projection::Planar => {
+                (Vec2::new(ctx.p.x / self.size + 0.5, 0.5 - ctx.p.y / self.size), Vec2::splat(self.size))
+            }
+            Projection::Cylindrical => {
                 let r = ctx.p.truncate().length().max(1e-3);
                 (uv::cylinder_uv(ctx.p), Vec2::new(tau * r, 2.0))
             }
-            3 => {
+            Projection::Spherical => {
                 let (around, r) = (ctx.p.truncate().length().max(1e-3), ctx.p.length().max(1e-3));
                 (uv::sphere_uv(ctx.p), Vec2::new(tau * around, pi * r))
             }
             // The surface's own map, at the size the geometry says it has.
-            _ => (ctx.uv, ctx.uv_scale),
+            Projection::Uv => (ctx.uv, ctx.uv_scale),
         }
     }
 }
@@ -157,7 +169,7 @@ mod tests {
             assert_eq!(shade(ctx), color, "{uv:?}");
         }
         // Planar: the picture's top left quarter is at (−½, ½) of a size-2 square.
-        params.set("projection", ParamValue::Choice(1));
+        params.set("projection", ParamValue::of_choice(Projection::Planar));
         let planar = t.prepare(&params);
         let mut ctx = ShadingContext::at(Vec3::new(-0.5, 0.5, 0.0), Vec3::Z);
         ctx.footprint = 1e-4;

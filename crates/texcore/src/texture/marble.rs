@@ -16,6 +16,7 @@ use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, texture_info};
 use crate::Sample3;
 use crate::bump::FieldRidge;
+use crate::choice::choice;
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
@@ -27,9 +28,27 @@ pub(crate) struct Marble {
     specs: Vec<ParamSpec>,
 }
 
-/// The grain axes, in the order of [`AXES`]' names.
-const AXES: &[&str] = &["x", "y", "z"];
-const AXIS_VECTORS: [Vec3; 3] = [Vec3::X, Vec3::Y, Vec3::Z];
+choice! {
+    /// The axis the veins cross.
+    enum Grain {
+        /// Veins stand pole to pole on the sphere.
+        X = "x",
+        /// Veins stand across the other meridian.
+        Y = "y",
+        /// Veins lie down as strata.
+        Z = "z",
+    }
+}
+
+impl Grain {
+    fn axis(self) -> Vec3 {
+        match self {
+            Grain::X => Vec3::X,
+            Grain::Y => Vec3::Y,
+            Grain::Z => Vec3::Z,
+        }
+    }
+}
 
 impl Marble {
     pub(crate) fn new() -> Self {
@@ -46,8 +65,7 @@ impl Marble {
                 "grain",
                 "Grain axis",
                 "The axis the veins cross: x stands them pole to pole on the sphere, z lays them down as strata",
-                AXES,
-                0,
+                Grain::X,
             ),
             ParamSpec::float("turbulence", "Turbulence", "How far the noise bends the veins", 1.5, (0.0, 4.0)),
             ParamSpec::float(
@@ -99,6 +117,10 @@ struct Prepared {
 impl Texture for Marble {
     texture_info!("marble", "Marble", "Turbulence-perturbed sine veins through a color spline, with raised veins");
 
+    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+        Some(fractal(params, &self.specs))
+    }
+
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         let f = fractal(params, s);
@@ -106,7 +128,7 @@ impl Texture for Marble {
             noise: f.prepare(),
             table: FilteredEqualizer::new(&f, Space::Three),
             frequency: params.float(s, "vein_frequency"),
-            grain: AXIS_VECTORS[params.choice(s, "grain").min(AXIS_VECTORS.len() - 1)],
+            grain: params.choice::<Grain>(s, "grain").axis(),
             turbulence: params.float(s, "turbulence"),
             ridge: FieldRidge {
                 low: 0.0,
@@ -152,10 +174,10 @@ mod tests {
     use crate::param::ParamValue;
 
     /// The color of marble without turbulence at `p`, veins crossing `grain`.
-    fn color_at(grain: usize, p: Vec3) -> Vec3 {
+    fn color_at(grain: Grain, p: Vec3) -> Vec3 {
         let marble = Marble::new();
         let mut params = ParamSet::defaults(&marble.specs);
-        params.set("grain", ParamValue::Choice(grain));
+        params.set("grain", ParamValue::of_choice(grain));
         params.set("turbulence", ParamValue::Float(0.0));
         let shader = marble.prepare(&params);
         let ctx = ShadingContext::at(p, Vec3::Z);
@@ -168,16 +190,17 @@ mod tests {
     fn the_grain_axis_is_the_one_the_veins_cross() {
         // Unperturbed, the color changes only along the grain: z strata
         // are the same color at every x and y of one height.
-        for (axis, along) in [(0, Vec3::X), (1, Vec3::Y), (2, Vec3::Z)] {
+        for axis in [Grain::X, Grain::Y, Grain::Z] {
+            let along = axis.axis();
             let base = Vec3::new(0.13, -0.21, 0.37);
             for across in [Vec3::X, Vec3::Y, Vec3::Z].into_iter().filter(|&a| a != along) {
                 let moved = color_at(axis, base + across * 0.4);
-                assert!((moved - color_at(axis, base)).abs().max_element() < 1e-5, "axis {axis}: {moved}");
+                assert!((moved - color_at(axis, base)).abs().max_element() < 1e-5, "axis {axis:?}: {moved}");
             }
             let quarter_vein = along * (0.25 / 2.0);
             assert!(
                 (color_at(axis, base + quarter_vein) - color_at(axis, base)).abs().max_element() > 0.05,
-                "axis {axis}"
+                "axis {axis:?}"
             );
         }
     }

@@ -54,7 +54,8 @@ use std::sync::OnceLock;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
-pub(crate) use common::{fractal as fractal_of_params, ridge as ridge_of_params};
+#[cfg(test)]
+pub(crate) use common::{BasisChoice, FractalChoice};
 pub use led_display::segments_of_digit;
 
 /// A kind of texture: its identity, its parameter table, and how to turn
@@ -82,6 +83,24 @@ pub trait Texture: Send + Sync {
     /// Whether the texture changes with time (the previewer offers play).
     fn animated(&self) -> bool {
         false
+    }
+    /// The fractal noise `params` make this texture sum, for textures built
+    /// on one (the histogram and equalization plots show it).
+    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+        let _ = params;
+        None
+    }
+    /// The profile of the joints `params` give, for textures with ridged
+    /// joints (the profile plot).
+    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::RidgeProfile> {
+        let _ = params;
+        None
+    }
+    /// The transition mapping `params` apply, for textures that use one
+    /// (the transition plot).
+    fn transition(&self, params: &ParamSet) -> Option<crate::Transition> {
+        let _ = params;
+        None
     }
 }
 

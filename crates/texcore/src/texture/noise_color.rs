@@ -9,6 +9,7 @@ use super::batch::FieldShader;
 use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, texture_info};
 use crate::Sample3;
+use crate::choice::choice;
 use crate::equalize::Space;
 use crate::filtered::{Filtered, FilteredEqualizer};
 use crate::fractal::PreparedFractal;
@@ -20,8 +21,15 @@ pub(crate) struct NoiseColor {
     specs: Vec<ParamSpec>,
 }
 
-const MAPPINGS: &[&str] = &["levels", "spline"];
-const RAMPS: &[&str] = &["smooth", "linear"];
+choice! {
+    /// What the percentile drives.
+    enum MappingChoice {
+        /// One color through the transition levels.
+        Levels = "levels",
+        /// A color per percentile.
+        Spline = "spline",
+    }
+}
 
 impl NoiseColor {
     pub(crate) fn new() -> Self {
@@ -31,19 +39,19 @@ impl NoiseColor {
                 "mapping",
                 "Mapping",
                 "levels: one color through the transition levels; spline: a color per percentile",
-                MAPPINGS,
-                0,
+                MappingChoice::Levels,
             ),
             ParamSpec::color("color", "Color", "The color the levels apply", Vec3::new(0.9, 0.9, 0.92))
-                .only_when("mapping", &["levels"]),
+                .only_when("mapping", &[MappingChoice::Levels]),
             ParamSpec::levels(
                 "levels",
                 "Levels",
                 "Percent of the surface where the color begins, is full, fades and ends",
                 [0.5, 0.7, 1.0, 1.0],
             )
-            .only_when("mapping", &["levels"]),
-            ParamSpec::choice("ramp", "Ramp", "Shape of the transitions", RAMPS, 0).only_when("mapping", &["levels"]),
+            .only_when("mapping", &[MappingChoice::Levels]),
+            ParamSpec::choice("ramp", "Ramp", "Shape of the transitions", Ramp::Smooth)
+                .only_when("mapping", &[MappingChoice::Levels]),
             ParamSpec::spline(
                 "colors",
                 "Color spline",
@@ -58,7 +66,7 @@ impl NoiseColor {
                     ColorSpace::Oklab,
                 ),
             )
-            .only_when("mapping", &["spline"]),
+            .only_when("mapping", &[MappingChoice::Spline]),
             ParamSpec::float("blend", "Blend", "How much the result covers the incoming color", 1.0, (0.0, 1.0))
                 .limited(0.0, 1.0),
             ParamSpec::float(
@@ -98,19 +106,35 @@ impl Texture for NoiseColor {
         "Fractal noise mapped to color by equalized percentage levels or a color spline"
     );
 
+    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+        Some(fractal(params, &self.specs))
+    }
+
+    fn transition(&self, params: &ParamSet) -> Option<Transition> {
+        let s = &self.specs;
+        let [t1_begin, t1_end, t2_begin, t2_end] = params.levels(s, "levels");
+        (params.choice::<MappingChoice>(s, "mapping") == MappingChoice::Levels).then(|| Transition {
+            t1_begin,
+            t1_end,
+            t2_begin,
+            t2_end,
+            ramp: params.choice(s, "ramp"),
+        })
+    }
+
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         let f = fractal(params, s);
-        let [a, b, c, d] = params.levels(s, "levels");
-        let ramp = if params.choice(s, "ramp") == 1 { Ramp::Linear } else { Ramp::Smooth };
-        let mapping = if params.choice(s, "mapping") == 1 {
-            let spline = params.spline(s, "colors").prepare();
-            let table = Prefiltered::new(|p| spline.eval(p));
-            Mapping::Spline(spline, table)
-        } else {
-            let transition = Transition { t1_begin: a, t1_end: b, t2_begin: c, t2_end: d, ramp };
-            let strength = Prefiltered::new(|p| transition.eval(p).0);
-            Mapping::Levels { transition, color: params.color(s, "color"), strength }
+        let mapping = match self.transition(params) {
+            None => {
+                let spline = params.spline(s, "colors").prepare();
+                let table = Prefiltered::new(|p| spline.eval(p));
+                Mapping::Spline(spline, table)
+            }
+            Some(transition) => {
+                let strength = Prefiltered::new(|p| transition.eval(p).0);
+                Mapping::Levels { transition, color: params.color(s, "color"), strength }
+            }
         };
         let table = FilteredEqualizer::new(&f, Space::Three);
         table.full(); // measured now, not in the first pass

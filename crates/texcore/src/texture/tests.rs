@@ -39,6 +39,18 @@ fn ids_are_unique_and_specs_are_sane() {
         for spec in t.params() {
             assert!(!spec.label.is_empty() && !spec.doc.is_empty(), "{}.{} needs a label and a doc", t.id(), spec.id);
             assert_eq!(spec.check(&spec.default).map(|_| ()), Ok(()), "{}.{} default", t.id(), spec.id);
+            if let Some((gate, names)) = &spec.only_when {
+                let gate = t.params().iter().find(|s| s.id == *gate);
+                let Some(ParamKind::Choice(options)) = gate.map(|g| &g.kind) else {
+                    panic!("{}.{} is gated by a parameter that is not a choice", t.id(), spec.id)
+                };
+                assert!(
+                    names.iter().all(|n| options.contains(n)),
+                    "{}.{}: {names:?} among {options:?}",
+                    t.id(),
+                    spec.id
+                );
+            }
             if matches!(spec.kind, ParamKind::Float | ParamKind::Int) {
                 let (lo, hi) = spec.range.expect("numbers have a suggested range");
                 assert!(lo < hi, "{}.{} range", t.id(), spec.id);

@@ -9,9 +9,27 @@ use crate::param::{ParamSet, ParamSpec};
 use crate::pattern::{Figure, FigureSample};
 use crate::shading::{ShadingContext, Surface};
 
-/// How a plane figure is laid on a solid: box mapping picks, per point, the
-/// coordinate plane facing the normal most; the others use one plane.
-pub(crate) const PROJECTIONS: &[&str] = &["box", "xy", "xz", "yz"];
+crate::choice::choice! {
+    /// How a plane figure is laid on a solid: box mapping picks, per point,
+    /// the coordinate plane facing the normal most; the others use one plane.
+    pub(crate) enum Projection {
+        /// The plane facing each point.
+        Box = "box",
+        /// The XY plane.
+        Xy = "xy",
+        /// The XZ plane.
+        Xz = "xz",
+        /// The YZ plane.
+        Yz = "yz",
+    }
+}
+
+/// The coordinate planes, by the axis they face.
+enum Plane {
+    Xy,
+    Xz,
+    Yz,
+}
 
 /// The projection parameter (box mapping by default).
 pub(crate) fn projection_spec() -> ParamSpec {
@@ -19,32 +37,31 @@ pub(crate) fn projection_spec() -> ParamSpec {
         "projection",
         "Projection",
         "How the flat pattern is laid on the shape: box picks the plane facing each point",
-        PROJECTIONS,
-        0,
+        Projection::Box,
     )
 }
 
 /// Plane coordinates of `p` and the world axes they run along.
-pub(crate) fn project(p: Vec3, n: Vec3, projection: usize) -> (Vec2, Vec3, Vec3) {
+pub(crate) fn project(p: Vec3, n: Vec3, projection: Projection) -> (Vec2, Vec3, Vec3) {
     let plane = match projection {
-        1 => 2,
-        2 => 1,
-        3 => 0,
-        _ => {
+        Projection::Xy => Plane::Xy,
+        Projection::Xz => Plane::Xz,
+        Projection::Yz => Plane::Yz,
+        Projection::Box => {
             let a = n.abs();
             if a.z >= a.x && a.z >= a.y {
-                2
+                Plane::Xy
             } else if a.y >= a.x {
-                1
+                Plane::Xz
             } else {
-                0
+                Plane::Yz
             }
         }
     };
     match plane {
-        2 => (Vec2::new(p.x, p.y), Vec3::X, Vec3::Y),
-        1 => (Vec2::new(p.x, p.z), Vec3::X, Vec3::Z),
-        _ => (Vec2::new(p.y, p.z), Vec3::Y, Vec3::Z),
+        Plane::Xy => (Vec2::new(p.x, p.y), Vec3::X, Vec3::Y),
+        Plane::Xz => (Vec2::new(p.x, p.z), Vec3::X, Vec3::Z),
+        Plane::Yz => (Vec2::new(p.y, p.z), Vec3::Y, Vec3::Z),
     }
 }
 
@@ -57,7 +74,7 @@ pub(crate) fn project(p: Vec3, n: Vec3, projection: usize) -> (Vec2, Vec3, Vec3)
 /// together rather than whatever a sample point happens to hit.
 pub(crate) struct TileShader<F: Figure> {
     figure: F,
-    projection: usize,
+    projection: Projection,
     profile: RidgeProfile,
     bump: f32,
     joint_color: Vec3,
@@ -80,7 +97,7 @@ impl<F: Figure> TileShader<F> {
     pub(crate) fn new(
         figure: F,
         feature: f32,
-        projection: usize,
+        projection: Projection,
         profile: RidgeProfile,
         bump: f32,
         joint_color: Vec3,

@@ -74,6 +74,10 @@ struct Prepared {
 impl Texture for TimeNoise {
     texture_info!("time_noise", "4D animated noise", "Fractal noise in space and time: lava, boiling clouds");
 
+    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+        Some(fractal(params, &self.specs))
+    }
+
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         let f = fractal(params, s);

@@ -44,6 +44,10 @@ struct Prepared {
 impl Texture for Weathering {
     texture_info!("weathering", "Weathering", "Scales the incoming color by 1 + αF for a fractal noise F");
 
+    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+        Some(fractal(params, &self.specs))
+    }
+
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let f = fractal(params, &self.specs);
         Box::new(Prepared {
