@@ -4,7 +4,7 @@
 use std::collections::BTreeSet;
 
 use texcore::glam::Vec3;
-use texcore::{Material, ParamKind, ParamSpec, ParamValue, SplitMix64, find_texture};
+use texcore::{Material, ParamKind, ParamSpec, ParamValue, SplitMix64};
 
 /// Sets every unlocked parameter of every layer to a new random value over
 /// its suggested range, widened by `beyond` (0 stays inside); a draw equal
@@ -24,21 +24,20 @@ pub fn randomize(material: &mut Material, locks: &BTreeSet<(usize, String)>, rng
     });
 }
 
-/// Replaces every unlocked parameter's value by `change(spec, current)`;
-/// files (an image map's picture) are the artist's choice and never drawn.
+/// Replaces the value of every parameter [`Material::free_params`] lists
+/// (unlocked, not keyed, not a file) by `change(spec, current)`. Values are
+/// set as drawn, not chosen: a joint shape drawn does not set its slopes,
+/// which may be locked, and which are drawn themselves when they are not.
 fn for_each_unlocked(
     material: &mut Material,
     locks: &BTreeSet<(usize, String)>,
     mut change: impl FnMut(&ParamSpec, ParamValue) -> ParamValue,
 ) {
-    for (i, layer) in material.layers.iter_mut().enumerate() {
-        let Some(t) = find_texture(&layer.texture) else { continue };
-        for spec in t.params().iter().filter(|s| s.kind != ParamKind::File) {
-            if !locks.contains(&(i, spec.id.to_string())) {
-                let current = layer.params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
-                layer.params.set(spec.id, change(spec, current));
-            }
-        }
+    let free: Vec<_> = material.free_params(locks).collect();
+    for (layer, spec) in free {
+        let params = &mut material.layers[layer].params;
+        let current = params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
+        params.set(spec.id, change(spec, current));
     }
 }
 
@@ -68,7 +67,22 @@ pub fn mutate(material: &mut Material, locks: &BTreeSet<(usize, String)>, rng: &
 #[cfg(test)]
 mod tests {
     use super::*;
-    use texcore::Layer;
+    use texcore::{Layer, find_texture};
+
+    #[test]
+    fn randomize_and_mutate_leave_keyed_parameters_to_their_keys() {
+        let mut m = Material { layers: vec![Layer::new("marble").unwrap()], ..Material::default() };
+        m.layers[0].params.key("turbulence", 0.0, ParamValue::Float(0.5));
+        m.layers[0].params.key("turbulence", 2.0, ParamValue::Float(3.0));
+        let before = m.clone();
+        let none = BTreeSet::new();
+        randomize(&mut m, &none, &mut SplitMix64::new(5), 0.0);
+        mutate(&mut m, &none, &mut SplitMix64::new(6));
+        let (a, b) = (&before.layers[0].params, &m.layers[0].params);
+        assert_eq!(a.keys("turbulence"), b.keys("turbulence"));
+        assert_eq!(a.get("turbulence"), b.get("turbulence"));
+        assert_ne!(a.get("vein_frequency"), b.get("vein_frequency"), "free parameters still change");
+    }
 
     #[test]
     fn randomize_changes_unlocked_parameters_and_no_locked_one() {

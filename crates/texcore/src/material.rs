@@ -119,6 +119,37 @@ impl Material {
         Ok(note)
     }
 
+    /// The parameters that randomize, mutate and evolution may change, as
+    /// (layer index, spec), layer by layer in table order: every parameter
+    /// of every layer of a known texture except those `locks` holds (as
+    /// (layer index, parameter id)), keyed ones (which follow their keys)
+    /// and files (a picture is the artist's choice).
+    ///
+    /// ```
+    /// use std::collections::BTreeSet;
+    /// use texcore::{Layer, Material};
+    /// let m = Material { layers: vec![Layer::new("marble").unwrap()], ..Material::default() };
+    /// let locks = BTreeSet::from([(0, "seed".to_string())]);
+    /// assert!(m.free_params(&locks).all(|(layer, spec)| layer == 0 && spec.id != "seed"));
+    /// assert!(m.free_params(&locks).any(|(_, spec)| spec.id == "turbulence"));
+    /// ```
+    pub fn free_params<'a>(
+        &'a self,
+        locks: &'a std::collections::BTreeSet<(usize, String)>,
+    ) -> impl Iterator<Item = (usize, &'static ParamSpec)> + 'a {
+        self.layers.iter().enumerate().flat_map(move |(i, layer)| {
+            let specs = find_texture(&layer.texture).map_or(&[][..], |t| t.params());
+            specs
+                .iter()
+                .filter(move |spec| {
+                    spec.kind != crate::ParamKind::File
+                        && layer.params.keys(spec.id).is_none()
+                        && !locks.contains(&(i, spec.id.to_string()))
+                })
+                .map(move |spec| (i, spec))
+        })
+    }
+
     /// The texture of layer `layer` (from 0) and its parameter `id`'s spec:
     /// what a value for it must be, for reading one before
     /// [`Material::set_param`].

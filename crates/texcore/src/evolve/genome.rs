@@ -49,33 +49,28 @@ impl Genome {
     pub fn new(material: &Material, locks: &BTreeSet<(usize, String)>) -> Self {
         let mut genes = Vec::new();
         let mut len = 0;
-        for (i, layer) in material.layers.iter().enumerate() {
-            let Some(t) = find_texture(&layer.texture) else { continue };
-            for spec in t.params() {
-                if locks.contains(&(i, spec.id.to_string())) {
-                    continue;
-                }
-                let kind = match spec.kind {
-                    ParamKind::Float | ParamKind::Int => Kind::Number,
-                    ParamKind::Bool => Kind::Discrete(2),
-                    ParamKind::Choice(o) => Kind::Discrete(o.len().max(1)),
-                    ParamKind::Color => Kind::Color,
-                    ParamKind::Levels => Kind::Levels,
-                    ParamKind::ColorSpline => match layer.params.get(spec.id).unwrap_or(&spec.default) {
-                        ParamValue::Spline(c) if !c.spline.knots().is_empty() => Kind::Spline(c.spline.knots().len()),
-                        _ => continue,
-                    },
-                    // A picture is the artist's choice, not a gene.
-                    ParamKind::File => continue,
-                };
-                len += match kind {
-                    Kind::Color => 3,
-                    Kind::Levels => 4,
-                    Kind::Spline(knots) => 3 * knots,
-                    _ => 1,
-                };
-                genes.push(Gene { layer: i, param: spec.id, kind });
-            }
+        for (i, spec) in material.free_params(locks) {
+            let layer = &material.layers[i];
+            let kind = match spec.kind {
+                ParamKind::Float | ParamKind::Int => Kind::Number,
+                ParamKind::Bool => Kind::Discrete(2),
+                ParamKind::Choice(o) => Kind::Discrete(o.len().max(1)),
+                ParamKind::Color => Kind::Color,
+                ParamKind::Levels => Kind::Levels,
+                ParamKind::ColorSpline => match layer.params.get(spec.id).unwrap_or(&spec.default) {
+                    ParamValue::Spline(c) if !c.spline.knots().is_empty() => Kind::Spline(c.spline.knots().len()),
+                    _ => continue,
+                },
+                // Not free (see Material::free_params).
+                ParamKind::File => continue,
+            };
+            len += match kind {
+                Kind::Color => 3,
+                Kind::Levels => 4,
+                Kind::Spline(knots) => 3 * knots,
+                _ => 1,
+            };
+            genes.push(Gene { layer: i, param: spec.id, kind });
         }
         Self { genes, base: material.clone(), len }
     }

@@ -257,3 +257,16 @@ fn every_variant_keeps_every_value_inside_its_range_and_limits() {
         }
     }
 }
+
+#[test]
+fn keyed_parameters_are_not_genes() {
+    // An animated parameter follows its keys: a gene for it would change
+    // nothing on screen, so evolution leaves it out like a locked one.
+    let mut m = material();
+    let genome = Genome::new(&m, &BTreeSet::new());
+    m.layers[0].params.key("scale", 0.0, ParamValue::Float(0.5));
+    let keyed = Genome::new(&m, &BTreeSet::new());
+    let locked = Genome::new(&material(), &[(0, "scale".to_string())].into());
+    assert_eq!(genome.len() - keyed.len(), 1);
+    assert_eq!(keyed.len(), locked.len());
+}

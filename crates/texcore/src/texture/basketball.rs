@@ -18,8 +18,8 @@ impl Basketball {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::color("ball_color", "Leather", "Color of the ball", Vec3::new(0.75, 0.22, 0.04)),
-                ParamSpec::color("stripe_color", "Stripes", "Color of the seams", Vec3::new(0.02, 0.015, 0.01)),
+                ParamSpec::color("ball_color", "Ball color", "Color of the ball", Vec3::new(0.75, 0.22, 0.04)),
+                ParamSpec::color("stripe_color", "Stripe color", "Color of the seams", Vec3::new(0.02, 0.015, 0.01)),
                 ParamSpec::float(
                     "stripe_width",
                     "Stripe width",

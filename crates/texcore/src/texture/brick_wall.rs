@@ -15,12 +15,12 @@ pub(crate) struct BrickWall {
 impl BrickWall {
     pub(crate) fn new() -> Self {
         let mut specs = vec![
-            ParamSpec::float("brick_width", "Brick length", "Length of a brick, joint to joint", 0.5, (0.05, 2.0))
+            ParamSpec::float("brick_width", "Brick width", "Length of a brick, joint to joint", 0.5, (0.05, 2.0))
                 .with_unit("world units"),
-            ParamSpec::float("brick_height", "Course height", "Height of a course, joint to joint", 0.2, (0.02, 1.0))
+            ParamSpec::float("brick_height", "Brick height", "Height of a course, joint to joint", 0.2, (0.02, 1.0))
                 .with_unit("world units"),
             ParamSpec::color("brick_color", "Brick color", "Base color of the bricks", Vec3::new(0.45, 0.12, 0.07)),
-            ParamSpec::color("joint_color", "Mortar color", "Color of the mortar", Vec3::new(0.6, 0.58, 0.52)),
+            ParamSpec::color("joint_color", "Joint color", "Color of the mortar", Vec3::new(0.6, 0.58, 0.52)),
             ParamSpec::float("variation", "Variation", "Random variation of each brick's color", 0.35, (0.0, 1.0))
                 .limited(0.0, 1.0),
         ];

@@ -34,8 +34,8 @@ impl Canyons {
             ParamSpec::float("wall_width", "Wall width", "How far the walls climb, in noise units", 0.12, (0.01, 0.5)),
             ParamSpec::float("bottom_slope", "Bottom slope", "Wall slope at the floor", 0.5, (0.0, 3.0)).unlimited(),
             ParamSpec::float("top_slope", "Top slope", "Wall slope at the rim", 2.0, (0.0, 3.0)).unlimited(),
-            ParamSpec::color("rock_color", "Rock", "Color of the plateau rock", Vec3::new(0.55, 0.3, 0.18)),
-            ParamSpec::color("floor_color", "Floor", "Color of the canyon floor", Vec3::new(0.25, 0.2, 0.12)),
+            ParamSpec::color("rock_color", "Rock color", "Color of the plateau rock", Vec3::new(0.55, 0.3, 0.18)),
+            ParamSpec::color("floor_color", "Floor color", "Color of the canyon floor", Vec3::new(0.25, 0.2, 0.12)),
             ParamSpec::float("strata", "Strata", "Banding of the walls by height", 0.3, (0.0, 1.0)).limited(0.0, 1.0),
             ParamSpec::float("depth", "Depth", "Bump depth of the canyons; negative raises ridges", 0.04, (-0.2, 0.2))
                 .with_unit("world units"),

@@ -18,7 +18,7 @@ impl CellularStones {
     pub(crate) fn new() -> Self {
         let mut specs = vec![
             ParamSpec::float("size", "Stone size", "Typical stone diameter", 0.4, (0.05, 2.0)).with_unit("world units"),
-            ParamSpec::float("jitter", "Irregularity", "0 a regular grid of stones, 1 fully random", 0.9, (0.0, 1.0))
+            ParamSpec::float("jitter", "Jitter", "0 a regular grid of stones, 1 fully random", 0.9, (0.0, 1.0))
                 .limited(0.0, 1.0),
             ParamSpec::color("stone_color", "Stone color", "Base color of the stones", Vec3::new(0.45, 0.43, 0.4)),
             ParamSpec::color("gap_color", "Gap color", "Color in the gaps", Vec3::new(0.12, 0.1, 0.08)),

@@ -171,14 +171,14 @@ pub(crate) fn ridge_specs(width: f32, plateau: f32, shape: JointShape) -> Vec<Pa
     vec![
         ParamSpec::choice(
             "profile",
-            "Joint shape",
+            "Profile",
             "A starting point (Fig. 6.4's rows, mortar, caulk bead) that sets the slopes and floor width below",
             shape,
         )
         .sets(PROFILE_SETS),
         ParamSpec::float(
             "ridge_width",
-            "Joint width",
+            "Ridge width",
             "Width of the whole joint, both sides of the edge",
             width,
             (0.0, 0.3),
@@ -186,7 +186,7 @@ pub(crate) fn ridge_specs(width: f32, plateau: f32, shape: JointShape) -> Vec<Pa
         .with_unit("world units"),
         ParamSpec::float(
             "plateau_width",
-            "Floor width",
+            "Plateau width",
             "Flat band at the joint's centre (narrower than the joint)",
             plateau,
             (0.0, 0.2),

@@ -16,7 +16,7 @@ impl HueRotate {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::float("degrees", "Hue shift", "How far the hue turns", 120.0, (0.0, 360.0))
+                ParamSpec::float("degrees", "Hue shift (degrees)", "How far the hue turns", 120.0, (0.0, 360.0))
                     .unlimited()
                     .with_unit("°"),
                 ParamSpec::float("speed", "Speed", "Further turn per second", 0.0, (-180.0, 180.0)).with_unit("°/s"),

@@ -43,7 +43,7 @@ impl ImageMap {
             specs: vec![
                 ParamSpec::file(
                     "file",
-                    "Picture",
+                    "Picture file",
                     "PNG, JPEG or EXR; in a preset, relative to the preset's folder (none: mid gray)",
                 ),
                 ParamSpec::choice(
@@ -58,7 +58,7 @@ impl ImageMap {
                     .only_when("projection", &[Projection::Planar]),
                 ParamSpec::choice(
                     "wrap",
-                    "Edges",
+                    "Wrap at the edges",
                     "Past its edges the picture repeats or its edge extends",
                     Wrap::Tile,
                 ),

@@ -64,7 +64,7 @@ impl LedDisplay {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::float("value", "Number", "The number shown (at time 0)", 1234.0, (-999.0, 9999.0)),
+                ParamSpec::float("value", "Value shown", "The number shown (at time 0)", 1234.0, (-999.0, 9999.0)),
                 ParamSpec::int("digits", "Digits", "How many digit positions", 4, (1, 8)).limited(1.0, 16.0),
                 ParamSpec::int("decimals", "Decimals", "Digits after the decimal point", 0, (0, 3)).limited(0.0, 15.0),
                 ParamSpec::float(
@@ -76,8 +76,8 @@ impl LedDisplay {
                 ),
                 ParamSpec::float("digit_height", "Digit height", "Height of one digit", 0.5, (0.05, 2.0))
                     .with_unit("world units"),
-                ParamSpec::color("lit_color", "Lit", "Color of lit segments", Vec3::new(1.0, 0.15, 0.05)),
-                ParamSpec::color("unlit_color", "Unlit", "Color of dark segments", Vec3::new(0.06, 0.02, 0.02)),
+                ParamSpec::color("lit_color", "Lit color", "Color of lit segments", Vec3::new(1.0, 0.15, 0.05)),
+                ParamSpec::color("unlit_color", "Unlit color", "Color of dark segments", Vec3::new(0.06, 0.02, 0.02)),
                 ParamSpec::color("background", "Background", "Color of the display face", Vec3::new(0.01, 0.01, 0.01)),
                 ParamSpec::float("glow", "Glow", "Emission of lit segments", 2.0, (0.0, 8.0)),
             ],

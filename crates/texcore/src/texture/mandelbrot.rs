@@ -20,12 +20,18 @@ impl Mandelbrot {
             specs: vec![
                 ParamSpec::float(
                     "center_x",
-                    "Centre (real)",
+                    "Center x (real part)",
                     "Real part of the complex number at the origin",
                     -0.75,
                     (-2.0, 1.0),
                 ),
-                ParamSpec::float("center_y", "Centre (imaginary)", "Imaginary part at the origin", 0.0, (-1.5, 1.5)),
+                ParamSpec::float(
+                    "center_y",
+                    "Center y (imaginary part)",
+                    "Imaginary part at the origin",
+                    0.0,
+                    (-1.5, 1.5),
+                ),
                 ParamSpec::float("zoom", "Zoom", "World units per unit of the complex plane", 1.0, (0.1, 1000.0)),
                 ParamSpec::int(
                     "iterations",
@@ -58,7 +64,7 @@ impl Mandelbrot {
                         ColorSpace::Oklab,
                     ),
                 ),
-                ParamSpec::color("inside_color", "Inside", "Color of points in the set", Vec3::ZERO),
+                ParamSpec::color("inside_color", "Inside color", "Color of points in the set", Vec3::ZERO),
             ],
         }
     }

@@ -91,7 +91,7 @@ impl Marble {
             ),
             ParamSpec::float(
                 "bump",
-                "Vein height",
+                "Vein bump height",
                 "How far the veins stand out; 0 off, negative carves them",
                 0.01,
                 (-0.05, 0.05),

@@ -54,7 +54,7 @@ impl NoiseColor {
                 .only_when("mapping", &[MappingChoice::Levels]),
             ParamSpec::spline(
                 "colors",
-                "Color spline",
+                "Colors (spline)",
                 "Color by percentile of the surface (spline mapping)",
                 ColorSpline::new(
                     &[

@@ -47,8 +47,13 @@ impl Radar {
                 ParamSpec::int("rings", "Range rings", "Circles marking range", 4, (0, 10)),
                 ParamSpec::int("seed", "Seed", "Where the blips are", 1, (0, 1000)).limited(0.0, u32::MAX as f32),
                 ParamSpec::color("phosphor", "Phosphor", "Color of the glow", Vec3::new(0.2, 1.0, 0.3)),
-                ParamSpec::color("screen_color", "Screen", "Color of the dark screen", Vec3::new(0.01, 0.03, 0.015)),
-                ParamSpec::color("bezel_color", "Bezel", "Color outside the screen", Vec3::new(0.05, 0.05, 0.05)),
+                ParamSpec::color(
+                    "screen_color",
+                    "Screen color",
+                    "Color of the dark screen",
+                    Vec3::new(0.01, 0.03, 0.015),
+                ),
+                ParamSpec::color("bezel_color", "Bezel color", "Color outside the screen", Vec3::new(0.05, 0.05, 0.05)),
             ],
         }
     }

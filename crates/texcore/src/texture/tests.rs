@@ -165,3 +165,20 @@ fn wide_positive_ranges_get_logarithmic_sliders() {
     assert!(logarithmic.contains(&"mandelbrot.zoom".to_string()), "{logarithmic:?}");
     assert!(!logarithmic.contains(&"marble.scale".to_string()), "{logarithmic:?}");
 }
+
+#[test]
+fn labels_use_the_words_of_their_ids() {
+    // The slider's label and the id a user types in `bake --set` say the
+    // same thing: every word of the id is in the label.
+    let mut wrong = Vec::new();
+    for t in registry() {
+        for spec in t.params() {
+            let label = spec.label.to_lowercase();
+            let words: Vec<&str> = label.split(|c: char| !c.is_alphanumeric()).collect();
+            if !spec.id.split('_').all(|w| words.contains(&w)) {
+                wrong.push(format!("{}.{} is labelled {:?}", t.id(), spec.id, spec.label));
+            }
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}

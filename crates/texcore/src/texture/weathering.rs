@@ -26,7 +26,7 @@ impl Weathering {
         let mut specs = noise_specs(0.5, 6.0);
         specs.push(ParamSpec::float(
             "alpha",
-            "Strength",
+            "Strength (alpha)",
             "α in 1 + αF: how strongly the noise varies the color",
             0.4,
             (-1.0, 1.0),
