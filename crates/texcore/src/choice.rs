@@ -4,14 +4,14 @@
 //! in presets by name and in a [`ParamSet`](crate::ParamSet) by index. The
 //! [`choice!`] macro declares the enum and its names in one list, so the
 //! names, their order and the variants cannot drift apart;
-//! [`ParamSpec::choice`](crate::ParamSpec::choice) builds the parameter from
+//! [`ParamSpec::choice`](crate::param::ParamSpec::choice) builds the parameter from
 //! the enum and [`ParamSet::choice`](crate::ParamSet::choice) reads it back as
 //! the enum. Code then `match`es on variants, and a new variant is a compile
 //! error wherever it is not handled.
 
 /// The options of a choice parameter, as an enum.
 ///
-/// Implemented by the [`choice!`] macro; the variants, in order, are the
+/// Implemented by texcore's `choice!` macro; the variants, in order, are the
 /// options, and [`Choice::NAMES`] their names in presets and `--set`.
 ///
 /// ```

@@ -178,7 +178,7 @@ mod tests {
 
     #[test]
     fn oklab_round_trip_and_reference_values() {
-        let mut rng = crate::SplitMix64::new(3);
+        let mut rng = crate::hash::SplitMix64::new(3);
         for _ in 0..1000 {
             let c = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
             let back = oklab_to_linear(linear_to_oklab(c));
@@ -193,7 +193,7 @@ mod tests {
 
     #[test]
     fn hsv_round_trip() {
-        let mut rng = crate::SplitMix64::new(4);
+        let mut rng = crate::hash::SplitMix64::new(4);
         for _ in 0..1000 {
             let c = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
             let back = hsv_to_rgb(rgb_to_hsv(c));

@@ -13,9 +13,10 @@
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
+use crate::fractal::Footprint;
 use crate::fractal::Fractal;
+use crate::hash::SplitMix64;
 use crate::noise::Basis;
-use crate::{Footprint, SplitMix64};
 
 /// Samples a table is measured from by default.
 pub const DEFAULT_SAMPLES: usize = 250_000;
@@ -78,7 +79,7 @@ impl SamplePoints {
     }
 
     /// The values of `fractal` (prepared at scale 1) at the points.
-    pub(crate) fn values(&self, fractal: &crate::PreparedFractal) -> Vec<f32> {
+    pub(crate) fn values(&self, fractal: &crate::fractal::PreparedFractal) -> Vec<f32> {
         let a = &self.axes;
         let mut values = vec![0.0f32; a[0].len()];
         match a.len() {
@@ -640,7 +641,8 @@ impl EqualizationCache {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{CellularConfig, FractalKind};
+    use crate::fractal::FractalKind;
+    use crate::noise::CellularConfig;
     use glam::Vec3;
 
     #[test]

@@ -2,7 +2,7 @@
 //! footprint.
 //!
 //! Octaves finer than a pixel fade out of a fractal sum (footprint
-//! clamping, see [`crate::PreparedFractal::resolution`]). What remains, the
+//! clamping, see [`crate::fractal::PreparedFractal::resolution`]). What remains, the
 //! *resolved* part, is exactly `weight` times the normalized fractal of
 //! fewer octaves, whose value distribution is narrower (and, for
 //! turbulence, ridged and cellular sums, shifted) compared with the full
@@ -121,7 +121,7 @@ impl FilteredEqualizer {
     /// The equalizer of `fractal` evaluated in `space`. Tables come from
     /// the shared cache when first used (call [`FilteredEqualizer::full`]
     /// to measure the full one now); inside
-    /// [`crate::with_provisional_tables`] they are provisional.
+    /// [`crate::equalize::with_provisional_tables`] they are provisional.
     #[must_use]
     pub fn new(fractal: &Fractal, space: Space) -> Self {
         let n = prepared_octaves(fractal);
@@ -142,7 +142,12 @@ impl FilteredEqualizer {
     /// The full fractal's table (measured on first use).
     pub fn full(&self) -> &Equalizer {
         self.full.get_or_init(|| {
-            EqualizationCache::global().get_in(&self.fractal, self.space, crate::DEFAULT_SAMPLES, self.provisional)
+            EqualizationCache::global().get_in(
+                &self.fractal,
+                self.space,
+                crate::equalize::DEFAULT_SAMPLES,
+                self.provisional,
+            )
         })
     }
 
@@ -180,7 +185,7 @@ impl FilteredEqualizer {
     /// [`Fractal::prepare`] weighs a fractional octave.
     fn values_at(&self, octaves: f32) -> Vec<f32> {
         let sums = self.partial_sums.get_or_init(|| {
-            let samples = if self.provisional { crate::PROVISIONAL_SAMPLES } else { STEP_SAMPLES };
+            let samples = if self.provisional { crate::equalize::PROVISIONAL_SAMPLES } else { STEP_SAMPLES };
             let points = SamplePoints::new(self.space, samples, u64::from(self.fractal.seed));
             let whole = prepared_octaves(&self.fractal).ceil() as usize;
             (1..=whole)

@@ -47,6 +47,31 @@
 //! };
 //! assert!(ridged.prepare().value3(Vec3::ZERO, 0.0).is_finite());
 //! ```
+//!
+//! ## A preset, shaded
+//! A preset is a TOML material: layers of textures from [`registry`], each
+//! with its parameters. Parsed and prepared once, it shades any point of a
+//! surface (what the renderer and the bake do for every sample):
+//! ```
+//! use texcore::{ShadingContext, glam::Vec3, parse_preset};
+//!
+//! let preset = r#"
+//!     format = 1
+//!     name = "Veined stone"
+//!     [[layers]]
+//!     texture = "marble"
+//!     [layers.params]
+//!     turbulence = 1.2
+//!     grain = "z"
+//! "#;
+//! let parsed = parse_preset(preset, "stone.toml").expect("a valid preset");
+//! let material = parsed.material.prepare();
+//! // The point (0, 0, 1) of a unit sphere, its normal pointing out.
+//! let surface = material.shade(&ShadingContext::at(Vec3::Z, Vec3::Z));
+//! assert!(surface.color.min_element() >= 0.0 && surface.normal.is_normalized());
+//! ```
+//! `cargo run --release -p texcore --example shade` writes such a sphere
+//! to a PNG.
 #![deny(missing_docs)]
 // Batch kernels index several same-length arrays by one lane counter, the
 // shape LLVM vectorizes; iterator chains over four or more arrays are not.
@@ -81,12 +106,11 @@ pub use bump::{BumpMethod, FieldRidge, RidgeProfile, bump_normal};
 pub use choice::Choice;
 pub use equalize::{
     DEFAULT_SAMPLES, DistributionKey, EqualizationCache, Equalizer, Gaussian, PROVISIONAL_SAMPLES, Space,
-    TABLE_INTERVALS, erf, erf_inv, with_provisional_tables,
 };
-pub use filtered::{Filtered, FilteredEqualizer, STEP_SAMPLES, STEPS_PER_OCTAVE};
+pub use filtered::{Filtered, FilteredEqualizer};
 pub use fractal::{DEFAULT_SIZE_RATIO, Footprint, Fractal, FractalKind, MAX_OCTAVES, PreparedFractal, Resolution};
 pub use glam;
-pub use hash::{SplitMix64, jitter_from_seed, jitter_seed, pixel_jitter};
+pub use hash::{SplitMix64, jitter_from_seed, jitter_seed};
 pub use mapping::{
     ColorSpace, ColorSpline, Interpolation, Knot, Prefiltered, PreparedColorSpline, Ramp, Remap, Spline, Transition,
 };
@@ -103,4 +127,10 @@ pub use preset::{
 pub use rotation::{MIN_SEPARATION_DEGREES, RotationTable, lattice_separation_degrees};
 pub use shading::{ShadingContext, Surface};
 pub use simd::{SimdLevel, available_levels, avx512_active, simd_level};
-pub use texture::{Shader, Texture, find_texture, registry, segments_of_digit};
+pub use texture::{Shader, Texture, find_texture, registry};
+
+/// The README's Rust snippet, compiled and run as a doc test: a crate
+/// outside texcore, using only its public API.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeSnippets;

@@ -10,7 +10,7 @@ use crate::texture::{Shader, Texture, find_texture};
 /// One layer of a material.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layer {
-    /// Id of the texture (see [`crate::registry`]).
+    /// Id of the texture (see [`crate::texture::registry`]).
     pub texture: String,
     /// Its parameter values.
     pub params: ParamSet,
@@ -28,21 +28,21 @@ impl Layer {
     /// The fractal noise this layer sums, for textures built on one (for
     /// histograms and equalization plots); see [`Texture::fractal`].
     #[must_use]
-    pub fn fractal(&self) -> Option<crate::Fractal> {
+    pub fn fractal(&self) -> Option<crate::fractal::Fractal> {
         find_texture(&self.texture)?.fractal(&self.params)
     }
 
     /// The ridge profile of this layer's joints, for textures with ridged
     /// joints (for the profile plot); see [`Texture::ridge_profile`].
     #[must_use]
-    pub fn ridge_profile(&self) -> Option<crate::RidgeProfile> {
+    pub fn ridge_profile(&self) -> Option<crate::bump::RidgeProfile> {
         find_texture(&self.texture)?.ridge_profile(&self.params)
     }
 
     /// The transition mapping this layer applies, for textures that use one
     /// (for the transition plot); see [`Texture::transition`].
     #[must_use]
-    pub fn transition(&self) -> Option<crate::Transition> {
+    pub fn transition(&self) -> Option<crate::mapping::Transition> {
         find_texture(&self.texture)?.transition(&self.params)
     }
 
@@ -96,7 +96,7 @@ impl Material {
     /// # Errors
     /// [`ParamError::NoLayer`], [`ParamError::UnknownTexture`],
     /// [`ParamError::UnknownParam`] (listing the valid ids) or what
-    /// [`crate::ParamSpec::check`] finds wrong with the value; the
+    /// [`crate::param::ParamSpec::check`] finds wrong with the value; the
     /// material is unchanged.
     ///
     /// ```
@@ -142,7 +142,7 @@ impl Material {
             specs
                 .iter()
                 .filter(move |spec| {
-                    spec.kind != crate::ParamKind::File
+                    spec.kind != crate::param::ParamKind::File
                         && layer.params.keys(spec.id).is_none()
                         && !locks.contains(&(i, spec.id.to_string()))
                 })
@@ -235,7 +235,7 @@ impl Material {
 
     /// The material as it renders: no name, description or tags, disabled
     /// layers left out, and every parameter that does nothing given the
-    /// others (see [`crate::ParamSpec::inactive_reason`]) at its default, so
+    /// others (see [`crate::param::ParamSpec::inactive_reason`]) at its default, so
     /// two materials that render alike compare equal. The previewer starts a
     /// new render only when this changes.
     #[must_use]
@@ -414,9 +414,9 @@ mod tests {
     #[test]
     fn layers_apply_in_order_with_opacity() {
         let mut red = Layer::new("solid_fade").unwrap();
-        red.params.set("color", crate::ParamValue::Color(Vec3::X));
+        red.params.set("color", crate::param::ParamValue::Color(Vec3::X));
         let mut blue = Layer::new("solid_fade").unwrap();
-        blue.params.set("color", crate::ParamValue::Color(Vec3::Z));
+        blue.params.set("color", crate::param::ParamValue::Color(Vec3::Z));
         blue.opacity = 0.25;
         let m = Material { layers: vec![red.clone(), blue.clone()], ..Material::default() };
         let ctx = ShadingContext::at(Vec3::ZERO, Vec3::Z);
@@ -450,12 +450,12 @@ mod tests {
     fn edits_that_change_nothing_leave_the_effective_material_alone() {
         let mut m =
             Material { name: "a".into(), layers: vec![Layer::new("noise_color").unwrap()], ..Material::default() };
-        m.layers[0].params.set("mapping", crate::ParamValue::Choice(1)); // spline: color is unused
+        m.layers[0].params.set("mapping", crate::param::ParamValue::Choice(1)); // spline: color is unused
         let before = m.effective();
-        m.layers[0].params.set("color", crate::ParamValue::Color(Vec3::X));
+        m.layers[0].params.set("color", crate::param::ParamValue::Color(Vec3::X));
         m.name = "renamed".into();
         assert_eq!(m.effective(), before, "the color does nothing with the spline mapping");
-        m.layers[0].params.set("scale", crate::ParamValue::Float(2.0));
+        m.layers[0].params.set("scale", crate::param::ParamValue::Float(2.0));
         assert_ne!(m.effective(), before);
     }
 }

@@ -428,7 +428,7 @@ impl ParamSpec {
     /// range widened by `beyond` on each side (0 stays inside it), colors
     /// uniform, choices and booleans equally likely, spline knots recolored,
     /// levels four sorted fractions. The chapter's "vary wildly".
-    pub fn random(&self, rng: &mut crate::SplitMix64, beyond: f32) -> ParamValue {
+    pub fn random(&self, rng: &mut crate::hash::SplitMix64, beyond: f32) -> ParamValue {
         let widen = |(lo, hi): (f32, f32)| {
             let pad = (hi - lo) * beyond.max(0.0);
             (lo - pad, hi + pad)
@@ -557,7 +557,7 @@ impl ParamSet {
 
     /// Every parameter at a random value (see [`ParamSpec::random`]).
     #[must_use]
-    pub fn random(specs: &[ParamSpec], rng: &mut crate::SplitMix64, beyond: f32) -> Self {
+    pub fn random(specs: &[ParamSpec], rng: &mut crate::hash::SplitMix64, beyond: f32) -> Self {
         Self {
             values: specs.iter().map(|s| (s.id.to_string(), s.random(rng, beyond))).collect(),
             keys: BTreeMap::new(),
@@ -892,7 +892,7 @@ mod tests {
         assert_eq!(count.clamp(ParamValue::Int(40)), ParamValue::Int(16));
         let levels = ParamSpec::levels("levels", "Levels", "", [0.1, 0.2, 0.8, 0.9]);
         assert_eq!(levels.clamp(ParamValue::Levels([0.5, -1.0, 2.0, 0.2])), ParamValue::Levels([0.0, 0.2, 0.5, 1.0]));
-        let mut rng = crate::SplitMix64::new(9);
+        let mut rng = crate::hash::SplitMix64::new(9);
         for _ in 0..1000 {
             let ParamValue::Float(v) = blend.random(&mut rng, 1.0) else { panic!() };
             assert!((0.0..=1.0).contains(&v), "randomize beyond the range stays inside the limits: {v}");

@@ -22,7 +22,7 @@
 //! are mixed, the band has a little less contrast (at its middle the mix of
 //! two independent values has 0.71 of their spread). A texture that
 //! repeats every tile by itself (figures, which
-//! [`crate::Material::prepare_tiled_at`] snaps to a whole number per
+//! [`crate::material::Material::prepare_tiled_at`] snaps to a whole number per
 //! tile) mixes with itself and looks unchanged.
 //!
 //! ```

@@ -6,7 +6,7 @@
 use glam::Vec3;
 
 use super::ridge::RidgeProfile;
-use crate::Sample3;
+use crate::noise::Sample3;
 
 /// A ridge profile applied to a scalar field.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,7 +69,8 @@ impl FieldRidge {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Fractal, SplitMix64};
+    use crate::fractal::Fractal;
+    use crate::hash::SplitMix64;
 
     #[test]
     fn gradient_matches_differences_of_a_noise_driven_ridge() {

@@ -50,7 +50,7 @@ pub fn bump_normal(n: Vec3, grad: Vec3, amplitude: f32, method: BumpMethod) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::SplitMix64;
+    use crate::hash::SplitMix64;
 
     fn random_unit(rng: &mut SplitMix64) -> Vec3 {
         loop {

@@ -87,7 +87,7 @@ impl Genome {
         self.len == 0
     }
 
-    fn spec(&self, g: &Gene) -> Option<&'static crate::ParamSpec> {
+    fn spec(&self, g: &Gene) -> Option<&'static crate::param::ParamSpec> {
         find_texture(&self.base.layers[g.layer].texture)?.params().iter().find(|s| s.id == g.param)
     }
 

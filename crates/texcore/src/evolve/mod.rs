@@ -17,7 +17,7 @@ pub use search::{Search, SymMatrix};
 use crate::material::Material;
 use glam::Vec3;
 
-use crate::SplitMix64;
+use crate::hash::SplitMix64;
 use crate::render::Geometry;
 use crate::shading::ShadingContext;
 

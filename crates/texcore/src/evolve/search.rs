@@ -8,7 +8,7 @@
 //! paths and the covariance remember them) and compensates for parameter
 //! correlations.
 
-use crate::SplitMix64;
+use crate::hash::SplitMix64;
 
 /// A symmetric matrix, row-major, `n` × `n`.
 #[derive(Clone, Debug, PartialEq)]

@@ -134,7 +134,9 @@ fn a_resolved_pixel_takes_the_full_table_bit_for_bit() {
 fn the_resolved_part_is_the_fractal_of_fewer_octaves() {
     // What `Resolution` promises: the clamped sum is weight × the
     // normalized fractal of `octaves` octaves.
-    for kind in [crate::FractalKind::Fbm, crate::FractalKind::Turbulence, crate::FractalKind::RIDGED] {
+    for kind in
+        [crate::fractal::FractalKind::Fbm, crate::fractal::FractalKind::Turbulence, crate::fractal::FractalKind::RIDGED]
+    {
         let full = Fractal { kind, octaves: 6.0, scale: 1.0, seed: 5, ..Fractal::default() };
         let prepared = full.prepare();
         for footprint in [0.02, 0.07, 0.3] {
@@ -152,7 +154,9 @@ fn the_resolved_part_is_the_fractal_of_fewer_octaves() {
 
 #[test]
 fn step_tables_from_partial_sums_equal_tables_measured_directly() {
-    for kind in [crate::FractalKind::Fbm, crate::FractalKind::Turbulence, crate::FractalKind::RIDGED] {
+    for kind in
+        [crate::fractal::FractalKind::Fbm, crate::fractal::FractalKind::Turbulence, crate::fractal::FractalKind::RIDGED]
+    {
         let fractal = Fractal { kind, octaves: 5.5, amplitude_ratio: 0.6, seed: 4, ..Fractal::default() };
         let table = FilteredEqualizer::new(&fractal, Space::Three);
         for j in [0, 3, 9, 17] {

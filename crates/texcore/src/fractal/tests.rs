@@ -217,7 +217,7 @@ fn every_level_gives_the_same_bits_over_many_chunks() {
             })
         };
         for footprint in [Footprint::PerPoint(&fps), Footprint::Uniform(0.02), Footprint::None] {
-            let reference = at(crate::SimdLevel::Scalar, footprint);
+            let reference = at(crate::simd::SimdLevel::Scalar, footprint);
             for level in available_levels() {
                 assert_eq!(at(level, footprint), reference, "{kind:?} at {level:?}");
             }

@@ -220,7 +220,7 @@ impl PreparedColorSpline {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::SplitMix64;
+    use crate::hash::SplitMix64;
 
     fn random_spline(rng: &mut SplitMix64, n: usize, interpolation: Interpolation, monotone: bool) -> Spline<2> {
         let mut value = [0.0f32; 2];

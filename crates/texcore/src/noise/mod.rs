@@ -10,7 +10,7 @@
 //! | [`Basis::Wave`] | within the table's range | ripples of a tabulated function |
 //!
 //! Lattice spacing is 1: features are about one unit across. Fractal sums
-//! ([`crate::Fractal`]) scale, rotate and add octaves of any basis.
+//! ([`crate::fractal::Fractal`]) scale, rotate and add octaves of any basis.
 
 mod cellular;
 mod gradient;
@@ -52,7 +52,7 @@ pub struct Sample4 {
     pub grad: Vec4,
 }
 
-/// The basis function a [`Noise`] or [`crate::Fractal`] sums.
+/// The basis function a [`Noise`] or [`crate::fractal::Fractal`] sums.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub enum Basis {
     /// Improved Perlin gradient noise (the default).
@@ -538,7 +538,7 @@ multiversion! {
 
 /// Runs `job` with batch calls pinned to `level` (tests compare the paths).
 #[cfg(test)]
-pub(crate) fn batch_at<R>(level: crate::SimdLevel, job: impl FnOnce() -> R) -> R {
+pub(crate) fn batch_at<R>(level: crate::simd::SimdLevel, job: impl FnOnce() -> R) -> R {
     crate::simd::with_forced_level(level, job)
 }
 

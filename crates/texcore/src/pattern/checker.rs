@@ -39,7 +39,7 @@ pub(crate) fn nearest<const N: usize>(candidates: [(f32, Vec2); N]) -> (f32, Vec
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::SplitMix64;
+    use crate::hash::SplitMix64;
     use crate::pattern::polygon_distance;
 
     #[test]

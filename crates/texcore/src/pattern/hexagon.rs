@@ -77,7 +77,7 @@ impl Figure for Hexagon {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::SplitMix64;
+    use crate::hash::SplitMix64;
     use crate::pattern::polygon_distance;
 
     #[test]

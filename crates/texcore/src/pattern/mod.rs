@@ -15,7 +15,8 @@ pub use periodic::{Periodic, Representative, bricks, checkers, hexagons};
 
 use glam::{Vec2, Vec3};
 
-use crate::{RidgeProfile, Sample3};
+use crate::bump::RidgeProfile;
+use crate::noise::Sample3;
 
 /// What a figure knows at a point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -70,7 +71,7 @@ pub(crate) fn polygon_distance(p: Vec2, corners: &[Vec2]) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::SplitMix64;
+    use crate::hash::SplitMix64;
 
     /// The ridge's gradient against central differences of its height, for
     /// every figure, away from cell corners where the nearest edge switches.

@@ -108,7 +108,7 @@ pub fn hexagons(size: f32, tile: f32) -> Periodic<Hexagon> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::SplitMix64;
+    use crate::hash::SplitMix64;
 
     /// A periodic figure is the same one tile over, in x and in y.
     fn repeats<F: Figure + Representative>(f: &Periodic<F>, tile: f32) {

@@ -1,7 +1,7 @@
 use proptest::prelude::*;
 
 use super::*;
-use crate::SplitMix64;
+use crate::hash::SplitMix64;
 
 fn random_material(rng: &mut SplitMix64) -> Material {
     let layers = registry()
@@ -152,7 +152,7 @@ fn a_named_joint_shape_fills_the_slopes_the_preset_leaves_out() {
             "format = 1\nname = \"t\"\n[[layers]]\ntexture = \"checker_tiles\"\n[layers.params]\nprofile = \"cove\"\nridge_width = 0.1\n{extra}"
         );
         let material = parse_preset(&text, "t.toml").unwrap_or_else(|e| panic!("{e}")).material;
-        let specs = crate::find_texture("checker_tiles").unwrap().params();
+        let specs = crate::texture::find_texture("checker_tiles").unwrap().params();
         let params = material.layers[0].params.clone();
         (params.float(specs, "bottom_slope"), params.float(specs, "top_slope"), params.float(specs, "plateau_width"))
     };
@@ -184,7 +184,7 @@ fn keyed_parameters_round_trip_and_evaluate_through_their_keys() {
     assert_eq!(back.layers[1].params.keys("fade"), m.layers[1].params.keys("fade"));
     assert!(back.animated() && back.is_keyed());
     // The material at a time is its keys' values there.
-    let specs = crate::find_texture("checker_tiles").unwrap().params();
+    let specs = crate::texture::find_texture("checker_tiles").unwrap().params();
     let at = |t: f32| back.at(t).layers[0].params.float(specs, "top_slope");
     assert_eq!((at(0.0), at(1.0), at(9.0)), (1.0, 0.0, -1.0));
     assert!(!back.at(1.0).is_keyed());
@@ -223,7 +223,7 @@ fn pictures_are_relative_to_the_preset_and_bad_ones_are_located_errors() {
     let preset = dir.path().join("pic.toml");
     std::fs::write(&preset, text("images/p.png")).unwrap();
     let m = load_preset(&preset).unwrap().material;
-    let specs = crate::find_texture("image_map").unwrap().params();
+    let specs = crate::texture::find_texture("image_map").unwrap().params();
     let file = m.layers[0].params.file(specs, "file");
     assert!(Path::new(&file).is_absolute() && file.ends_with("p.png"), "{file}");
     // Saved beside it, the path is relative again.

@@ -456,7 +456,7 @@ pub fn render_keeping(
         pass += 1;
         let results = shade_tiles(
             &|x, y| {
-                let (jx, jy) = crate::pixel_jitter(x, y, k);
+                let (jx, jy) = crate::hash::pixel_jitter(x, y, k);
                 Some((x as f32 + jx, y as f32 + jy))
             },
             false,

@@ -6,7 +6,7 @@
 use glam::Vec3;
 
 use super::{Shader, Texture, texture_info};
-use crate::SplitMix64;
+use crate::hash::SplitMix64;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 

@@ -33,7 +33,7 @@ impl BrickWall {
 impl Texture for BrickWall {
     texture_info!("bricks", "Bricks", "Running-bond bricks with ridged mortar");
 
-    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::RidgeProfile> {
+    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::bump::RidgeProfile> {
         Some(ridge(params, &self.specs))
     }
 

@@ -13,11 +13,11 @@ use glam::Vec3;
 use super::batch::FieldShader;
 use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, texture_info};
-use crate::Sample3;
 use crate::bump::FieldRidge;
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
+use crate::noise::Sample3;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -58,7 +58,7 @@ struct Prepared {
 impl Texture for Canyons {
     texture_info!("canyons", "Canyons", "Fractal noise cut into squiggly canyons by a ridge on the noise field");
 
-    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
         Some(fractal(params, &self.specs))
     }
 

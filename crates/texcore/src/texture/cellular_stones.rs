@@ -46,7 +46,7 @@ struct Prepared {
 impl Texture for CellularStones {
     texture_info!("cellular_stones", "Stones", "Worley cells as stones or paving with per-stone color and ridged gaps");
 
-    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::RidgeProfile> {
+    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::bump::RidgeProfile> {
         Some(ridge(params, &self.specs))
     }
 

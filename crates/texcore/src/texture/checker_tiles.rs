@@ -36,7 +36,7 @@ impl Texture for CheckerTiles {
         "A checkerboard of tiles with ridged joints (mortar, grout, bevels)"
     );
 
-    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::RidgeProfile> {
+    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::bump::RidgeProfile> {
         Some(ridge(params, &self.specs))
     }
 

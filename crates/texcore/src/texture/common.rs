@@ -242,7 +242,7 @@ pub(crate) fn vary(color: Vec3, id: u32, amount: f32) -> Vec3 {
 #[cfg(test)]
 mod profile_tests {
     use super::*;
-    use crate::find_texture;
+    use crate::texture::find_texture;
 
     #[test]
     fn the_profile_choices_set_the_named_shapes() {
@@ -251,18 +251,18 @@ mod profile_tests {
             let named = JointShape::from_name(name).unwrap_or_else(|| panic!("{name} is a joint shape"));
             assert_eq!(named.profile(), Some(shape));
             let mut params = ParamSet::defaults(specs);
-            params.set("ridge_width", crate::ParamValue::Float(shape.ridge_width));
+            params.set("ridge_width", crate::param::ParamValue::Float(shape.ridge_width));
             params.choose(specs, "profile", named.index());
             let chosen = ridge(&params, specs);
             assert!((chosen.plateau_width - shape.plateau_width).abs() < 1e-6, "{name}");
             assert_eq!((chosen.bottom_slope, chosen.top_slope), (shape.bottom_slope, shape.top_slope), "{name}");
             // The sliders stay in charge: a floor set after the choice is used.
-            params.set("plateau_width", crate::ParamValue::Float(0.05));
+            params.set("plateau_width", crate::param::ParamValue::Float(0.05));
             assert_eq!(ridge(&params, specs).plateau_width, 0.05, "{name}");
         }
         // Custom leaves the sliders alone.
         let mut params = ParamSet::defaults(specs);
-        params.set("bottom_slope", crate::ParamValue::Float(0.4));
+        params.set("bottom_slope", crate::param::ParamValue::Float(0.4));
         params.choose(specs, "profile", JointShape::Custom.index());
         assert_eq!(ridge(&params, specs).bottom_slope, 0.4);
         assert_eq!(JointShape::Custom.profile(), None);
@@ -275,15 +275,15 @@ mod profile_tests {
         let mut params = ParamSet::defaults(specs);
         params.choose(specs, "profile", cove.index());
         // The joint's width is not the shape's: the choice stays.
-        params.set("ridge_width", crate::ParamValue::Float(0.2));
+        params.set("ridge_width", crate::param::ParamValue::Float(0.2));
         params.edited(specs, "ridge_width");
         assert_eq!(params.choice::<JointShape>(specs, "profile"), cove);
         // A slope set to the shape's own value keeps it too.
-        params.set("top_slope", crate::ParamValue::Float(1.0));
+        params.set("top_slope", crate::param::ParamValue::Float(1.0));
         params.edited(specs, "top_slope");
         assert_eq!(params.choice::<JointShape>(specs, "profile"), cove);
         // Another value is no longer a cove.
-        params.set("top_slope", crate::ParamValue::Float(0.5));
+        params.set("top_slope", crate::param::ParamValue::Float(0.5));
         params.edited(specs, "top_slope");
         assert_eq!(params.choice::<JointShape>(specs, "profile"), JointShape::Custom);
         assert_eq!(ridge(&params, specs).top_slope, 0.5);

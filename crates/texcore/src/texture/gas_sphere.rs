@@ -65,7 +65,7 @@ impl Texture for GasSphere {
         "Integrates a fractal density along the ray's chord through a sphere, as emission"
     );
 
-    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
         Some(fractal(params, &self.specs))
     }
 

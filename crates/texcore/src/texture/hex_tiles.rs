@@ -38,7 +38,7 @@ impl HexTiles {
 impl Texture for HexTiles {
     texture_info!("hex_tiles", "Hexagon mesh", "Hexagonal tiles with ridged joints");
 
-    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::RidgeProfile> {
+    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::bump::RidgeProfile> {
         Some(ridge(params, &self.specs))
     }
 

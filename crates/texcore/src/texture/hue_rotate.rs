@@ -60,7 +60,7 @@ mod tests {
 
     #[test]
     fn a_full_turn_is_the_identity_and_thirds_cycle_primaries() {
-        let mut rng = crate::SplitMix64::new(5);
+        let mut rng = crate::hash::SplitMix64::new(5);
         for _ in 0..500 {
             let c = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
             assert!((rotate_hue(c, 360.0) - c).length() < 1e-5);

@@ -25,8 +25,8 @@ const OVERFLOW: u8 = 0x79;
 const OVERFLOW_REST: u8 = 0x08;
 
 /// Which segments (bit 0 = a … bit 6 = g) are lit for digit `d` (0–9).
-#[must_use]
-pub fn segments_of_digit(d: u8) -> u8 {
+#[cfg(test)]
+fn segments_of_digit(d: u8) -> u8 {
     DIGITS[usize::from(d.min(9))]
 }
 

@@ -14,13 +14,13 @@ use glam::Vec3;
 use super::batch::FieldShader;
 use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, texture_info};
-use crate::Sample3;
 use crate::bump::FieldRidge;
 use crate::choice::choice;
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
+use crate::noise::Sample3;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -117,7 +117,7 @@ struct Prepared {
 impl Texture for Marble {
     texture_info!("marble", "Marble", "Turbulence-perturbed sine veins through a color spline, with raised veins");
 
-    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
         Some(fractal(params, &self.specs))
     }
 

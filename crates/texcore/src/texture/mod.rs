@@ -56,7 +56,6 @@ use crate::shading::{ShadingContext, Surface};
 
 #[cfg(test)]
 pub(crate) use common::{BasisChoice, FractalChoice};
-pub use led_display::segments_of_digit;
 
 /// A kind of texture: its identity, its parameter table, and how to turn
 /// parameter values into a shader.
@@ -86,19 +85,19 @@ pub trait Texture: Send + Sync {
     }
     /// The fractal noise `params` make this texture sum, for textures built
     /// on one (the histogram and equalization plots show it).
-    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
         let _ = params;
         None
     }
     /// The profile of the joints `params` give, for textures with ridged
     /// joints (the profile plot).
-    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::RidgeProfile> {
+    fn ridge_profile(&self, params: &ParamSet) -> Option<crate::bump::RidgeProfile> {
         let _ = params;
         None
     }
     /// The transition mapping `params` apply, for textures that use one
     /// (the transition plot).
-    fn transition(&self, params: &ParamSet) -> Option<crate::Transition> {
+    fn transition(&self, params: &ParamSet) -> Option<crate::mapping::Transition> {
         let _ = params;
         None
     }

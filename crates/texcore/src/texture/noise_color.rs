@@ -8,12 +8,12 @@ use glam::Vec3;
 use super::batch::FieldShader;
 use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, texture_info};
-use crate::Sample3;
 use crate::choice::choice;
 use crate::equalize::Space;
 use crate::filtered::{Filtered, FilteredEqualizer};
 use crate::fractal::PreparedFractal;
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Prefiltered, PreparedColorSpline, Ramp, Transition};
+use crate::noise::Sample3;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -106,7 +106,7 @@ impl Texture for NoiseColor {
         "Fractal noise mapped to color by equalized percentage levels or a color spline"
     );
 
-    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
         Some(fractal(params, &self.specs))
     }
 

@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::registry;
-use crate::SplitMix64;
+use crate::hash::SplitMix64;
 use crate::param::{ParamKind, ParamSet};
 use crate::shading::{ShadingContext, Surface};
 
@@ -141,8 +141,9 @@ fn batches_at_one_curvature_equal_per_point_shading() {
 
 #[test]
 fn equalization_tables_follow_the_noise_not_the_colors() {
+    use crate::equalize::EqualizationCache;
+    use crate::material::Layer;
     use crate::param::ParamValue;
-    use crate::{EqualizationCache, Layer};
     let cache = EqualizationCache::new();
     let mut layer = Layer::new("noise_color").unwrap();
     let first = cache.get(&layer.fractal().unwrap());

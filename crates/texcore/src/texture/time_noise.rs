@@ -74,7 +74,7 @@ struct Prepared {
 impl Texture for TimeNoise {
     texture_info!("time_noise", "4D animated noise", "Fractal noise in space and time: lava, boiling clouds");
 
-    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
         Some(fractal(params, &self.specs))
     }
 
@@ -110,7 +110,7 @@ impl Shader for Prepared {
         let n = if self.bump != 0.0 {
             self.noise.sample4(q, ctx.footprint)
         } else {
-            crate::Sample4 { value: self.noise.value4(q, ctx.footprint), grad: glam::Vec4::ZERO }
+            crate::noise::Sample4 { value: self.noise.value4(q, ctx.footprint), grad: glam::Vec4::ZERO }
         };
         self.apply(ctx, s, n);
     }
@@ -132,7 +132,7 @@ fn contrast_curve(p: f32, contrast: f32) -> f32 {
 
 impl Prepared {
     /// Colors, glow and bump from the noise sample `n`.
-    fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: crate::Sample4) {
+    fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: crate::noise::Sample4) {
         let f = self.table.percentile_at(&self.noise, n.value, ctx.footprint);
         let color =
             self.mapped.eval(f.percentile, f.unresolved, |p| self.colors.eval(contrast_curve(p, self.contrast)));

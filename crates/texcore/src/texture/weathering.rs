@@ -44,7 +44,7 @@ struct Prepared {
 impl Texture for Weathering {
     texture_info!("weathering", "Weathering", "Scales the incoming color by 1 + αF for a fractal noise F");
 
-    fn fractal(&self, params: &ParamSet) -> Option<crate::Fractal> {
+    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
         Some(fractal(params, &self.specs))
     }
 
@@ -94,7 +94,7 @@ mod tests {
         params.set("alpha", ParamValue::Float(0.3));
         let shader = w.prepare(&params);
         let noise = fractal(&params, &w.specs).prepare();
-        let mut rng = crate::SplitMix64::new(1);
+        let mut rng = crate::hash::SplitMix64::new(1);
         for _ in 0..200 {
             let p = Vec3::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
             let ctx = ShadingContext::at(p, Vec3::Z);

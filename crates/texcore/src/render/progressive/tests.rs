@@ -63,9 +63,9 @@ fn every_pixel_is_evaluated_exactly_once() {
 
 #[test]
 fn the_final_image_equals_a_one_pass_render() {
-    let mut material = crate::Material::default();
-    material.layers.push(crate::Layer::new("marble").unwrap());
-    material.layers.push(crate::Layer::new("weathering").unwrap());
+    let mut material = crate::material::Material::default();
+    material.layers.push(crate::material::Layer::new("marble").unwrap());
+    material.layers.push(crate::material::Layer::new("weathering").unwrap());
     let m = material.prepare();
     for geometry in Geometry::ALL {
         let scene = Scene { geometry, ..Scene::default() };
@@ -133,8 +133,8 @@ fn cancellation_abandons_a_slow_render_within_one_tile() {
 
 #[test]
 fn antialiasing_passes_add_jittered_samples() {
-    let mut material = crate::Material::default();
-    material.layers.push(crate::Layer::new("checker_tiles").unwrap());
+    let mut material = crate::material::Material::default();
+    material.layers.push(crate::material::Layer::new("checker_tiles").unwrap());
     let m = material.prepare();
     let settings = RenderSettings { width: 48, height: 48, first_step: 8, antialias_passes: 3, max_passes: None };
     let mut reports = vec![];
@@ -151,7 +151,10 @@ fn antialiasing_passes_add_jittered_samples() {
 fn thumbnails_render_in_parallel() {
     let mats: Vec<PreparedMaterial> = ["marble", "checker_tiles", "radar"]
         .iter()
-        .map(|id| crate::Material { layers: vec![crate::Layer::new(id).unwrap()], ..Default::default() }.prepare())
+        .map(|id| {
+            crate::material::Material { layers: vec![crate::material::Layer::new(id).unwrap()], ..Default::default() }
+                .prepare()
+        })
         .collect();
     let jobs: Vec<(&PreparedMaterial, Scene)> = mats.iter().map(|m| (m, Scene::default())).collect();
     let thumbs = render_thumbnails(&jobs, 32, 32);
@@ -174,8 +177,8 @@ fn max_passes_stops_early() {
 
 #[test]
 fn relighting_kept_surfaces_equals_rendering_with_the_new_light() {
-    let mut m = crate::Material::default();
-    m.layers.push(crate::Layer::new("marble").unwrap());
+    let mut m = crate::material::Material::default();
+    m.layers.push(crate::material::Layer::new("marble").unwrap());
     m.layers[0].roughness = Some(0.2);
     let material = m.prepare();
     let scene = Scene::default();
