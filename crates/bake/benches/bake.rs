@@ -6,7 +6,7 @@
 #[path = "support/workload.rs"]
 mod workload;
 
-use bake::bake::Channel;
+use bake::Channel;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 fn bake_color(c: &mut Criterion) {

@@ -12,7 +12,7 @@ mod workload;
 
 use std::time::Instant;
 
-use bake::bake::{Channel, Texel};
+use bake::{Channel, Texel};
 
 fn main() {
     let (spec, material) = workload::workload();

@@ -8,8 +8,8 @@ use anyhow::{Result, anyhow, bail};
 use clap::Parser;
 use texcore::{Material, ParamKind, find_texture, registry, value_from_toml};
 
-use crate::bake::{BakeSpec, Channel, Filter, Green, Mapping, MappingKind, NormalSpace};
 use crate::mesh::UvMesh;
+use crate::{BakeSpec, Channel, Filter, Green, Mapping, MappingKind, NormalSpace};
 use crate::{MapFile, bake_set_to_files};
 
 /// Bake Patina presets into PNG and OpenEXR maps.
@@ -567,7 +567,7 @@ pub(crate) fn same_file(output: &Path, input: &Path) -> bool {
 fn constant_channels(material: &texcore::PreparedMaterial, spec: &BakeSpec, wanted: &[Channel]) -> Vec<Channel> {
     let probe = BakeSpec { width: 32, height: 16, samples: 1, ..spec.clone() };
     let maps = probe.rows_of(material, &Channel::ALL, 0..16);
-    let varies = |texels: &[crate::bake::Texel]| {
+    let varies = |texels: &[crate::Texel]| {
         let covered: Vec<[f32; 4]> = texels.iter().filter(|t| t.1).map(|t| t.0).collect();
         covered
             .first()

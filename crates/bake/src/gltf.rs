@@ -17,7 +17,7 @@ use json::validation::Checked::Valid;
 use json::validation::USize64;
 use texcore::file::PendingFile;
 
-use crate::bake::Channel;
+use crate::Channel;
 use crate::mesh::UvMesh;
 
 /// The written glTF files, waiting beside their targets to be committed

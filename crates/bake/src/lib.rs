@@ -7,13 +7,12 @@
 //! they finish, so memory stays bounded for any size, mesh bakes included
 //! (their island margins are grown band by band from a few extra rows).
 
-pub mod bake;
 pub mod cli;
 pub mod gltf;
-pub mod mapping;
 pub mod mesh;
 pub mod obj;
 pub mod shapes;
+mod spec;
 pub mod stitch;
 pub mod variants;
 pub mod write;
@@ -26,10 +25,11 @@ use anyhow::{Context, Result};
 use texcore::PreparedMaterial;
 use texcore::glam::Vec2;
 
-use crate::bake::{BakeSpec, Channel, Mapping, Texel};
 use texcore::file::PendingFile;
 
 use crate::write::{Format, PngStream, png_row_into, write_exr_pending};
+
+pub use crate::spec::{BakeSpec, Channel, Filter, Green, Mapping, MappingKind, NormalSpace, Texel};
 
 /// Where and how a map is written.
 pub struct Output<'a> {

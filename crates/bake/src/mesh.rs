@@ -10,7 +10,7 @@ use std::sync::{Arc, Mutex};
 
 use texcore::glam::{Vec2, Vec3};
 
-use crate::mapping::SurfacePoint;
+use texcore::uv::SurfacePoint;
 
 pub use seams::SeamFill;
 

@@ -268,7 +268,7 @@ mod tests {
             if p.z.abs() > 0.999 || uv.x == 0.0 || uv.x == 1.0 {
                 continue; // poles and the seam have more than one UV
             }
-            let mapped = crate::mapping::sphere_uv(*p);
+            let mapped = texcore::uv::sphere_uv(*p);
             assert!((mapped - Vec2::new(uv.x, 1.0 - uv.y)).length() < 1e-5, "{p}: {mapped} vs {uv}");
         }
     }

@@ -150,7 +150,7 @@ pub fn stitch(pieces: &[PathBuf], out: &Path) -> Result<()> {
 /// rows (one piece in memory at a time) and written through the bake's own
 /// EXR writer, so the bytes are the one-machine bake's.
 fn stitch_exr(pieces: &[PathBuf], out: &Path) -> Result<()> {
-    use crate::bake::{Channel, Texel};
+    use crate::{Channel, Texel};
     let mut opened = pieces.iter().map(|p| open_exr(p)).collect::<Result<Vec<_>>>()?;
     opened.sort_by_key(|o| o.piece.start);
     let kinds: Vec<_> = opened.iter().map(|o| (o.path.as_path(), o.piece, (o.width, o.channels.clone()))).collect();
@@ -197,7 +197,7 @@ fn stitch_exr(pieces: &[PathBuf], out: &Path) -> Result<()> {
 }
 
 /// The pixels of an EXR piece as texels, channels in `order`.
-fn read_exr_texels(path: &Path, order: &[&str]) -> Result<Vec<crate::bake::Texel>> {
+fn read_exr_texels(path: &Path, order: &[&str]) -> Result<Vec<crate::Texel>> {
     let image = exr::prelude::read_first_flat_layer_from_file(path)
         .map_err(|e| anyhow::anyhow!("{}: cannot decode ({e})", path.display()))?;
     let channels = &image.layer_data.channel_data.list;

@@ -9,7 +9,7 @@ use anyhow::{Context, Result, bail};
 use texcore::color::linear_to_srgb;
 use texcore::file::PendingFile;
 
-use crate::bake::{Channel, Texel};
+use crate::{Channel, Texel};
 
 /// The file format, from the output's extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -5,8 +5,8 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use bake::bake::{BakeSpec, Mapping};
 use bake::mesh::UvMesh;
+use bake::{BakeSpec, Mapping};
 use texcore::glam::Vec2;
 use texcore::{Layer, Material, ParamValue};
 

@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use bake::bake::BakeSpec;
+use bake::BakeSpec;
 use texcore::color::linear_to_oklab;
 use texcore::glam::Vec3;
 use texcore::render::{Scene, render_thumbnails};

@@ -140,12 +140,8 @@ fn a_margin_larger_than_the_map_stops_when_nothing_is_left_to_fill() {
     std::fs::write(&path, bake::shapes::TriMesh::cube(1.0, 0.05).to_obj()).unwrap();
     let mesh = std::sync::Arc::new(bake::mesh::UvMesh::load(&path).unwrap());
     let material = texcore::load_preset(Path::new(&preset("marble.toml"))).unwrap().material.prepare();
-    let spec = bake::bake::BakeSpec {
-        mapping: bake::bake::Mapping::Mesh(mesh),
-        width: 64,
-        height: 32,
-        ..bake::bake::BakeSpec::default()
-    };
+    let spec =
+        bake::BakeSpec { mapping: bake::Mapping::Mesh(mesh), width: 64, height: 32, ..bake::BakeSpec::default() };
     // usize::MAX passes of dilation would never end.
     let texels = bake::finished_rows(&material, &spec, 0..32, usize::MAX);
     assert!(texels.iter().all(|t| t.1), "every texel is reached");

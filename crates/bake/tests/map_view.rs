@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use bake::bake::{BakeSpec, Channel as Map, Mapping};
+use bake::{BakeSpec, Channel as Map, Mapping};
 use texcore::color::linear_to_srgb;
 use texcore::glam::Vec3;
 use texcore::render::{Channel, Geometry, MapView, Scene, View, render_once};

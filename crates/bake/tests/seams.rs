@@ -8,8 +8,8 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use bake::bake::{BakeSpec, Channel, Mapping, NormalSpace, Texel};
 use bake::mesh::UvMesh;
+use bake::{BakeSpec, Channel, Mapping, NormalSpace, Texel};
 use texcore::glam::{Quat, Vec2, Vec3, Vec4};
 
 fn blob() -> UvMesh {

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use bake::bake::{BakeSpec, Channel, Mapping, Texel};
+use bake::{BakeSpec, Channel, Mapping, Texel};
 use texcore::glam::{Vec2, Vec4};
 
 /// Mean component difference between texels `a` and `b`.

@@ -8,10 +8,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use bake::bake::{BakeSpec, Channel, Mapping, MappingKind};
 use bake::mesh::UvMesh;
 use bake::write::Format;
 use bake::{BakeProgress, Output};
+use bake::{BakeSpec, Channel, Mapping, MappingKind};
 use eframe::egui::{self, Button, ComboBox, DragValue, Ui};
 use texcore::Material;
 

@@ -448,7 +448,7 @@ fn export_is_a_window_with_every_setting_progress_and_a_result() {
     assert!(h.query_by_role_and_label(Role::Button, "Open folder").is_some());
     // Again: the existing file is not replaced without asking.
     let before = std::fs::read(&out).unwrap();
-    h.state_mut().export_window().settings.channel = bake::bake::Channel::Color;
+    h.state_mut().export_window().settings.channel = bake::Channel::Color;
     h.get_by_role_and_label(Role::Button, "Export").click();
     h.run_steps(2);
     assert!(h.query_by_label_contains("already exists").is_some());

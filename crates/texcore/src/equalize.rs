@@ -558,7 +558,7 @@ impl EqualizationCache {
     }
 
     /// The table for `fractal`, measured on first use. Inside
-    /// [`with_provisional_tables`], a configuration not measured yet gets a
+    /// `with_provisional_tables`, a configuration not measured yet gets a
     /// quick table from a few thousand samples instead, which is not kept.
     pub fn get(&self, fractal: &Fractal) -> Arc<Equalizer> {
         self.get_in(fractal, Space::Three, DEFAULT_SAMPLES, provisional_mode())

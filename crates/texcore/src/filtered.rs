@@ -121,7 +121,7 @@ impl FilteredEqualizer {
     /// The equalizer of `fractal` evaluated in `space`. Tables come from
     /// the shared cache when first used (call [`FilteredEqualizer::full`]
     /// to measure the full one now); inside
-    /// [`crate::equalize::with_provisional_tables`] they are provisional.
+    /// `with_provisional_tables` they are provisional.
     #[must_use]
     pub fn new(fractal: &Fractal, space: Space) -> Self {
         let n = prepared_octaves(fractal);

@@ -87,7 +87,7 @@ pub fn pixel_jitter(x: usize, y: usize, k: usize) -> (f32, f32) {
     jitter_from_seed(jitter_seed(x, y, k))
 }
 
-/// The generator seed [`pixel_jitter`] starts from; with
+/// The generator seed `pixel_jitter` (each pixel's antialiasing offsets) starts from; with
 /// [`jitter_from_seed`], batches can compute seeds and jitters in separate
 /// loops, the second of which vectorizes.
 #[must_use]

@@ -195,7 +195,7 @@ mod tests {
             include_str!("simd.rs"),
             include_str!("noise/gradient_avx512.rs"),
             include_str!("equalize.rs"),
-            include_str!("../../bake/src/bake.rs"),
+            include_str!("../../bake/src/spec.rs"),
         ];
         let mut attributes = 0;
         for source in sources {

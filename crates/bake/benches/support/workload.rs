@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use bake::bake::{BakeSpec, Channel, Filter, Green, Mapping, NormalSpace};
+use bake::{BakeSpec, Channel, Filter, Green, Mapping, NormalSpace};
 use texcore::PreparedMaterial;
 
 /// The map's specification and its prepared material.

@@ -19,7 +19,7 @@ use std::collections::HashMap;
 
 use texcore::glam::{Quat, Vec2, Vec3};
 
-use crate::mapping::SurfacePoint;
+use texcore::uv::SurfacePoint;
 
 use super::UvMesh;
 

@@ -8,8 +8,8 @@ use rayon::prelude::*;
 use texcore::glam::{Vec2, Vec3};
 use texcore::{BumpMethod, PreparedMaterial, ShadingContext, Surface, jitter_from_seed, jitter_seed};
 
-use crate::mapping::{self, SurfacePoint};
 use crate::mesh::UvMesh;
+use texcore::uv::{self as mapping, SurfacePoint};
 
 /// How texels map to the surface.
 #[derive(Clone)]
