@@ -12,6 +12,8 @@ use texcore::glam::{Vec2, Vec3};
 
 use texcore::uv::SurfacePoint;
 
+use crate::obj::MeshError;
+
 pub use seams::SeamFill;
 
 /// A triangle mesh in UV space.
@@ -77,17 +79,21 @@ impl UvMesh {
     /// out and counted ([`UvMesh::skipped`]).
     ///
     /// # Errors
-    /// `FILE:LINE: what is wrong`, or `FILE: reason` when it cannot be read.
-    pub fn load(path: &Path) -> Result<Self, String> {
+    /// A [`MeshError`]: `FILE:LINE: what is wrong`, or `FILE: reason` when
+    /// it cannot be read or no triangle has area.
+    pub fn load(path: &Path) -> Result<Self, MeshError> {
         let obj = crate::obj::read(path)?;
-        Self::from_obj(obj).map_err(|e| format!("{}: {e}", path.display()))
+        Self::from_obj(obj).map_err(|e| match e {
+            MeshError::NoArea { total, .. } => MeshError::NoArea { path: Some(path.to_path_buf()), total },
+            other => other,
+        })
     }
 
     /// The mesh of parsed OBJ data.
     ///
     /// # Errors
-    /// When no triangle has area.
-    pub fn from_obj(obj: crate::obj::ObjMesh) -> Result<Self, String> {
+    /// [`MeshError::NoArea`] when no triangle has area.
+    pub fn from_obj(obj: crate::obj::ObjMesh) -> Result<Self, MeshError> {
         let crate::obj::ObjMesh { positions, uvs, normals, triangles } = obj;
         let total = triangles.len();
         let triangles: Vec<[u32; 3]> = triangles
@@ -95,7 +101,7 @@ impl UvMesh {
             .filter(|t| !degenerate(t.map(|i| positions[i as usize]), t.map(|i| uvs[i as usize])))
             .collect();
         if triangles.is_empty() {
-            return Err(format!("none of its {total} triangles has area in 3D and in UV space; nothing to bake"));
+            return Err(MeshError::NoArea { path: None, total });
         }
         let has_normals = normals.is_some();
         let mut mesh = Self {
@@ -427,6 +433,31 @@ pub fn dilate<T: Copy + Default + std::ops::Add<Output = T> + std::ops::Mul<f32,
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn load_errors_say_what_is_wrong_as_values_a_caller_can_match() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("missing.obj");
+        let Err(e) = UvMesh::load(&missing) else { panic!("missing loads") };
+        assert!(matches!(e, MeshError::Read(_)), "{e:?}");
+        assert!(e.to_string().contains("missing.obj"), "{e}");
+
+        let bad = dir.path().join("bad.obj");
+        std::fs::write(&bad, "v 0 0 0\nv 1 0 0\nv 0 1 nan\n").unwrap();
+        let Err(e) = UvMesh::load(&bad) else { panic!("bad loads") };
+        assert!(matches!(e, MeshError::Content { line: Some(3), .. }), "{e:?}");
+        assert!(e.to_string().starts_with(&format!("{}:3: ", bad.display())), "{e}");
+
+        // One triangle, flat in UV space.
+        let flat = dir.path().join("flat.obj");
+        std::fs::write(&flat, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.5 0.5\nf 1/1 2/1 3/1\n").unwrap();
+        let Err(e) = UvMesh::load(&flat) else { panic!("flat loads") };
+        assert!(matches!(e, MeshError::NoArea { total: 1, path: Some(_) }), "{e:?}");
+        assert_eq!(
+            e.to_string(),
+            format!("{}: none of its 1 triangles has area in 3D and in UV space; nothing to bake", flat.display())
+        );
+    }
 
     #[test]
     fn mikktspace_frames_follow_the_uv_layout() {

@@ -8,7 +8,7 @@
 //! degenerate triangles), and only `v`, `vt`, `vn` and `f` matter here.
 
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use texcore::glam::{Vec2, Vec3};
 
@@ -31,19 +31,49 @@ pub struct ObjMesh {
     pub triangles: Vec<[u32; 3]>,
 }
 
+/// Why a mesh cannot be baked; shown as one line that names the file (and
+/// the line at fault, when there is one).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshError {
+    /// The file cannot be read: missing, a folder, not a regular file,
+    /// larger than [`MESH_SIZE_LIMIT`]; the message names it.
+    #[error("{0}")]
+    Read(std::io::Error),
+    /// The file's content is not a mesh to bake.
+    #[error("{}{}: {}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default(), message)]
+    Content {
+        /// The file.
+        path: PathBuf,
+        /// The 1-based line at fault, when there is one.
+        line: Option<usize>,
+        /// What is wrong.
+        message: String,
+    },
+    /// Every triangle lacks area in 3D or in UV space.
+    #[error("{}none of its {total} triangles has area in 3D and in UV space; nothing to bake", path.as_ref().map(|p| format!("{}: ", p.display())).unwrap_or_default())]
+    NoArea {
+        /// The file, when the mesh came from one.
+        path: Option<PathBuf>,
+        /// How many triangles it has.
+        total: usize,
+    },
+}
+
 /// Reads the OBJ file at `path`.
 ///
 /// # Errors
-/// `FILE: reason` when the file cannot be read (missing, a folder, not a
-/// regular file, larger than [`MESH_SIZE_LIMIT`]), and `FILE:LINE: what is
-/// wrong` for bad content: non-finite numbers, faces of fewer than three
-/// corners, indices out of range, faces with and without texture
-/// coordinates mixed, no texture coordinates at all, no faces.
-pub fn read(path: &Path) -> Result<ObjMesh, String> {
-    let bytes = texcore::file::read_limited(path, MESH_SIZE_LIMIT).map_err(|e| e.to_string())?;
-    parse(&String::from_utf8_lossy(&bytes)).map_err(|e| match e.line {
-        Some(line) => format!("{}:{line}: {}", path.display(), e.message),
-        None => format!("{}: {}", path.display(), e.message),
+/// [`MeshError::Read`] when the file cannot be read, and
+/// [`MeshError::Content`] (`FILE:LINE: what is wrong`) for bad content:
+/// non-finite numbers, faces of fewer than three corners, indices out of
+/// range, faces with and without texture coordinates mixed, no texture
+/// coordinates at all, no faces.
+pub fn read(path: &Path) -> Result<ObjMesh, MeshError> {
+    let bytes = texcore::file::read_limited(path, MESH_SIZE_LIMIT).map_err(MeshError::Read)?;
+    parse(&String::from_utf8_lossy(&bytes)).map_err(|e| MeshError::Content {
+        path: path.to_path_buf(),
+        line: e.line,
+        message: e.message,
     })
 }
 

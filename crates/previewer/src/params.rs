@@ -245,7 +245,7 @@ pub fn param_row(
                 if !path.is_empty()
                     && let Err(why) = texcore::picture::Picture::load(std::path::Path::new(path.as_str()))
                 {
-                    ui.colored_label(egui::Color32::from_rgb(230, 140, 80), "!").on_hover_text(why);
+                    ui.colored_label(egui::Color32::from_rgb(230, 140, 80), "!").on_hover_text(why.to_string());
                 }
                 Some(r)
             }

@@ -29,6 +29,35 @@ pub const MAX_FILE_BYTES: u64 = 256 << 20;
 /// The largest side of a picture.
 pub const MAX_SIDE: u32 = 16384;
 
+/// Why a picture cannot be used.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PictureError {
+    /// The file cannot be read.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// A folder or a device, not a file.
+    #[error("not a regular file")]
+    NotAFile,
+    /// Larger than [`MAX_FILE_BYTES`].
+    #[error("larger than {} MiB", MAX_FILE_BYTES >> 20)]
+    TooLarge,
+    /// Empty, or a side longer than [`MAX_SIDE`].
+    #[error("{width}×{height} pixels; a picture is 1 to {MAX_SIDE} pixels on each side")]
+    Size {
+        /// Its width in pixels.
+        width: u32,
+        /// Its height in pixels.
+        height: u32,
+    },
+    /// Not a PNG, JPEG or EXR that decodes.
+    #[error("{0}")]
+    Decode(String),
+    /// Another thread panicked while caching a picture.
+    #[error("the picture cache is poisoned")]
+    Poisoned,
+}
+
 crate::choice::choice! {
     /// What a lookup outside [0, 1)² sees.
     pub enum Wrap {
@@ -148,20 +177,20 @@ impl Picture {
     /// PNG and JPEG colors are sRGB and become linear; EXR is linear.
     ///
     /// # Errors
-    /// A message saying why the file cannot be used.
-    pub fn load(path: &Path) -> Result<Arc<Picture>, String> {
+    /// A [`PictureError`] saying why the file cannot be used.
+    pub fn load(path: &Path) -> Result<Arc<Picture>, PictureError> {
         type Cache = Mutex<HashMap<PathBuf, (SystemTime, u64, Arc<Picture>)>>;
         static CACHE: OnceLock<Cache> = OnceLock::new();
-        let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
+        let meta = std::fs::metadata(path)?;
         if !meta.is_file() {
-            return Err("not a regular file".into());
+            return Err(PictureError::NotAFile);
         }
         if meta.len() > MAX_FILE_BYTES {
-            return Err(format!("larger than {} MiB", MAX_FILE_BYTES >> 20));
+            return Err(PictureError::TooLarge);
         }
         let stamp = (meta.modified().unwrap_or(SystemTime::UNIX_EPOCH), meta.len());
         let cache = CACHE.get_or_init(Cache::default);
-        if let Some((m, len, p)) = cache.lock().map_err(|_| "the picture cache is poisoned")?.get(path)
+        if let Some((m, len, p)) = cache.lock().map_err(|_| PictureError::Poisoned)?.get(path)
             && (*m, *len) == stamp
         {
             return Ok(p.clone());
@@ -169,25 +198,21 @@ impl Picture {
         let picture = Arc::new(read(path)?);
         cache
             .lock()
-            .map_err(|_| "the picture cache is poisoned")?
+            .map_err(|_| PictureError::Poisoned)?
             .insert(path.to_path_buf(), (stamp.0, stamp.1, picture.clone()));
         Ok(picture)
     }
 }
 
 /// Decodes `path` into a picture.
-fn read(path: &Path) -> Result<Picture, String> {
-    let reader = image::ImageReader::open(path).map_err(|e| e.to_string())?;
-    let reader = reader.with_guessed_format().map_err(|e| e.to_string())?;
-    let (w, h) = reader.into_dimensions().map_err(|e| e.to_string())?;
-    if w == 0 || h == 0 || w > MAX_SIDE || h > MAX_SIDE {
-        return Err(format!("{w}×{h} pixels; a picture is 1 to {MAX_SIDE} pixels on each side"));
+fn read(path: &Path) -> Result<Picture, PictureError> {
+    let decode = |e: image::ImageError| PictureError::Decode(e.to_string());
+    let reader = image::ImageReader::open(path)?.with_guessed_format()?;
+    let (width, height) = reader.into_dimensions().map_err(decode)?;
+    if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
+        return Err(PictureError::Size { width, height });
     }
-    let image = image::ImageReader::open(path)
-        .and_then(image::ImageReader::with_guessed_format)
-        .map_err(|e| e.to_string())?
-        .decode()
-        .map_err(|e| e.to_string())?;
+    let image = image::ImageReader::open(path)?.with_guessed_format()?.decode().map_err(decode)?;
     let linear = matches!(image, image::DynamicImage::ImageRgb32F(_) | image::DynamicImage::ImageRgba32F(_));
     let rgba = image.into_rgba32f();
     let (w, h) = (rgba.width() as usize, rgba.height() as usize);
@@ -259,6 +284,7 @@ mod tests {
         std::fs::write(&broken, b"\x89PNG\r\n\x1a\nnot really").unwrap();
         assert!(Picture::load(&broken).is_err());
         assert!(Picture::load(&dir.path().join("missing.png")).is_err());
-        assert!(Picture::load(dir.path()).unwrap_err().contains("regular file"));
+        assert!(matches!(Picture::load(dir.path()), Err(PictureError::NotAFile)));
+        assert!(matches!(Picture::load(&dir.path().join("missing.png")), Err(PictureError::Io(_))));
     }
 }
