@@ -16,6 +16,7 @@ use crate::export::{ExportWindow, default_export_dir};
 use crate::gallery::Gallery;
 use crate::library::Library;
 use crate::params::Locks;
+use crate::plots::Plots;
 use crate::polish::Polish;
 use crate::preview::Preview;
 use crate::session::{Session, restore};
@@ -59,6 +60,7 @@ pub struct PatinaApp {
     focused: Option<egui::Id>,
     messages: Vec<String>,
     polish: Option<Polish>,
+    plots: Plots,
     library: Library,
     gallery: Option<Gallery>,
     export: ExportWindow,
@@ -140,6 +142,7 @@ impl PatinaApp {
             focused: None,
             messages,
             polish: None,
+            plots: Plots::default(),
             library: Library::new(folders),
             gallery: None,
             export: ExportWindow::new(&default_export_dir().join("patina-map.png")),

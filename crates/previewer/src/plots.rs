@@ -4,7 +4,9 @@
 
 use eframe::egui::Ui;
 use egui_plot::{Bar, BarChart, Line, Plot, PlotPoints};
-use texcore::{EqualizationCache, Layer};
+use texcore::{DistributionKey, EqualizationCache, Layer};
+
+use crate::background::Job;
 
 fn small_plot(id: &str) -> Plot<'static> {
     Plot::new(id.to_string())
@@ -15,8 +17,35 @@ fn small_plot(id: &str) -> Plot<'static> {
         .show_axes([true, true])
 }
 
-/// Plots for the selected layer, whichever apply.
-pub fn layer_plots(ui: &mut Ui, layer: &Layer) {
+/// The plots' one piece of state: the noise distribution being measured in
+/// the background for the histogram, if any.
+#[derive(Default)]
+pub struct Plots {
+    measuring: Option<(DistributionKey, Job<(), ()>)>,
+}
+
+impl Plots {
+    /// Plots for the selected layer, whichever apply.
+    pub fn show(&mut self, ui: &mut Ui, layer: &Layer) {
+        layer_plots(ui, layer, self);
+    }
+
+    /// Measures `fractal`'s table in the background, so the histogram
+    /// appears without the UI waiting: one job for the fractal on screen,
+    /// replaced (and the old one cancelled) when another is shown.
+    fn measure(&mut self, fractal: texcore::Fractal, ctx: &eframe::egui::Context) {
+        let key = DistributionKey::of(&fractal);
+        if self.measuring.as_ref().is_some_and(|(k, _)| *k == key) {
+            return;
+        }
+        let job = Job::start("equalize", Some(ctx.clone()), move |_| {
+            let _ = EqualizationCache::global().get(&fractal);
+        });
+        self.measuring = Some((key, job));
+    }
+}
+
+fn layer_plots(ui: &mut Ui, layer: &Layer, plots: &mut Plots) {
     if let Some(t) = layer.transition() {
         let points: Vec<[f64; 2]> =
             t.curve(0.0, 1.0, 200).into_iter().map(|[x, y]| [f64::from(x), f64::from(y)]).collect();
@@ -64,26 +93,9 @@ pub fn layer_plots(ui: &mut Ui, layer: &Layer) {
                 small_plot("equalization").show(ui, |p| p.line(Line::new("equalization", PlotPoints::from(curve))));
             }
             None => {
-                measure_in_background(fractal);
+                plots.measure(fractal, ui.ctx());
                 ui.label("Measuring the noise distribution...");
-                ui.ctx().request_repaint_after(std::time::Duration::from_millis(100));
             }
         }
-    }
-}
-
-/// Measures `fractal`'s table on a background thread (once per
-/// configuration), so the histogram appears without the UI waiting.
-fn measure_in_background(fractal: texcore::Fractal) {
-    use std::collections::HashSet;
-    use std::sync::{Mutex, OnceLock};
-    static STARTED: OnceLock<Mutex<HashSet<texcore::DistributionKey>>> = OnceLock::new();
-    let key = texcore::DistributionKey::of(&fractal);
-    let started = STARTED.get_or_init(Mutex::default);
-    let fresh = started.lock().map(|mut s| s.insert(key)).unwrap_or(false);
-    if fresh {
-        let _ = std::thread::Builder::new().name("patina-equalize".into()).spawn(move || {
-            let _ = EqualizationCache::global().get(&fractal);
-        });
     }
 }

@@ -97,6 +97,7 @@ mod preset;
 pub mod render;
 mod rotation;
 mod shading;
+mod shape;
 mod simd;
 mod texture;
 pub mod tile;

@@ -74,7 +74,7 @@ pub struct Material {
     pub layers: Vec<Layer>,
     /// The preview shape that shows this material best (flat displays want
     /// the plane); None for the default sphere.
-    pub preview: Option<crate::render::Geometry>,
+    pub preview: Option<crate::shape::Geometry>,
 }
 
 /// A material with every layer prepared; shade many samples from it, from

@@ -39,7 +39,7 @@ use crate::keys::Keys;
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Knot, Spline};
 use crate::material::{Layer, Material};
 use crate::param::{ParamKind, ParamSet, ParamSpec, ParamValue};
-use crate::render::Geometry;
+use crate::shape::Geometry;
 use crate::texture::{find_texture, registry};
 
 /// The preset format this version reads and writes.

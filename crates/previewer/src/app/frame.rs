@@ -6,9 +6,9 @@ use eframe::egui::{self, Color32, Ui, ViewportCommand};
 use crate::dialogs::{SaveAsChoice, UnsavedChoice, unsaved_changes_ui};
 use crate::export::{Outcome, outcome_ui};
 use crate::gallery::Action;
+use crate::layers;
 use crate::menu::{MenuState, menu_bar, pressed_shortcut};
 use crate::params::params_panel;
-use crate::{layers, plots};
 
 use super::{AUTOSAVE_SECONDS, PatinaApp, Pending};
 
@@ -86,7 +86,7 @@ impl PatinaApp {
         params_panel(ui, &mut self.editor, &mut self.locks, &mut self.preview.scene.time);
         if let Some(layer) = self.editor.doc().selected_layer() {
             ui.separator();
-            plots::layer_plots(ui, layer);
+            self.plots.show(ui, layer);
             if layer.params.is_keyed() || texcore::find_texture(&layer.texture).is_some_and(|t| t.animated()) {
                 ui.label("This texture changes with time: press Play under the preview.");
             }

@@ -18,8 +18,8 @@ use crate::material::Material;
 use glam::Vec3;
 
 use crate::hash::SplitMix64;
-use crate::render::Geometry;
 use crate::shading::ShadingContext;
+use crate::shape::Geometry;
 
 /// One variant in a gallery.
 #[derive(Clone, Debug, PartialEq)]

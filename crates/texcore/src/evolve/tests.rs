@@ -223,7 +223,7 @@ fn thumbnails_judge_constant_images_degenerate() {
     let mut judge = thumbnail_judge(12);
     let mut black = Material { layers: vec![Layer::new("solid_fade").unwrap()], ..Material::default() };
     black.layers[0].params.set("color", ParamValue::Color(glam::Vec3::ZERO));
-    black.preview = Some(crate::render::Geometry::Plane);
+    black.preview = Some(crate::shape::Geometry::Plane);
     assert!(judge(&black).is_none());
     assert!(judge(&Material { layers: vec![Layer::new("checker_tiles").unwrap()], ..Material::default() }).is_some());
 }

@@ -22,7 +22,7 @@ fn random_material(rng: &mut SplitMix64) -> Material {
         description: "line one\nline two".into(),
         tags: vec!["a".into(), "b c".into()],
         layers,
-        preview: rng.next_u64().is_multiple_of(2).then_some(crate::render::Geometry::Plane),
+        preview: rng.next_u64().is_multiple_of(2).then_some(crate::shape::Geometry::Plane),
     }
 }
 
