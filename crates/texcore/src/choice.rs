@@ -89,28 +89,26 @@ pub(crate) use choice;
 #[cfg(test)]
 mod tests {
     use super::Choice;
+    use crate::mapping::Ramp;
+    use crate::picture::Wrap;
 
-    choice! {
-        /// Three options for the tests.
-        enum Shape {
-            /// First.
-            Round = "round",
-            /// Second.
-            Square = "square",
-            /// Third.
-            Star = "star",
+    fn round_trips<C: Choice>() {
+        assert_eq!(C::ALL.len(), C::NAMES.len());
+        for (i, &option) in C::ALL.iter().enumerate() {
+            assert_eq!(option.index(), i);
+            assert_eq!(C::from_index(i), Some(option));
+            assert_eq!(C::from_name(option.name()), Some(option));
         }
+        assert_eq!(C::from_index(C::ALL.len()), None);
+        assert_eq!(C::from_name(""), None);
     }
 
     #[test]
     fn names_indices_and_variants_round_trip() {
-        assert_eq!(Shape::NAMES, ["round", "square", "star"]);
-        for (i, &shape) in Shape::ALL.iter().enumerate() {
-            assert_eq!(shape.index(), i);
-            assert_eq!(Shape::from_index(i), Some(shape));
-            assert_eq!(Shape::from_name(shape.name()), Some(shape));
-        }
-        assert_eq!(Shape::from_index(3), None);
-        assert_eq!(Shape::from_name("Round"), None);
+        round_trips::<Ramp>();
+        round_trips::<Wrap>();
+        assert_eq!(Ramp::NAMES, ["smooth", "linear"]);
+        assert_eq!(Wrap::from_name("clamp"), Some(Wrap::Clamp));
+        assert_eq!(Wrap::from_name("Clamp"), None, "names are exact");
     }
 }
