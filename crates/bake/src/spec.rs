@@ -146,7 +146,14 @@ impl Mapping {
     /// [`Mapping::trig_inline`] filled (meshes, not analytic, add none).
     /// Each arm is one `extend` over zipped arrays, which writes in place.
     #[inline(always)]
-    fn extend_analytic<T>(&self, u: &[f32], v: &[f32], trig: &Trig, out: &mut Vec<T>, f: impl Fn(SurfacePoint) -> T) {
+    fn extend_analytic<T>(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        trig: &Trig,
+        out: &mut Vec<T>,
+        mut f: impl FnMut(SurfacePoint) -> T,
+    ) {
         let [sin_a, cos_a, sin_b, cos_b] = &trig.0;
         match self {
             Mapping::Sphere => out.extend(
@@ -250,6 +257,42 @@ impl SetSum {
             Channel::Emission => [self.emission[0], self.emission[1], self.emission[2], self.total],
             Channel::Normal => [self.normal[0], self.normal[1], self.normal[2], self.total],
         }
+    }
+}
+
+/// The texels of `channel` from each texel's [`SetSum`], the channel
+/// matched once for the whole run: the same arithmetic as
+/// [`BakeSpec::texel`] of [`SetSum::of`], so the same bits.
+fn texels_of_set(channel: Channel, texels: &mut [Texel], sets: &[SetSum]) {
+    #[inline(always)]
+    fn fill(texels: &mut [Texel], sets: &[SetSum], normalize: bool, sum: impl Fn(&SetSum) -> [f32; 4]) {
+        for (t, set) in texels.iter_mut().zip(sets) {
+            *t = texel_of(sum(set), set.total, normalize);
+        }
+    }
+    match channel {
+        Channel::Color => fill(texels, sets, false, |s| s.of(Channel::Color)),
+        Channel::Height => fill(texels, sets, false, |s| s.of(Channel::Height)),
+        Channel::Normal => fill(texels, sets, true, |s| s.of(Channel::Normal)),
+        Channel::Emission => fill(texels, sets, false, |s| s.of(Channel::Emission)),
+        Channel::Opacity => fill(texels, sets, false, |s| s.of(Channel::Opacity)),
+        Channel::Roughness => fill(texels, sets, false, |s| s.of(Channel::Roughness)),
+    }
+}
+
+/// A texel from its weighted subsample sum and weight total; normal maps'
+/// (`normalize`) are made unit length.
+#[inline(always)]
+fn texel_of(sum: [f32; 4], weight: f32, normalize: bool) -> Texel {
+    if weight > 0.0 {
+        let mut v = sum.map(|c| c / weight);
+        if normalize {
+            let n = Vec3::new(v[0], v[1], v[2]).try_normalize().unwrap_or(Vec3::Z);
+            v = [n.x, n.y, n.z, 1.0];
+        }
+        (v, true)
+    } else {
+        ([0.0, 0.0, 0.0, 0.0], false)
     }
 }
 
@@ -421,11 +464,16 @@ struct Block {
     trig: Trig,
     /// The surface points the mapping found and the subsample of each.
     points: Vec<SurfacePoint>,
+    /// Analytic mappings' normal-map values per subsample, from each
+    /// surface and its point's frame (made as they are used, not kept).
+    normals: Vec<[f32; 4]>,
     found: Vec<u32>,
     ctxs: Vec<ShadingContext>,
     surfaces: Vec<Surface>,
     /// Weighted value sums and weight totals per texel.
     sums: Vec<([f32; 4], f32)>,
+    /// A material set's sums per texel, every channel's at once.
+    set_sums: Vec<SetSum>,
 }
 
 impl BakeSpec {
@@ -518,6 +566,10 @@ impl BakeSpec {
             let len = xs.len();
             for (c, &channel) in channels.iter().enumerate() {
                 let texels = &mut out[c][xs.clone()];
+                if block.set_sums.len() == len {
+                    texels_of_set(channel, texels, &block.set_sums);
+                    continue;
+                }
                 for (t, &(sum, weight)) in texels.iter_mut().zip(&block.sums[c * len..(c + 1) * len]) {
                     *t = self.texel(channel, sum, weight);
                 }
@@ -540,9 +592,10 @@ impl BakeSpec {
 
     /// Shades the subsamples [`BakeSpec::locate`] placed and sums them per
     /// texel: `block.sums[c * xs.len() + t]` is texel `t`'s sum for
-    /// `channels[c]`.
+    /// `channels[c]`, or, for a set of channels on an analytic mapping,
+    /// `block.set_sums[t]` holds every channel's sums (`sums` is empty).
     fn shade_located(&self, material: &PreparedMaterial, channels: &[Channel], xs: Range<usize>, block: &mut Block) {
-        let Block { texel, weight, u, v, points, found, ctxs, surfaces, sums, trig, .. } = block;
+        let Block { texel, weight, u, v, points, normals, found, ctxs, surfaces, sums, set_sums, trig, .. } = block;
         let inverse_size = Vec2::new(1.0 / self.width as f32, 1.0 / self.height as f32);
         // Analytic mappings build each context straight from its sines and
         // cosines; only normal maps keep the frames.
@@ -560,19 +613,30 @@ impl BakeSpec {
                 ctx.uv = Vec2::new(u, v);
             }
             points.clear();
-            if channels.contains(&Channel::Normal) {
-                self.mapping.extend_analytic(u, v, trig, points, |sp| sp);
-            }
         }
         if matches!(self.mapping, Mapping::Tile) {
             material.shade_tiled_into(ctxs, surfaces);
         } else {
             material.shade_batch_into(ctxs, surfaces);
         }
+        normals.clear();
+        if channels.contains(&Channel::Normal) {
+            if matches!(self.mapping, Mapping::Mesh(_)) {
+                normals.extend(surfaces.iter().zip(points.iter()).map(|(s, sp)| self.value_of::<NORMAL>(s, Some(sp))));
+            } else {
+                // Each subsample's frame is rebuilt from its sines and
+                // cosines and used at once: keeping whole surface points
+                // cost more than the normals themselves.
+                let mut shaded = surfaces.iter();
+                self.mapping.extend_analytic(u, v, trig, normals, |sp| {
+                    shaded.next().map_or([0.0, 0.0, 1.0, 1.0], |s| self.value_of::<NORMAL>(s, Some(&sp)))
+                });
+            }
+        }
         // Channel c's sums are sums[c * len..(c + 1) * len], one per texel.
         let len = xs.len();
         sums.clear();
-        sums.resize(len * channels.len(), ([0.0; 4], 0.0));
+        set_sums.clear();
         let per_texel = weight.len() / xs.len().max(1);
         if surfaces.len() == weight.len() && per_texel > 0 {
             // Every subsample found its surface (analytic mappings): texel
@@ -580,16 +644,17 @@ impl BakeSpec {
             // channel at a time, each with its own loop (the channel is
             // known inside it, so nothing is matched per sample).
             if channels.len() > 1 {
-                self.sum_set(channels, sums, surfaces, weight, points);
+                self.sum_set(channels, set_sums, surfaces, weight, per_texel, normals);
                 return;
             }
+            sums.resize(len * channels.len(), ([0.0; 4], 0.0));
             for (c, &channel) in channels.iter().enumerate() {
-                let (slots, points) = (&mut sums[c * len..(c + 1) * len], &*points);
+                let (slots, normals) = (&mut sums[c * len..(c + 1) * len], &*normals);
                 match channel {
                     Channel::Color => sum_channel(slots, surfaces, weight, |s, _| self.value_of::<COLOR>(s, None)),
                     Channel::Height => sum_channel(slots, surfaces, weight, |s, _| self.value_of::<HEIGHT>(s, None)),
                     Channel::Normal => {
-                        sum_channel(slots, surfaces, weight, |s, k| self.value_of::<NORMAL>(s, points.get(k)));
+                        sum_channel(slots, surfaces, weight, |_, k| normals[k]);
                     }
                     Channel::Emission => {
                         sum_channel(slots, surfaces, weight, |s, _| self.value_of::<EMISSION>(s, None))
@@ -601,6 +666,7 @@ impl BakeSpec {
                 }
             }
         } else {
+            sums.resize(len * channels.len(), ([0.0; 4], 0.0));
             for (k, (s, &i)) in surfaces.iter().zip(found.iter()).enumerate() {
                 let t = texel[i as usize] as usize;
                 for (c, &channel) in channels.iter().enumerate() {
@@ -619,29 +685,26 @@ impl BakeSpec {
     fn sum_set(
         &self,
         channels: &[Channel],
-        sums: &mut [([f32; 4], f32)],
+        sums: &mut Vec<SetSum>,
         surfaces: &[Surface],
         weight: &[f32],
-        points: &[SurfacePoint],
+        per_texel: usize,
+        normals: &[[f32; 4]],
     ) {
-        let len = sums.len() / channels.len();
-        let per_texel = weight.len() / len.max(1);
-        let normals = channels.contains(&Channel::Normal);
+        let with_normals = channels.contains(&Channel::Normal);
         let runs = surfaces.chunks_exact(per_texel).zip(weight.chunks_exact(per_texel));
         for (t, (run, weights)) in runs.enumerate() {
             let mut set = SetSum::default();
             for (j, (s, &w)) in run.iter().zip(weights).enumerate() {
                 set.add(s, w);
-                if normals {
-                    let n = self.value_of::<NORMAL>(s, points.get(t * per_texel + j));
+                if with_normals {
+                    let n = normals[t * per_texel + j];
                     for (acc, c) in set.normal.iter_mut().zip(n) {
                         *acc += c * w;
                     }
                 }
             }
-            for (c, &channel) in channels.iter().enumerate() {
-                sums[c * len + t] = (set.of(channel), set.total);
-            }
+            sums.push(set);
         }
     }
 
@@ -740,16 +803,7 @@ impl BakeSpec {
 
     /// A texel from its weighted subsample sum.
     fn texel(&self, channel: Channel, sum: [f32; 4], weight: f32) -> Texel {
-        if weight > 0.0 {
-            let mut v = sum.map(|c| c / weight);
-            if channel == Channel::Normal {
-                let n = Vec3::new(v[0], v[1], v[2]).try_normalize().unwrap_or(Vec3::Z);
-                v = [n.x, n.y, n.z, 1.0];
-            }
-            (v, true)
-        } else {
-            ([0.0, 0.0, 0.0, 0.0], false)
-        }
+        texel_of(sum, weight, channel == Channel::Normal)
     }
 
     /// Bakes the rows `rows` of the spec's channel, in parallel; texels

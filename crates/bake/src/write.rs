@@ -68,25 +68,35 @@ fn srgb_8bit_in(table: &[f32], v: f32) -> f32 {
 
 /// [`srgb_8bit_in`] for a value about to be quantized by
 /// [`quantize_unclamped`]: below 0 it reads past the curve's start instead
-/// of clamping (and NaN stays NaN), which the saturating byte conversion
-/// turns into the byte clamping gives, 0; above 1 it reads the curve's end.
+/// of clamping (and NaN stays NaN), which quantizing turns into the byte
+/// clamping gives, 0; above 1 it reads the curve's end.
 /// The same bytes in fewer instructions (a third of a color map's writing).
 #[inline(always)]
 fn srgb_8bit_unclamped(table: &[f32; SRGB_INTERVALS + 1], v: f32) -> f32 {
     let x = v * SRGB_INTERVALS as f32;
     // Not `min`, which would take NaN to the end of the curve.
     let x = if x > SRGB_INTERVALS as f32 { SRGB_INTERVALS as f32 } else { x };
-    // Saturating: negative and NaN give 0, large values the last interval.
-    let i = (x as u32).min(SRGB_INTERVALS as u32 - 1) as usize;
+    // Negative and NaN read interval 0 (`max` takes NaN to 0), large
+    // values the last; with the index in range the conversion is one
+    // instruction, where a saturating `as` compares per value.
+    // SAFETY: `x.max(0.0)` is finite, within 0..=SRGB_INTERVALS.
+    let whole: u32 = unsafe { x.max(0.0).to_int_unchecked() };
+    let i = whole.min(SRGB_INTERVALS as u32 - 1) as usize;
     let t = x - i as f32;
     table[i] + t * (table[i + 1] - table[i])
 }
 
-/// The 8-bit level of `value` (0..1) dithered by `d`: the same byte as
-/// clamping to 0..1 first, since `as u8` saturates (and takes NaN to 0).
+/// The 8-bit level of `value` (0..1) dithered by `d`: the byte clamping to
+/// 0..1 first gives. Clamped with `max` and `min` (`max` takes NaN to 0)
+/// so the conversion is one vector instruction, where `as u8` saturates
+/// with compares per value.
 #[inline(always)]
+#[allow(clippy::manual_clamp)] // clamp would pass NaN through
 fn quantize_unclamped(value: f32, d: f32) -> u8 {
-    (value * 255.0 + 0.5 + d) as u8
+    let level = (value * 255.0 + 0.5 + d).max(0.0).min(255.0);
+    // SAFETY: `level` is finite and within 0..=255.
+    let level: i32 = unsafe { level.to_int_unchecked() };
+    level as u8
 }
 
 /// A texel's components as PNG stores them, in 0..1 (`bits` 8 reads the
@@ -101,24 +111,37 @@ fn png_components(channel: Channel, bits: u8, v: [f32; 4]) -> [f32; 3] {
     }
 }
 
-/// Deterministic dither in [−0.5, 0.5) of one quantization step for the
-/// three components of texel `x` of the row whose hash is `row`
-/// ([`row_hash`]): one 64-bit hash per texel, 21 bits per component.
+/// Deterministic dither hash of texel `x` of the row whose hash is `row`
+/// ([`row_hash`]): Wellons' lowbias32, 32-bit so a row of them is one
+/// vector loop.
 #[inline(always)]
-fn dither(x: usize, row: u64) -> [f32; 3] {
-    let mut h = (x as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ row;
-    h ^= h >> 31;
-    h = h.wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    h ^= h >> 29;
-    // 21-bit fields, exact in an f32 (converted through u32, one
-    // instruction where u64 takes several).
-    let field = |shift: u32| ((h >> shift) as u32 & 0x1f_ffff) as f32 * (1.0 / (1u32 << 21) as f32) - 0.5;
-    [field(43), field(22), field(1)]
+fn dither_hash(x: u32, row: u32) -> u32 {
+    let mut h = x.wrapping_mul(0x9e37_79b9) ^ row;
+    h ^= h >> 16;
+    h = h.wrapping_mul(0x7feb_352d);
+    h ^= h >> 15;
+    h = h.wrapping_mul(0x846c_a68b);
+    h ^ (h >> 16)
+}
+
+/// Component `k` (0 to 2) of the dither a texel's hash `h` gives: a
+/// 10-bit field as an offset in (−0.5, 0.5) of one quantization step,
+/// centred (field + ½ over 1024, less ½).
+#[inline(always)]
+fn dither_of(h: u32, k: usize) -> f32 {
+    ((h >> (11 * k)) & 0x3ff) as f32 * (1.0 / 1024.0) + (0.5 / 1024.0 - 0.5)
+}
+
+/// The three dither offsets of texel `x` of the row whose hash is `row`.
+#[cfg(test)]
+fn dither(x: u32, row: u32) -> [f32; 3] {
+    let h = dither_hash(x, row);
+    [dither_of(h, 0), dither_of(h, 1), dither_of(h, 2)]
 }
 
 /// The part of the dither hash that row `y` shares.
-fn row_hash(y: usize) -> u64 {
-    (y as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f)
+fn row_hash(y: usize) -> u32 {
+    (y as u32).wrapping_mul(0xc2b2_ae35) ^ ((y as u64 >> 32) as u32)
 }
 
 /// Encodes one row of texels (row `y` of the image) for PNG.
@@ -129,8 +152,7 @@ pub fn png_row(channel: Channel, bits: u8, y: usize, texels: &[Texel]) -> Vec<u8
     out
 }
 
-/// [`png_row`], appended to `out`: one loop per channel and depth, so
-/// nothing is matched per texel.
+/// [`png_row`], appended to `out`.
 pub fn png_row_into(channel: Channel, bits: u8, y: usize, texels: &[Texel], out: &mut Vec<u8>) {
     let comps = channel.components();
     if bits == 16 {
@@ -141,37 +163,86 @@ pub fn png_row_into(channel: Channel, bits: u8, y: usize, texels: &[Texel], out:
         }
         return;
     }
-    let row = row_hash(y);
     let start = out.len();
     out.resize(start + texels.len() * comps, 0);
     let bytes = &mut out[start..];
-    match channel {
-        Channel::Color | Channel::Emission => {
-            let table: &[f32; SRGB_INTERVALS + 1] = srgb_table().try_into().expect("the table's length");
-            for (x, ((v, _), px)) in texels.iter().zip(bytes.chunks_exact_mut(3)).enumerate() {
-                let d = dither(x, row);
-                for k in 0..3 {
-                    px[k] = quantize_unclamped(srgb_8bit_unclamped(table, v[k]), d[k]);
+    #[cfg(target_arch = "x86_64")]
+    if matches!(texcore::simd_level(), texcore::SimdLevel::Avx2 | texcore::SimdLevel::Avx512) {
+        // SAFETY: the level is reported only on processors with AVX2.
+        unsafe { quantize_row_avx2(channel, y, texels, bytes) };
+        return;
+    }
+    quantize_row(channel, y, texels, bytes);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn quantize_row_avx2(channel: Channel, y: usize, texels: &[Texel], bytes: &mut [u8]) {
+    quantize_row(channel, y, texels, bytes);
+}
+
+/// Texels [`quantize_row`] takes at a time: its buffers stay on the stack.
+const QUANTIZE_TEXELS: usize = 64;
+
+/// Row `y` of 8-bit texels into `bytes` (`components` per texel). A chunk
+/// at a time: the stored values (one loop per channel, so nothing is
+/// matched per texel), the dither hashes, then value plus dither to bytes
+/// as one flat loop, which vectorizes. Every instruction set gives the
+/// same bytes (no fused multiply-adds).
+#[inline(always)]
+fn quantize_row(channel: Channel, y: usize, texels: &[Texel], bytes: &mut [u8]) {
+    let comps = channel.components();
+    let row = row_hash(y);
+    let table: &[f32; SRGB_INTERVALS + 1] = srgb_table().try_into().expect("the table's length");
+    let mut values = [0.0f32; 3 * QUANTIZE_TEXELS];
+    let mut dithers = [0.0f32; 3 * QUANTIZE_TEXELS];
+    let mut hashes = [0u32; QUANTIZE_TEXELS];
+    for (c, (chunk, out)) in texels.chunks(QUANTIZE_TEXELS).zip(bytes.chunks_mut(QUANTIZE_TEXELS * comps)).enumerate() {
+        let n = chunk.len() * comps;
+        let (values, dithers, hashes) = (&mut values[..n], &mut dithers[..n], &mut hashes[..chunk.len()]);
+        match channel {
+            Channel::Color | Channel::Emission => {
+                for ((v, _), stored) in chunk.iter().zip(values.chunks_exact_mut(3)) {
+                    for k in 0..3 {
+                        stored[k] = srgb_8bit_unclamped(table, v[k]);
+                    }
+                }
+            }
+            Channel::Normal => {
+                for ((v, _), stored) in chunk.iter().zip(values.chunks_exact_mut(3)) {
+                    for k in 0..3 {
+                        stored[k] = v[k] * 0.5 + 0.5;
+                    }
+                }
+            }
+            Channel::Height => {
+                for ((v, _), stored) in chunk.iter().zip(values.iter_mut()) {
+                    *stored = 0.5 + HEIGHT_SCALE * v[0];
+                }
+            }
+            Channel::Opacity | Channel::Roughness => {
+                for ((v, _), stored) in chunk.iter().zip(values.iter_mut()) {
+                    *stored = v[0];
                 }
             }
         }
-        Channel::Normal => {
-            for (x, ((v, _), px)) in texels.iter().zip(bytes.chunks_exact_mut(3)).enumerate() {
-                let d = dither(x, row);
-                for k in 0..3 {
-                    px[k] = quantize_unclamped(v[k] * 0.5 + 0.5, d[k]);
+        let first = (c * QUANTIZE_TEXELS) as u32;
+        for (t, h) in hashes.iter_mut().enumerate() {
+            *h = dither_hash(first + t as u32, row);
+        }
+        if comps == 3 {
+            for (&h, d) in hashes.iter().zip(dithers.chunks_exact_mut(3)) {
+                for (k, d) in d.iter_mut().enumerate() {
+                    *d = dither_of(h, k);
                 }
             }
-        }
-        Channel::Height => {
-            for (x, ((v, _), b)) in texels.iter().zip(bytes.iter_mut()).enumerate() {
-                *b = quantize_unclamped(0.5 + HEIGHT_SCALE * v[0], dither(x, row)[0]);
+        } else {
+            for (&h, d) in hashes.iter().zip(dithers.iter_mut()) {
+                *d = dither_of(h, 0);
             }
         }
-        Channel::Opacity | Channel::Roughness => {
-            for (x, ((v, _), b)) in texels.iter().zip(bytes.iter_mut()).enumerate() {
-                *b = quantize_unclamped(v[0], dither(x, row)[0]);
-            }
+        for ((b, &v), &d) in out.iter_mut().zip(values.iter()).zip(dithers.iter()) {
+            *b = quantize_unclamped(v, d);
         }
     }
 }
@@ -440,6 +511,41 @@ mod tests {
             for d in [-0.5, -0.25, 0.0, 0.2, 0.499_999_9] {
                 assert_eq!(quantize_unclamped(srgb_8bit_unclamped(table, v), d), clamped(v, d, true), "sRGB {v} {d}");
                 assert_eq!(quantize_unclamped(v, d), clamped(v, d, false), "{v} {d}");
+            }
+        }
+    }
+
+    #[test]
+    fn every_instruction_set_quantizes_to_the_same_bytes() {
+        // Values across and past 0..1, NaN and infinities, in rows long
+        // enough for several chunks and a partial one.
+        let specials = [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -1e30, -1e-9, 0.0, 1.0, 2.0];
+        let texels: Vec<Texel> = (0..1000)
+            .map(|i| {
+                let v = |k: u32| {
+                    let h = dither_hash(i * 3 + k, 77);
+                    if h.is_multiple_of(17) {
+                        specials[(h >> 8) as usize % specials.len()]
+                    } else {
+                        (h >> 8) as f32 / 1.4e7 - 0.1
+                    }
+                };
+                ([v(0), v(1), v(2), 1.0], true)
+            })
+            .collect();
+        for channel in Channel::ALL {
+            let comps = channel.components();
+            let mut portable = vec![0; texels.len() * comps];
+            quantize_row(channel, 5, &texels, &mut portable);
+            let mut dispatched = Vec::new();
+            png_row_into(channel, 8, 5, &texels, &mut dispatched);
+            assert_eq!(portable, dispatched, "{channel:?}");
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                let mut avx2 = vec![0; texels.len() * comps];
+                // SAFETY: the processor has AVX2.
+                unsafe { quantize_row_avx2(channel, 5, &texels, &mut avx2) };
+                assert_eq!(portable, avx2, "{channel:?}");
             }
         }
     }
