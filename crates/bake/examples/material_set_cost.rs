@@ -1,7 +1,12 @@
 //! Where a material set's extra time goes, on the bake benchmark's workload
-//! (`benches/support/workload.rs`): shading and summing every channel
-//! against the color map alone (in memory, fastest of 10 alternating runs),
-//! then the time to encode each map from baked bands (one thread).
+//! (`benches/support/workload.rs`). First the whole cost, as the "files"
+//! benchmark measures it (every map written, PNG and EXR for height):
+//! color map and material set baked in alternation, 15 pairs, the median
+//! of the pairs' ratios, which a machine whose speed drifts between runs
+//! (shared cloud cores) does not move as it moves criterion's means. Then
+//! shading and summing every channel against the color map alone (in
+//! memory, fastest of 10 alternating runs), and the time to encode each
+//! map from baked bands (one thread).
 //!
 //! cargo run --release -p bake --example material_set_cost
 //! RAYON_NUM_THREADS=1 cargo run --release -p bake --example material_set_cost
@@ -16,6 +21,7 @@ use bake::{Channel, Texel};
 
 fn main() {
     let (spec, material) = workload::workload();
+    files_ratio(&spec, &material);
     let bands = || (0..spec.height).step_by(bake::BAND).map(|start| start..(start + bake::BAND).min(spec.height));
     let sets = [vec![Channel::Color], Channel::ALL.to_vec()];
     // Tables are measured on first use: once before timing.
@@ -76,4 +82,40 @@ fn main() {
         let exr_ms = t.elapsed().as_secs_f64() * 1e3;
         println!("encoding {:9}: 8-bit PNG {png_ms:4.0} ms, EXR {exr_ms:4.0} ms", channel.name());
     }
+}
+
+/// The material set's cost over the color map's, both written to files
+/// as `benches/bake.rs` "files" writes them: the median ratio of 15
+/// alternating pairs, with the fastest of each.
+fn files_ratio(spec: &bake::BakeSpec, material: &texcore::PreparedMaterial) {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let path =
+        |c: Channel| dir.path().join(format!("sky_{}.{}", c.name(), if c == Channel::Height { "exr" } else { "png" }));
+    let paths: Vec<_> = Channel::ALL.iter().map(|&c| path(c)).collect();
+    let color = [map_file(&paths[0], Channel::Color)];
+    let set: Vec<_> = Channel::ALL.iter().zip(&paths).map(|(&c, p)| map_file(p, c)).collect();
+    let time = |maps: &[bake::MapFile<'_>]| {
+        let t = Instant::now();
+        bake::bake_set_to_files(material, spec, 0..spec.height, maps, 0, &()).expect("written");
+        t.elapsed().as_secs_f64()
+    };
+    time(&set);
+    let (mut ratios, mut best) = (Vec::new(), [f64::MAX; 2]);
+    for _ in 0..15 {
+        let (c, s) = (time(&color), time(&set));
+        ratios.push(s / c);
+        best = [best[0].min(c), best[1].min(s)];
+    }
+    ratios.sort_by(f64::total_cmp);
+    println!(
+        "written to files: color {:.0} ms, material set {:.0} ms (fastest); median ratio {:.2}x",
+        best[0] * 1e3,
+        best[1] * 1e3,
+        ratios[ratios.len() / 2]
+    );
+}
+
+/// The 8-bit map of `channel` at `path`.
+fn map_file(path: &std::path::Path, channel: Channel) -> bake::MapFile<'_> {
+    bake::MapFile { path, channel, format: bake::write::Format::of(path).expect("png or exr"), bits: 8 }
 }

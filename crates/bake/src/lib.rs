@@ -166,65 +166,93 @@ pub fn bake_set_to_files(
         });
     }
     std::thread::scope(|scope| -> Result<()> {
-        // Every map is encoded on a thread of its own, fed a band at a time,
-        // while the next band is baked.
+        // Each EXR is encoded on a thread of its own, fed a band at a time
+        // (the encoder pulls its pixels through one call per file).
         let mut feeds = Vec::new();
         let mut writers = Vec::new();
-        for (m, png) in maps.iter().zip(pngs.drain(..)) {
+        for m in maps {
+            if m.format != Format::Exr {
+                feeds.push(None);
+                continue;
+            }
             let (feed, bands) = mpsc::sync_channel::<Vec<Texel>>(1);
-            feeds.push(feed);
-            let first_row = rows.start;
+            feeds.push(Some(feed));
             writers.push(scope.spawn(move || -> Result<PendingFile> {
-                match png {
-                    Some(mut png) => {
-                        let mut done = 0;
-                        while let Ok(texels) = bands.recv() {
-                            let mut bytes = Vec::new();
-                            for (k, row) in texels.chunks(width).enumerate() {
-                                png_row_into(m.channel, m.bits, first_row + done + k, row, &mut bytes);
-                            }
-                            done += texels.len() / width.max(1);
-                            png.write_rows(&bytes).with_context(|| format!("{}", m.path.display()))?;
-                        }
-                        if done < band_height {
-                            return Err(Cancelled.into());
-                        }
-                        png.finish_pending().with_context(|| format!("{}", m.path.display()))
-                    }
-                    None => {
-                        // The encoder asks for bands in row order, as they
-                        // are sent; once the sender is gone (a failed or
-                        // cancelled bake) it gets empty texels and the file
-                        // is discarded.
-                        let bands = Mutex::new(bands);
-                        let band = |r: Range<usize>| {
-                            let next = bands.lock().unwrap_or_else(std::sync::PoisonError::into_inner).recv();
-                            next.unwrap_or_else(|_| vec![([0.0; 4], false); r.len() * width])
-                        };
-                        write_exr_pending(m.path, width, band_height, m.channel, rows_per_band, &band, piece)
-                    }
-                }
+                // The encoder asks for bands in row order, as they are
+                // sent; once the sender is gone (a failed or cancelled
+                // bake) it gets empty texels and the file is discarded.
+                let bands = Mutex::new(bands);
+                let band = |r: Range<usize>| {
+                    let next = bands.lock().unwrap_or_else(std::sync::PoisonError::into_inner).recv();
+                    next.unwrap_or_else(|_| vec![([0.0; 4], false); r.len() * width])
+                };
+                write_exr_pending(m.path, width, band_height, m.channel, rows_per_band, &band, piece)
             }));
         }
+        // PNG bands are encoded in the bake's own thread pool while the
+        // next band bakes: threads of their own, one per map, took cores
+        // from the bake on small machines.
+        // Rows encoded into every PNG so far, and the band baked but not
+        // yet encoded (its first row, then a texel array per map).
+        let mut encoded = 0;
+        let mut held: Option<(usize, Vec<Option<Vec<Texel>>>)> = None;
         let mut cancelled = false;
-        'bands: for start in (0..band_height).step_by(rows_per_band) {
+        let mut failed = None;
+        for start in (0..band_height).step_by(rows_per_band) {
             if progress.cancelled() {
                 cancelled = true;
                 break;
             }
             let end = (start + rows_per_band).min(band_height);
-            let band = finished_rows_of(material, spec, &channels, rows.start + start..rows.start + end, margin);
-            progress.rows_done(end - start);
-            for (texels, feed) in band.into_iter().zip(&feeds) {
-                // A writer that stopped reports its error when joined.
-                if feed.send(texels).is_err() {
-                    break 'bands;
+            let (band, written) = rayon::join(
+                || finished_rows_of(material, spec, &channels, rows.start + start..rows.start + end, margin),
+                || encode_png_bands(maps, &mut pngs, width, held.take()),
+            );
+            match written {
+                Ok(rows) => encoded += rows,
+                Err(e) => {
+                    failed = Some(e);
+                    break;
                 }
+            }
+            progress.rows_done(end - start);
+            let mut for_pngs = Vec::with_capacity(band.len());
+            let mut writer_gone = false;
+            for (texels, feed) in band.into_iter().zip(&feeds) {
+                match feed {
+                    // A writer that stopped reports its error when joined.
+                    Some(feed) => {
+                        writer_gone |= feed.send(texels).is_err();
+                        for_pngs.push(None);
+                    }
+                    None => for_pngs.push(Some(texels)),
+                }
+            }
+            held = Some((rows.start + start, for_pngs));
+            if writer_gone {
+                break;
+            }
+        }
+        if failed.is_none() {
+            match encode_png_bands(maps, &mut pngs, width, held.take()) {
+                Ok(rows) => encoded += rows,
+                Err(e) => failed = Some(e),
             }
         }
         drop(feeds);
         let mut pending = Vec::new();
-        let mut errors = Vec::new();
+        let mut errors: Vec<anyhow::Error> = failed.into_iter().collect();
+        for (m, png) in maps.iter().zip(pngs.drain(..)) {
+            let Some(png) = png else { continue };
+            if encoded < band_height || !errors.is_empty() {
+                errors.push(Cancelled.into());
+                continue;
+            }
+            match png.finish_pending().with_context(|| format!("{}", m.path.display())) {
+                Ok(file) => pending.push(file),
+                Err(e) => errors.push(e),
+            }
+        }
         for writer in writers {
             match writer.join() {
                 Ok(Ok(file)) => pending.push(file),
@@ -248,6 +276,29 @@ pub fn bake_set_to_files(
         }
         Ok(())
     })
+}
+
+/// Encodes one baked band (its first row in the map, then one texel array
+/// per map, `None` for maps not written as PNG) into the PNG streams, the
+/// maps in parallel; gives the band's rows (0 without a band).
+fn encode_png_bands(
+    maps: &[MapFile<'_>],
+    pngs: &mut [Option<PngStream>],
+    width: usize,
+    band: Option<(usize, Vec<Option<Vec<Texel>>>)>,
+) -> Result<usize> {
+    use rayon::prelude::*;
+    let Some((first, texels)) = band else { return Ok(0) };
+    let rows = texels.iter().flatten().next().map_or(0, |t| t.len() / width.max(1));
+    pngs.par_iter_mut().zip(texels).zip(maps).try_for_each(|((png, texels), m)| -> Result<()> {
+        let (Some(png), Some(texels)) = (png, texels) else { return Ok(()) };
+        let mut bytes = Vec::with_capacity(texels.len() * m.channel.components() * usize::from(m.bits / 8));
+        for (k, row) in texels.chunks(width.max(1)).enumerate() {
+            png_row_into(m.channel, m.bits, first + k, row, &mut bytes);
+        }
+        png.write_rows(&bytes).with_context(|| format!("{}", m.path.display()))
+    })?;
+    Ok(rows)
 }
 
 /// Rows `rows` of the finished map. Mesh maps grow their islands by
