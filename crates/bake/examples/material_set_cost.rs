@@ -94,21 +94,35 @@ fn files_ratio(spec: &bake::BakeSpec, material: &texcore::PreparedMaterial) {
     let paths: Vec<_> = Channel::ALL.iter().map(|&c| path(c)).collect();
     let color = [map_file(&paths[0], Channel::Color)];
     let set: Vec<_> = Channel::ALL.iter().zip(&paths).map(|(&c, p)| map_file(p, c)).collect();
+    let pngs: Vec<_> = set.iter().filter(|m| m.channel != Channel::Height).cloned().collect();
+    pair_ratio(spec, material, &color, &set, "material set");
+    pair_ratio(spec, material, &color, &pngs, "the set's five PNGs");
+}
+
+/// `maps` against `color` baked in alternation: the fastest of each and
+/// the median of 15 pairs' ratios.
+fn pair_ratio(
+    spec: &bake::BakeSpec,
+    material: &texcore::PreparedMaterial,
+    color: &[bake::MapFile<'_>],
+    set: &[bake::MapFile<'_>],
+    name: &str,
+) {
     let time = |maps: &[bake::MapFile<'_>]| {
         let t = Instant::now();
         bake::bake_set_to_files(material, spec, 0..spec.height, maps, 0, &()).expect("written");
         t.elapsed().as_secs_f64()
     };
-    time(&set);
+    time(set);
     let (mut ratios, mut best) = (Vec::new(), [f64::MAX; 2]);
     for _ in 0..15 {
-        let (c, s) = (time(&color), time(&set));
+        let (c, s) = (time(color), time(set));
         ratios.push(s / c);
         best = [best[0].min(c), best[1].min(s)];
     }
     ratios.sort_by(f64::total_cmp);
     println!(
-        "written to files: color {:.0} ms, material set {:.0} ms (fastest); median ratio {:.2}x",
+        "written to files: color {:.0} ms, {name} {:.0} ms (fastest); median ratio {:.2}x",
         best[0] * 1e3,
         best[1] * 1e3,
         ratios[ratios.len() / 2]
