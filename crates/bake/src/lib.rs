@@ -191,9 +191,9 @@ pub fn bake_set_to_files(
         }
         // PNG bands are encoded in the bake's own thread pool while the
         // next band bakes: threads of their own, one per map, took cores
-        // from the bake on small machines.
-        // Rows encoded into every PNG so far, and the band baked but not
-        // yet encoded (its first row, then a texel array per map).
+        // from the bake on small machines. `encoded` counts the rows in
+        // every PNG so far; `held` is the band baked but not yet encoded
+        // (its first row, then a texel array per map).
         let mut encoded = 0;
         let mut held: Option<(usize, Vec<Option<Vec<Texel>>>)> = None;
         let mut cancelled = false;

@@ -598,7 +598,7 @@ impl BakeSpec {
         let Block { texel, weight, u, v, points, normals, found, ctxs, surfaces, sums, set_sums, trig, .. } = block;
         let inverse_size = Vec2::new(1.0 / self.width as f32, 1.0 / self.height as f32);
         // Analytic mappings build each context straight from its sines and
-        // cosines; only normal maps keep the frames.
+        // cosines; normal maps rebuild the frames after shading.
         ctxs.clear();
         if matches!(self.mapping, Mapping::Mesh(_)) {
             ctxs.extend(points.iter().map(|sp| self.context(sp, inverse_size)));

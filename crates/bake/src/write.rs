@@ -175,6 +175,7 @@ pub fn png_row_into(channel: Channel, bits: u8, y: usize, texels: &[Texel], out:
     quantize_row(channel, y, texels, bytes);
 }
 
+/// [`quantize_row`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn quantize_row_avx2(channel: Channel, y: usize, texels: &[Texel], bytes: &mut [u8]) {
