@@ -74,11 +74,9 @@ fn main() {
         let png_ms = t.elapsed().as_secs_f64() * 1e3;
         let exr = dir.path().join(format!("{}.exr", channel.name()));
         let t = Instant::now();
-        let band = |rows: std::ops::Range<usize>| baked[rows.start / bake::BAND][c].clone();
-        bake::write::write_exr_pending(&exr, spec.width, spec.height, channel, bake::BAND, &band, None)
-            .expect("written")
-            .commit()
-            .expect("renamed");
+        let map = bake::write::ExrMap::new(spec.width, spec.height, channel, None);
+        let band = |rows: std::ops::Range<usize>| map.compress(rows.start, &baked[rows.start / bake::BAND][c]);
+        map.write_pending(&exr, bake::BAND, &band).expect("written").commit().expect("renamed");
         let exr_ms = t.elapsed().as_secs_f64() * 1e3;
         println!("encoding {:9}: 8-bit PNG {png_ms:4.0} ms, EXR {exr_ms:4.0} ms", channel.name());
     }

@@ -27,7 +27,7 @@ use texcore::glam::Vec2;
 
 use texcore::file::PendingFile;
 
-use crate::write::{Format, PngStream, png_row_into, write_exr_pending};
+use crate::write::{ExrBand, ExrMap, Format, PngStream, png_row_into};
 
 pub use crate::spec::{BakeSpec, Channel, Filter, Green, Mapping, MappingKind, NormalSpace, Texel};
 
@@ -165,77 +165,90 @@ pub fn bake_set_to_files(
             Format::Exr => None,
         });
     }
+    let exrs: Vec<Option<ExrMap>> = maps
+        .iter()
+        .map(|m| (m.format == Format::Exr).then(|| ExrMap::new(width, band_height, m.channel, piece)))
+        .collect();
     std::thread::scope(|scope| -> Result<()> {
-        // Each EXR is encoded on a thread of its own, fed a band at a time
-        // (the encoder pulls its pixels through one call per file).
+        // Each EXR is written on a thread of its own, fed its compressed
+        // lines a band at a time.
         let mut feeds = Vec::new();
         let mut writers = Vec::new();
-        for m in maps {
-            if m.format != Format::Exr {
+        for (m, exr) in maps.iter().zip(&exrs) {
+            let Some(exr) = exr else {
                 feeds.push(None);
                 continue;
-            }
-            let (feed, bands) = mpsc::sync_channel::<Vec<Texel>>(1);
+            };
+            let (feed, bands) = mpsc::sync_channel::<ExrBand>(1);
             feeds.push(Some(feed));
             writers.push(scope.spawn(move || -> Result<PendingFile> {
-                // The encoder asks for bands in row order, as they are
+                // The writer asks for bands in row order, as they are
                 // sent; once the sender is gone (a failed or cancelled
-                // bake) it gets empty texels and the file is discarded.
+                // bake) it stops and the file is discarded.
                 let bands = Mutex::new(bands);
-                let band = |r: Range<usize>| {
+                let band = |_: Range<usize>| -> Result<ExrBand> {
                     let next = bands.lock().unwrap_or_else(std::sync::PoisonError::into_inner).recv();
-                    next.unwrap_or_else(|_| vec![([0.0; 4], false); r.len() * width])
+                    next.map_err(|_| Cancelled.into())
                 };
-                write_exr_pending(m.path, width, band_height, m.channel, rows_per_band, &band, piece)
+                exr.write_pending(m.path, rows_per_band, &band)
             }));
         }
-        // PNG bands are encoded in the bake's own thread pool while the
-        // next band bakes: threads of their own, one per map, took cores
-        // from the bake on small machines. `encoded` counts the rows in
-        // every PNG so far; `held` is the band baked but not yet encoded
-        // (its first row, then a texel array per map).
+        // Bands are encoded in the bake's own thread pool while the next
+        // band bakes (threads of their own, one per map, took cores from
+        // the bake on small machines): PNG rows straight into their
+        // streams, EXR lines compressed and handed to their writers. `encoded` counts the
+        // rows in every map so far; `held` is the band baked but not yet
+        // encoded (its first row, then a texel array per map).
         let mut encoded = 0;
-        let mut held: Option<(usize, Vec<Option<Vec<Texel>>>)> = None;
+        let mut held: Option<(usize, Vec<Vec<Texel>>)> = None;
+        // The arrays of the band encoded last, baked into again.
+        let mut spare: Vec<Vec<Texel>> = Vec::new();
         let mut cancelled = false;
         let mut failed = None;
+        // Hands a band's EXR lines to their writers; false once one has
+        // stopped (it reports its error when joined).
+        let feed_exrs = |lines: Vec<Option<ExrBand>>| {
+            let mut all_took = true;
+            for (lines, feed) in lines.into_iter().zip(&feeds) {
+                if let (Some(lines), Some(feed)) = (lines, feed) {
+                    all_took &= feed.send(lines).is_ok();
+                }
+            }
+            all_took
+        };
         for start in (0..band_height).step_by(rows_per_band) {
             if progress.cancelled() {
                 cancelled = true;
                 break;
             }
             let end = (start + rows_per_band).min(band_height);
+            let reuse = std::mem::take(&mut spare);
             let (band, written) = rayon::join(
-                || finished_rows_of(material, spec, &channels, rows.start + start..rows.start + end, margin),
-                || encode_png_bands(maps, &mut pngs, width, held.take()),
+                || finished_rows_into(material, spec, &channels, rows.start + start..rows.start + end, margin, reuse),
+                || encode_bands(maps, &mut pngs, &exrs, rows.start, width, held.take()),
             );
             match written {
-                Ok(rows) => encoded += rows,
+                Ok(band) => {
+                    encoded += band.rows;
+                    spare = band.arrays;
+                    if !feed_exrs(band.exr_lines) {
+                        break;
+                    }
+                }
                 Err(e) => {
                     failed = Some(e);
                     break;
                 }
             }
             progress.rows_done(end - start);
-            let mut for_pngs = Vec::with_capacity(band.len());
-            let mut writer_gone = false;
-            for (texels, feed) in band.into_iter().zip(&feeds) {
-                match feed {
-                    // A writer that stopped reports its error when joined.
-                    Some(feed) => {
-                        writer_gone |= feed.send(texels).is_err();
-                        for_pngs.push(None);
-                    }
-                    None => for_pngs.push(Some(texels)),
-                }
-            }
-            held = Some((rows.start + start, for_pngs));
-            if writer_gone {
-                break;
-            }
+            held = Some((rows.start + start, band));
         }
         if failed.is_none() {
-            match encode_png_bands(maps, &mut pngs, width, held.take()) {
-                Ok(rows) => encoded += rows,
+            match encode_bands(maps, &mut pngs, &exrs, rows.start, width, held.take()) {
+                Ok(band) => {
+                    encoded += band.rows;
+                    feed_exrs(band.exr_lines);
+                }
                 Err(e) => failed = Some(e),
             }
         }
@@ -278,27 +291,55 @@ pub fn bake_set_to_files(
     })
 }
 
+/// A band [`encode_bands`] has encoded.
+struct EncodedBand {
+    /// Its rows (0 without a band).
+    rows: usize,
+    /// Its texel arrays, for the next band to be baked into.
+    arrays: Vec<Vec<Texel>>,
+    /// Per map, an EXR's compressed lines (none for PNG maps).
+    exr_lines: Vec<Option<ExrBand>>,
+}
+
 /// Encodes one baked band (its first row in the map, then one texel array
-/// per map, `None` for maps not written as PNG) into the PNG streams, the
-/// maps in parallel; gives the band's rows (0 without a band).
-fn encode_png_bands(
+/// per map): PNG rows go into their streams, EXR maps get their lines
+/// compressed for their writers; the maps in parallel. `first_row` is the
+/// map's row where the files start (a band of a larger map starts later).
+fn encode_bands(
     maps: &[MapFile<'_>],
     pngs: &mut [Option<PngStream>],
+    exrs: &[Option<ExrMap>],
+    first_row: usize,
     width: usize,
-    band: Option<(usize, Vec<Option<Vec<Texel>>>)>,
-) -> Result<usize> {
+    band: Option<(usize, Vec<Vec<Texel>>)>,
+) -> Result<EncodedBand> {
     use rayon::prelude::*;
-    let Some((first, texels)) = band else { return Ok(0) };
-    let rows = texels.iter().flatten().next().map_or(0, |t| t.len() / width.max(1));
-    pngs.par_iter_mut().zip(texels).zip(maps).try_for_each(|((png, texels), m)| -> Result<()> {
-        let (Some(png), Some(texels)) = (png, texels) else { return Ok(()) };
-        let mut bytes = Vec::with_capacity(texels.len() * m.channel.components() * usize::from(m.bits / 8));
-        for (k, row) in texels.chunks(width.max(1)).enumerate() {
-            png_row_into(m.channel, m.bits, first + k, row, &mut bytes);
-        }
-        png.write_rows(&bytes).with_context(|| format!("{}", m.path.display()))
-    })?;
-    Ok(rows)
+    let Some((first, texels)) = band else {
+        return Ok(EncodedBand { rows: 0, arrays: Vec::new(), exr_lines: Vec::new() });
+    };
+    let rows = texels.first().map_or(0, |t| t.len() / width.max(1));
+    let exr_lines = pngs
+        .par_iter_mut()
+        .zip(exrs)
+        .zip(&texels)
+        .zip(maps)
+        .map(|(((png, exr), texels), m)| -> Result<Option<ExrBand>> {
+            if let Some(exr) = exr {
+                return exr.compress(first - first_row, texels).map(Some);
+            }
+            let Some(png) = png else { return Ok(None) };
+            let mut bytes = Vec::new();
+            // A row at a time: one row's bytes stay in cache on their way
+            // to the encoder, where a band's would be fresh megabytes.
+            for (k, row) in texels.chunks(width.max(1)).enumerate() {
+                bytes.clear();
+                png_row_into(m.channel, m.bits, first + k, row, &mut bytes);
+                png.write_rows(&bytes).with_context(|| format!("{}", m.path.display()))?;
+            }
+            Ok(None)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(EncodedBand { rows, arrays: texels, exr_lines })
 }
 
 /// Rows `rows` of the finished map. Mesh maps grow their islands by
@@ -321,10 +362,23 @@ pub fn finished_rows_of(
     rows: Range<usize>,
     margin: usize,
 ) -> Vec<Vec<Texel>> {
+    finished_rows_into(material, spec, channels, rows, margin, Vec::new())
+}
+
+/// [`finished_rows_of`] written into the arrays of an earlier band where
+/// it can (see [`BakeSpec::rows_of_into`]).
+fn finished_rows_into(
+    material: &PreparedMaterial,
+    spec: &BakeSpec,
+    channels: &[Channel],
+    rows: Range<usize>,
+    margin: usize,
+    reuse: Vec<Vec<Texel>>,
+) -> Vec<Vec<Texel>> {
     let margin = useful_margin(spec, margin);
     let rows = rows.start.min(spec.height)..rows.end.min(spec.height);
     if !matches!(spec.mapping, Mapping::Mesh(_)) || margin == 0 {
-        return spec.rows_of(material, channels, rows);
+        return spec.rows_of_into(material, channels, rows, reuse);
     }
     let baked = rows.start.saturating_sub(margin)..(rows.end + margin).min(spec.height);
     let keep = (rows.start - baked.start) * spec.width..(rows.end - baked.start) * spec.width;

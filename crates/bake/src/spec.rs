@@ -172,6 +172,44 @@ impl Mapping {
             Mapping::Mesh(_) => {}
         }
     }
+
+    /// [`Mapping::extend_analytic`] with `extra[i]` beside each frame (as
+    /// many as there are map positions), in one zipped loop: `f` sees
+    /// both.
+    #[inline(always)]
+    fn extend_analytic_zipped<T, X>(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        trig: &Trig,
+        extra: &[X],
+        out: &mut Vec<T>,
+        mut f: impl FnMut(SurfacePoint, &X) -> T,
+    ) {
+        let [sin_a, cos_a, sin_b, cos_b] = &trig.0;
+        match self {
+            Mapping::Sphere => out.extend(
+                sin_a
+                    .iter()
+                    .zip(cos_a)
+                    .zip(sin_b.iter().zip(cos_b))
+                    .zip(extra)
+                    .map(|(((&sl, &cl), (&sb, &cb)), x)| f(mapping::sphere_frame(sl, cl, sb, cb), x)),
+            ),
+            Mapping::Cylinder => out.extend(
+                sin_a
+                    .iter()
+                    .zip(cos_a)
+                    .zip(v)
+                    .zip(extra)
+                    .map(|(((&s, &c), &v), x)| f(mapping::cylinder_frame(s, c, v), x)),
+            ),
+            Mapping::Plane | Mapping::Tile => {
+                out.extend(u.iter().zip(v).zip(extra).map(|((&u, &v), x)| f(mapping::plane(Vec2::new(u, v)), x)))
+            }
+            Mapping::Mesh(_) => {}
+        }
+    }
 }
 
 /// `sin` and `cos` of `angle(x)` for every `x`, in one loop that
@@ -474,6 +512,8 @@ struct Block {
     sums: Vec<([f32; 4], f32)>,
     /// A material set's sums per texel, every channel's at once.
     set_sums: Vec<SetSum>,
+    /// The surfaces' normals, gathered for the normal map's frames.
+    shaded_normals: Vec<Vec3>,
 }
 
 impl BakeSpec {
@@ -531,17 +571,21 @@ impl BakeSpec {
             EMISSION => [s.emission.x, s.emission.y, s.emission.z, 1.0],
             OPACITY => [s.opacity, 0.0, 0.0, 1.0],
             ROUGHNESS => [s.roughness, 0.0, 0.0, 1.0],
-            _ => {
-                let n = match (self.normal_space, sp) {
-                    (NormalSpace::Object, _) | (NormalSpace::Tangent, None) => s.normal,
-                    (NormalSpace::Tangent, Some(sp)) => {
-                        let green = if self.green == Green::Directx { -1.0 } else { 1.0 };
-                        Vec3::new(s.normal.dot(sp.tangent), green * s.normal.dot(sp.bitangent), s.normal.dot(sp.n))
-                    }
-                };
-                [n.x, n.y, n.z, 1.0]
-            }
+            _ => self.normal_value(s.normal, sp),
         }
+    }
+
+    /// The normal map's value of the shaded normal `normal` at `sp`.
+    #[inline(always)]
+    fn normal_value(&self, normal: Vec3, sp: Option<&SurfacePoint>) -> [f32; 4] {
+        let n = match (self.normal_space, sp) {
+            (NormalSpace::Object, _) | (NormalSpace::Tangent, None) => normal,
+            (NormalSpace::Tangent, Some(sp)) => {
+                let green = if self.green == Green::Directx { -1.0 } else { 1.0 };
+                Vec3::new(normal.dot(sp.tangent), green * normal.dot(sp.bitangent), normal.dot(sp.n))
+            }
+        };
+        [n.x, n.y, n.z, 1.0]
     }
 
     /// Bakes row `y` into `out`, a block of texels at a time: each block's subsamples
@@ -595,7 +639,22 @@ impl BakeSpec {
     /// `channels[c]`, or, for a set of channels on an analytic mapping,
     /// `block.set_sums[t]` holds every channel's sums (`sums` is empty).
     fn shade_located(&self, material: &PreparedMaterial, channels: &[Channel], xs: Range<usize>, block: &mut Block) {
-        let Block { texel, weight, u, v, points, normals, found, ctxs, surfaces, sums, set_sums, trig, .. } = block;
+        let Block {
+            texel,
+            weight,
+            u,
+            v,
+            points,
+            normals,
+            shaded_normals,
+            found,
+            ctxs,
+            surfaces,
+            sums,
+            set_sums,
+            trig,
+            ..
+        } = block;
         let inverse_size = Vec2::new(1.0 / self.width as f32, 1.0 / self.height as f32);
         // Analytic mappings build each context straight from its sines and
         // cosines; normal maps rebuild the frames after shading.
@@ -625,11 +684,14 @@ impl BakeSpec {
                 normals.extend(surfaces.iter().zip(points.iter()).map(|(s, sp)| self.value_of::<NORMAL>(s, Some(sp))));
             } else {
                 // Each subsample's frame is rebuilt from its sines and
-                // cosines and used at once: keeping whole surface points
-                // cost more than the normals themselves.
-                let mut shaded = surfaces.iter();
-                self.mapping.extend_analytic(u, v, trig, normals, |sp| {
-                    shaded.next().map_or([0.0, 0.0, 1.0, 1.0], |s| self.value_of::<NORMAL>(s, Some(&sp)))
+                // cosines and used at once (keeping whole surface points
+                // cost more than the normals themselves), in one loop over
+                // arrays that vectorizes, the shaded normals gathered out
+                // of the surfaces first.
+                shaded_normals.clear();
+                shaded_normals.extend(surfaces.iter().map(|s| s.normal));
+                self.mapping.extend_analytic_zipped(u, v, trig, shaded_normals, normals, |sp, &n| {
+                    self.normal_value(n, Some(&sp))
                 });
             }
         }
@@ -818,10 +880,33 @@ impl BakeSpec {
     /// array (row-major) per channel.
     #[must_use]
     pub fn rows_of(&self, material: &PreparedMaterial, channels: &[Channel], rows: Range<usize>) -> Vec<Vec<Texel>> {
+        self.rows_of_into(material, channels, rows, Vec::new())
+    }
+
+    /// [`BakeSpec::rows_of`] into the arrays `reuse` of an earlier band
+    /// (one per channel, or none): every texel is written, so arrays of
+    /// the band's size are used as they are, neither cleared nor
+    /// allocated again, which a bake streaming band after band saves in
+    /// zeroing and page faults (six maps' bands are 16 MB).
+    #[must_use]
+    pub fn rows_of_into(
+        &self,
+        material: &PreparedMaterial,
+        channels: &[Channel],
+        rows: Range<usize>,
+        reuse: Vec<Vec<Texel>>,
+    ) -> Vec<Vec<Texel>> {
         // One array per channel, each row of each written in place by the
         // worker that bakes the row (each worker reuses its block buffers).
-        let mut sets: Vec<Vec<Texel>> =
-            channels.iter().map(|_| vec![([0.0; 4], false); rows.len() * self.width]).collect();
+        let len = rows.len() * self.width;
+        let mut sets = reuse;
+        sets.resize_with(channels.len(), Vec::new);
+        for set in &mut sets {
+            if set.len() != len {
+                set.clear();
+                set.resize(len, ([0.0; 4], false));
+            }
+        }
         let mut row_slices: Vec<Vec<&mut [Texel]>> =
             (0..rows.len()).map(|_| Vec::with_capacity(channels.len())).collect();
         for set in &mut sets {

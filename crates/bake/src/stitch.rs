@@ -171,7 +171,8 @@ fn stitch_exr(pieces: &[PathBuf], out: &Path) -> Result<()> {
     }
     let loaded = std::sync::Mutex::new(Loaded { index: usize::MAX, texels: Vec::new() });
     let failed = std::sync::Mutex::new(None);
-    let row = |rows: std::ops::Range<usize>| -> Vec<Texel> {
+    let map = crate::write::ExrMap::new(width, height, channel, None);
+    let row = |rows: std::ops::Range<usize>| -> Result<crate::write::ExrBand> {
         let y = rows.start;
         let index = opened.iter().position(|o| (o.piece.start..o.piece.end).contains(&y)).unwrap_or(0);
         let piece = &opened[index];
@@ -187,9 +188,9 @@ fn stitch_exr(pieces: &[PathBuf], out: &Path) -> Result<()> {
             };
         }
         let start = (y - piece.piece.start) * width;
-        cache.texels[start..start + width * rows.len()].to_vec()
+        map.compress(y, &cache.texels[start..start + width * rows.len()])
     };
-    let pending = crate::write::write_exr_pending(out, width, height, channel, 1, &row, None)?;
+    let pending = map.write_pending(out, 1, &row)?;
     if let Some(e) = failed.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner) {
         return Err(e);
     }

@@ -383,97 +383,198 @@ impl std::str::FromStr for Piece {
     }
 }
 
-/// Writes an OpenEXR float map whose texels come from `band(rows)`, a band
-/// of rows at a time: the encoder asks for pixels in row order and only the
-/// current band is held, so memory stays bounded at any size. Channels: R,
-/// G, B, A for color; R, G, B for normal and emission; a single Y for
-/// height, opacity and roughness. A band of a larger map records its
-/// `piece` in a text attribute (as PNG bands do), for `stitch`. The
-/// complete file waits beside `path`, to be committed with the other maps
-/// of its bake.
-///
-/// # Errors
-/// On a write error; the target is untouched.
-pub fn write_exr_pending(
-    path: &Path,
+/// The channels of `channel`'s EXR in the order the file stores them (by
+/// name), each with the texel component it holds: R, G, B, A for color;
+/// R, G, B for normal and emission; a single Y for height, opacity and
+/// roughness.
+fn exr_channels(channel: Channel) -> &'static [(&'static str, usize)] {
+    match channel {
+        Channel::Color => &[("A", 3), ("B", 2), ("G", 1), ("R", 0)],
+        Channel::Normal | Channel::Emission => &[("B", 2), ("G", 1), ("R", 0)],
+        Channel::Height | Channel::Opacity | Channel::Roughness => &[("Y", 0)],
+    }
+}
+
+/// An OpenEXR float map being written: its layout (size, the channel's
+/// layout, a band's piece) and the compression of its lines, so that
+/// bands can be compressed where the texels are (the bake's thread pool)
+/// and only written in order where the file is. The file holds
+/// RLE-compressed scan lines: lossless, and cheap on the constant maps a
+/// set often has.
+pub struct ExrMap {
+    headers: exr::meta::Headers,
+    channel: Channel,
     width: usize,
     height: usize,
-    channel: Channel,
-    rows_per_band: usize,
-    band: &(dyn Fn(std::ops::Range<usize>) -> Vec<Texel> + Sync),
-    piece: Option<Piece>,
-) -> Result<PendingFile> {
-    use exr::meta::attribute::{AttributeValue, Text};
-    use exr::prelude::*;
-    struct Cached {
-        rows: std::ops::Range<usize>,
-        texels: Vec<Texel>,
-    }
-    let cache = std::sync::Mutex::new(Cached { rows: 0..0, texels: Vec::new() });
-    let rows_per_band = rows_per_band.max(1);
-    let at = |p: Vec2<usize>| -> [f32; 4] {
-        let mut c = cache.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        if !c.rows.contains(&p.y()) {
-            let start = p.y() / rows_per_band * rows_per_band;
-            let end = (start + rows_per_band).min(height);
-            c.texels = band(start..end);
-            c.rows = start..end;
+}
+
+/// A band of an [`ExrMap`], compressed: each of its lines' row and chunk.
+pub struct ExrBand(Vec<(usize, exr::block::chunk::Chunk)>);
+
+impl ExrMap {
+    /// A map of `width` × `height` texels of `channel`; a band of a larger
+    /// map records its `piece` in a text attribute (as PNG bands do), for
+    /// `stitch`.
+    #[must_use]
+    pub fn new(width: usize, height: usize, channel: Channel, piece: Option<Piece>) -> ExrMap {
+        use exr::compression::Compression;
+        use exr::meta::BlockDescription;
+        use exr::meta::attribute::{AttributeValue, ChannelDescription, LineOrder, SampleType, Text};
+        use exr::meta::header::{Header, LayerAttributes};
+        use exr::prelude::SmallVec;
+
+        let mut attributes = LayerAttributes::default();
+        if let Some(piece) = piece {
+            attributes
+                .other
+                .insert(Text::from(PIECE_KEYWORD), AttributeValue::Text(Text::from(piece.to_string().as_str())));
         }
-        c.texels[(p.y() - c.rows.start) * width + p.x()].0
-    };
-    let mut pending = temp_beside(path)?;
-    let size = (width, height);
-    let mut attributes = LayerAttributes::default();
-    if let Some(piece) = piece {
-        attributes
-            .other
-            .insert(Text::from(PIECE_KEYWORD), AttributeValue::Text(Text::from(piece.to_string().as_str())));
+        let channels = exr_channels(channel)
+            .iter()
+            .map(|&(name, _)| ChannelDescription::named(name, SampleType::F32))
+            .collect::<SmallVec<_>>();
+        let header = Header::new(Text::default(), (width, height), channels)
+            .with_encoding(Compression::RLE, BlockDescription::ScanLines, LineOrder::Increasing)
+            .with_attributes(attributes);
+        ExrMap { headers: SmallVec::from_vec(vec![header]), channel, width, height }
     }
-    let mut out = BufWriter::new(pending.file());
-    let result = match channel {
-        Channel::Color => Image::from_layer(Layer::new(
-            size,
-            attributes,
-            Encoding::FAST_LOSSLESS,
-            SpecificChannels::rgba(|p: Vec2<usize>| {
-                let v = at(p);
-                (v[0], v[1], v[2], v[3])
-            }),
-        ))
-        .write()
-        .non_parallel()
-        .to_buffered(&mut out),
-        Channel::Normal | Channel::Emission => Image::from_layer(Layer::new(
-            size,
-            attributes,
-            Encoding::FAST_LOSSLESS,
-            SpecificChannels::rgb(|p: Vec2<usize>| {
-                let v = at(p);
-                (v[0], v[1], v[2])
-            }),
-        ))
-        .write()
-        .non_parallel()
-        .to_buffered(&mut out),
-        Channel::Height | Channel::Opacity | Channel::Roughness => Image::from_layer(Layer::new(
-            size,
-            attributes,
-            Encoding::FAST_LOSSLESS,
-            SpecificChannels::build().with_channel("Y").with_pixel_fn(|p: Vec2<usize>| (at(p)[0],)),
-        ))
-        .write()
-        .non_parallel()
-        .to_buffered(&mut out),
-    };
-    result.map_err(|e| anyhow::anyhow!("writing EXR: {e}"))?;
-    out.flush().context("flushing the EXR")?;
-    drop(out);
-    Ok(pending)
+
+    /// Compresses whole rows of texels, the first of them row `first`:
+    /// each line's samples channel after channel (R, G, B, A for color; R,
+    /// G, B for normal and emission; a single Y for height, opacity and
+    /// roughness), one RLE block per line.
+    ///
+    /// # Errors
+    /// When the rows are not whole or fall outside the map.
+    pub fn compress(&self, first: usize, texels: &[Texel]) -> Result<ExrBand> {
+        use exr::block::{BlockIndex, UncompressedBlock};
+        use exr::prelude::Vec2;
+        let width = self.width.max(1);
+        let rows = texels.len() / width;
+        if !texels.len().is_multiple_of(width) || first + rows > self.height {
+            bail!("EXR rows {first}..{} of a {}-row map, {} texels wide", first + rows, self.height, self.width);
+        }
+        let mut line = Vec::with_capacity(exr_channels(self.channel).len() * 4 * width);
+        let mut chunks = Vec::with_capacity(rows);
+        for (k, row) in texels.chunks_exact(width).enumerate() {
+            line.clear();
+            for &(_, component) in exr_channels(self.channel) {
+                line.extend(row.iter().flat_map(|t| t.0[component].to_ne_bytes()));
+            }
+            let block = UncompressedBlock {
+                index: BlockIndex {
+                    layer: 0,
+                    pixel_position: Vec2(0, first + k),
+                    pixel_size: Vec2(self.width, 1),
+                    level: Vec2(0, 0),
+                },
+                data: line.clone(),
+            };
+            let chunk = block.compress_to_chunk(&self.headers).map_err(|e| anyhow::anyhow!("compressing EXR: {e}"))?;
+            chunks.push((first + k, chunk));
+        }
+        Ok(ExrBand(chunks))
+    }
+
+    /// Writes the map from `band(rows)`, the compressed bands of rows
+    /// `rows_per_band` at a time, in row order: only the current band is
+    /// held, so memory stays bounded at any size. The complete file waits
+    /// beside `path`, to be committed with the other maps of its bake.
+    ///
+    /// # Errors
+    /// On a write error, the first error `band` gives, or a band that does
+    /// not hold the rows asked for; the target is untouched.
+    pub fn write_pending(
+        &self,
+        path: &Path,
+        rows_per_band: usize,
+        band: &(dyn Fn(std::ops::Range<usize>) -> Result<ExrBand> + Sync),
+    ) -> Result<PendingFile> {
+        use exr::block::writer::ChunksWriter;
+        let mut pending = temp_beside(path)?;
+        let mut out = BufWriter::new(pending.file());
+        let rows_per_band = rows_per_band.max(1);
+        let mut failed = None;
+        let result = exr::block::write(&mut out, self.headers.clone(), true, |_, chunks| {
+            for start in (0..self.height).step_by(rows_per_band) {
+                let rows = start..(start + rows_per_band).min(self.height);
+                let lines = match band(rows.clone()) {
+                    Ok(ExrBand(lines)) if lines.iter().map(|(y, _)| *y).eq(rows.clone()) => lines,
+                    Ok(_) => {
+                        failed = Some(anyhow::anyhow!("EXR band {rows:?} does not hold those rows"));
+                        return Err(exr::error::Error::Aborted);
+                    }
+                    Err(e) => {
+                        failed = Some(e);
+                        return Err(exr::error::Error::Aborted);
+                    }
+                };
+                for (y, chunk) in lines {
+                    chunks.write_chunk(y, chunk)?;
+                }
+            }
+            Ok(())
+        });
+        if let Some(e) = failed {
+            return Err(e);
+        }
+        result.map_err(|e| anyhow::anyhow!("writing EXR: {e}"))?;
+        out.flush().context("flushing the EXR")?;
+        drop(out);
+        Ok(pending)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn exr_maps_read_back_exactly_in_every_layout() {
+        // Every channel layout, odd sizes and bands that do not divide the
+        // height, values of every kind (a constant run, noise, negatives):
+        // the file reads back bit for bit under the layout's channel names,
+        // with a band's piece recorded.
+        let (width, height) = (37, 23);
+        let value = |i: usize, k: usize| if i < 40 { 0.25 } else { ((i * 7 + k * 13) % 101) as f32 / 17.0 - 2.5 };
+        let texels: Vec<Texel> = (0..width * height).map(|i| ([0, 1, 2, 3].map(|k| value(i, k)), true)).collect();
+        let dir = tempfile::tempdir().unwrap();
+        for channel in Channel::ALL {
+            let path = dir.path().join(format!("{}.exr", channel.name()));
+            let piece = Piece { start: 5, end: 28, height: 40 };
+            let map = ExrMap::new(width, height, channel, Some(piece));
+            let band =
+                |rows: std::ops::Range<usize>| map.compress(rows.start, &texels[rows.start * width..rows.end * width]);
+            map.write_pending(&path, 10, &band).unwrap().commit().unwrap();
+            let image = exr::prelude::read_first_flat_layer_from_file(&path).unwrap();
+            let layer = &image.layer_data;
+            assert_eq!((layer.size.x(), layer.size.y()), (width, height));
+            let names: Vec<String> = layer.channel_data.list.iter().map(|c| c.name.to_string()).collect();
+            let expected: Vec<&str> = exr_channels(channel).iter().map(|&(name, _)| name).collect();
+            assert_eq!(names, expected, "{channel:?}");
+            for (c, &(_, component)) in layer.channel_data.list.iter().zip(exr_channels(channel)) {
+                let exr::prelude::FlatSamples::F32(samples) = &c.sample_data else { panic!("f32 samples") };
+                for (i, (&read, t)) in samples.iter().zip(&texels).enumerate() {
+                    assert_eq!(read.to_bits(), t.0[component].to_bits(), "{channel:?} {} texel {i}", c.name);
+                }
+            }
+            let recorded = layer.attributes.other.get(&exr::meta::attribute::Text::from(PIECE_KEYWORD));
+            assert!(
+                matches!(recorded, Some(exr::meta::attribute::AttributeValue::Text(t)) if t.to_string() == piece.to_string())
+            );
+        }
+        // Rows that are not whole, past the map or not the band's are
+        // errors, and nothing is written.
+        let map = ExrMap::new(width, height, Channel::Height, None);
+        assert!(map.compress(0, &texels[..width + 1]).is_err());
+        assert!(map.compress(height - 1, &texels[..2 * width]).is_err());
+        let path = dir.path().join("wrong.exr");
+        let wrong = |rows: std::ops::Range<usize>| map.compress(rows.start + 1, &texels[..rows.len() * width]);
+        assert!(map.write_pending(&path, 10, &wrong).is_err());
+        let failing = |_: std::ops::Range<usize>| -> Result<ExrBand> { bail!("no texels") };
+        assert_eq!(map.write_pending(&path, 10, &failing).err().map(|e| e.to_string()).as_deref(), Some("no texels"));
+        assert!(!path.exists());
+    }
 
     #[test]
     fn dithered_8_bit_rows_average_to_the_value() {
