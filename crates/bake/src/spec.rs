@@ -172,44 +172,6 @@ impl Mapping {
             Mapping::Mesh(_) => {}
         }
     }
-
-    /// [`Mapping::extend_analytic`] with `extra[i]` beside each frame (as
-    /// many as there are map positions), in one zipped loop: `f` sees
-    /// both.
-    #[inline(always)]
-    fn extend_analytic_zipped<T, X>(
-        &self,
-        u: &[f32],
-        v: &[f32],
-        trig: &Trig,
-        extra: &[X],
-        out: &mut Vec<T>,
-        mut f: impl FnMut(SurfacePoint, &X) -> T,
-    ) {
-        let [sin_a, cos_a, sin_b, cos_b] = &trig.0;
-        match self {
-            Mapping::Sphere => out.extend(
-                sin_a
-                    .iter()
-                    .zip(cos_a)
-                    .zip(sin_b.iter().zip(cos_b))
-                    .zip(extra)
-                    .map(|(((&sl, &cl), (&sb, &cb)), x)| f(mapping::sphere_frame(sl, cl, sb, cb), x)),
-            ),
-            Mapping::Cylinder => out.extend(
-                sin_a
-                    .iter()
-                    .zip(cos_a)
-                    .zip(v)
-                    .zip(extra)
-                    .map(|(((&s, &c), &v), x)| f(mapping::cylinder_frame(s, c, v), x)),
-            ),
-            Mapping::Plane | Mapping::Tile => {
-                out.extend(u.iter().zip(v).zip(extra).map(|((&u, &v), x)| f(mapping::plane(Vec2::new(u, v)), x)))
-            }
-            Mapping::Mesh(_) => {}
-        }
-    }
 }
 
 /// `sin` and `cos` of `angle(x)` for every `x`, in one loop that
@@ -575,6 +537,60 @@ impl BakeSpec {
         }
     }
 
+    /// The normal map's values of the shaded normals `shaded` at the
+    /// analytic mapping's map positions (`u`, `v` and their sines and
+    /// cosines), appended to `out`: compiled for AVX2 where the processor
+    /// has it, with the same bits (Rust never fuses multiply-adds).
+    fn frame_normals(&self, u: &[f32], v: &[f32], trig: &Trig, shaded: &[Vec3], out: &mut Vec<[f32; 4]>) {
+        #[cfg(target_arch = "x86_64")]
+        if matches!(texcore::simd_level(), texcore::SimdLevel::Avx2 | texcore::SimdLevel::Avx512) {
+            // SAFETY: the level is reported only on processors with AVX2.
+            unsafe { self.frame_normals_avx2(u, v, trig, shaded, out) };
+            return;
+        }
+        self.frame_normals_inline(u, v, trig, shaded, out);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn frame_normals_avx2(&self, u: &[f32], v: &[f32], trig: &Trig, shaded: &[Vec3], out: &mut Vec<[f32; 4]>) {
+        self.frame_normals_inline(u, v, trig, shaded, out);
+    }
+
+    /// Plain indexed loops over slices cut to one length, so that they
+    /// compile to vector code inside [`BakeSpec::frame_normals_avx2`]
+    /// (iterator chains were left as calls compiled for the baseline).
+    #[inline(always)]
+    fn frame_normals_inline(&self, u: &[f32], v: &[f32], trig: &Trig, shaded: &[Vec3], out: &mut Vec<[f32; 4]>) {
+        let n = shaded.len();
+        let start = out.len();
+        out.resize(start + n, [0.0, 0.0, 1.0, 1.0]);
+        let out = &mut out[start..];
+        let [sin_a, cos_a, sin_b, cos_b] = &trig.0;
+        match &self.mapping {
+            Mapping::Sphere => {
+                let (sin_a, cos_a, sin_b, cos_b) = (&sin_a[..n], &cos_a[..n], &sin_b[..n], &cos_b[..n]);
+                for i in 0..n {
+                    let frame = mapping::sphere_frame(sin_a[i], cos_a[i], sin_b[i], cos_b[i]);
+                    out[i] = self.normal_value(shaded[i], Some(&frame));
+                }
+            }
+            Mapping::Cylinder => {
+                let (sin_a, cos_a, v) = (&sin_a[..n], &cos_a[..n], &v[..n]);
+                for i in 0..n {
+                    out[i] = self.normal_value(shaded[i], Some(&mapping::cylinder_frame(sin_a[i], cos_a[i], v[i])));
+                }
+            }
+            Mapping::Plane | Mapping::Tile => {
+                let (u, v) = (&u[..n], &v[..n]);
+                for i in 0..n {
+                    out[i] = self.normal_value(shaded[i], Some(&mapping::plane(Vec2::new(u[i], v[i]))));
+                }
+            }
+            Mapping::Mesh(_) => {}
+        }
+    }
+
     /// The normal map's value of the shaded normal `normal` at `sp`.
     #[inline(always)]
     fn normal_value(&self, normal: Vec3, sp: Option<&SurfacePoint>) -> [f32; 4] {
@@ -690,9 +706,7 @@ impl BakeSpec {
                 // of the surfaces first.
                 shaded_normals.clear();
                 shaded_normals.extend(surfaces.iter().map(|s| s.normal));
-                self.mapping.extend_analytic_zipped(u, v, trig, shaded_normals, normals, |sp, &n| {
-                    self.normal_value(n, Some(&sp))
-                });
+                self.frame_normals(u, v, trig, shaded_normals, normals);
             }
         }
         // Channel c's sums are sums[c * len..(c + 1) * len], one per texel.
@@ -988,6 +1002,40 @@ mod tests {
             assert_eq!(found, (0..n as u32).collect::<Vec<_>>());
             for i in 0..n {
                 assert_eq!(Some(points[i]), mapping.point(Vec2::new(u[i], v[i])), "texel {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn every_instruction_set_gives_the_same_frame_normals() {
+        // Normals of every direction at map positions all over each
+        // analytic mapping: the AVX2 build gives the baseline's bits.
+        let n = 1000;
+        let u: Vec<f32> = (0..n).map(|i| (i as f32 * 0.618_034).fract()).collect();
+        let v: Vec<f32> = (0..n).map(|i| (i as f32 * 0.414_213_56).fract()).collect();
+        let shaded: Vec<Vec3> = (0..n)
+            .map(|i| {
+                let (a, b) = (i as f32 * 2.399_963, i as f32 * 0.731);
+                Vec3::new(a.cos() * b.sin(), a.sin() * b.sin(), b.cos())
+            })
+            .collect();
+        for mapping in [Mapping::Sphere, Mapping::Cylinder, Mapping::Plane] {
+            for green in [Green::Opengl, Green::Directx] {
+                let spec = BakeSpec { mapping: mapping.clone(), green, ..BakeSpec::default() };
+                let mut trig = Trig::default();
+                spec.mapping.trig_inline(&u, &v, &mut trig);
+                let (mut fast, mut baseline) = (Vec::new(), Vec::new());
+                spec.frame_normals(&u, &v, &trig, &shaded, &mut fast);
+                spec.frame_normals_inline(&u, &v, &trig, &shaded, &mut baseline);
+                assert_eq!(fast.len(), n);
+                let bits = |ns: &[[f32; 4]]| ns.iter().map(|c| c.map(f32::to_bits)).collect::<Vec<_>>();
+                assert_eq!(bits(&fast), bits(&baseline), "{}", mapping.kind().name());
+                // And they are the frames' dot products.
+                let sp = spec.mapping.point(Vec2::new(u[7], v[7])).expect("analytic");
+                let expected = spec.normal_value(shaded[7], Some(&sp));
+                for (a, b) in fast[7].iter().zip(expected) {
+                    assert!((a - b).abs() < 1e-5, "{a} {b}");
+                }
             }
         }
     }
