@@ -59,6 +59,33 @@ pub fn keyable(kind: ParamKind) -> bool {
 /// Keys two times closer than this are the same key.
 pub const SAME_TIME: f32 = 1e-4;
 
+/// Why (time, value) pairs make no [`Keys`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum KeysError {
+    /// No keys at all.
+    #[error("keys need at least one key")]
+    NoKeys,
+    /// A NaN or infinite time.
+    #[error("key time {time} is not a finite number of seconds")]
+    TimeNotFinite {
+        /// The time.
+        time: f32,
+    },
+    /// Values of different kinds.
+    #[error("keys of one parameter hold values of one kind")]
+    MixedKinds,
+    /// Values that cannot move between keys (choices, switches, files).
+    #[error("only numbers, colors and levels can be keyed")]
+    NotKeyable,
+    /// Two keys closer than [`SAME_TIME`].
+    #[error("two keys at {time} s")]
+    SameTime {
+        /// The earlier key's time.
+        time: f32,
+    },
+}
+
 /// A parameter's keys, in time order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Keys {
@@ -73,23 +100,23 @@ impl Keys {
     /// # Errors
     /// When there are none, a time is not finite, two keys share a time,
     /// or the values are not all floats, all colors or all levels.
-    pub fn new(interpolation: Interpolation, mut keys: Vec<(f32, ParamValue)>) -> Result<Self, String> {
-        let Some((_, first)) = keys.first() else { return Err("keys need at least one key".into()) };
+    pub fn new(interpolation: Interpolation, mut keys: Vec<(f32, ParamValue)>) -> Result<Self, KeysError> {
+        let Some((_, first)) = keys.first() else { return Err(KeysError::NoKeys) };
         let kind = std::mem::discriminant(first);
-        for (time, value) in &keys {
+        for &(time, ref value) in &keys {
             if !time.is_finite() {
-                return Err(format!("key time {time} is not a finite number of seconds"));
+                return Err(KeysError::TimeNotFinite { time });
             }
             if std::mem::discriminant(value) != kind {
-                return Err("keys of one parameter hold values of one kind".into());
+                return Err(KeysError::MixedKinds);
             }
             if !matches!(value, ParamValue::Float(_) | ParamValue::Color(_) | ParamValue::Levels(_)) {
-                return Err("only numbers, colors and levels can be keyed".into());
+                return Err(KeysError::NotKeyable);
             }
         }
         keys.sort_by(|a, b| a.0.total_cmp(&b.0));
         if let Some(w) = keys.windows(2).find(|w| w[1].0 - w[0].0 < SAME_TIME) {
-            return Err(format!("two keys at {} s", w[0].0));
+            return Err(KeysError::SameTime { time: w[0].0 });
         }
         Ok(Self { interpolation, keys })
     }
@@ -237,13 +264,18 @@ mod tests {
         for (got, want) in mid.iter().zip([0.1, 0.3, 0.5, 0.8]) {
             assert!((got - want).abs() < 1e-6, "{mid:?}");
         }
-        assert!(Keys::new(Interpolation::Linear, vec![]).is_err());
-        assert!(Keys::new(Interpolation::Linear, vec![(f32::NAN, ParamValue::Float(0.0))]).is_err());
+        let refused = |keys: Vec<(f32, ParamValue)>| Keys::new(Interpolation::Linear, keys).err();
+        assert_eq!(refused(vec![]), Some(KeysError::NoKeys));
+        assert!(matches!(
+            refused(vec![(f32::NAN, ParamValue::Float(0.0))]),
+            Some(KeysError::TimeNotFinite { time }) if time.is_nan()
+        ));
         let mixed = vec![(0.0, ParamValue::Float(0.0)), (1.0, ParamValue::Color(Vec3::ONE))];
-        assert!(Keys::new(Interpolation::Linear, mixed).is_err());
+        assert_eq!(refused(mixed), Some(KeysError::MixedKinds));
         let twice = vec![(1.0, ParamValue::Float(0.0)), (1.0, ParamValue::Float(1.0))];
-        assert!(Keys::new(Interpolation::Linear, twice).is_err());
-        assert!(Keys::new(Interpolation::Linear, vec![(0.0, ParamValue::Bool(true))]).is_err());
+        assert_eq!(refused(twice), Some(KeysError::SameTime { time: 1.0 }));
+        assert_eq!(refused(vec![(0.0, ParamValue::Bool(true))]), Some(KeysError::NotKeyable));
+        assert_eq!(KeysError::SameTime { time: 1.0 }.to_string(), "two keys at 1 s");
     }
 
     #[test]

@@ -118,17 +118,21 @@ pub use mapping::{
 pub use material::{Layer, Material, PreparedMaterial};
 pub use noise::{
     Basis, CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, Noise, Sample3, Sample4, WaveTable,
-    cellular3, cellular3_batch, cellular4,
+    WaveTableError, cellular3, cellular3_batch, cellular4,
 };
 pub use param::{ChoiceSets, ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
 pub use preset::{
-    FORMAT_VERSION, Parsed, PresetError, keys_from_toml, keys_to_toml, load_preset, parse_preset, parse_preset_in,
-    preset_to_toml, save_preset, value_from_toml, value_to_toml,
+    FORMAT_VERSION, Parsed, PresetError, ValueError, keys_from_toml, keys_to_toml, load_preset, parse_preset,
+    parse_preset_in, preset_to_toml, save_preset, value_from_toml, value_to_toml,
 };
 pub use rotation::{MIN_SEPARATION_DEGREES, RotationTable, lattice_separation_degrees};
 pub use shading::{ShadingContext, Surface};
 pub use simd::{SimdLevel, available_levels, avx512_active, simd_level};
 pub use texture::{Shader, Texture, find_texture, registry};
+/// The TOML crate texcore reads and writes presets with, so that the
+/// values of [`value_from_toml`] and [`value_to_toml`] can be named
+/// (`texcore::toml::Value`) without depending on a matching version.
+pub use toml;
 
 /// The README's Rust snippet, compiled and run as a doc test: a crate
 /// outside texcore, using only its public API.

@@ -38,7 +38,7 @@ use crate::color::srgb_to_linear;
 use crate::keys::Keys;
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Knot, Spline};
 use crate::material::{Layer, Material};
-use crate::param::{ParamKind, ParamSet, ParamSpec, ParamValue};
+use crate::param::{ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
 use crate::shape::Geometry;
 use crate::texture::{find_texture, registry};
 
@@ -213,14 +213,15 @@ pub fn parse_preset_in(text: &str, origin: &str, base: Option<&Path>) -> Result<
             let keyed = value.get_ref().as_table().filter(|_| crate::keys::keyable(spec.kind));
             let values = match keyed {
                 Some(table) => {
-                    let keys = keys_from_toml(spec, table).map_err(|m| cx.error(Some(value.span()), m))?;
+                    let keys = keys_from_toml(spec, table).map_err(|m| cx.error(Some(value.span()), m.to_string()))?;
                     let values: Vec<ParamValue> = keys.keys().iter().map(|(_, v)| v.clone()).collect();
                     params.set(spec.id, keys.at(0.0));
                     params.set_keys(spec.id, Some(keys));
                     values
                 }
                 None => {
-                    let mut v = value_from_toml(spec, value.get_ref()).map_err(|m| cx.error(Some(value.span()), m))?;
+                    let mut v = value_from_toml(spec, value.get_ref())
+                        .map_err(|m| cx.error(Some(value.span()), m.to_string()))?;
                     if let ParamValue::File(path) = &v
                         && !path.is_empty()
                     {
@@ -304,16 +305,93 @@ fn number(v: &toml::Value) -> Option<f64> {
     }
 }
 
-fn finite_f32(v: &toml::Value, what: &str) -> Result<f32, String> {
-    let n = number(v).ok_or_else(|| format!("{what} must be a number"))?;
+/// What is wrong with a parameter's value as a preset or `--set` writes it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ValueError {
+    /// Not of the form the parameter takes: `expected` says what it takes
+    /// ("must be a number", "takes true or false", ...).
+    #[error("{param} {expected}")]
+    WrongForm {
+        /// The parameter (or its part: "colors.knots entry").
+        param: String,
+        /// What it takes.
+        expected: String,
+    },
+    /// A value of the right form the parameter refuses, as
+    /// [`ParamSpec::check`] would: NaN or infinity
+    /// ([`ParamError::NotFinite`]), a choice that is not among the options
+    /// ([`ParamError::UnknownChoice`]).
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// A string that is not a color.
+    #[error("{param}: {given:?} is not a color; write \"#rrggbb\" (sRGB) or [r, g, b] (linear)")]
+    NotAColor {
+        /// The parameter.
+        param: String,
+        /// What was given.
+        given: String,
+    },
+    /// A table field the value does not have.
+    #[error("{param} has no field {field:?}; {expected}")]
+    UnknownField {
+        /// The parameter.
+        param: String,
+        /// The field given.
+        field: String,
+        /// What the table holds.
+        expected: String,
+    },
+    /// A key of a keyed value that is not `{ time = ..., value = ... }`.
+    #[error("{param}: key {key} is not {{ time = ..., value = ... }}")]
+    KeyForm {
+        /// The parameter.
+        param: String,
+        /// The key, from 1.
+        key: usize,
+    },
+    /// A key whose time is not a finite number.
+    #[error("{param}: key {key} has no finite time")]
+    KeyTime {
+        /// The parameter.
+        param: String,
+        /// The key, from 1.
+        key: usize,
+    },
+    /// A key whose value is wrong.
+    #[error("key {key}: {source}")]
+    KeyValue {
+        /// The key, from 1.
+        key: usize,
+        /// What is wrong with its value.
+        source: Box<ValueError>,
+    },
+    /// Keys that make no [`Keys`].
+    #[error("{param}: {source}")]
+    Keys {
+        /// The parameter.
+        param: String,
+        /// Why.
+        source: crate::keys::KeysError,
+    },
+}
+
+/// [`ValueError::WrongForm`].
+fn wrong(param: &str, expected: impl Into<String>) -> ValueError {
+    ValueError::WrongForm { param: param.to_string(), expected: expected.into() }
+}
+
+fn finite_f32(v: &toml::Value, what: &str) -> Result<f32, ValueError> {
+    let n = number(v).ok_or_else(|| wrong(what, "must be a number"))?;
     if !n.is_finite() {
-        return Err(format!("{what} must be a finite number (NaN and infinity are not allowed)"));
+        return Err(ParamError::NotFinite { param: what.to_string() }.into());
     }
     Ok(n as f32)
 }
 
-fn numbers<const N: usize>(v: &toml::Value, what: &str) -> Result<[f32; N], String> {
-    let arr = v.as_array().filter(|a| a.len() == N).ok_or_else(|| format!("{what} must be an array of {N} numbers"))?;
+fn numbers<const N: usize>(v: &toml::Value, what: &str) -> Result<[f32; N], ValueError> {
+    let arr =
+        v.as_array().filter(|a| a.len() == N).ok_or_else(|| wrong(what, format!("must be an array of {N} numbers")))?;
     let mut out = [0.0; N];
     for (o, x) in out.iter_mut().zip(arr) {
         *o = finite_f32(x, what)?;
@@ -337,44 +415,46 @@ fn parse_hex_color(s: &str) -> Option<Vec3> {
 /// Converts a TOML value to a value of `spec`'s kind.
 ///
 /// # Errors
-/// A message saying what the parameter takes.
-pub fn value_from_toml(spec: &ParamSpec, v: &toml::Value) -> Result<ParamValue, String> {
+/// What is wrong, saying what the parameter takes.
+pub fn value_from_toml(spec: &ParamSpec, v: &toml::Value) -> Result<ParamValue, ValueError> {
     let id = spec.id;
     match spec.kind {
         ParamKind::Float => finite_f32(v, id).map(ParamValue::Float),
-        ParamKind::Int => v.as_integer().map(ParamValue::Int).ok_or_else(|| format!("{id} takes an integer")),
-        ParamKind::Bool => v.as_bool().map(ParamValue::Bool).ok_or_else(|| format!("{id} takes true or false")),
+        ParamKind::Int => v.as_integer().map(ParamValue::Int).ok_or_else(|| wrong(id, "takes an integer")),
+        ParamKind::Bool => v.as_bool().map(ParamValue::Bool).ok_or_else(|| wrong(id, "takes true or false")),
         ParamKind::Color => match v {
             toml::Value::String(s) => parse_hex_color(s)
                 .map(ParamValue::Color)
-                .ok_or_else(|| format!("{id}: {s:?} is not a color; write \"#rrggbb\" (sRGB) or [r, g, b] (linear)")),
+                .ok_or_else(|| ValueError::NotAColor { param: id.to_string(), given: s.clone() }),
             _ => numbers::<3>(v, id).map(|c| ParamValue::Color(Vec3::from_array(c))),
         },
         ParamKind::Choice(options) => {
-            let s = v.as_str().ok_or_else(|| format!("{id} takes one of: {}", options.join(", ")))?;
-            options
-                .iter()
-                .position(|o| *o == s)
-                .map(ParamValue::Choice)
-                .ok_or_else(|| format!("{id} has no option {s:?}; valid: {}", options.join(", ")))
+            let s = v.as_str().ok_or_else(|| wrong(id, format!("takes one of: {}", options.join(", "))))?;
+            let unknown =
+                || ParamError::UnknownChoice { param: id.to_string(), given: s.to_string(), valid: options.join(", ") };
+            options.iter().position(|o| *o == s).map(ParamValue::Choice).ok_or_else(|| unknown().into())
         }
         ParamKind::Levels => numbers::<4>(v, id).map(ParamValue::Levels),
         ParamKind::File => {
-            v.as_str().map(|s| ParamValue::File(s.to_string())).ok_or_else(|| format!("{id} takes a file path"))
+            v.as_str().map(|s| ParamValue::File(s.to_string())).ok_or_else(|| wrong(id, "takes a file path"))
         }
         ParamKind::ColorSpline => {
-            let t = v.as_table().ok_or_else(|| format!("{id} takes a table {{ interpolation, space, knots }}"))?;
+            let t = v.as_table().ok_or_else(|| wrong(id, "takes a table { interpolation, space, knots }"))?;
             for key in t.keys() {
                 if !["interpolation", "space", "knots"].contains(&key.as_str()) {
-                    return Err(format!("{id} has no field {key:?}; valid: interpolation, space, knots"));
+                    return Err(ValueError::UnknownField {
+                        param: id.to_string(),
+                        field: key.clone(),
+                        expected: "valid: interpolation, space, knots".into(),
+                    });
                 }
             }
-            let pick = |field: &str, names: &[&str]| -> Result<Option<usize>, String> {
+            let pick = |field: &str, names: &[&str]| -> Result<Option<usize>, ValueError> {
                 t.get(field)
                     .map(|x| {
-                        x.as_str()
-                            .and_then(|s| names.iter().position(|n| *n == s))
-                            .ok_or_else(|| format!("{id}.{field} must be one of: {}", names.join(", ")))
+                        x.as_str().and_then(|s| names.iter().position(|n| *n == s)).ok_or_else(|| {
+                            wrong(&format!("{id}.{field}"), format!("must be one of: {}", names.join(", ")))
+                        })
                     })
                     .transpose()
             };
@@ -383,7 +463,7 @@ pub fn value_from_toml(spec: &ParamSpec, v: &toml::Value) -> Result<ParamValue, 
             let knots_v = t
                 .get("knots")
                 .and_then(|k| k.as_array())
-                .ok_or_else(|| format!("{id}.knots must be an array of [position, r, g, b]"))?;
+                .ok_or_else(|| wrong(&format!("{id}.knots"), "must be an array of [position, r, g, b]"))?;
             let mut knots = Vec::with_capacity(knots_v.len());
             for k in knots_v {
                 let [position, r, g, b] = numbers::<4>(k, &format!("{id}.knots entry"))?;
@@ -439,13 +519,17 @@ pub fn value_to_toml(spec: &ParamSpec, v: &ParamValue) -> toml::Value {
 /// (interpolation optional, linear by default).
 ///
 /// # Errors
-/// A message naming what is wrong.
-pub fn keys_from_toml(spec: &ParamSpec, t: &toml::Table) -> Result<Keys, String> {
+/// What is wrong, naming the key.
+pub fn keys_from_toml(spec: &ParamSpec, t: &toml::Table) -> Result<Keys, ValueError> {
     let id = spec.id;
     let form = "{ interpolation = \"linear\" or \"smooth\", keys = [{ time = 0.0, value = ... }, ...] }";
     for key in t.keys() {
         if !["interpolation", "keys"].contains(&key.as_str()) {
-            return Err(format!("{id} has no field {key:?}; keyed values are {form}"));
+            return Err(ValueError::UnknownField {
+                param: id.to_string(),
+                field: key.clone(),
+                expected: format!("keyed values are {form}"),
+            });
         }
     }
     let interpolation = match t.get("interpolation") {
@@ -453,18 +537,23 @@ pub fn keys_from_toml(spec: &ParamSpec, t: &toml::Table) -> Result<Keys, String>
         Some(v) => v
             .as_str()
             .and_then(crate::keys::Interpolation::from_name)
-            .ok_or_else(|| format!("{id}: interpolation is \"linear\" or \"smooth\", not {v}"))?,
+            .ok_or_else(|| wrong(&format!("{id}: interpolation"), format!("is \"linear\" or \"smooth\", not {v}")))?,
     };
-    let list = t.get("keys").and_then(toml::Value::as_array).ok_or_else(|| format!("{id}: keyed values are {form}"))?;
+    let list = t
+        .get("keys")
+        .and_then(toml::Value::as_array)
+        .ok_or_else(|| wrong(&format!("{id}:"), format!("keyed values are {form}")))?;
     let mut keys = Vec::with_capacity(list.len());
     for (i, k) in list.iter().enumerate() {
+        let key = i + 1;
         let entry = k.as_table().filter(|e| e.len() == 2 && e.contains_key("time") && e.contains_key("value"));
-        let entry = entry.ok_or_else(|| format!("{id}: key {} is not {{ time = ..., value = ... }}", i + 1))?;
-        let time = finite_f32(&entry["time"], id).map_err(|_| format!("{id}: key {} has no finite time", i + 1))?;
-        let value = value_from_toml(spec, &entry["value"]).map_err(|e| format!("key {}: {e}", i + 1))?;
+        let entry = entry.ok_or_else(|| ValueError::KeyForm { param: id.to_string(), key })?;
+        let time = finite_f32(&entry["time"], id).map_err(|_| ValueError::KeyTime { param: id.to_string(), key })?;
+        let value =
+            value_from_toml(spec, &entry["value"]).map_err(|e| ValueError::KeyValue { key, source: Box::new(e) })?;
         keys.push((time, value));
     }
-    Keys::new(interpolation, keys).map_err(|e| format!("{id}: {e}"))
+    Keys::new(interpolation, keys).map_err(|source| ValueError::Keys { param: id.to_string(), source })
 }
 
 /// A keyed parameter's table, as [`keys_from_toml`] reads it.

@@ -26,7 +26,7 @@ mod wave;
 pub use cellular::{
     CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, cellular3, cellular3_batch, cellular4,
 };
-pub use wave::WaveTable;
+pub use wave::{WaveTable, WaveTableError};
 
 use glam::{Vec3, Vec4};
 use lattice::Dual;

@@ -13,6 +13,24 @@ use super::gradient::{corner3, corner4};
 use super::lattice::{Cell3, Cell4, Dual, quintic};
 use crate::hash::{bits_to_unit, mix};
 
+/// Why samples make no [`WaveTable`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum WaveTableError {
+    /// Fewer than the 4 samples the spline needs.
+    #[error("a wave table needs at least 4 samples, got {count}")]
+    TooFewSamples {
+        /// How many there were.
+        count: usize,
+    },
+    /// A NaN or infinite sample.
+    #[error("wave table sample {index} is not a finite number")]
+    NotFinite {
+        /// The sample's index.
+        index: usize,
+    },
+}
+
 /// One period of a function, evenly sampled, interpolated periodically with
 /// Catmull-Rom splines (C1, so bump mapping stays smooth).
 #[derive(Clone, Debug, PartialEq)]
@@ -24,13 +42,13 @@ impl WaveTable {
     /// A table from samples of one period; needs at least 4 finite samples.
     ///
     /// # Errors
-    /// Returns a message when there are fewer than 4 samples or one is not finite.
-    pub fn try_new(samples: Vec<f32>) -> Result<Self, String> {
+    /// When there are fewer than 4 samples or one is not finite.
+    pub fn try_new(samples: Vec<f32>) -> Result<Self, WaveTableError> {
         if samples.len() < 4 {
-            return Err(format!("a wave table needs at least 4 samples, got {}", samples.len()));
+            return Err(WaveTableError::TooFewSamples { count: samples.len() });
         }
-        if let Some(i) = samples.iter().position(|s| !s.is_finite()) {
-            return Err(format!("wave table sample {i} is not a finite number"));
+        if let Some(index) = samples.iter().position(|s| !s.is_finite()) {
+            return Err(WaveTableError::NotFinite { index });
         }
         Ok(Self { samples: samples.into() })
     }
@@ -123,8 +141,8 @@ mod tests {
 
     #[test]
     fn bad_tables_are_rejected() {
-        assert!(WaveTable::try_new(vec![0.0, 1.0]).is_err());
-        assert!(WaveTable::try_new(vec![0.0, 1.0, f32::NAN, 2.0]).is_err());
+        assert_eq!(WaveTable::try_new(vec![0.0, 1.0]), Err(WaveTableError::TooFewSamples { count: 2 }));
+        assert_eq!(WaveTable::try_new(vec![0.0, 1.0, f32::NAN, 2.0]), Err(WaveTableError::NotFinite { index: 2 }));
         assert!(WaveTable::try_new(vec![0.0, 1.0, 0.0, -1.0]).is_ok());
     }
 }

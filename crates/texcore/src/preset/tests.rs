@@ -240,3 +240,63 @@ fn pictures_are_relative_to_the_preset_and_bad_ones_are_located_errors() {
         assert!(e.message.contains("cannot read the picture"), "{e}");
     }
 }
+
+#[test]
+fn value_errors_are_typed_and_say_what_the_parameter_takes() {
+    // Each way a value can be wrong is its own variant, which a caller can
+    // match; its message is the one a preset or `--set` user reads.
+    let spec_of =
+        |texture: &str, id: &str| find_texture(texture).unwrap().params().iter().find(|s| s.id == id).unwrap().clone();
+    let value = |text: &str| text.parse::<toml::Table>().unwrap()["v"].clone();
+    let scale = spec_of("marble", "scale");
+    let basis = spec_of("marble", "basis");
+    let color = spec_of("checker_tiles", "color_a");
+    let colors = spec_of("marble", "colors");
+    // The parameter, the value, whether the error is the right variant, its message's start.
+    type Case<'a> = (&'a ParamSpec, &'a str, fn(&ValueError) -> bool, &'a str);
+    let cases: [Case; 6] = [
+        (&scale, "v = \"big\"", |e| matches!(e, ValueError::WrongForm { .. }), "scale must be a number"),
+        (
+            &scale,
+            "v = nan",
+            |e| matches!(e, ValueError::Param(ParamError::NotFinite { .. })),
+            "scale must be a finite number",
+        ),
+        (
+            &basis,
+            "v = \"perlin\"",
+            |e| matches!(e, ValueError::Param(ParamError::UnknownChoice { .. })),
+            "basis has no option \"perlin\"; valid: gradient",
+        ),
+        (&color, "v = \"#fffff\"", |e| matches!(e, ValueError::NotAColor { .. }), "color_a: \"#fffff\" is not a color"),
+        (
+            &colors,
+            "v = { knot = [] }",
+            |e| matches!(e, ValueError::UnknownField { .. }),
+            "colors has no field \"knot\"; valid: interpolation",
+        ),
+        (
+            &colors,
+            "v = { knots = [1] }",
+            |e| matches!(e, ValueError::WrongForm { .. }),
+            "colors.knots entry must be an array of 4 numbers",
+        ),
+    ];
+    for (spec, text, is_variant, message) in cases {
+        let e = value_from_toml(spec, &value(text)).expect_err(text);
+        assert!(is_variant(&e), "{text}: {e:?}");
+        assert!(e.to_string().starts_with(message), "{text}: {e}");
+    }
+    let keyed = |text: &str| {
+        let table = text.parse::<toml::Table>().unwrap();
+        keys_from_toml(&scale, table["v"].as_table().unwrap()).expect_err(text)
+    };
+    assert!(matches!(keyed("v = { keys = [{ time = 0.0 }] }"), ValueError::KeyForm { key: 1, .. }));
+    assert!(matches!(keyed("v = { keys = [{ time = nan, value = 1.0 }] }"), ValueError::KeyTime { key: 1, .. }));
+    let e = keyed("v = { keys = [{ time = 0.0, value = 1.0 }, { time = 1.0, value = \"x\" }] }");
+    assert!(matches!(&e, ValueError::KeyValue { key: 2, source } if matches!(**source, ValueError::WrongForm { .. })));
+    assert_eq!(e.to_string(), "key 2: scale must be a number");
+    let e = keyed("v = { keys = [{ time = 1.0, value = 1.0 }, { time = 1.0, value = 2.0 }] }");
+    assert!(matches!(e, ValueError::Keys { source: crate::keys::KeysError::SameTime { .. }, .. }));
+    assert_eq!(e.to_string(), "scale: two keys at 1 s");
+}
