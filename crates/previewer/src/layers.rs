@@ -1,6 +1,6 @@
 //! The layer stack: top layer first, each with its enable switch, opacity,
-//! optional roughness, reorder and remove buttons; and the Add layer menu. Every change is an
-//! undo step that remembers the selection, so undoing a reorder keeps the
+//! optional roughness and specular, reorder and remove buttons; and the
+//! Add layer menu. Every change is an undo step that remembers the selection, so undoing a reorder keeps the
 //! same layer selected and undoing an add selects a layer that exists.
 
 use eframe::egui::{self, Button, Slider, Ui};
@@ -48,7 +48,8 @@ pub fn layers_panel(ui: &mut Ui, editor: &mut Editor) {
             .add(Slider::new(&mut layer.opacity, 0.0..=1.0).text("opacity"))
             .on_hover_text(format!("Opacity of layer {}", i + 1));
         dragging |= r.dragged() || r.has_focus();
-        dragging |= roughness_ui(ui, &mut layer.roughness, i + 1);
+        dragging |= finish_ui(ui, &mut layer.roughness, i + 1, &ROUGHNESS);
+        dragging |= finish_ui(ui, &mut layer.specular, i + 1, &SPECULAR);
     }
     egui::ComboBox::from_label("Add layer").selected_text("texture...").show_ui(ui, |ui| {
         for t in registry() {
@@ -93,28 +94,44 @@ pub fn layers_panel(ui: &mut Ui, editor: &mut Editor) {
     }
 }
 
-/// The layer's roughness: a switch (off leaves the roughness of the layers
-/// below) and, when on, a slider. True while the slider is dragged.
-fn roughness_ui(ui: &mut Ui, roughness: &mut Option<f32>, number: usize) -> bool {
+/// One of a layer's finish properties: what it is called and what its
+/// tooltips say.
+struct Finish {
+    /// The slider's label ("roughness").
+    name: &'static str,
+    /// What the property is, for the tooltips.
+    what: &'static str,
+    /// What its ends mean ("0 glossy, 1 matte").
+    range: &'static str,
+}
+
+const ROUGHNESS: Finish = Finish { name: "roughness", what: "specular roughness", range: "0 glossy, 1 matte" };
+const SPECULAR: Finish = Finish {
+    name: "specular",
+    what: "specular reflectance",
+    range: "0 no highlight, 0.5 paint or stone, 1 twice that",
+};
+
+/// A finish property of the layer (roughness, specular): a switch (off
+/// leaves the value of the layers below, whose bare surface has 0.5) and,
+/// when on, a slider. True while the slider is dragged.
+fn finish_ui(ui: &mut Ui, value: &mut Option<f32>, number: usize, finish: &Finish) -> bool {
+    let Finish { name, what, range } = finish;
     let mut dragging = false;
     ui.horizontal(|ui| {
-        let mut on = roughness.is_some();
-        let tip = format!("Whether layer {number} sets the surface's specular roughness (0 glossy, 1 matte)");
-        if ui
-            .checkbox(&mut on, "")
-            .accessible_name(format!("Layer {number} sets roughness"))
-            .on_hover_text(tip)
-            .changed()
+        let mut on = value.is_some();
+        let tip = format!("Whether layer {number} sets the surface's {what} ({range})");
+        if ui.checkbox(&mut on, "").accessible_name(format!("Layer {number} sets {name}")).on_hover_text(tip).changed()
         {
-            *roughness = on.then_some(roughness.unwrap_or(0.5));
+            *value = on.then_some(value.unwrap_or(0.5));
         }
-        let mut value = roughness.unwrap_or(0.5);
+        let mut shown = value.unwrap_or(0.5);
         let r = ui
-            .add_enabled(on, Slider::new(&mut value, 0.0..=1.0).text("roughness"))
-            .on_hover_text(format!("Specular roughness of layer {number}: 0 glossy, 1 matte"))
-            .on_disabled_hover_text(format!("Layer {number} keeps the roughness of the layers below"));
+            .add_enabled(on, Slider::new(&mut shown, 0.0..=1.0).text(*name))
+            .on_hover_text(format!("The {what} of layer {number}: {range}"))
+            .on_disabled_hover_text(format!("Layer {number} keeps the {name} of the layers below"));
         if on {
-            *roughness = Some(value);
+            *value = Some(shown);
         }
         dragging = r.dragged() || r.has_focus();
     });

@@ -262,6 +262,23 @@ fn a_layers_roughness_is_switched_on_set_and_undone() {
 }
 
 #[test]
+fn a_layers_specular_is_switched_on_set_and_undone_apart_from_its_roughness() {
+    let mut h = harness_for(one_layer("solid_fade"));
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::CheckBox, "Layer 1 sets specular").click();
+    h.run_steps(2);
+    assert_eq!(h.state().material().layers[0].specular, Some(0.5), "on, from the bare surface's 0.5");
+    h.get_by_role_and_label(Role::Slider, "specular").set_value_accesskit(0.1);
+    h.run_steps(2);
+    let layer = &h.state().material().layers[0];
+    assert_eq!((layer.specular, layer.roughness), (Some(0.1), None));
+    h.state_mut().run(previewer::menu::Command::Undo);
+    assert_eq!(h.state().material().layers[0].specular, Some(0.5), "undo the value");
+    h.state_mut().run(previewer::menu::Command::Undo);
+    assert_eq!(h.state().material().layers[0].specular, None, "undo the switch");
+}
+
+#[test]
 fn moving_the_light_relights_the_finished_image_without_shading_again() {
     let app = PatinaApp::new(one_layer("marble"), None, None);
     let mut h = Harness::builder()

@@ -22,6 +22,10 @@ pub struct Layer {
     /// matte), blended by its opacity like its color; None leaves the
     /// roughness of the layers below (a bare surface has 0.5).
     pub roughness: Option<f32>,
+    /// The specular reflectance the layer gives the surface (see
+    /// [`Surface::specular`]), blended by its opacity; None leaves that of
+    /// the layers below (a bare surface has 0.5).
+    pub specular: Option<f32>,
 }
 
 impl Layer {
@@ -57,6 +61,7 @@ impl Layer {
             opacity: 1.0,
             enabled: true,
             roughness: None,
+            specular: None,
         })
     }
 }
@@ -214,9 +219,11 @@ impl Material {
                     }
                     None => t.prepare(&params),
                 };
-                let shader: Box<dyn Shader> = match l.roughness {
-                    Some(r) => Box::new(WithRoughness { inner: shader, roughness: r.clamp(0.0, 1.0) }),
-                    None => shader,
+                let shader: Box<dyn Shader> = if l.roughness.is_some() || l.specular.is_some() {
+                    let unit = |v: Option<f32>| v.map(|v| v.clamp(0.0, 1.0));
+                    Box::new(WithFinish { inner: shader, roughness: unit(l.roughness), specular: unit(l.specular) })
+                } else {
+                    shader
                 };
                 Some((shader, l.opacity.clamp(0.0, 1.0)))
             })
@@ -287,21 +294,34 @@ impl Material {
     }
 }
 
-/// A layer's shader that also sets the surface's roughness.
-struct WithRoughness {
+/// A layer's shader that also sets the surface's finish: its roughness,
+/// its specular reflectance or both.
+struct WithFinish {
     inner: Box<dyn Shader>,
-    roughness: f32,
+    roughness: Option<f32>,
+    specular: Option<f32>,
 }
 
-impl Shader for WithRoughness {
+impl WithFinish {
+    fn finish(&self, surface: &mut Surface) {
+        if let Some(r) = self.roughness {
+            surface.roughness = r;
+        }
+        if let Some(s) = self.specular {
+            surface.specular = s;
+        }
+    }
+}
+
+impl Shader for WithFinish {
     fn shade(&self, ctx: &ShadingContext, surface: &mut Surface) {
         self.inner.shade(ctx, surface);
-        surface.roughness = self.roughness;
+        self.finish(surface);
     }
     fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
         self.inner.shade_batch(ctxs, surfaces);
         for s in surfaces {
-            s.roughness = self.roughness;
+            self.finish(s);
         }
     }
 }
@@ -444,6 +464,24 @@ mod tests {
         glaze.roughness = None;
         let m = Material { layers: vec![glaze], ..Material::default() };
         assert_eq!(m.prepare().shade(&ctx).roughness, 0.5);
+    }
+
+    #[test]
+    fn a_layer_sets_specular_on_its_own_or_with_roughness() {
+        let ctx = ShadingContext::at(Vec3::ZERO, Vec3::Z);
+        let mut matte = Layer::new("solid_fade").unwrap();
+        matte.specular = Some(0.0);
+        let m = Material { layers: vec![matte.clone()], ..Material::default() };
+        let s = m.prepare().shade(&ctx);
+        assert_eq!((s.specular, s.roughness), (0.0, 0.5), "roughness left to the layers below");
+        matte.roughness = Some(0.9);
+        matte.opacity = 0.25;
+        let m = Material { layers: vec![matte], ..Material::default() };
+        let mut batch = Vec::new();
+        m.prepare().shade_batch_into(&[ctx, ctx], &mut batch);
+        for s in batch {
+            assert!((s.specular - 0.375).abs() < 1e-6 && (s.roughness - 0.6).abs() < 1e-6, "{s:?}");
+        }
     }
 
     #[test]

@@ -11,6 +11,7 @@
 //! texture = "noise_color"
 //! opacity = 1.0          # optional, default 1
 //! roughness = 0.8        # optional: the layer's specular roughness, 0 glossy to 1 matte
+//! specular = 0.5         # optional: the layer's specular reflectance, 0 none, 0.5 paint or stone, 1 twice that
 //! enabled = true         # optional, default true
 //! [layers.params]
 //! scale = 2.0
@@ -113,6 +114,8 @@ struct LayerFile {
     #[serde(default)]
     roughness: Option<Spanned<f64>>,
     #[serde(default)]
+    specular: Option<Spanned<f64>>,
+    #[serde(default)]
     params: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
 }
 
@@ -194,13 +197,15 @@ pub fn parse_preset_in(text: &str, origin: &str, base: Option<&Path>) -> Result<
         if !opacity.is_finite() || !(0.0..=1.0).contains(&opacity) {
             return Err(cx.error(Some(layer.opacity.span()), "opacity must be a number from 0 to 1"));
         }
-        let roughness = match &layer.roughness {
-            Some(r) if !r.get_ref().is_finite() || !(0.0..=1.0).contains(r.get_ref()) => {
-                return Err(cx.error(Some(r.span()), "roughness must be a number from 0 (glossy) to 1 (matte)"));
+        let unit = |value: &Option<Spanned<f64>>, message: &str| match value {
+            Some(v) if !v.get_ref().is_finite() || !(0.0..=1.0).contains(v.get_ref()) => {
+                Err(cx.error(Some(v.span()), message))
             }
-            Some(r) => Some(*r.get_ref() as f32),
-            None => None,
+            Some(v) => Ok(Some(*v.get_ref() as f32)),
+            None => Ok(None),
         };
+        let roughness = unit(&layer.roughness, "roughness must be a number from 0 (glossy) to 1 (matte)")?;
+        let specular = unit(&layer.specular, "specular must be a number from 0 (no highlight) to 1")?;
         let mut params = ParamSet::defaults(texture.params());
         for (key, value) in &layer.params {
             let Some(spec) = texture.params().iter().find(|s| s.id == key.get_ref().as_str()) else {
@@ -260,7 +265,14 @@ pub fn parse_preset_in(text: &str, origin: &str, base: Option<&Path>) -> Result<
                 }
             }
         }
-        layers.push(Layer { texture: id.clone(), params, opacity: opacity as f32, enabled: layer.enabled, roughness });
+        layers.push(Layer {
+            texture: id.clone(),
+            params,
+            opacity: opacity as f32,
+            enabled: layer.enabled,
+            roughness,
+            specular,
+        });
     }
     Ok(Parsed {
         material: Material { name: file.name, description: file.description, tags: file.tags, layers, preview },
@@ -593,6 +605,8 @@ struct LayerOut<'a> {
     enabled: bool,
     #[serde(skip_serializing_if = "Option::is_none")]
     roughness: Option<toml::Value>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    specular: Option<toml::Value>,
     params: toml::Table,
 }
 
@@ -618,6 +632,7 @@ pub fn preset_to_toml(material: &Material) -> String {
                 opacity: float_value(l.opacity),
                 enabled: l.enabled,
                 roughness: l.roughness.map(float_value),
+                specular: l.specular.map(float_value),
                 params,
             }
         })

@@ -68,13 +68,25 @@ pub struct Surface {
     pub height: f32,
     /// Specular roughness, 0 (mirror-like highlight) to 1 (matte).
     pub roughness: f32,
+    /// Specular reflectance, 0 (none) to 1, where 0.5 is the 4% of
+    /// glass, stone and paint seen head-on (Blender's convention: the
+    /// reflectance at normal incidence is 0.08 × specular).
+    pub specular: f32,
 }
 
 impl Surface {
     /// The surface before any layer: mid gray, the geometric normal, opaque.
     #[must_use]
     pub fn base(ctx: &ShadingContext) -> Self {
-        Self { color: Vec3::splat(0.5), normal: ctx.n, emission: Vec3::ZERO, opacity: 1.0, height: 0.0, roughness: 0.5 }
+        Self {
+            color: Vec3::splat(0.5),
+            normal: ctx.n,
+            emission: Vec3::ZERO,
+            opacity: 1.0,
+            height: 0.0,
+            roughness: 0.5,
+            specular: 0.5,
+        }
     }
 
     /// This surface bumped by a height field: `height` and its 3D gradient
@@ -104,6 +116,7 @@ impl Surface {
             opacity: self.opacity + t * (over.opacity - self.opacity),
             height: self.height + t * (over.height - self.height),
             roughness: self.roughness + t * (over.roughness - self.roughness),
+            specular: self.specular + t * (over.specular - self.specular),
         }
     }
 }

@@ -145,6 +145,7 @@ pub fn blend(parts: &[(Surface, f32)]) -> Surface {
         opacity: 0.0,
         height: 0.0,
         roughness: 0.0,
+        specular: 0.0,
     };
     for (s, w) in parts {
         out.color += s.color * *w;
@@ -153,6 +154,7 @@ pub fn blend(parts: &[(Surface, f32)]) -> Surface {
         out.opacity += s.opacity * w;
         out.height += s.height * w;
         out.roughness += s.roughness * w;
+        out.specular += s.specular * w;
     }
     out.normal = out.normal.try_normalize().unwrap_or(parts.first().map_or(Vec3::Z, |p| p.0.normal));
     out

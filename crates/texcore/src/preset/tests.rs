@@ -14,6 +14,7 @@ fn random_material(rng: &mut SplitMix64) -> Material {
                 opacity: rng.next_f32(),
                 enabled: !rng.next_u64().is_multiple_of(3),
                 roughness: rng.next_u64().is_multiple_of(2).then(|| rng.next_f32()),
+                specular: rng.next_u64().is_multiple_of(2).then(|| rng.next_f32()),
             }
         })
         .collect();
@@ -46,7 +47,7 @@ const GOOD: &str = "format = 1\nname = \"x\"\n\n[[layers]]\ntexture = \"marble\"
 #[test]
 fn malformed_presets_name_file_line_and_column() {
     assert!(parse_preset(GOOD, "good.toml").is_ok());
-    let cases: [(&str, usize, usize, &str); 8] = [
+    let cases: [(&str, usize, usize, &str); 10] = [
         ("format = 1\nname = \"x\n", 2, 10, "string"),
         ("format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marbel\"\n", 4, 11, "valid: noise_color, marble"),
         (
@@ -70,6 +71,8 @@ fn malformed_presets_name_file_line_and_column() {
         ),
         ("format = 2\nname = \"x\"\n", 1, 10, "format 1"),
         ("format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\nopacity = 3.0\n", 5, 11, "0 to 1"),
+        ("format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\nroughness = -1.0\n", 5, 13, "0 (glossy)"),
+        ("format = 1\nname = \"x\"\n[[layers]]\ntexture = \"marble\"\nspecular = 1.5\n", 5, 12, "0 (no highlight)"),
     ];
     for (text, line, column, needle) in cases {
         let e = error_of(text);

@@ -8,18 +8,22 @@
 //! nearest computed sample. Optional antialiasing passes then add one
 //! jittered subsample per pixel each. A render can keep the shaded surface
 //! of every pixel ([`Shaded`]), so a new light is applied without
-//! evaluating the material again. Besides the lit shape, the preview shows
+//! evaluating the material again. Lighting ([`Light`]) is a key light, a
+//! sky-and-ground environment and roughness-sized highlights, tone mapped
+//! so bright emission rolls off. Besides the lit shape, the preview shows
 //! any shaded channel, and the map view shows the map the bake writes.
 
 mod image;
+mod light;
 mod progressive;
 mod scene;
 mod view;
 
 pub use image::Image;
+pub use light::{Light, TONE_KNEE, blinn_phong_exponent, fresnel, reflectance, tone_map};
 pub use progressive::{
     Cancelled, Generation, PassReport, RenderSettings, Scene, Shaded, ShadedPixel, render, render_keeping, render_once,
     render_thumbnails,
 };
-pub use scene::{Camera, Geometry, Hit, Light, intersect};
+pub use scene::{Camera, Geometry, Hit, intersect};
 pub use view::{Channel, HEIGHT_RANGE, MapView, View, into_view, map_aspect, map_point};

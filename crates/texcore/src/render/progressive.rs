@@ -8,7 +8,8 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use super::image::Image;
-use super::scene::{Camera, Geometry, Light, intersect};
+use super::light::Light;
+use super::scene::{Camera, Geometry, intersect};
 use super::view::{Channel, View, into_view, map_point};
 use crate::bump::BumpMethod;
 use crate::material::PreparedMaterial;
@@ -234,23 +235,9 @@ impl<'a> Frame<'a> {
 /// `bg`: the lit surface, or the scene's channel.
 fn shown(scene: &Scene, basis: [Vec3; 3], ray_dir: Vec3, surface: &Surface, bg: Vec3) -> Vec3 {
     match scene.channel {
-        Channel::Lit => lit(&scene.light, ray_dir, surface, bg),
+        Channel::Lit => scene.light.lit(ray_dir, surface, bg),
         channel => channel.value(surface, basis),
     }
-}
-
-/// The lit color of `surface` seen along `ray_dir` under `light`, over the
-/// background `bg`.
-fn lit(light: &Light, ray_dir: Vec3, surface: &Surface, bg: Vec3) -> Vec3 {
-    let n = surface.normal;
-    let diffuse = n.dot(light.direction).max(0.0);
-    let half = (light.direction - ray_dir).normalize_or_zero();
-    let shininess = 4.0 + 60.0 * (1.0 - surface.roughness.clamp(0.0, 1.0)).powi(2);
-    let specular = if diffuse > 0.0 { light.specular * n.dot(half).max(0.0).powf(shininess) } else { 0.0 };
-    let lit =
-        surface.color * (light.ambient + (1.0 - light.ambient) * diffuse) + Vec3::splat(specular) + surface.emission;
-    let alpha = surface.opacity.clamp(0.0, 1.0);
-    (bg * (1.0 - alpha) + lit * alpha).max(Vec3::ZERO)
 }
 
 /// What the light needs of one pixel's hit: the view direction and the

@@ -1,4 +1,4 @@
-//! Preview scenes: a shape, a camera that frames it, and a light.
+//! Preview scenes: a shape and a camera that frames it.
 //!
 //! Shapes sit at the origin (Z up). The sphere, cylinder, torus and box
 //! are seen from the front and a little above; the plane is the XY plane seen from
@@ -8,23 +8,6 @@ use glam::{Vec2, Vec3};
 
 pub use crate::shape::Geometry;
 use crate::uv;
-
-/// Where the light comes from and how the surface answers it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Light {
-    /// Unit direction toward the light.
-    pub direction: Vec3,
-    /// Light reaching every point regardless of its normal.
-    pub ambient: f32,
-    /// Strength of the specular highlight.
-    pub specular: f32,
-}
-
-impl Default for Light {
-    fn default() -> Self {
-        Self { direction: Vec3::new(-0.5, -0.8, 0.6).normalize(), ambient: 0.15, specular: 0.25 }
-    }
-}
 
 /// What a primary ray hits.
 #[derive(Clone, Copy, Debug, PartialEq)]

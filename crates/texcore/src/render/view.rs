@@ -211,6 +211,7 @@ mod tests {
             opacity: 1.0,
             height: HEIGHT_RANGE,
             roughness: 0.5,
+            specular: 0.5,
         };
         let basis = [Vec3::X, Vec3::Y, Vec3::Z];
         let shown = |c: Channel| crate::color::linear_to_srgb(c.value(&surface, basis).x);
