@@ -81,14 +81,15 @@ fn sphere_points_and_surfaces(
 }
 
 /// How banded `preset` is across `axis` on the sphere's visible side: the
-/// variance of the mean luminance of 48 slices across the axis over the
-/// mean variance within a slice (about 0 for a look with no direction).
+/// variance of the mean luminance (of color and emission) of 48 slices
+/// across the axis over the mean variance within a slice (about 0 for a
+/// look with no direction).
 fn banding(preset: &str, axis: texcore::glam::Vec3) -> f32 {
     let material = load_preset(&workspace_root().join("presets").join(preset)).unwrap().material;
     let mut slices = vec![Vec::new(); 48];
     for (p, s) in sphere_points_and_surfaces(&material, 256) {
         let k = (((p.dot(axis) + 1.0) * 0.5 * 48.0) as usize).min(47);
-        slices[k].push(luminance(s.color));
+        slices[k].push(luminance(s.color + s.emission));
     }
     let stats = |v: &[f32]| {
         let mean = v.iter().sum::<f32>() / v.len() as f32;
@@ -116,6 +117,64 @@ fn strata_dunes_and_grain_run_across_their_axis() {
         // A look without a direction is banded about as much either way.
         let (c, d) = (banding("granite.toml", across), banding("granite.toml", along));
         assert!(c < 3.0 * d && d < 3.0 * c, "granite: {c} across {across}, {d} along {along}");
+    }
+}
+
+#[test]
+fn the_gas_giant_is_banded_by_latitude_and_has_a_red_storm() {
+    use texcore::glam::Vec3;
+    let (across, along) = (banding("gas-giant.toml", Vec3::Z), banding("gas-giant.toml", Vec3::X));
+    assert!(across > 8.0 * along, "banding {across} across latitude, {along} along it");
+    // The storm: a patch far redder than any band (red over green above
+    // 2.2, where the band spline stays below 2), a few percent of the disc.
+    let material = load_preset(&workspace_root().join("presets/gas-giant.toml")).unwrap().material;
+    let surfaces = sphere_surfaces(&material, 256);
+    let red = surfaces.iter().filter(|s| s.emission.x > 2.2 * s.emission.y.max(1e-3)).count();
+    let share = red as f32 / surfaces.len() as f32;
+    assert!((0.003..0.08).contains(&share), "the storm covers {share} of the disc");
+}
+
+#[test]
+fn bricks_vary_brick_by_brick_over_recessed_mortar() {
+    use texcore::ParamValue;
+    for preset in ["brick-wall.toml", "tinted-bricks.toml"] {
+        let full = load_preset(&workspace_root().join("presets").join(preset)).unwrap().material;
+        // The bricks layer alone, as the preset sets it and with no variation.
+        let bricks = texcore::Material { layers: full.layers[..1].to_vec(), ..full.clone() };
+        let mut uniform = bricks.clone();
+        uniform.layers[0].params.set("variation", ParamValue::Float(0.0));
+        let specs = texcore::find_texture("bricks").unwrap().params();
+        let brick = bricks.layers[0].params.color(specs, "brick_color");
+        let joint = bricks.layers[0].params.color(specs, "joint_color");
+        // Mortar is where the color is nearer the joint's than the brick's;
+        // brick faces are the rest that stand at the full height (off the
+        // bevels, where the two colors blend).
+        let bump = bricks.layers[0].params.float(specs, "bump");
+        let split = |m: &texcore::Material| {
+            let surfaces = sphere_surfaces(m, 192);
+            let top = surfaces.iter().map(|s| s.height).fold(f32::MIN, f32::max);
+            let (mut faces, mut mortar) = (Vec::new(), Vec::new());
+            for s in surfaces {
+                if (s.color - brick).length() >= (s.color - joint).length() {
+                    mortar.push(s);
+                } else if s.height > top - 0.05 * bump {
+                    faces.push(s);
+                }
+            }
+            (faces, mortar)
+        };
+        let spread = |faces: &[texcore::Surface]| {
+            let lum: Vec<f32> = faces.iter().map(|s| luminance(s.color)).collect();
+            let mean = lum.iter().sum::<f32>() / lum.len() as f32;
+            (lum.iter().map(|l| (l - mean).powi(2)).sum::<f32>() / lum.len() as f32).sqrt() / mean
+        };
+        let (faces, mortar) = split(&bricks);
+        let (varied, even) = (spread(&faces), spread(&split(&uniform).0));
+        assert!(varied > 0.1 && even < 0.03, "{preset}: brick colors spread {varied} (without variation {even})");
+        let mean_height = |v: &[texcore::Surface]| v.iter().map(|s| s.height).sum::<f32>() / v.len() as f32;
+        let (top, joints) = (mean_height(&faces), mean_height(&mortar));
+        assert!(mortar.len() > faces.len() / 20, "{preset}: mortar shows");
+        assert!(top - joints > 0.3 * bump, "{preset}: mortar at {joints}, brick faces at {top} (bump {bump})");
     }
 }
 

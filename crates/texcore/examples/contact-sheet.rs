@@ -1,7 +1,10 @@
 //! Renders every shipped preset on its preferred preview shape into one
 //! labeled grid, fully refined and antialiased as the previewer shows it.
 //!
-//! cargo run --release -p texcore --example contact-sheet -- docs/contact-sheet.png [--cell 144] [--columns 6]
+//! cargo run --release -p texcore --example contact-sheet -- docs/contact-sheet.png [--cell 144] [--columns 6] [--only NAME]...
+//!
+//! `--only` (repeatable) keeps the presets whose file name contains NAME,
+//! for a close look at a few at a larger `--cell`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -14,16 +17,17 @@ const LABEL_H: usize = 14;
 
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
-    let (mut out, mut cell, mut columns) = (None, 144usize, 6usize);
+    let (mut out, mut cell, mut columns, mut only) = (None, 144usize, 6usize, Vec::new());
     while let Some(a) = args.next() {
         match a.as_str() {
             "--cell" => cell = args.next().and_then(|s| s.parse().ok()).filter(|&c| c >= 32).unwrap_or(144),
             "--columns" => columns = args.next().and_then(|s| s.parse().ok()).filter(|&c| c >= 1).unwrap_or(6),
+            "--only" => only.extend(args.next()),
             _ => out = Some(PathBuf::from(a)),
         }
     }
     let Some(out) = out else {
-        eprintln!("usage: contact-sheet OUT.png [--cell PIXELS] [--columns N]");
+        eprintln!("usage: contact-sheet OUT.png [--cell PIXELS] [--columns N] [--only NAME]...");
         return ExitCode::from(2);
     };
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets");
@@ -38,6 +42,12 @@ fn main() -> ExitCode {
         }
     };
     presets.sort();
+    let named =
+        |p: &PathBuf| p.file_stem().is_some_and(|s| only.iter().any(|o| s.to_string_lossy().contains(o.as_str())));
+    if !only.is_empty() {
+        presets.retain(named);
+        columns = columns.min(presets.len().max(1));
+    }
     let rows = presets.len().div_ceil(columns);
     let (width, height) = (columns * cell, rows * (cell + LABEL_H));
     let mut sheet = image::RgbImage::from_pixel(width as u32, height as u32, image::Rgb([24, 24, 24]));

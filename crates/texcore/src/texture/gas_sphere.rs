@@ -6,14 +6,22 @@
 //! The density is bias + contrast · F with F centred (see
 //! [`crate::FilteredEqualizer::centered`]), so its level is the bias whatever
 //! the octaves, the kind of sum or the distance.
+//!
+//! A gas giant's gas is banded: with `bands` above 0 every sample of the
+//! chord takes its color from a spline by latitude, the band edges bent
+//! by the same noise (`band_warp`), and oval storms swirl the bands
+//! around their centres. The chord then composites front to back, each
+//! sample glowing with its own color and hiding those behind it: with one
+//! color everywhere this is exactly the plain gas's 1 − e^(−τ).
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 
 use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, batch, texture_info};
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
+use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -40,6 +48,41 @@ impl GasSphere {
             ParamSpec::color("gas_color", "Gas color", "Color of the glowing gas", Vec3::new(1.0, 0.55, 0.2)),
             ParamSpec::float("intensity", "Intensity", "Brightness of the gas", 1.5, (0.0, 8.0)),
             ParamSpec::bool("see_through", "See-through", "Thin gas lets the background through", false),
+            ParamSpec::float(
+                "bands",
+                "Bands",
+                "Latitude bands from pole to pole, colored by the band spline (0: one gas color)",
+                0.0,
+                (0.0, 24.0),
+            )
+            .limited(0.0, 256.0),
+            ParamSpec::float(
+                "band_warp",
+                "Band warp",
+                "How far the noise bends the band edges, in band widths",
+                0.6,
+                (0.0, 3.0),
+            ),
+            ParamSpec::spline(
+                "band_colors",
+                "Band colors",
+                "Color across each pair of bands: light zones at 0, dark belts at 1",
+                ColorSpline::new(
+                    &[
+                        (0.0, Vec3::new(0.88, 0.80, 0.64)),
+                        (0.3, Vec3::new(0.82, 0.70, 0.50)),
+                        (0.55, Vec3::new(0.62, 0.40, 0.22)),
+                        (0.8, Vec3::new(0.36, 0.18, 0.08)),
+                        (1.0, Vec3::new(0.26, 0.12, 0.06)),
+                    ],
+                    Interpolation::MonotoneCubic,
+                    ColorSpace::Oklab,
+                ),
+            ),
+            ParamSpec::int("storms", "Storms", "Oval vortices that swirl the bands", 0, (0, 4)).limited(0.0, 8.0),
+            ParamSpec::float("storm_size", "Storm size", "Half the height of a storm's oval", 0.16, (0.02, 0.6))
+                .with_unit("radii"),
+            ParamSpec::color("storm_color", "Storm color", "The color at a storm's eye", Vec3::new(0.75, 0.3, 0.16)),
         ]);
         Self { specs }
     }
@@ -56,6 +99,85 @@ struct Prepared {
     color: Vec3,
     intensity: f32,
     see_through: bool,
+    /// The banded look, when there are bands or storms.
+    bands: Option<Bands>,
+}
+
+/// Color by latitude, bent by the noise and swirled by storms.
+struct Bands {
+    count: f32,
+    warp: f32,
+    colors: PreparedColorSpline,
+    storms: Vec<Storm>,
+    storm_color: Vec3,
+}
+
+/// An oval vortex on the sphere.
+struct Storm {
+    /// Unit direction of its eye.
+    centre: Vec3,
+    /// Unit east and north directions at the eye.
+    east: Vec3,
+    north: Vec3,
+    /// Half its height (radii); it is twice as wide.
+    size: f32,
+}
+
+/// How far a storm's eye turns the bands (radians).
+const STORM_TWIST: f32 = 4.0;
+
+impl Storm {
+    /// Storm `k` of those a banded gas sphere has: its eye between bands
+    /// in one hemisphere or the other, the first facing the preview
+    /// camera a little to the right, the others a golden angle apart.
+    fn nth(k: usize, size: f32) -> Self {
+        const LATITUDES: [f32; 8] = [-0.36, 0.28, -0.12, 0.5, -0.58, 0.08, 0.4, -0.25];
+        let latitude = LATITUDES[k % LATITUDES.len()];
+        let longitude = -std::f32::consts::FRAC_PI_2 + 0.45 + 2.399_963 * k as f32;
+        let (sl, cl) = latitude.sin_cos();
+        let (so, co) = longitude.sin_cos();
+        let centre = Vec3::new(cl * co, cl * so, sl);
+        let east = Vec3::new(-so, co, 0.0);
+        Self { centre, east, north: centre.cross(east), size }
+    }
+
+    /// 1 inside the oval, falling to 0 across its rim (e^(−r⁴), r the
+    /// oval's radius), for a point `q` in sphere radii.
+    fn weight(&self, q: Vec3) -> f32 {
+        let q = q.normalize_or_zero();
+        // East-west twice as wide as north-south; the depth term keeps the
+        // far side of the sphere (where the tangent offsets are small
+        // again) out of the storm.
+        let (x, y) = (q.dot(self.east) / (2.0 * self.size), q.dot(self.north) / self.size);
+        let z = (1.0 - q.dot(self.centre)) / self.size;
+        let r2 = x * x + y * y + z * z;
+        (-r2 * r2).exp()
+    }
+}
+
+impl Bands {
+    /// The gas's color at `q` (in sphere radii), where the centred noise
+    /// is `f`.
+    fn color(&self, q: Vec3, f: f32) -> Vec3 {
+        let mut q = q;
+        let mut eye = 0.0f32;
+        for storm in &self.storms {
+            let w = storm.weight(q);
+            if w > 1e-4 {
+                q = Quat::from_axis_angle(storm.centre, STORM_TWIST * w) * q;
+                eye = eye.max(w);
+            }
+        }
+        // Latitude as the height on the axis, from 0 at the south pole to
+        // 1 at the north; a band pair runs 0 → 1 → 0 along the spline.
+        let latitude = 0.5 + 0.5 * (q.z / q.length().max(1e-6)).clamp(-1.0, 1.0);
+        // Bands of unequal width, as a real planet's are.
+        let uneven = 0.18 * (std::f32::consts::TAU * 1.7 * latitude).sin();
+        let phase = self.count * (latitude + uneven / self.count.max(1.0)) + self.warp * f;
+        let across = 0.5 - 0.5 * (std::f32::consts::PI * phase).cos();
+        let band = self.colors.eval(across);
+        band.lerp(self.storm_color, eye.min(1.0))
+    }
 }
 
 impl Texture for GasSphere {
@@ -83,6 +205,18 @@ impl Texture for GasSphere {
             color: params.color(s, "gas_color"),
             intensity: params.float(s, "intensity"),
             see_through: params.bool(s, "see_through"),
+            bands: {
+                let count = params.float(s, "bands").max(0.0);
+                let storms = params.int(s, "storms").clamp(0, 8) as usize;
+                let size = params.float(s, "storm_size").clamp(1e-3, 2.0);
+                (count > 0.0 || storms > 0).then(|| Bands {
+                    count,
+                    warp: params.float(s, "band_warp"),
+                    colors: params.spline(s, "band_colors").prepare(),
+                    storms: (0..storms).map(|k| Storm::nth(k, size)).collect(),
+                    storm_color: params.color(s, "storm_color"),
+                })
+            },
         })
     }
 }
@@ -119,6 +253,43 @@ impl Prepared {
             * self.density
     }
 
+    /// The banded gas along a chord: its samples `points` with noise
+    /// values `values`, composited front to back (each glows with its
+    /// color, attenuated by the gas in front of it). Returns the glow and
+    /// the optical depth.
+    fn banded(
+        &self,
+        bands: &Bands,
+        points: &[Vec3],
+        values: impl Iterator<Item = f32>,
+        dt: f32,
+        footprint: f32,
+    ) -> (Vec3, f32) {
+        let (mut glow, mut tau) = (Vec3::ZERO, 0.0f32);
+        for (&p, v) in points.iter().zip(values) {
+            let centred = self.table.centered_at(&self.noise, v, footprint);
+            let sigma = (self.bias + self.contrast * centred).max(0.0) * self.density;
+            let step = sigma * dt;
+            let absorbed = (-tau).exp() * (1.0 - (-step).exp());
+            glow += bands.color(p / self.radius, centred) * absorbed;
+            tau += step;
+        }
+        (glow, tau)
+    }
+
+    /// The banded gas's look for its glow and optical depth.
+    fn apply_banded(&self, s: &mut Surface, glow: Vec3, tau: f32) {
+        s.color = Vec3::ZERO;
+        if self.see_through {
+            let absorbed = 1.0 - (-tau).exp();
+            s.opacity = absorbed;
+            // The glow's average color over the gas that is there.
+            s.emission = if absorbed > 1e-6 { glow * (self.intensity / absorbed) } else { Vec3::ZERO };
+        } else {
+            s.emission = glow * self.intensity;
+        }
+    }
+
     /// The gas's look for optical depth `tau`.
     fn apply(&self, s: &mut Surface, tau: f32) {
         let absorbed = 1.0 - (-tau).exp();
@@ -134,6 +305,17 @@ impl Prepared {
 
 impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
+        if let Some(bands) = &self.bands {
+            let (glow, tau) = match self.march(ctx) {
+                Some((points, dt)) => {
+                    let values = points.iter().map(|&p| self.noise.value3(p, ctx.footprint));
+                    self.banded(bands, &points, values, dt, ctx.footprint)
+                }
+                None => (Vec3::ZERO, 0.0),
+            };
+            self.apply_banded(s, glow, tau);
+            return;
+        }
         let tau = match self.march(ctx) {
             Some((points, dt)) => {
                 self.depth_from(points.iter().map(|&p| self.noise.value3(p, ctx.footprint)), dt, ctx.footprint)
@@ -160,6 +342,12 @@ impl Shader for Prepared {
         }
         let values = batch::fractal3_at(&self.noise, &points, &footprints, false);
         for ((s, (start, end, dt)), ctx) in surfaces.iter_mut().zip(spans).zip(ctxs) {
+            if let Some(bands) = &self.bands {
+                let samples = values[start..end].iter().map(|n| n.value);
+                let (glow, tau) = self.banded(bands, &points[start..end], samples, dt, ctx.footprint);
+                self.apply_banded(s, glow, tau);
+                continue;
+            }
             let tau = if end > start {
                 self.depth_from(values[start..end].iter().map(|n| n.value), dt, ctx.footprint)
             } else {
@@ -233,5 +421,83 @@ mod tests {
                 "fractal {fractal}, {octaves} octaves: {m} vs {reference}"
             );
         }
+    }
+
+    /// A ray toward the sphere's centre from `dir` (unit), 5 radii out.
+    fn toward_centre(dir: Vec3) -> ShadingContext {
+        let mut ctx = ShadingContext::at(dir, dir);
+        ctx.ray_origin = dir * 5.0;
+        ctx.ray_dir = -dir;
+        ctx
+    }
+
+    #[test]
+    fn one_band_color_composites_to_the_plain_gas() {
+        // Front-to-back compositing of one color is the plain gas's
+        // color · (1 − e^(−τ)): the sum telescopes.
+        let t = GasSphere::new();
+        let plain = ParamSet::defaults(&t.specs);
+        let mut banded = plain.clone();
+        banded.set("bands", ParamValue::Float(7.0));
+        let gas = plain.color(&t.specs, "gas_color");
+        let flat = ColorSpline::new(&[(0.0, gas), (1.0, gas)], Interpolation::Linear, ColorSpace::LinearRgb);
+        banded.set("band_colors", ParamValue::Spline(flat));
+        for see_through in [false, true] {
+            let (mut a, mut b) = (plain.clone(), banded.clone());
+            a.set("see_through", ParamValue::Bool(see_through));
+            b.set("see_through", ParamValue::Bool(see_through));
+            let (a, b) = (t.prepare(&a), t.prepare(&b));
+            for k in 0..50 {
+                let dir = Vec3::new((k as f32 * 0.7).sin(), -1.0, (k as f32 * 0.3).cos() - 0.5).normalize();
+                let ctx = toward_centre(dir);
+                let (mut x, mut y) = (Surface::base(&ctx), Surface::base(&ctx));
+                a.shade(&ctx, &mut x);
+                b.shade(&ctx, &mut y);
+                assert!((x.emission - y.emission).abs().max_element() < 2e-4, "{} vs {}", x.emission, y.emission);
+                assert!((x.opacity - y.opacity).abs() < 1e-5);
+            }
+        }
+    }
+
+    #[test]
+    fn bands_change_with_latitude_and_storms_tint_their_eye() {
+        let t = GasSphere::new();
+        let mut p = ParamSet::defaults(&t.specs);
+        p.set("contrast", ParamValue::Float(0.0));
+        p.set("bias", ParamValue::Float(2.0));
+        p.set("density", ParamValue::Float(8.0));
+        p.set("band_warp", ParamValue::Float(0.0));
+        p.set("bands", ParamValue::Float(6.0));
+        let shader = t.prepare(&p);
+        let glow = |dir: Vec3| {
+            let ctx = toward_centre(dir.normalize());
+            let mut s = Surface::base(&ctx);
+            shader.shade(&ctx, &mut s);
+            s.emission
+        };
+        // Around a parallel nothing changes; along a meridian it does.
+        let (mut around, mut along) = (0.0f32, 0.0f32);
+        for k in 0..36 {
+            let a = k as f32 * std::f32::consts::TAU / 36.0;
+            around = around.max((glow(Vec3::new(a.cos(), a.sin(), 0.3)) - glow(Vec3::new(1.0, 0.0, 0.3))).length());
+            along = along.max((glow(Vec3::new(1.0, 0.0, a.sin() * 0.9)) - glow(Vec3::new(1.0, 0.0, 0.0))).length());
+        }
+        assert!(around < 1e-3 && along > 0.2, "around a parallel {around}, along a meridian {along}");
+        // A storm's eye takes the storm color; far from it the bands stay.
+        p.set("storms", ParamValue::Int(1));
+        let stormy = t.prepare(&p);
+        let eye = Storm::nth(0, 0.16).centre;
+        let ctx = toward_centre(eye);
+        let mut s = Surface::base(&ctx);
+        stormy.shade(&ctx, &mut s);
+        let storm_color = p.color(&t.specs, "storm_color");
+        let intensity = p.float(&t.specs, "intensity");
+        assert!((s.emission - storm_color * intensity).abs().max_element() < 0.02, "{} at the eye", s.emission);
+        let far = -eye;
+        let ctx = toward_centre(far);
+        let (mut x, mut y) = (Surface::base(&ctx), Surface::base(&ctx));
+        stormy.shade(&ctx, &mut x);
+        shader.shade(&ctx, &mut y);
+        assert!((x.emission - y.emission).abs().max_element() < 1e-4, "the far side is untouched");
     }
 }
