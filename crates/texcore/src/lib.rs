@@ -82,6 +82,7 @@ mod choice;
 pub mod color;
 mod equalize;
 pub mod evolve;
+pub mod fastmath;
 pub mod file;
 mod filtered;
 mod fractal;

@@ -9,6 +9,7 @@
 
 use glam::Vec3;
 
+use crate::fastmath;
 use crate::shading::Surface;
 
 /// The lights of a preview scene.
@@ -46,6 +47,7 @@ impl Light {
     /// The environment's light reaching a surface of unit normal `n`
     /// (the irradiance of a sky over a ground, each uniform): the two
     /// blended by how far `n` faces up.
+    #[inline(always)]
     #[must_use]
     pub fn environment(&self, n: Vec3) -> Vec3 {
         self.ground.lerp(self.sky, (0.5 + 0.5 * n.z).clamp(0.0, 1.0))
@@ -54,61 +56,168 @@ impl Light {
     /// The light `surface` sends back along `-ray_dir`, before the tone
     /// map: diffuse from the key and the environment, the key's highlight
     /// and the environment's reflection, and the surface's emission.
+    #[inline(always)]
     #[must_use]
     pub fn radiance(&self, ray_dir: Vec3, surface: &Surface) -> Vec3 {
         let n = surface.normal;
         let to_eye = -ray_dir;
         let n_dot_l = n.dot(self.direction).max(0.0);
         let diffuse = surface.color * (self.environment(n) + Vec3::splat(self.key * n_dot_l));
-        let f0 = reflectance(surface.specular);
+        let specular = surface.specular.clamp(0.0, 1.0);
+        let (f0, grazing) = (reflectance(specular), (2.0 * specular).min(1.0));
         let roughness = surface.roughness.clamp(0.0, 1.0);
-        let mut highlight = 0.0;
-        if n_dot_l > 0.0 && f0 > 0.0 {
-            let half = (self.direction + to_eye).normalize_or_zero();
-            let s = blinn_phong_exponent(roughness);
-            // Normalized Blinn-Phong: the lobe narrows and brightens as the
-            // surface gets glossier, reflecting the same energy.
-            let lobe = (s + 8.0) / 8.0 * n.dot(half).max(0.0).powf(s);
-            highlight = self.key * n_dot_l * fresnel(f0, half.dot(to_eye).max(0.0)) * lobe;
-        }
+        // Normalized Blinn-Phong: the lobe narrows and brightens as the
+        // surface gets glossier, reflecting the same energy. Branch-free
+        // (a batch of pixels vectorizes): where the key is behind the
+        // surface, n·l = 0 zeroes the highlight.
+        let half = (self.direction + to_eye).normalize_or_zero();
+        let s = blinn_phong_exponent(roughness);
+        let lobe = (s + 8.0) / 8.0 * fastmath::pow(n.dot(half).max(0.0), s);
+        let highlight = self.key * n_dot_l * fresnel(f0, grazing, half.dot(to_eye).max(0.0)) * lobe;
         // The environment seen in the surface: strongest at grazing angles
         // (Fresnel), gone as the surface turns matte.
         let reflected = to_eye.reflect(n);
         let gloss = (1.0 - roughness) * (1.0 - roughness);
-        let sheen = self.environment(reflected) * (fresnel(f0, n.dot(to_eye).max(0.0)) * gloss);
+        let sheen = self.environment(reflected) * (fresnel(f0, grazing, n.dot(to_eye).max(0.0)) * gloss);
         diffuse + (Vec3::splat(highlight) + sheen) * self.specular + surface.emission
     }
 
     /// What the eye sees of `surface` along `ray_dir` over the background
     /// `bg`: its [`Light::radiance`] composited by opacity, then
     /// [`tone_map`]ped for the screen.
+    #[inline(always)]
     #[must_use]
     pub fn lit(&self, ray_dir: Vec3, surface: &Surface, bg: Vec3) -> Vec3 {
         let alpha = surface.opacity.clamp(0.0, 1.0);
         tone_map(bg * (1.0 - alpha) + self.radiance(ray_dir, surface) * alpha)
+    }
+
+    /// [`Light::lit`] of many pixels at once: `out[i]` holds the
+    /// background of pixel `i` of `pixels` and receives what the eye sees
+    /// there, bit for bit what `lit` gives, computed [`LANES`] pixels at a
+    /// time with the instruction set the processor has.
+    pub fn lit_batch<P: Pixels>(&self, pixels: &P, out: &mut [Vec3]) {
+        lit_lanes(self, pixels, out);
+    }
+}
+
+/// Pixels a batch is lit in: a pixel's view direction and its surface.
+pub trait Pixels {
+    /// The primary ray's direction at pixel `i`.
+    fn ray_dir(&self, i: usize) -> Vec3;
+    /// The surface at pixel `i`.
+    fn surface(&self, i: usize) -> &Surface;
+}
+
+/// Pixels from two parallel slices.
+pub struct RaysAndSurfaces<'a> {
+    /// Each pixel's ray direction.
+    pub rays: &'a [Vec3],
+    /// Each pixel's surface.
+    pub surfaces: &'a [Surface],
+}
+
+impl Pixels for RaysAndSurfaces<'_> {
+    #[inline(always)]
+    fn ray_dir(&self, i: usize) -> Vec3 {
+        self.rays[i]
+    }
+    #[inline(always)]
+    fn surface(&self, i: usize) -> &Surface {
+        &self.surfaces[i]
+    }
+}
+
+/// Pixels lit together: a multiple of every vector width.
+pub const LANES: usize = 16;
+
+/// A lane-major copy of [`LANES`] pixels: each field one array, so the
+/// loop over lanes reads and writes contiguous memory and vectorizes.
+#[derive(Clone, Copy, Default)]
+struct Lanes {
+    rays: [[f32; LANES]; 3],
+    normals: [[f32; LANES]; 3],
+    colors: [[f32; LANES]; 3],
+    emissions: [[f32; LANES]; 3],
+    backgrounds: [[f32; LANES]; 3],
+    opacities: [f32; LANES],
+    roughnesses: [f32; LANES],
+    speculars: [f32; LANES],
+}
+
+#[inline(always)]
+fn put(arrays: &mut [[f32; LANES]; 3], k: usize, v: Vec3) {
+    (arrays[0][k], arrays[1][k], arrays[2][k]) = (v.x, v.y, v.z);
+}
+
+#[inline(always)]
+fn get(arrays: &[[f32; LANES]; 3], k: usize) -> Vec3 {
+    Vec3::new(arrays[0][k], arrays[1][k], arrays[2][k])
+}
+
+crate::simd::multiversion! {
+    fn lit_lanes<P: Pixels>(light: &Light, pixels: &P, out: &mut [Vec3]) {
+        for (c, chunk) in out.chunks_mut(LANES).enumerate() {
+            let mut lanes = Lanes::default();
+            for (k, bg) in chunk.iter().enumerate() {
+                let i = c * LANES + k;
+                let s = pixels.surface(i);
+                put(&mut lanes.rays, k, pixels.ray_dir(i));
+                put(&mut lanes.normals, k, s.normal);
+                put(&mut lanes.colors, k, s.color);
+                put(&mut lanes.emissions, k, s.emission);
+                put(&mut lanes.backgrounds, k, *bg);
+                lanes.opacities[k] = s.opacity;
+                lanes.roughnesses[k] = s.roughness;
+                lanes.speculars[k] = s.specular;
+            }
+            // Every lane, the unused ones of a last short chunk included
+            // (they light zeros, harmlessly).
+            let mut shown = [[0.0f32; LANES]; 3];
+            for k in 0..LANES {
+                let surface = Surface {
+                    color: get(&lanes.colors, k),
+                    normal: get(&lanes.normals, k),
+                    emission: get(&lanes.emissions, k),
+                    opacity: lanes.opacities[k],
+                    height: 0.0,
+                    roughness: lanes.roughnesses[k],
+                    specular: lanes.speculars[k],
+                };
+                put(&mut shown, k, light.lit(get(&lanes.rays, k), &surface, get(&lanes.backgrounds, k)));
+            }
+            for (k, px) in chunk.iter_mut().enumerate() {
+                *px = get(&shown, k);
+            }
+        }
     }
 }
 
 /// The reflectance at normal incidence of a surface of `specular` (see
 /// [`Surface::specular`]): 0.08 × specular, so 0.5 gives the 4% of
 /// common dielectrics.
+#[inline(always)]
 #[must_use]
 pub fn reflectance(specular: f32) -> f32 {
     0.08 * specular.clamp(0.0, 1.0)
 }
 
 /// Schlick's approximation of Fresnel reflectance at `cos` from the
-/// normal, for reflectance `f0` head-on.
+/// normal, for reflectance `f0` head-on, its rise toward grazing angles
+/// scaled by `grazing` (1 for Schlick's curve; a layer's specular below
+/// 0.5 fades it, so specular 0 reflects nothing).
+#[inline(always)]
 #[must_use]
-pub fn fresnel(f0: f32, cos: f32) -> f32 {
+pub fn fresnel(f0: f32, grazing: f32, cos: f32) -> f32 {
     let m = (1.0 - cos).clamp(0.0, 1.0);
     let m2 = m * m;
-    f0 + (1.0 - f0) * m2 * m2 * m
+    f0 + (1.0 - f0) * grazing * m2 * m2 * m
 }
 
 /// The Blinn-Phong exponent that matches a microfacet roughness:
 /// α = roughness² and s = 2/α² − 2 (Walter et al. 2007), kept between
 /// 1 (matte) and 2048 so glossy highlights stay a few pixels wide.
+#[inline(always)]
 #[must_use]
 pub fn blinn_phong_exponent(roughness: f32) -> f32 {
     let alpha = roughness.clamp(0.0, 1.0).powi(2).max(1e-3);
@@ -134,22 +243,20 @@ pub const TONE_KNEE: f32 = 0.8;
 /// let hot = tone_map(Vec3::new(6.0, 2.0, 0.5));
 /// assert!(hot.x <= 1.0 && (hot.y / hot.x - 1.0 / 3.0).abs() < 1e-6);
 /// ```
+#[inline(always)]
 #[must_use]
 pub fn tone_map(c: Vec3) -> Vec3 {
-    // max() takes 0 over NaN, so peak is a number.
+    // max() takes 0 over NaN, so peak is a number. Branch-free, for
+    // batches: both sides are computed and one is kept.
     let c = c.max(Vec3::ZERO);
     let peak = c.max_element();
-    if peak <= TONE_KNEE {
-        return c;
-    }
-    if !peak.is_finite() {
-        return Vec3::ONE;
-    }
     let width = 1.0 - TONE_KNEE;
-    let shown = TONE_KNEE + width * (1.0 - (-(peak - TONE_KNEE) / width).exp());
+    let shown = TONE_KNEE + width * (1.0 - fastmath::exp(-(peak - TONE_KNEE) / width));
     // The brightest channel exactly on the curve (a product rounds), the
     // others scaled with it.
-    Vec3::select(c.cmpeq(Vec3::splat(peak)), Vec3::splat(shown), c * (shown / peak))
+    let rolled = Vec3::select(c.cmpeq(Vec3::splat(peak)), Vec3::splat(shown), c * (shown / peak));
+    let rolled = if peak.is_finite() { rolled } else { Vec3::ONE };
+    if peak <= TONE_KNEE { c } else { rolled }
 }
 
 #[cfg(test)]
@@ -192,9 +299,10 @@ mod tests {
 
     #[test]
     fn fresnel_and_the_exponent_meet_their_definitions() {
-        assert_eq!(fresnel(0.04, 1.0), 0.04);
-        assert_eq!(fresnel(0.04, 0.0), 1.0);
-        assert!((fresnel(0.04, 0.5) - (0.04 + 0.96 * 0.5f32.powi(5))).abs() < 1e-7);
+        assert_eq!(fresnel(0.04, 1.0, 1.0), 0.04);
+        assert_eq!(fresnel(0.04, 1.0, 0.0), 1.0);
+        assert!((fresnel(0.04, 1.0, 0.5) - (0.04 + 0.96 * 0.5f32.powi(5))).abs() < 1e-7);
+        assert_eq!(fresnel(0.0, 0.0, 0.0), 0.0, "no reflectance, nothing at grazing either");
         assert_eq!(reflectance(0.5), 0.04);
         // s = 2/α² − 2 with α = r²: r = 0.5 gives α = 1/4, s = 30.
         assert!((blinn_phong_exponent(0.5) - 30.0).abs() < 1e-4);
@@ -248,5 +356,50 @@ mod tests {
         let shown = Light::default().lit(-Vec3::Z, &s, Vec3::ZERO);
         assert!(shown.x <= 1.0 && shown.x > 0.99, "{shown}");
         assert!((shown.y / shown.x - 3.0 / 8.0).abs() < 1e-3, "orange stays orange: {shown}");
+    }
+
+    #[test]
+    fn specular_zero_reflects_nothing_even_at_grazing_angles() {
+        let light = Light::default();
+        let mut s = surface(Vec3::Z);
+        (s.color, s.specular, s.roughness) = (Vec3::ZERO, 0.0, 0.1);
+        let grazing = Vec3::new(0.0, 0.999, -0.045).normalize();
+        assert_eq!(light.radiance(grazing, &s), Vec3::ZERO);
+        s.specular = 0.5;
+        assert!(light.radiance(grazing, &s).x > 0.1, "a glossy surface mirrors the sky at grazing angles");
+    }
+
+    #[test]
+    fn batches_light_every_pixel_as_lit_does_at_every_simd_level() {
+        let mut rng = crate::hash::SplitMix64::new(7);
+        let unit = |rng: &mut crate::hash::SplitMix64| {
+            Vec3::new(rng.next_f32() - 0.5, rng.next_f32() - 0.5, rng.next_f32() - 0.5).normalize_or(Vec3::Z)
+        };
+        let (mut rays, mut surfaces, mut backgrounds) = (Vec::new(), Vec::new(), Vec::new());
+        for i in 0..1000 {
+            let mut s = surface(unit(&mut rng));
+            s.color = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 1.5;
+            s.emission = Vec3::splat(rng.next_f32() * if i % 7 == 0 { 9.0 } else { 0.1 });
+            (s.opacity, s.roughness, s.specular) = (rng.next_f32() * 1.2, rng.next_f32(), rng.next_f32());
+            if i % 97 == 0 {
+                s.color.x = f32::NAN;
+            }
+            rays.push(unit(&mut rng));
+            surfaces.push(s);
+            backgrounds.push(Vec3::splat(rng.next_f32() * 0.1));
+        }
+        let light = Light::default();
+        let one_by_one: Vec<Vec3> =
+            rays.iter().zip(&surfaces).zip(&backgrounds).map(|((r, s), bg)| light.lit(*r, s, *bg)).collect();
+        for level in crate::simd::available_levels() {
+            for len in [1000, 999, 17, 1] {
+                let mut out = backgrounds[..len].to_vec();
+                let pixels = RaysAndSurfaces { rays: &rays[..len], surfaces: &surfaces[..len] };
+                crate::simd::with_forced_level(level, || light.lit_batch(&pixels, &mut out));
+                for (i, (a, b)) in out.iter().zip(&one_by_one).enumerate() {
+                    assert_eq!(a.to_array().map(f32::to_bits), b.to_array().map(f32::to_bits), "{level:?} pixel {i}");
+                }
+            }
+        }
     }
 }

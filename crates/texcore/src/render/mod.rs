@@ -20,7 +20,9 @@ mod scene;
 mod view;
 
 pub use image::Image;
-pub use light::{Light, TONE_KNEE, blinn_phong_exponent, fresnel, reflectance, tone_map};
+pub use light::{
+    LANES, Light, Pixels, RaysAndSurfaces, TONE_KNEE, blinn_phong_exponent, fresnel, reflectance, tone_map,
+};
 pub use progressive::{
     Cancelled, Generation, PassReport, RenderSettings, Scene, Shaded, ShadedPixel, render, render_keeping, render_once,
     render_thumbnails,

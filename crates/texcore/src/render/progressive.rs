@@ -8,7 +8,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use super::image::Image;
-use super::light::Light;
+use super::light::{Light, Pixels, RaysAndSurfaces};
 use super::scene::{Camera, Geometry, intersect};
 use super::view::{Channel, View, into_view, map_point};
 use crate::bump::BumpMethod;
@@ -162,7 +162,10 @@ impl<'a> Frame<'a> {
         let s = self.width.min(self.height) as f32;
         let nx = (2.0 * px - self.width as f32) / s;
         let ny = (self.height as f32 - 2.0 * py) / s;
-        let (origin, dir) = self.camera.ray(nx, ny);
+        // Camera::ray with the basis computed once per frame (same bits).
+        let [right, up, toward] = self.basis;
+        let (origin, dir) =
+            (self.camera.eye, (-toward + (right * nx + up * ny) * self.camera.tan_half_fov).normalize());
         let hit = intersect(self.scene.geometry, origin, dir)?;
         let ctx = ShadingContext {
             p: hit.p,
@@ -215,28 +218,34 @@ impl<'a> Frame<'a> {
         } else {
             self.material.shade_batch_into(&ctxs, &mut surfaces);
         }
-        for (j, ((ctx, surface), k)) in ctxs.iter().zip(&surfaces).zip(which).enumerate() {
-            let (mut surface, mut ray_dir) = (*surface, ctx.ray_dir);
-            if let Some(sp) = frames.get(j) {
-                // The map view shows each point facing the viewer.
-                surface.normal = into_view(surface.normal, sp, self.basis);
-                ray_dir = -self.basis[2];
-            }
-            out[k].1 = shown(self.scene, self.basis, ray_dir, &surface, out[k].1);
+        let mut rays: Vec<Vec3> = ctxs.iter().map(|c| c.ray_dir).collect();
+        for ((surface, ray), sp) in surfaces.iter_mut().zip(&mut rays).zip(&frames) {
+            // The map view shows each point facing the viewer.
+            surface.normal = into_view(surface.normal, sp, self.basis);
+            *ray = -self.basis[2];
+        }
+        let mut shown: Vec<Vec3> = which.iter().map(|&k| out[k].1).collect();
+        show_batch(self.scene, self.basis, &RaysAndSurfaces { rays: &rays, surfaces: &surfaces }, &mut shown);
+        for (j, &k) in which.iter().enumerate() {
+            out[k].1 = shown[j];
             if let Some(kept) = kept.as_deref_mut() {
-                kept.push((out[k].0, ShadedPixel { ray_dir, surface }));
+                kept.push((out[k].0, ShadedPixel { ray_dir: rays[j], surface: surfaces[j] }));
             }
         }
         out
     }
 }
 
-/// What a pixel shows of `surface` seen along `ray_dir` over the background
-/// `bg`: the lit surface, or the scene's channel.
-fn shown(scene: &Scene, basis: [Vec3; 3], ray_dir: Vec3, surface: &Surface, bg: Vec3) -> Vec3 {
+/// What `pixels` show over the backgrounds in `out` (replaced): the lit
+/// surfaces, lit as a batch, or the scene's channel.
+fn show_batch<P: Pixels>(scene: &Scene, basis: [Vec3; 3], pixels: &P, out: &mut [Vec3]) {
     match scene.channel {
-        Channel::Lit => scene.light.lit(ray_dir, surface, bg),
-        channel => channel.value(surface, basis),
+        Channel::Lit => scene.light.lit_batch(pixels, out),
+        channel => {
+            for (i, px) in out.iter_mut().enumerate() {
+                *px = channel.value(pixels.surface(i), basis);
+            }
+        }
     }
 }
 
@@ -248,6 +257,20 @@ pub struct ShadedPixel {
     pub ray_dir: Vec3,
     /// The material's surface there.
     pub surface: Surface,
+}
+
+/// A run of kept pixels, lit as a batch.
+struct Kept<'a>(&'a [(usize, ShadedPixel)]);
+
+impl Pixels for Kept<'_> {
+    #[inline(always)]
+    fn ray_dir(&self, i: usize) -> Vec3 {
+        self.0[i].1.ray_dir
+    }
+    #[inline(always)]
+    fn surface(&self, i: usize) -> &Surface {
+        &self.0[i].1.surface
+    }
 }
 
 /// The shaded surfaces of a finished pixel-level render (None where the
@@ -306,9 +329,11 @@ impl Shaded {
             for (x, px) in row.iter_mut().enumerate() {
                 *px = background(x, y);
             }
-            for (i, s) in &self.pixels[self.row_starts[y]..self.row_starts[y + 1]] {
-                let x = i - y * w;
-                row[x] = shown(&scene, self.basis, s.ray_dir, &s.surface, row[x]);
+            let run = Kept(&self.pixels[self.row_starts[y]..self.row_starts[y + 1]]);
+            let mut shown: Vec<Vec3> = run.0.iter().map(|(i, _)| row[i - y * w]).collect();
+            show_batch(&scene, self.basis, &run, &mut shown);
+            for ((i, _), c) in run.0.iter().zip(shown) {
+                row[i - y * w] = c;
             }
         });
         image
@@ -323,18 +348,20 @@ fn tiles(width: usize, height: usize) -> Vec<(usize, usize)> {
 /// Whether pixel (x, y) is evaluated by the pass of `step` (first pass:
 /// every multiple of `step`; later passes: the multiples of `step` that are
 /// not multiples of `2 * step`).
+/// `step` is a power of two, so multiples are masks, not divisions.
 fn new_at(x: usize, y: usize, step: usize, first: bool) -> bool {
-    x.is_multiple_of(step)
-        && y.is_multiple_of(step)
-        && (first || !x.is_multiple_of(2 * step) || !y.is_multiple_of(2 * step))
+    debug_assert!(step.is_power_of_two());
+    let (fine, coarse) = (step - 1, 2 * step - 1);
+    (x | y) & fine == 0 && (first || (x | y) & coarse != 0)
 }
 
 /// Fills `display` from the samples computed so far (every multiple of
 /// `step`): each pixel shows its nearest computed sample.
 fn fill(display: &mut Image, samples: &[Vec3], step: usize) {
     let (w, h) = (display.width, display.height);
+    // step is a power of two: rounding to its multiples is a mask.
     let snap = |v: usize, limit: usize| {
-        let g = (v + step / 2) / step * step;
+        let g = (v + step / 2) & !(step - 1);
         if g >= limit { g - step } else { g }
     };
     display.pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
@@ -383,8 +410,10 @@ pub fn render_keeping(
     let first_step = settings.first_step.max(1).next_power_of_two().min(w.max(h).next_power_of_two());
     let all_tiles = tiles(w, h);
     // Shades, tile by tile in parallel, the pixels `pick` places a sample in
-    // (and where in the pixel); stops between tiles once stale.
-    let shade_tiles = |pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync), keep: bool| {
+    // (and where in the pixel), among those on a grid of `stride` (a
+    // power of two: a pass at step S looks at multiples of S only); stops
+    // between tiles once stale.
+    let shade_tiles = |stride: usize, pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync), keep: bool| {
         all_tiles
             .par_iter()
             .map(|&(x0, y0)| {
@@ -392,8 +421,9 @@ pub fn render_keeping(
                     return Err(Cancelled);
                 }
                 let mut todo = Vec::new();
-                for y in y0..(y0 + TILE).min(h) {
-                    for x in x0..(x0 + TILE).min(w) {
+                let up = |v: usize| (v + stride - 1) & !(stride - 1);
+                for y in (up(y0)..(y0 + TILE).min(h)).step_by(stride) {
+                    for x in (up(x0)..(x0 + TILE).min(w)).step_by(stride) {
                         if let Some((px, py)) = pick(x, y) {
                             todo.push((y * w + x, x, y, px, py));
                         }
@@ -414,7 +444,8 @@ pub fn render_keeping(
     let mut pass = 0;
     loop {
         let first = pass == 0;
-        let results = shade_tiles(&|x, y| new_at(x, y, step, first).then_some((x as f32 + 0.5, y as f32 + 0.5)), keep)?;
+        let results =
+            shade_tiles(step, &|x, y| new_at(x, y, step, first).then_some((x as f32 + 0.5, y as f32 + 0.5)), keep)?;
         let mut new_samples = 0;
         for (colors, shaded) in results {
             new_samples += colors.len();
@@ -442,6 +473,7 @@ pub fn render_keeping(
     for k in 1..=settings.antialias_passes {
         pass += 1;
         let results = shade_tiles(
+            1,
             &|x, y| {
                 let (jx, jy) = crate::hash::pixel_jitter(x, y, k);
                 Some((x as f32 + jx, y as f32 + jy))

@@ -195,3 +195,20 @@ fn relighting_kept_surfaces_equals_rendering_with_the_new_light() {
     let coarse = RenderSettings { max_passes: Some(1), ..settings };
     assert!(render_keeping(&material, &scene, &coarse, None, &mut |_, _| {}, true).unwrap().1.is_none());
 }
+
+#[test]
+fn the_frame_casts_the_cameras_rays() {
+    // The frame keeps the camera's basis; its rays are Camera::ray's, bit
+    // for bit.
+    let (m, _) = counting(Duration::ZERO);
+    for geometry in Geometry::ALL {
+        let scene = Scene { geometry, ..Scene::default() };
+        let frame = Frame::new(&m, &scene, 64, 48);
+        for (px, py) in [(32.5, 24.5), (3.5, 40.5), (60.5, 2.5), (20.25, 30.75)] {
+            let Some((ctx, _)) = frame.context(px, py) else { continue };
+            let s = 48.0;
+            let (_, dir) = frame.camera.ray((2.0 * px - 64.0) / s, (48.0 - 2.0 * py) / s);
+            assert_eq!(ctx.ray_dir.to_array().map(f32::to_bits), dir.to_array().map(f32::to_bits), "{geometry:?}");
+        }
+    }
+}
