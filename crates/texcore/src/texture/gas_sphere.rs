@@ -107,7 +107,10 @@ struct Prepared {
 struct Bands {
     count: f32,
     warp: f32,
-    colors: PreparedColorSpline,
+    /// [`Bands::pair_table`].
+    pairs: Vec<Vec3>,
+    /// [`Bands::uneven_table`].
+    uneven: Vec<f32>,
     storms: Vec<Storm>,
     storm_color: Vec3,
 }
@@ -122,6 +125,9 @@ struct Storm {
     /// Half its height (radii); it is twice as wide.
     size: f32,
 }
+
+/// The optical depth past which a chord's gas is hidden (e^−9.7 ≈ 2^−14).
+const HIDDEN_DEPTH: f32 = 9.7;
 
 /// How far a storm's eye turns the bands (radians).
 const STORM_TWIST: f32 = 4.0;
@@ -142,24 +148,45 @@ impl Storm {
     }
 
     /// 1 inside the oval, falling to 0 across its rim (e^(−r⁴), r the
-    /// oval's radius), for a point `q` in sphere radii.
+    /// oval's radius), for the unit direction `q`.
     fn weight(&self, q: Vec3) -> f32 {
-        let q = q.normalize_or_zero();
         // East-west twice as wide as north-south; the depth term keeps the
         // far side of the sphere (where the tangent offsets are small
         // again) out of the storm.
         let (x, y) = (q.dot(self.east) / (2.0 * self.size), q.dot(self.north) / self.size);
         let z = (1.0 - q.dot(self.centre)) / self.size;
         let r2 = x * x + y * y + z * z;
-        (-r2 * r2).exp()
+        // Beyond r² = 4.5 the weight is below 2e-9: skip the exp (whose
+        // underflow is slow).
+        if r2 > 4.5 { 0.0 } else { (-r2 * r2).exp() }
     }
 }
 
+/// Entries of the band tables: fine enough that their linear
+/// interpolation is within 1e-4 of the spline and the sine.
+const BAND_TABLE: usize = 512;
+
 impl Bands {
+    /// The colors of a band pair, tabulated over its phase u in [0, 1]:
+    /// the spline at ½ − ½ cos 2πu, light zones at u = 0 and dark belts at
+    /// u = ½ (a spline and a cosine per sample cost more than the noise).
+    fn pair_table(colors: &PreparedColorSpline) -> Vec<Vec3> {
+        (0..=BAND_TABLE)
+            .map(|i| colors.eval(0.5 - 0.5 * (std::f32::consts::TAU * i as f32 / BAND_TABLE as f32).cos()))
+            .collect()
+    }
+
+    /// How much the bands' widths vary with latitude (0 to 1), tabulated:
+    /// bands of unequal width, as a real planet's are.
+    fn uneven_table() -> Vec<f32> {
+        (0..=BAND_TABLE).map(|i| 0.18 * (std::f32::consts::TAU * 1.7 * i as f32 / BAND_TABLE as f32).sin()).collect()
+    }
+
     /// The gas's color at `q` (in sphere radii), where the centred noise
     /// is `f`.
     fn color(&self, q: Vec3, f: f32) -> Vec3 {
-        let mut q = q;
+        // The direction from the centre (rotations keep it unit).
+        let mut q = q.normalize_or(Vec3::Z);
         let mut eye = 0.0f32;
         for storm in &self.storms {
             let w = storm.weight(q);
@@ -170,14 +197,26 @@ impl Bands {
         }
         // Latitude as the height on the axis, from 0 at the south pole to
         // 1 at the north; a band pair runs 0 → 1 → 0 along the spline.
-        let latitude = 0.5 + 0.5 * (q.z / q.length().max(1e-6)).clamp(-1.0, 1.0);
-        // Bands of unequal width, as a real planet's are.
-        let uneven = 0.18 * (std::f32::consts::TAU * 1.7 * latitude).sin();
+        let latitude = (0.5 + 0.5 * q.z).clamp(0.0, 1.0);
+        let uneven = lerp_table(&self.uneven, latitude);
         let phase = self.count * (latitude + uneven / self.count.max(1.0)) + self.warp * f;
-        let across = 0.5 - 0.5 * (std::f32::consts::PI * phase).cos();
-        let band = self.colors.eval(across);
+        let half = 0.5 * phase;
+        let band = lerp_table(&self.pairs, half - half.floor());
         band.lerp(self.storm_color, eye.min(1.0))
     }
+}
+
+/// `table` (entries at 0, 1/N, …, 1) read at `u` in [0, 1] by linear
+/// interpolation.
+fn lerp_table<T: Copy + std::ops::Add<Output = T> + std::ops::Sub<Output = T> + std::ops::Mul<f32, Output = T>>(
+    table: &[T],
+    u: f32,
+) -> T {
+    let last = table.len() - 1;
+    let x = (u * last as f32).clamp(0.0, last as f32);
+    let i = (x as usize).min(last - 1);
+    let t = x - i as f32;
+    table[i] + (table[i + 1] - table[i]) * t
 }
 
 impl Texture for GasSphere {
@@ -212,7 +251,8 @@ impl Texture for GasSphere {
                 (count > 0.0 || storms > 0).then(|| Bands {
                     count,
                     warp: params.float(s, "band_warp"),
-                    colors: params.spline(s, "band_colors").prepare(),
+                    pairs: Bands::pair_table(&params.spline(s, "band_colors").prepare()),
+                    uneven: Bands::uneven_table(),
                     storms: (0..storms).map(|k| Storm::nth(k, size)).collect(),
                     storm_color: params.color(s, "storm_color"),
                 })
@@ -266,13 +306,27 @@ impl Prepared {
         footprint: f32,
     ) -> (Vec3, f32) {
         let (mut glow, mut tau) = (Vec3::ZERO, 0.0f32);
+        // Once the gas in front hides all but 2^-14 of what lies behind,
+        // the rest of the chord only adds its depth, glowing in the last
+        // color seen: exact for a gas of one color, and a color lookup per
+        // sample saved for the deep rest of the chord.
+        let (mut hidden_from, mut last) = (None, Vec3::ZERO);
         for (&p, v) in points.iter().zip(values) {
             let centred = self.table.centered_at(&self.noise, v, footprint);
             let sigma = (self.bias + self.contrast * centred).max(0.0) * self.density;
             let step = sigma * dt;
-            let absorbed = (-tau).exp() * (1.0 - (-step).exp());
-            glow += bands.color(p / self.radius, centred) * absorbed;
+            if hidden_from.is_none() {
+                let absorbed = (-tau).exp() * (1.0 - (-step).exp());
+                last = bands.color(p / self.radius, centred);
+                glow += last * absorbed;
+                if tau + step > HIDDEN_DEPTH {
+                    hidden_from = Some(tau + step);
+                }
+            }
             tau += step;
+        }
+        if let Some(from) = hidden_from {
+            glow += last * ((-from).exp() - (-tau).exp());
         }
         (glow, tau)
     }
@@ -499,5 +553,23 @@ mod tests {
         stormy.shade(&ctx, &mut x);
         shader.shade(&ctx, &mut y);
         assert!((x.emission - y.emission).abs().max_element() < 1e-4, "the far side is untouched");
+    }
+
+    #[test]
+    fn the_band_tables_follow_the_spline_and_the_sine() {
+        let t = GasSphere::new();
+        let p = ParamSet::defaults(&t.specs);
+        let spline = p.spline(&t.specs, "band_colors").prepare();
+        let (pairs, uneven) = (Bands::pair_table(&spline), Bands::uneven_table());
+        for i in 0..=1000 {
+            let u = i as f32 / 1000.0;
+            let exact = spline.eval(0.5 - 0.5 * (std::f32::consts::TAU * u).cos());
+            assert!((lerp_table(&pairs, u) - exact).abs().max_element() < 2e-4, "u {u}");
+            let wave = 0.18 * (std::f32::consts::TAU * 1.7 * u).sin();
+            assert!((lerp_table(&uneven, u) - wave).abs() < 1e-4, "u {u}");
+        }
+        // At the knots, exactly.
+        assert_eq!(lerp_table(&uneven, 0.0), uneven[0]);
+        assert_eq!(lerp_table(&pairs, 1.0), pairs[BAND_TABLE]);
     }
 }
