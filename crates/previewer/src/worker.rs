@@ -141,9 +141,9 @@ impl RenderWorker {
                     } else {
                         image
                     };
-                    let bytes = image.to_srgba8();
-                    // Opaque, so premultiplied: a copy, not a conversion.
-                    let image = eframe::egui::ColorImage::from_rgba_premultiplied([image.width, image.height], &bytes);
+                    // Opaque colors, straight into the texture's pixels.
+                    let pixels = image.map_srgb8(|[r, g, b]| eframe::egui::Color32::from_rgb(r, g, b));
+                    let image = eframe::egui::ColorImage::new([image.width, image.height], pixels);
                     let _ = pass_tx.send(RenderedPass { generation: job.generation, report: *report, image });
                     if let Some(ctx) = &repaint {
                         ctx.request_repaint();

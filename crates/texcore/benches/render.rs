@@ -2,7 +2,8 @@
 //! pass on screen and to full refinement (targets: 16 ms and 100 ms), and
 //! the provisional equalization tables a changed noise renders from first
 //! (target: no longer than the first pass); and a light moved over a
-//! finished 1024×1024 preview, relit from its kept surfaces.
+//! finished 1024×1024 preview, relit from its kept surfaces, and that
+//! image converted to 8-bit sRGB for the screen.
 //!
 //! cargo bench -p texcore --bench render
 
@@ -79,6 +80,9 @@ fn relight(c: &mut Criterion) {
     group.sample_size(10).warm_up_time(Duration::from_millis(300)).measurement_time(Duration::from_secs(2));
     let moved = Light { direction: texcore::glam::Vec3::new(0.6, 0.3, 0.75).normalize(), ..scene.light };
     group.bench_function("granite/relight", |b| b.iter(|| shaded.relight(&moved)));
+    // What the previewer does with every pass: 8-bit sRGB for the screen.
+    let relit = shaded.relight(&moved);
+    group.bench_function("granite/to sRGB bytes", |b| b.iter(|| relit.to_srgba8()));
     let relit_scene = Scene { light: moved, ..scene };
     group.bench_function("granite/render again", |b| {
         b.iter(|| render(&material, &relit_scene, &settings, None, &mut |_, _| {}).expect("not cancelled"));

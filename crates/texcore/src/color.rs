@@ -12,50 +12,54 @@ pub fn linear_to_srgb(c: f32) -> f32 {
 /// The 8-bit sRGB code of linear `c`: `linear_to_srgb(c)` scaled to 255
 /// and rounded, found among the 255 linear values where the code steps up
 /// (instead of a `powf`, which made converting a 1024² preview pass cost
-/// more than rendering it): a table over 4096 equal intervals of [0, 1]
-/// gives the count of steps below `c`'s interval, and at most a few
-/// compares finish it (a binary search's eight unpredictable branches
-/// were most of a relight's time).
+/// more than rendering it). The float's exponent and top 8 mantissa bits
+/// pick one of [`SRGB8_BUCKETS`] buckets, each narrow enough to hold at
+/// most one step: the code at the bucket's start plus one compare with
+/// that step gives the code, exactly, with no branch a color can mispredict.
 ///
 /// ```
 /// use texcore::color::{linear_to_srgb, linear_to_srgb8};
 /// assert_eq!(linear_to_srgb8(0.5), (linear_to_srgb(0.5) * 255.0 + 0.5) as u8);
 /// assert_eq!((linear_to_srgb8(-1.0), linear_to_srgb8(2.0), linear_to_srgb8(f32::NAN)), (0, 255, 0));
 /// ```
+#[inline]
 #[must_use]
 pub fn linear_to_srgb8(c: f32) -> u8 {
-    let (steps, starts) = srgb8_tables();
-    // NaN, negatives and 0 are below every step; 1 and above past all.
-    if c.is_nan() || c <= 0.0 {
-        return 0;
+    let (codes, steps) = srgb8_tables();
+    // NaN, negatives and everything below the first step (at 1.5e-4) are
+    // 0; 1 and above are 255.
+    let inside = (SRGB8_FIRST_BUCKET..1.0).contains(&c);
+    let b = if inside { ((c.to_bits() >> 15) - (SRGB8_FIRST_BUCKET.to_bits() >> 15)) as usize } else { 0 };
+    let code = codes[b] + u8::from(c >= steps[b]);
+    if inside {
+        code
+    } else if c >= 1.0 {
+        255
+    } else {
+        0
     }
-    if c >= 1.0 {
-        return 255;
-    }
-    let i = ((c * SRGB8_INTERVALS as f32) as usize).min(SRGB8_INTERVALS - 1);
-    let mut k = usize::from(starts[i]);
-    while k < steps.len() && steps[k] <= c {
-        k += 1;
-    }
-    k as u8
 }
 
-/// Intervals of [0, 1] in [`linear_to_srgb8`]'s table.
-const SRGB8_INTERVALS: usize = 4096;
+/// Where the first bucket starts (2^−13, below the first step at
+/// 0.5/255/12.92 ≈ 1.5e-4).
+const SRGB8_FIRST_BUCKET: f32 = 1.0 / 8192.0;
 
-/// The 255 linear values where the 8-bit code steps up, and for each
-/// interval of [0, 1] how many steps lie at or below the start of the
-/// interval before it (one interval early, so that `c`'s interval, however
-/// `c * 4096` rounds, never counts a step above `c`).
-fn srgb8_tables() -> &'static ([f32; 255], [u8; SRGB8_INTERVALS]) {
-    static TABLES: std::sync::OnceLock<([f32; 255], [u8; SRGB8_INTERVALS])> = std::sync::OnceLock::new();
+/// Buckets between [`SRGB8_FIRST_BUCKET`] and 1: 13 binades of 256.
+pub const SRGB8_BUCKETS: usize = 13 * 256;
+
+/// For each bucket, the code at its start (the steps at or below it) and
+/// the one step inside it, or +∞ when none is.
+fn srgb8_tables() -> &'static ([u8; SRGB8_BUCKETS], [f32; SRGB8_BUCKETS]) {
+    static TABLES: std::sync::OnceLock<([u8; SRGB8_BUCKETS], [f32; SRGB8_BUCKETS])> = std::sync::OnceLock::new();
     TABLES.get_or_init(|| {
-        let steps: [f32; 255] = std::array::from_fn(|k| srgb_to_linear((k as f32 + 0.5) / 255.0));
-        let starts = std::array::from_fn(|i| {
-            let below = i.saturating_sub(1) as f32 / SRGB8_INTERVALS as f32;
-            steps.partition_point(|&step| step <= below) as u8
+        let steps: Vec<f32> = (0..255).map(|k| srgb_to_linear((k as f32 + 0.5) / 255.0)).collect();
+        let start = |b: usize| f32::from_bits(SRGB8_FIRST_BUCKET.to_bits() + ((b as u32) << 15));
+        let codes = std::array::from_fn(|b| steps.partition_point(|&s| s <= start(b)) as u8);
+        let inside = std::array::from_fn(|b| {
+            let k = steps.partition_point(|&s| s <= start(b));
+            steps.get(k).copied().filter(|&s| s < start(b + 1)).unwrap_or(f32::INFINITY)
         });
-        (steps, starts)
+        (codes, inside)
     })
 }
 
@@ -163,6 +167,14 @@ mod tests {
         for c in values {
             assert_eq!(linear_to_srgb8(c), reference(c), "{c:e}");
         }
+        // No bucket holds two steps, so one compare finishes every code.
+        let start = |b: usize| f32::from_bits(SRGB8_FIRST_BUCKET.to_bits() + ((b as u32) << 15));
+        assert_eq!(start(SRGB8_BUCKETS), 1.0, "the buckets end at 1");
+        for b in 0..SRGB8_BUCKETS {
+            let held = steps.iter().filter(|&&s| s > start(b) && s < start(b + 1)).count();
+            assert!(held <= 1, "bucket {b} holds {held} steps");
+        }
+        assert!(steps[0] > SRGB8_FIRST_BUCKET, "below the first bucket every code is 0");
     }
 
     #[test]

@@ -45,6 +45,23 @@ impl Image {
         out
     }
 
+    /// Each pixel's sRGB bytes made into a `T` by `make`, converted in
+    /// parallel: a screen texture's pixels without an intermediate byte
+    /// buffer.
+    ///
+    /// ```
+    /// use texcore::render::Image;
+    /// let image = Image::new(2, 1);
+    /// assert_eq!(image.map_srgb8(|[r, g, b]| u32::from(r) + u32::from(g) + u32::from(b)), [0, 0]);
+    /// ```
+    #[must_use]
+    pub fn map_srgb8<T: Send>(&self, make: impl Fn([u8; 3]) -> T + Sync + Send) -> Vec<T> {
+        self.pixels
+            .par_iter()
+            .map(|p| make([linear_to_srgb8(p.x), linear_to_srgb8(p.y), linear_to_srgb8(p.z)]))
+            .collect()
+    }
+
     /// Whether every pixel is the same (a degenerate render).
     #[must_use]
     pub fn is_constant(&self) -> bool {

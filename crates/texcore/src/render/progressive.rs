@@ -282,38 +282,44 @@ pub struct Shaded {
     pub width: usize,
     /// Rows.
     pub height: usize,
-    /// The pixels the shape covers, by row-major index, ascending (the
-    /// others show the background).
-    pub pixels: Vec<(usize, ShadedPixel)>,
     /// The scene they were rendered in (its light is replaced when
     /// relighting).
     pub scene: Scene,
     /// The view's right, up and toward-the-viewer directions.
     pub basis: [Vec3; 3],
-    /// Where each row's pixels start in `pixels` (one more entry than
-    /// rows, the last the count): relighting lights each row's run in
-    /// place.
-    row_starts: Vec<usize>,
+    /// The covered pixels (by row-major index) in the batches the passes
+    /// shaded them in, each pixel once; the others show the background.
+    /// Kept as they came: putting a 1024² render's surfaces in row order
+    /// cost more than lighting them.
+    batches: Vec<Vec<(usize, ShadedPixel)>>,
+    /// For each band of [`TILE`] rows, the batches in it (a batch is one
+    /// tile's pixels), so bands are relit in parallel, each in place.
+    bands: Vec<Vec<usize>>,
 }
 
 impl Shaded {
-    /// The kept surfaces `pixels` (in any order) of a `width` × `height`
-    /// render in `scene`.
-    fn new(width: usize, height: usize, shaded: Vec<(usize, ShadedPixel)>, scene: Scene, basis: [Vec3; 3]) -> Self {
-        // Into row-major order by each pixel's place (a pass, where a sort
-        // of a 1024² render's surfaces cost more than relighting them).
-        let mut slots = vec![u32::MAX; width * height];
-        for (k, (i, _)) in shaded.iter().enumerate() {
-            slots[*i] = k as u32;
+    /// The kept surfaces of a `width` × `height` render in `scene`, as the
+    /// passes shaded them: batches in any order, each pixel once.
+    fn new(
+        width: usize,
+        height: usize,
+        batches: Vec<Vec<(usize, ShadedPixel)>>,
+        scene: Scene,
+        basis: [Vec3; 3],
+    ) -> Self {
+        let mut bands = vec![Vec::new(); height.div_ceil(TILE)];
+        for (b, batch) in batches.iter().enumerate() {
+            if let Some((i, _)) = batch.first() {
+                bands[i / width.max(1) / TILE].push(b);
+            }
         }
-        let mut pixels = Vec::with_capacity(shaded.len());
-        let mut row_starts = Vec::with_capacity(height + 1);
-        for row in slots.chunks(width.max(1)) {
-            row_starts.push(pixels.len());
-            pixels.extend(row.iter().filter(|&&k| k != u32::MAX).map(|&k| shaded[k as usize]));
-        }
-        row_starts.resize(height + 1, pixels.len());
-        Self { width, height, pixels, scene, basis, row_starts }
+        Self { width, height, scene, basis, batches, bands }
+    }
+
+    /// How many pixels the shape covers.
+    #[must_use]
+    pub fn covered(&self) -> usize {
+        self.batches.iter().map(Vec::len).sum()
     }
 
     /// The image under `light`: equal, bit for bit, to rendering the
@@ -323,17 +329,24 @@ impl Shaded {
         let scene = Scene { light: *light, ..self.scene };
         let mut image = Image::new(self.width, self.height);
         let w = self.width.max(1);
-        // Row by row, each row's covered pixels (a run of the sorted list)
-        // lit in place: one pass over the kept surfaces and the image.
-        image.pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
-            for (x, px) in row.iter_mut().enumerate() {
-                *px = background(x, y);
+        // Band by band in parallel: the background, then each of the
+        // band's batches lit over it in place.
+        image.pixels.par_chunks_mut(TILE * w).zip(&self.bands).enumerate().for_each(|(band, (pixels, batches))| {
+            let start = band * TILE * w;
+            for (r, row) in pixels.chunks_mut(w).enumerate() {
+                for (x, px) in row.iter_mut().enumerate() {
+                    *px = background(x, band * TILE + r);
+                }
             }
-            let run = Kept(&self.pixels[self.row_starts[y]..self.row_starts[y + 1]]);
-            let mut shown: Vec<Vec3> = run.0.iter().map(|(i, _)| row[i - y * w]).collect();
-            show_batch(&scene, self.basis, &run, &mut shown);
-            for ((i, _), c) in run.0.iter().zip(shown) {
-                row[i - y * w] = c;
+            let mut shown = Vec::new();
+            for &b in batches {
+                let batch = &self.batches[b];
+                shown.clear();
+                shown.extend(batch.iter().map(|(i, _)| pixels[i - start]));
+                show_batch(&scene, self.basis, &Kept(batch), &mut shown);
+                for ((i, _), c) in batch.iter().zip(&shown) {
+                    pixels[i - start] = *c;
+                }
             }
         });
         image
@@ -436,9 +449,10 @@ pub fn render_keeping(
             .collect::<Result<Vec<_>, Cancelled>>()
     };
     let mut samples = vec![Vec3::ZERO; w * h];
-    // Kept surfaces are gathered as they come: a full-size array of them
-    // (64 bytes a pixel) made up front cost more than a 1024² first pass.
-    let mut kept: Vec<(usize, ShadedPixel)> = Vec::new();
+    // Kept surfaces stay in the batches they were shaded in: a full-size
+    // array of them made up front cost more than a 1024² first pass, and
+    // one list grown as they come copied them again and again.
+    let mut kept: Vec<Vec<(usize, ShadedPixel)>> = Vec::new();
     let mut display = Image::new(w, h);
     let mut step = first_step;
     let mut pass = 0;
@@ -452,7 +466,9 @@ pub fn render_keeping(
             for (i, c) in colors {
                 samples[i] = c;
             }
-            kept.extend(shaded);
+            if !shaded.is_empty() {
+                kept.push(shaded);
+            }
         }
         fill(&mut display, &samples, step);
         let stop_here = settings.max_passes.is_some_and(|m| pass + 1 >= m);

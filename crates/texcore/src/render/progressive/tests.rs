@@ -185,6 +185,9 @@ fn relighting_kept_surfaces_equals_rendering_with_the_new_light() {
     let settings = RenderSettings { width: 64, height: 48, first_step: 8, ..RenderSettings::default() };
     let (image, shaded) = render_keeping(&material, &scene, &settings, None, &mut |_, _| {}, true).unwrap();
     let shaded = shaded.expect("a pixel-level render keeps its surfaces");
+    let frame = Frame::new(&material, &scene, 64, 48);
+    let hits = (0..64 * 48).filter(|i| frame.context((i % 64) as f32 + 0.5, (i / 64) as f32 + 0.5).is_some()).count();
+    assert_eq!(shaded.covered(), hits, "every covered pixel kept once");
     let bits = |i: &Image| i.pixels.iter().flat_map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>();
     assert_eq!(bits(&shaded.relight(&scene.light)), bits(&image), "the same light gives the same image");
     let moved = Scene { light: Light { direction: Vec3::new(0.6, 0.3, 0.75).normalize(), ..scene.light }, ..scene };
