@@ -44,7 +44,7 @@ pub fn linear_to_srgb8(c: f32) -> u8 {
 /// 0.5/255/12.92 ≈ 1.5e-4).
 const SRGB8_FIRST_BUCKET: f32 = 1.0 / 8192.0;
 
-/// Buckets between [`SRGB8_FIRST_BUCKET`] and 1: 13 binades of 256.
+/// Buckets between 2^−13 (below the first code step) and 1: 13 binades of 256.
 pub const SRGB8_BUCKETS: usize = 13 * 256;
 
 /// For each bucket, the code at its start (the steps at or below it) and
