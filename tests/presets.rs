@@ -179,6 +179,22 @@ fn bricks_vary_brick_by_brick_over_recessed_mortar() {
 }
 
 #[test]
+fn the_sky_is_a_fifth_cloud_with_soft_edges() {
+    // Each point's cloud cover, from its red channel between the sky's
+    // blue and the clouds' white.
+    let material = load_preset(&workspace_root().join("presets/sky-20-percent-clouds.toml")).unwrap().material;
+    let specs = texcore::find_texture("solid_fade").unwrap().params();
+    let blue = material.layers[0].params.color(specs, "color").x;
+    let cover: Vec<f32> = sphere_surfaces(&material, 256).iter().map(|s| (s.color.x - blue) / (1.0 - blue)).collect();
+    let mean = cover.iter().sum::<f32>() / cover.len() as f32;
+    assert!((mean - 0.2).abs() < 0.03, "clouds cover {mean} of the sky");
+    // Soft edges, not clip art: of the clouded points, many are partly so.
+    let clouded = cover.iter().filter(|&&c| c > 0.05).count() as f32;
+    let partly = cover.iter().filter(|&&c| c > 0.05 && c < 0.8).count() as f32;
+    assert!(partly > 0.45 * clouded, "{partly} of {clouded} clouded points are partly clouded");
+}
+
+#[test]
 fn the_planet_is_mostly_ocean_with_land_and_snow() {
     let material = load_preset(&workspace_root().join("presets/planet-surface.toml")).unwrap().material;
     let surfaces = sphere_surfaces(&material, 256);
