@@ -284,3 +284,107 @@ fn the_tiling_views_show_no_seam_where_tiles_meet() {
     let (meet, inner) = (line_steps(&image, [128].into_iter()), line_steps(&image, (1..256).filter(|k| k % 128 != 0)));
     assert!(meet > inner * 1.5, "the plane's seam: {meet} vs {inner}");
 }
+
+/// Surfaces of `material` over the whole unit sphere, as a `width` ×
+/// `width / 2` latitude-longitude map (rows from the north pole down).
+fn equirect_surfaces(material: &texcore::Material, width: usize) -> Vec<texcore::Surface> {
+    use std::f32::consts::PI;
+    use texcore::ShadingContext;
+    use texcore::glam::Vec3;
+    let height = width / 2;
+    let mut ctxs = Vec::with_capacity(width * height);
+    for y in 0..height {
+        let theta = PI * (y as f32 + 0.5) / height as f32;
+        for x in 0..width {
+            let phi = 2.0 * PI * (x as f32 + 0.5) / width as f32;
+            let p = Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+            let mut ctx = ShadingContext::at(p, p);
+            ctx.footprint = 2.0 * PI / width as f32 * theta.sin().max(0.05);
+            ctxs.push(ctx);
+        }
+    }
+    material.prepare().shade_batch(&ctxs)
+}
+
+/// The number of 4-connected regions of a `width`-wide latitude-longitude
+/// map where `inside` holds (longitude wraps around), ignoring specks
+/// smaller than `min_pixels`.
+fn regions(inside: &[bool], width: usize, min_pixels: usize) -> usize {
+    let height = inside.len() / width;
+    let mut seen = vec![false; inside.len()];
+    let mut count = 0;
+    for start in 0..inside.len() {
+        if !inside[start] || seen[start] {
+            continue;
+        }
+        let (mut stack, mut size) = (vec![start], 0);
+        seen[start] = true;
+        while let Some(i) = stack.pop() {
+            size += 1;
+            let (x, y) = (i % width, i / width);
+            let mut next = vec![y * width + (x + 1) % width, y * width + (x + width - 1) % width];
+            if y > 0 {
+                next.push(i - width);
+            }
+            if y + 1 < height {
+                next.push(i + width);
+            }
+            for j in next {
+                if inside[j] && !seen[j] {
+                    seen[j] = true;
+                    stack.push(j);
+                }
+            }
+        }
+        if size >= min_pixels {
+            count += 1;
+        }
+    }
+    count
+}
+
+#[test]
+fn the_basketball_has_eight_panels_and_over_1500_pips() {
+    let material = load_preset(&workspace_root().join("presets/basketball.toml")).unwrap().material;
+    let specs = texcore::find_texture("basketball").unwrap().params();
+    let params = &material.layers[0].params;
+    let (ball, stripe, bump) =
+        (params.color(specs, "ball_color"), params.color(specs, "stripe_color"), params.float(specs, "bump"));
+    let width = 1536;
+    let surfaces = equirect_surfaces(&material, width);
+    // Leather is where the color is nearer the ball's than the seams'.
+    let leather: Vec<bool> = surfaces.iter().map(|s| (s.color - ball).length() < (s.color - stripe).length()).collect();
+    assert_eq!(regions(&leather, width, 2000), 8, "leather panels between the seams");
+    // Pips stand above the leather (which sits at height 0).
+    let pips: Vec<bool> = surfaces.iter().map(|s| s.height > 0.05 * bump).collect();
+    let count = regions(&pips, width, 3);
+    assert!(count > 1500, "{count} pips");
+}
+
+#[test]
+fn dragon_scales_overlap_with_their_free_edges_down() {
+    // Down each column of the sphere's visible side, the height drops
+    // sharply off a scale's free edge onto the scale below far more often
+    // than it climbs (cells that only abut would climb as often as drop).
+    let material = load_preset(&workspace_root().join("presets/dragon-scales.toml")).unwrap().material;
+    let bump = material.layers[0].params.float(texcore::find_texture("dragon_scales").unwrap().params(), "bump");
+    let size = 256;
+    let mut column: Vec<Vec<(f32, f32)>> = vec![Vec::new(); size];
+    for (p, s) in sphere_points_and_surfaces(&material, size) {
+        // Points come in rows from the top; keep each column's in order.
+        let x = (((p.x + 1.0) * 0.5 * size as f32) as usize).min(size - 1);
+        column[x].push((p.z, s.height));
+    }
+    let (mut drops, mut climbs) = (0, 0);
+    for points in &column {
+        for pair in points.windows(2) {
+            let step = pair[1].1 - pair[0].1;
+            if step < -0.15 * bump {
+                drops += 1;
+            } else if step > 0.15 * bump {
+                climbs += 1;
+            }
+        }
+    }
+    assert!(drops > 300 && drops > 2 * climbs, "{drops} drops off free edges, {climbs} climbs");
+}

@@ -160,7 +160,7 @@ fn offsets<const N: usize>(n: usize) -> [i32; N] {
 
 /// The feature point of lattice cell `cell` and the cell's hash.
 #[inline(always)]
-fn site<const N: usize>(seed: i32, cell: [i32; N], jitter: f32) -> ([f32; N], i32) {
+pub(crate) fn site<const N: usize>(seed: i32, cell: [i32; N], jitter: f32) -> ([f32; N], i32) {
     let mut hp = 0i32;
     for a in 0..N {
         hp ^= cell[a].wrapping_mul(PRIMES[a]);

@@ -23,6 +23,7 @@ mod simplex_avx512;
 mod value;
 mod wave;
 
+pub(crate) use cellular::site as cell_site;
 pub use cellular::{
     CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, cellular3, cellular3_batch, cellular4,
 };

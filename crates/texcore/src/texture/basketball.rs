@@ -1,4 +1,5 @@
-//! The basketball of Figs. 6.8 and 6.9: black stripes over an orange ball,
+//! The basketball of Figs. 6.8 and 6.9: black seams in a real ball's
+//! eight-panel layout over an orange ball,
 //! and a couple of thousand raised pips found through a spatial index (a
 //! uniform grid over the sphere's bounding cube) instead of the chapter's
 //! scan of every pip per sample.
@@ -104,16 +105,18 @@ impl PointGrid {
     }
 }
 
-/// `count` points spread evenly over the unit sphere (a jittered Fibonacci
-/// spiral).
+/// `count` points spread evenly over the unit sphere: a Fibonacci spiral,
+/// each point jittered along its ring by up to a fifth of the spacing so the
+/// pips do not line up in spirals yet never pile onto their neighbours.
 fn spread_points(count: usize, seed: u64) -> Vec<Vec3> {
     let mut rng = SplitMix64::new(seed);
     let golden = std::f32::consts::PI * (3.0 - 5.0f32.sqrt());
+    let spacing = (4.0 * std::f32::consts::PI / count as f32).sqrt();
     (0..count)
         .map(|i| {
-            let z = 1.0 - 2.0 * (i as f32 + rng.range(0.2, 0.8)) / count as f32;
+            let z = 1.0 - 2.0 * (i as f32 + rng.range(0.3, 0.7)) / count as f32;
             let r = (1.0 - z * z).max(0.0).sqrt();
-            let a = golden * i as f32 + rng.range(-0.3, 0.3);
+            let a = golden * i as f32 + rng.range(-0.2, 0.2) * spacing / r.max(spacing);
             Vec3::new(r * a.cos(), r * a.sin(), z)
         })
         .collect()
@@ -132,7 +135,7 @@ impl Texture for Basketball {
     texture_info!(
         "basketball",
         "Basketball",
-        "Stripes and a couple of thousand pips over a sphere, via a spatial index"
+        "Eight-panel seams and a couple of thousand pips over a sphere, via a spatial index"
     );
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
@@ -153,26 +156,43 @@ impl Texture for Basketball {
     }
 }
 
-impl Prepared {
-    /// Distance (in radii) to the nearest seam and the gradient of that
-    /// distance on the unit sphere. Seams: the equator, one meridian and two
-    /// circles around ±Y, as on a ball.
-    fn seam(&self, n: Vec3) -> (f32, Vec3) {
-        let side = 0.64f32; // the side circles sit where |y| = 0.64
-        let candidates = [
-            (n.z.abs(), Vec3::Z * n.z.signum()),
-            (n.x.abs(), Vec3::X * n.x.signum()),
-            ((n.y.abs() - side).abs(), Vec3::Y * (n.y.signum() * (n.y.abs() - side).signum())),
-        ];
-        candidates.into_iter().fold((f32::INFINITY, Vec3::ZERO), |b, c| if c.0 < b.0 { c } else { b })
-    }
+/// The side seams' shape: |x| = SIDE_REACH · (1 − SIDE_PINCH · z²). Each is
+/// a closed loop around ±X that crosses the equator at |x| = 0.6 and bows
+/// toward the meridian near the poles without touching it, the "( | )" a
+/// ball shows from the front.
+const SIDE_REACH: f32 = 0.6;
+const SIDE_PINCH: f32 = 0.8;
+
+/// Angular distance (first order: |f| / |∇f| on the sphere) from the unit
+/// vector `n` to the seam f = 0, and that distance's gradient.
+fn distance_to_zero_set(n: Vec3, f: f32, grad_f: Vec3) -> (f32, Vec3) {
+    let tangent = grad_f - n * n.dot(grad_f);
+    let len = tangent.length().max(1e-6);
+    (f.abs() / len, tangent * (f.signum() / len))
+}
+
+/// Distance (in radii) to the nearest seam and the gradient of that
+/// distance on the unit sphere. The eight-panel layout of a real ball: two
+/// great circles (the equator and the meridian through ±Y, which cross in
+/// front of the camera) and two curved side seams, one around each end of
+/// the X axis.
+pub(crate) fn seam(n: Vec3) -> (f32, Vec3) {
+    let side_f = n.x.abs() - SIDE_REACH * (1.0 - SIDE_PINCH * n.z * n.z);
+    let side_grad = Vec3::new(n.x.signum(), 0.0, 2.0 * SIDE_REACH * SIDE_PINCH * n.z);
+    [
+        distance_to_zero_set(n, n.z, Vec3::Z),
+        distance_to_zero_set(n, n.x, Vec3::X),
+        distance_to_zero_set(n, side_f, side_grad),
+    ]
+    .into_iter()
+    .fold((f32::INFINITY, Vec3::ZERO), |best, c| if c.0 < best.0 { c } else { best })
 }
 
 impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
         let radius = ctx.p.length().max(1e-6);
         let n = ctx.p / radius;
-        let (seam_d, seam_g) = self.seam(n);
+        let (seam_d, seam_g) = seam(n);
         let half = self.stripe_width * 0.5;
         // A rounded groove across the seam, and a pip bump on the leather.
         let groove = (seam_d / half).min(1.0);
@@ -218,5 +238,65 @@ mod tests {
             }
         }
         assert!(found > 2900, "points this dense are always near a pip ({found})");
+    }
+
+    /// Points of the right side seam, sampled densely along z.
+    fn side_seam_points() -> Vec<Vec3> {
+        let mut points = Vec::new();
+        for i in 0..=20_000 {
+            let z = -1.0 + 2.0 * i as f32 / 20_000.0;
+            let x = SIDE_REACH * (1.0 - SIDE_PINCH * z * z);
+            let y2 = 1.0 - x * x - z * z;
+            if y2 >= 0.0 {
+                points.extend([Vec3::new(x, y2.sqrt(), z), Vec3::new(x, -y2.sqrt(), z)]);
+            }
+        }
+        points
+    }
+
+    #[test]
+    fn the_seam_distance_is_the_angle_to_the_nearest_seam_near_the_seams() {
+        let side = side_seam_points();
+        let mut rng = SplitMix64::new(9);
+        let mut checked = 0;
+        for _ in 0..4000 {
+            let n = Vec3::new(rng.range(0.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize();
+            let (d, _) = seam(n);
+            if d > 0.06 {
+                continue; // only the groove's neighbourhood matters
+            }
+            let to_side = side.iter().map(|p| p.dot(n).clamp(-1.0, 1.0).acos()).fold(f32::INFINITY, f32::min);
+            let exact = n.z.abs().asin().min(n.x.abs().asin()).min(to_side);
+            assert!((d - exact).abs() < 0.1 * exact + 2e-3, "at {n}: {d} vs {exact}");
+            checked += 1;
+        }
+        assert!(checked > 200, "{checked} points near the seams");
+    }
+
+    #[test]
+    fn the_seam_distance_gradient_matches_finite_differences() {
+        let mut rng = SplitMix64::new(10);
+        let mut checked = 0;
+        for _ in 0..5000 {
+            let n = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize();
+            let (d, grad) = seam(n);
+            // Within the groove (where the first-order distance is exact to
+            // first order), along a tangent, away from where the nearest
+            // seam switches.
+            if d > 0.05 {
+                continue;
+            }
+            let t = n.any_orthonormal_vector();
+            let h = 1e-3;
+            let (a, ga) = seam((n + t * h).normalize());
+            let (b, gb) = seam((n - t * h).normalize());
+            if (ga - grad).length() > 0.05 || (gb - grad).length() > 0.05 {
+                continue;
+            }
+            let numeric = (a - b) / (2.0 * h);
+            assert!((numeric - grad.dot(t)).abs() < 0.05, "at {n}: {numeric} vs {}", grad.dot(t));
+            checked += 1;
+        }
+        assert!(checked > 200, "{checked} points checked");
     }
 }

@@ -1,20 +1,27 @@
 //! Dragon scales that look at the geometry, one of the chapter's open
-//! problems ("intelligent textures"): cellular scales that shrink where the
-//! skin bends sharply, so high-curvature areas stay flexible.
+//! problems ("intelligent textures"): overlapping scales that shrink where
+//! the skin bends sharply, so high-curvature areas stay flexible.
 //!
-//! Scales cannot change size continuously without breaking cells apart, so
-//! the size is chosen in octaves like a mip-map: the curvature picks a
+//! Each scale is a ball around a jittered lattice point; where balls
+//! overlap, the one whose centre is higher (along +Z) lies on top, as roof
+//! tiles and fish scales do. On a surface this leaves each scale's lower
+//! crescent showing, its rounded free edge over the top of the scale below,
+//! which it shades: scales rise toward their free edge, carry a ridge down
+//! their middle and darken at the rim and where they tuck under the scale
+//! above.
+//!
+//! Scales cannot change size continuously without breaking apart, so the
+//! size is chosen in octaves like a mip-map: the curvature picks a
 //! fractional level ℓ = log2(1 + k·|κ|·size); scales of size·2^−⌊ℓ⌋ and half
-//! that are both shaded and blended by the fraction of ℓ. Without curvature
+//! that are both shaded and cross-fade over the middle of each octave of ℓ. Without curvature
 //! from the geometry (a plane, a mesh without it) the scales keep their size.
 
 use glam::Vec3;
 
-use super::cellular_stones::cells_batch;
 use super::common::vary;
 use super::{Shader, Texture, texture_info};
-use crate::bump::RidgeProfile;
-use crate::noise::{CellSample3, CellularConfig, CellularOutput, Metric, cellular3};
+use crate::hash::{floor_to_int, spread_seed};
+use crate::noise::cell_site;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -35,12 +42,23 @@ impl DragonScales {
                     2.0,
                     (0.0, 8.0),
                 ),
-                ParamSpec::color("scale_color", "Scale color", "Color of a scale's centre", Vec3::new(0.1, 0.35, 0.15)),
+                ParamSpec::color(
+                    "scale_color",
+                    "Scale color",
+                    "Color of a scale, darkening where it tucks under the one above",
+                    Vec3::new(0.1, 0.35, 0.15),
+                ),
                 ParamSpec::color("edge_color", "Edge color", "Color at a scale's rim", Vec3::new(0.02, 0.06, 0.03)),
                 ParamSpec::float("variation", "Variation", "Random variation between scales", 0.3, (0.0, 1.0))
                     .limited(0.0, 1.0),
-                ParamSpec::float("bump", "Bump height", "How far each scale bulges", 0.01, (-0.05, 0.05))
-                    .with_unit("world units"),
+                ParamSpec::float(
+                    "bump",
+                    "Bump height",
+                    "How far each scale lifts toward its free edge",
+                    0.01,
+                    (-0.05, 0.05),
+                )
+                .with_unit("world units"),
                 ParamSpec::int("seed", "Seed", "Layout of the scales", 0, (0, 1000)).limited(0.0, u32::MAX as f32),
             ],
         }
@@ -54,6 +72,15 @@ pub(crate) fn size_level(size: f32, response: f32, curvature: Option<f32>) -> f3
     (1.0 + response.max(0.0) * k * size).log2().clamp(0.0, 8.0)
 }
 
+/// How far to blend toward the finer size level at fractional level
+/// `fraction`: scales keep one size over most of each octave and cross-fade
+/// over its middle fifth only, so two layers of scales rarely show at once
+/// (and rarely cost twice).
+#[must_use]
+pub(crate) fn level_blend(fraction: f32) -> f32 {
+    ((fraction - 0.4) / 0.2).clamp(0.0, 1.0)
+}
+
 struct Prepared {
     size: f32,
     response: f32,
@@ -65,7 +92,11 @@ struct Prepared {
 }
 
 impl Texture for DragonScales {
-    texture_info!("dragon_scales", "Dragon scales", "Cellular scales that shrink where the surface curves sharply");
+    texture_info!(
+        "dragon_scales",
+        "Dragon scales",
+        "Overlapping scales, free edges down, that shrink where the surface curves sharply"
+    );
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
@@ -81,11 +112,215 @@ impl Texture for DragonScales {
     }
 }
 
+/// A scale's radius, in lattice cells: wide enough that the balls cover
+/// space, and under the 1.1 cells beyond which a ball could reach a point
+/// from outside the 3×3×3 neighbourhood searched.
+const RADIUS: f32 = 1.0;
+/// How far lattice points stray from their cell centres.
+const JITTER: f32 = 0.8;
+/// Where the rim's bevel starts, as a fraction of the radius.
+const RIM: f32 = 0.82;
+/// Half-width of the ridge down a scale's middle, as a fraction of the
+/// radius, and its height over the scale's.
+const RIDGE_WIDTH: f32 = 0.35;
+const RIDGE_HEIGHT: f32 = 0.2;
+
+/// The scale on top at a point, in lattice units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TopScale {
+    /// Height, 0 at the rim to about 1 at the lifted free edge.
+    pub height: f32,
+    /// Gradient of `height` (per lattice unit).
+    pub grad: Vec3,
+    /// Distance from the scale's centre over its radius (1 at the rim).
+    pub rim: f32,
+    /// How lifted the scale is here, in [0, 1]: 1 at its free lower edge,
+    /// falling toward where it tucks under the one above.
+    pub lift: f32,
+    /// The scale's identity, for its color.
+    pub id: u32,
+}
+
+/// Where one scale's ball meets a surface's tangent plane.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ScaleDisk {
+    center: Vec3,
+    radius: f32,
+    /// How high the disk's lowest point is, up the surface: the disk with
+    /// the highest lies on top.
+    key: f32,
+    /// Whether the disk contains the point it was found for.
+    contains: bool,
+    hash: i32,
+}
+
+/// The surface's frame for its scales: down the surface (toward −Z) with
+/// the length of its tangent part (0 where the surface faces ±Z).
+fn down_the_surface(n: Vec3) -> (Vec3, f32) {
+    let down = n * n.z - Vec3::Z;
+    (down, down.length())
+}
+
+/// The disks the lattice points around `q` (lattice units) that may reach
+/// it make in the tangent plane of a surface with unit normal `n` at `q`.
+/// Disks that do not contain `q` come with only their centre's squared
+/// distance from `q` (`key` is then that distance).
+pub(crate) fn scale_disks(q: Vec3, seed: i32, n: Vec3) -> impl Iterator<Item = ScaleDisk> {
+    let (down, slope) = down_the_surface(n);
+    let base = [floor_to_int(q.x), floor_to_int(q.y), floor_to_int(q.z)];
+    // How near a lattice point of the cell at offset -1, 0, +1 along each
+    // axis can come to q: jitter keeps each point (1 − JITTER)/2 inside
+    // its cell. Cells whose every point is a radius away are skipped
+    // unhashed (about a third of them).
+    let margin = (1.0 - JITTER) * 0.5;
+    let reach = |a: usize| {
+        let f = q[a] - base[a] as f32;
+        [(f + margin).max(0.0), 0.0, (1.0 + margin - f).max(0.0)].map(|g| g * g)
+    };
+    let (rx, ry, rz) = (reach(0), reach(1), reach(2));
+    (0..27usize).filter_map(move |k| {
+        let (ox, oy, oz) = (k % 3, (k / 3) % 3, k / 9);
+        if rx[ox] + ry[oy] + rz[oz] >= RADIUS * RADIUS {
+            return None;
+        }
+        let cell = [base[0] + ox as i32 - 1, base[1] + oy as i32 - 1, base[2] + oz as i32 - 1];
+        let (site, hash) = cell_site::<3>(seed, cell, JITTER);
+        let c = Vec3::from_array(site);
+        let d2 = (q - c).length_squared();
+        if d2 >= RADIUS * RADIUS {
+            return Some(ScaleDisk { center: c, radius: 0.0, key: d2, contains: false, hash });
+        }
+        let depth = (c - q).dot(n);
+        let radius = (RADIUS * RADIUS - depth * depth).max(0.0).sqrt();
+        // Outermost on top where the surface faces up, breaking ties.
+        let key = -c.dot(down) - radius * slope + 0.1 * depth;
+        Some(ScaleDisk { center: c - n * depth, radius, key, contains: true, hash })
+    })
+}
+
+/// The scale on top at `q` (lattice units) on a surface with unit normal
+/// `n`. Each lattice point's ball of [`RADIUS`] meets the surface's tangent
+/// plane in a disk; of the disks that contain `q`, the one whose lowest
+/// point (down the surface, toward −Z) is highest lies on top, so every
+/// scale shows its free lower edge, as in rows of roof tiles. Where the
+/// surface faces straight up or down, the outermost disk lies on top.
+pub(crate) fn top_scale(q: Vec3, seed: i32, n: Vec3) -> TopScale {
+    let frame = SurfaceFrame::new(n);
+    let (mut top, mut top_shape): (Option<ScaleDisk>, Option<Shape>) = (None, None);
+    // The highest of the scales the top one covers here: its edge rounds
+    // down onto that one's surface and never below it.
+    let mut beneath: Option<Shape> = None;
+    let mut nearest: Option<(ScaleDisk, f32)> = None;
+    for disk in scale_disks(q, seed, n) {
+        if !disk.contains {
+            if top.is_none() && nearest.is_none_or(|(_, best)| disk.key < best) {
+                nearest = Some((disk, disk.key));
+            }
+            continue;
+        }
+        let shape = scale_shape(q, &frame, &disk);
+        if top.is_none_or(|t| disk.key > t.key) {
+            if let Some(covered) = top_shape {
+                beneath = Some(higher(beneath, covered));
+            }
+            (top, top_shape) = (Some(disk), Some(shape));
+        } else {
+            beneath = Some(higher(beneath, shape));
+        }
+    }
+    // The rare point in no ball shows the rim of the nearest ball's scale.
+    let top = top.unwrap_or_else(|| {
+        // The own cell's point is never skipped.
+        let (ball, _) = nearest.expect("the point of q's own cell");
+        let depth = (ball.center - q).dot(n);
+        ScaleDisk { center: ball.center - n * depth, radius: RADIUS, key: 0.0, contains: false, hash: ball.hash }
+    });
+    let shape = top_shape.unwrap_or_else(|| scale_shape(q, &frame, &top));
+    let (floor, grad_floor) = beneath.map_or((0.0, Vec3::ZERO), |b| (b.height, b.grad));
+    let (raw, grad_raw) = if shape.height >= floor { (shape.height, shape.grad) } else { (floor, grad_floor) };
+    // A rounded bevel over the rim's last stretch, from the scale's own
+    // surface down to the floor.
+    let b = ((shape.rim - RIM) / (1.0 - RIM)).clamp(0.0, 1.0);
+    let edge = 1.0 - b * b;
+    let grad_edge = if b > 0.0 && b < 1.0 { shape.grad_rim * (-2.0 * b / (1.0 - RIM)) } else { Vec3::ZERO };
+    TopScale {
+        height: floor + (raw - floor) * edge,
+        grad: grad_floor + (grad_raw - grad_floor) * edge + grad_edge * (raw - floor),
+        rim: shape.rim,
+        lift: shape.lift,
+        id: top.hash as u32,
+    }
+}
+
+/// Of `best` (if any) and `shape`, the one standing higher.
+fn higher(best: Option<Shape>, shape: Shape) -> Shape {
+    match best {
+        Some(b) if b.height >= shape.height => b,
+        _ => shape,
+    }
+}
+
+/// The directions a surface's scales are laid out by: down the surface
+/// (toward −Z) with the length of its tangent part (0 where the surface
+/// faces ±Z), and across the rows.
+#[derive(Clone, Copy)]
+struct SurfaceFrame {
+    down_raw: Vec3,
+    slope: f32,
+    side: Vec3,
+}
+
+impl SurfaceFrame {
+    fn new(n: Vec3) -> Self {
+        let (down_raw, slope) = down_the_surface(n);
+        let down = if slope > 1e-4 { down_raw / slope } else { Vec3::ZERO };
+        Self { down_raw, slope, side: down.cross(n) }
+    }
+}
+
+/// One scale's surface before its rim's bevel.
+#[derive(Debug, Clone, Copy)]
+struct Shape {
+    height: f32,
+    grad: Vec3,
+    rim: f32,
+    grad_rim: Vec3,
+    lift: f32,
+}
+
+/// The surface of the scale of `disk` at `q`: rising toward its free edge,
+/// with a ridge down its middle.
+fn scale_shape(q: Vec3, frame: &SurfaceFrame, disk: &ScaleDisk) -> Shape {
+    let SurfaceFrame { down_raw, slope, side } = *frame;
+    let radius = disk.radius.max(1e-3);
+    let d = q - disk.center;
+    let len = d.length().max(1e-6);
+    let rim = (len / radius).min(1.0);
+    let grad_rim = if len < radius { d / (len * radius) } else { Vec3::ZERO };
+    // The height falls with the distance u above the disk's lowest point.
+    // Where A lies on B, B's lowest point is below A's (that is what put A
+    // on top), so u is larger on B and B is lower there: the free edge
+    // stands over the scale beneath.
+    let above_bottom = d.dot(-down_raw) + radius * slope;
+    let rest = (1.0 - above_bottom / 2.0).clamp(0.0, 1.0);
+    let lift = rest * rest;
+    let grad_lift = if rest > 0.0 && rest < 1.0 { down_raw * rest } else { Vec3::ZERO };
+    let across = d.dot(side) / (RIDGE_WIDTH * radius);
+    let ridge_t = (1.0 - across.abs()).max(0.0);
+    let ridge = RIDGE_HEIGHT * ridge_t * ridge_t;
+    let grad_ridge = side * (-2.0 * RIDGE_HEIGHT * ridge_t * across.signum() / (RIDGE_WIDTH * radius));
+    Shape { height: 0.3 + 0.7 * lift + ridge, grad: grad_lift * 0.7 + grad_ridge, rim, grad_rim, lift }
+}
+
 impl Prepared {
     /// Color, height and height gradient of the scales of one size level.
-    fn scales_at(&self, p: Vec3, level: u32) -> (Vec3, f32, Vec3, u32) {
+    fn scales_at(&self, ctx: &ShadingContext, level: u32) -> (Vec3, f32, Vec3) {
         let size = self.level_size(level);
-        self.scales_of(&cellular3(p / size, self.seed.wrapping_add(level), &CELLS), size)
+        let scale = top_scale(ctx.p / size, spread_seed(self.seed.wrapping_add(level)), ctx.n);
+        let rim = ((scale.rim - 0.7) / 0.3).clamp(0.0, 1.0);
+        let tucked = 0.55 + 0.45 * scale.lift.sqrt();
+        let color = vary(self.center, scale.id, self.variation).lerp(self.edge, rim * rim) * tucked;
+        (color, scale.height, scale.grad / size)
     }
 
     /// The scale size at `level`.
@@ -93,38 +328,12 @@ impl Prepared {
         self.size / (1u32 << level.min(16)) as f32
     }
 
-    /// [`Prepared::scales_at`] from the point's cell sample at its level.
-    fn scales_of(&self, c: &CellSample3, size: f32) -> (Vec3, f32, Vec3, u32) {
-        // Each scale a convex bead from its rim inward.
-        let bead = RidgeProfile { ridge_width: 1.0, plateau_width: 0.0, ..RidgeProfile::BEAD };
-        let (h, slope) = bead.height(c.border);
-        let color = self.edge.lerp(vary(self.center, c.cell_id, self.variation), h);
-        (color, h, c.border_grad * (slope / size), c.cell_id)
-    }
-
     /// The id of the scale under `p` at the level its curvature picks.
     #[cfg(test)]
     fn scale_id(&self, p: Vec3, curvature: Option<f32>) -> u32 {
         let level = size_level(self.size, self.response, curvature).round() as u32;
-        self.scales_at(p, level).3
-    }
-}
-
-/// The cells scales are cut from.
-const CELLS: CellularConfig = CellularConfig { jitter: 0.8, metric: Metric::Euclidean, output: CellularOutput::F1 };
-
-/// The two size levels' scales blended by the fraction `t` of the way to
-/// the finer one.
-fn blend_levels(
-    (c0, h0, g0, _): (Vec3, f32, Vec3, u32),
-    finer: impl FnOnce() -> (Vec3, f32, Vec3, u32),
-    t: f32,
-) -> (Vec3, f32, Vec3) {
-    if t > 0.0 {
-        let (c1, h1, g1, _) = finer();
-        (c0.lerp(c1, t), h0 + t * (h1 - h0), g0.lerp(g1, t))
-    } else {
-        (c0, h0, g0)
+        let size = self.level_size(level);
+        top_scale(p / size, spread_seed(self.seed.wrapping_add(level)), Vec3::Y).id
     }
 }
 
@@ -132,44 +341,97 @@ impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
         let level = size_level(self.size, self.response, ctx.curvature);
         let base = level.floor();
-        let coarse = self.scales_at(ctx.p, base as u32);
-        let (color, h, g) = blend_levels(coarse, || self.scales_at(ctx.p, base as u32 + 1), level - base);
+        let t = level_blend(level - base);
+        let (color, h, g) = if t <= 0.0 {
+            self.scales_at(ctx, base as u32)
+        } else if t >= 1.0 {
+            self.scales_at(ctx, base as u32 + 1)
+        } else {
+            let (c0, h0, g0) = self.scales_at(ctx, base as u32);
+            let (c1, h1, g1) = self.scales_at(ctx, base as u32 + 1);
+            (c0.lerp(c1, t), h0 + t * (h1 - h0), g0.lerp(g1, t))
+        };
         s.color = color;
         s.bump(ctx, h, g, self.bump);
-    }
-
-    /// Where the whole batch is at one size level (any surface of even
-    /// curvature), its cells come from one vectorized search per level.
-    fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
-        let levels: Vec<f32> = ctxs.iter().map(|c| size_level(self.size, self.response, c.curvature)).collect();
-        let base = levels.first().map_or(0.0, |l| l.floor());
-        if levels.iter().any(|l| l.floor() != base) {
-            for (ctx, s) in ctxs.iter().zip(surfaces) {
-                self.shade(ctx, s);
-            }
-            return;
-        }
-        let cells_at = |level: u32| {
-            let size = self.level_size(level);
-            (cells_batch(ctxs.iter().map(|c| c.p / size), self.seed.wrapping_add(level), &CELLS), size)
-        };
-        let (coarse, coarse_size) = cells_at(base as u32);
-        let finer = levels.iter().any(|&l| l - base > 0.0).then(|| cells_at(base as u32 + 1));
-        for (k, (ctx, s)) in ctxs.iter().zip(surfaces).enumerate() {
-            let finer_scales = || {
-                let (cells, size) = finer.as_ref().expect("a finer level where t > 0");
-                self.scales_of(&cells[k], *size)
-            };
-            let (color, h, g) = blend_levels(self.scales_of(&coarse[k], coarse_size), finer_scales, levels[k] - base);
-            s.color = color;
-            s.bump(ctx, h, g, self.bump);
-        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_scale_height_gradient_matches_finite_differences_along_the_surface() {
+        let mut rng = crate::hash::SplitMix64::new(5);
+        let mut checked = 0;
+        for _ in 0..3000 {
+            let q = Vec3::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
+            let n = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize();
+            let at = top_scale(q, 3, n);
+            let (t1, t2) = n.any_orthonormal_pair();
+            let h = 1e-3;
+            for t in [t1, t2] {
+                let (a, b) = (top_scale(q + t * h, 3, n), top_scale(q - t * h, 3, n));
+                // Where the scale on top changes the height jumps: skip.
+                if a.id != at.id || b.id != at.id {
+                    continue;
+                }
+                let numeric = (a.height - b.height) / (2.0 * h);
+                // Off the few points within h of a kink (ridge crest, the
+                // lift's and bevel's ends), where one-sided slopes differ.
+                if (numeric - at.grad.dot(t)).abs() > 0.02 {
+                    let (ga, gb) = (a.grad.dot(t), b.grad.dot(t));
+                    assert!((ga - gb).abs() > 0.05, "at {q} along {t}: {numeric} vs {}", at.grad.dot(t));
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 5000, "{checked} derivatives checked");
+    }
+
+    #[test]
+    fn the_scale_on_top_stands_above_every_scale_it_covers() {
+        // At any point, every other scale reaching there is beneath the top
+        // one; its surface there must be lower, or the top scale's edge
+        // would sink into it.
+        let mut rng = crate::hash::SplitMix64::new(6);
+        let (mut covered, mut sunk) = (0, 0);
+        for _ in 0..20_000 {
+            let q = Vec3::new(rng.range(-20.0, 20.0), rng.range(-20.0, 20.0), rng.range(-20.0, 20.0));
+            let n = Vec3::new(1.0, rng.range(-0.7, 0.7), rng.range(-0.7, 0.7)).normalize();
+            let top = top_scale(q, 1, n);
+            for disk in scale_disks(q, 1, n).filter(|d| d.contains && d.hash as u32 != top.id) {
+                covered += 1;
+                if scale_shape(q, &SurfaceFrame::new(n), &disk).height > top.height + 1e-5 {
+                    sunk += 1;
+                }
+            }
+        }
+        assert!(covered > 20_000 && sunk == 0, "{sunk} of {covered} covered scales stand above the one on top");
+    }
+    #[test]
+    fn free_edges_face_down_the_surface() {
+        // Walking down a wall, the height steps down where it leaves a
+        // scale's free edge far more often than it steps up onto one.
+        let mut rng = crate::hash::SplitMix64::new(7);
+        let (mut down_steps, mut up_steps) = (0, 0);
+        for _ in 0..200 {
+            let (y, mut z) = (rng.range(-20.0, 20.0), 10.0);
+            let mut above = top_scale(Vec3::new(0.0, y, z), 1, Vec3::X);
+            while z > -10.0 {
+                z -= 0.01;
+                let here = top_scale(Vec3::new(0.0, y, z), 1, Vec3::X);
+                let step = here.height - above.height;
+                if here.id != above.id && step < -0.05 {
+                    down_steps += 1;
+                } else if here.id != above.id && step > 0.05 {
+                    up_steps += 1;
+                }
+                above = here;
+            }
+        }
+        assert!(down_steps > 2 * up_steps, "{down_steps} steps down, {up_steps} up");
+    }
 
     #[test]
     fn scales_shrink_where_curvature_is_high() {
@@ -197,6 +459,9 @@ mod tests {
         assert!(flat < gentle && gentle < sharp, "{flat} {gentle} {sharp}");
         assert!(sharp as f32 > 3.0 * flat as f32);
         assert_eq!(size_level(0.25, 2.0, None), 0.0);
+        // One size over most of an octave, cross-fading in its middle.
+        assert_eq!((level_blend(0.0), level_blend(0.39), level_blend(0.61), level_blend(0.99)), (0.0, 0.0, 1.0, 1.0));
+        assert!((level_blend(0.5) - 0.5).abs() < 1e-6);
         assert!(size_level(0.25, 2.0, Some(10.0)) > size_level(0.25, 2.0, Some(1.0)));
     }
 }
