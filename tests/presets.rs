@@ -388,3 +388,36 @@ fn dragon_scales_overlap_with_their_free_edges_down() {
     }
     assert!(drops > 300 && drops > 2 * climbs, "{drops} drops off free edges, {climbs} climbs");
 }
+
+#[test]
+fn canyon_walls_cut_through_colored_strata_between_floor_and_plateau() {
+    let material = load_preset(&workspace_root().join("presets/canyon-lands.toml")).unwrap().material;
+    let depth = material.layers[0].params.float(texcore::find_texture("canyons").unwrap().params(), "depth");
+    // Each point's height up the canyon (0 on the floor to 1 on the
+    // plateau), luminance and redness (red's share of the color).
+    let points: Vec<(f32, f32, f32)> = sphere_surfaces(&material, 256)
+        .iter()
+        .map(|s| (s.height / depth, luminance(s.color), s.color.x / s.color.element_sum().max(1e-6)))
+        .collect();
+    let share = |f: &dyn Fn(f32) -> bool| points.iter().filter(|p| f(p.0)).count() as f32 / points.len() as f32;
+    let (floor, walls, plateau) = (share(&|h| h < 0.05), share(&|h| h > 0.1 && h < 0.9), share(&|h| h > 0.95));
+    assert!(floor > 0.01 && walls > 0.08 && plateau > 0.4, "floor {floor}, walls {walls}, plateau {plateau}");
+    // Up the walls, layers of different rock alternate: the mean luminance
+    // and the mean redness by height each turn from rising to falling (or
+    // back) several times. Bands of one color only darkened would keep
+    // the redness monotonic.
+    let bins = 16;
+    let mut sums = vec![(0.0f32, 0.0f32, 0usize); bins];
+    for &(h, lum, red) in points.iter().filter(|p| p.0 > 0.05 && p.0 < 0.95) {
+        let k = (((h - 0.05) / 0.9 * bins as f32) as usize).min(bins - 1);
+        sums[k] = (sums[k].0 + lum, sums[k].1 + red, sums[k].2 + 1);
+    }
+    let turns = |means: &[f32], step: f32| {
+        let steps: Vec<f32> = means.windows(2).map(|w| w[1] - w[0]).filter(|d| d.abs() > step).collect();
+        steps.windows(2).filter(|w| w[0].signum() != w[1].signum()).count()
+    };
+    let lum: Vec<f32> = sums.iter().map(|(l, _, n)| l / (*n).max(1) as f32).collect();
+    let red: Vec<f32> = sums.iter().map(|(_, r, n)| r / (*n).max(1) as f32).collect();
+    assert!(turns(&lum, 0.01) >= 4, "the walls' luminance by height {lum:?}");
+    assert!(turns(&red, 0.005) >= 4, "the walls' redness by height {red:?}");
+}

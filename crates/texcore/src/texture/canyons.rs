@@ -1,6 +1,7 @@
 //! Canyons: fractal noise cut into squiggly canyons. A ridge on the field
 //! F − level (folded, so canyons run along the level's contour) carves the
-//! floor; the rock shows strata by height.
+//! floor; the walls cut through rock strata, colored by height from a
+//! palette of layers as a canyon's walls show them.
 //!
 //! The noise is not equalized: the walls are a ridge profile on its value
 //! (level, floor and wall widths are in its units, its gradient gives the
@@ -17,6 +18,7 @@ use crate::bump::FieldRidge;
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
+use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
 use crate::noise::Sample3;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
@@ -36,7 +38,26 @@ impl Canyons {
             ParamSpec::float("top_slope", "Top slope", "Wall slope at the rim", 2.0, (0.0, 3.0)).unlimited(),
             ParamSpec::color("rock_color", "Rock color", "Color of the plateau rock", Vec3::new(0.55, 0.3, 0.18)),
             ParamSpec::color("floor_color", "Floor color", "Color of the canyon floor", Vec3::new(0.25, 0.2, 0.12)),
-            ParamSpec::float("strata", "Strata", "Banding of the walls by height", 0.3, (0.0, 1.0)).limited(0.0, 1.0),
+            ParamSpec::float("strata", "Strata", "How much the walls show the strata colors", 0.3, (0.0, 1.0))
+                .limited(0.0, 1.0),
+            ParamSpec::spline(
+                "strata_colors",
+                "Strata colors",
+                "Rock layers up the canyon walls, from the floor (0) to the rim (1)",
+                ColorSpline::new(
+                    &[
+                        (0.0, Vec3::new(0.058, 0.013, 0.004)),
+                        (0.2, Vec3::new(0.59, 0.31, 0.14)),
+                        (0.35, Vec3::new(0.31, 0.042, 0.009)),
+                        (0.5, Vec3::new(0.69, 0.41, 0.19)),
+                        (0.65, Vec3::new(0.38, 0.078, 0.017)),
+                        (0.8, Vec3::new(0.76, 0.52, 0.29)),
+                        (1.0, Vec3::new(0.55, 0.17, 0.05)),
+                    ],
+                    Interpolation::MonotoneCubic,
+                    ColorSpace::Oklab,
+                ),
+            ),
             ParamSpec::float("depth", "Depth", "Bump depth of the canyons; negative raises ridges", 0.04, (-0.2, 0.2))
                 .with_unit("world units"),
         ]);
@@ -52,6 +73,7 @@ struct Prepared {
     rock: Vec3,
     floor: Vec3,
     strata: f32,
+    strata_colors: PreparedColorSpline,
     depth: f32,
 }
 
@@ -80,9 +102,16 @@ impl Texture for Canyons {
             rock: params.color(s, "rock_color"),
             floor: params.color(s, "floor_color"),
             strata: params.float(s, "strata"),
+            strata_colors: params.spline(s, "strata_colors").prepare(),
             depth: params.float(s, "depth"),
         })
     }
+}
+
+/// How much of the strata palette shows at wall height `h` (0 floor, 1
+/// rim): all of it up the walls, fading out onto the floor and plateau.
+fn strata_share(h: f32) -> f32 {
+    (8.0 * h * (1.0 - h)).min(1.0)
 }
 
 impl FieldShader for Prepared {
@@ -98,10 +127,7 @@ impl FieldShader for Prepared {
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
         let value = self.table.mean_preserving_at(&self.noise, n.value, ctx.footprint);
         let (h, grad) = self.ridge.eval(Sample3 { value: value - self.level, grad: n.grad });
-        // Strata: darker bands up the walls, none on the floor or plateau.
-        let wall = 4.0 * h * (1.0 - h);
-        let bands = 1.0 - self.strata * 0.5 * (1.0 + (h * 9.0 * std::f32::consts::PI).cos()) * wall;
-        s.color = self.floor.lerp(self.rock, h) * bands;
+        s.color = self.floor.lerp(self.rock, h).lerp(self.strata_colors.eval(h), self.strata * strata_share(h));
         s.bump(ctx, h, grad, self.depth);
     }
 }
