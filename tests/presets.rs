@@ -421,3 +421,38 @@ fn canyon_walls_cut_through_colored_strata_between_floor_and_plateau() {
     assert!(turns(&lum, 0.01) >= 4, "the walls' luminance by height {lum:?}");
     assert!(turns(&red, 0.005) >= 4, "the walls' redness by height {red:?}");
 }
+
+#[test]
+fn the_ripple_glaze_ripples() {
+    // Ripples are regular swings of the glaze's color a few pixels long:
+    // along the rows and columns of a 256² render of the sphere's visible
+    // side, most of the color's variance is left after taking away its
+    // moving average over a ripple's length. Blotchy noise varies slowly,
+    // and its moving average keeps most of it.
+    let material = load_preset(&workspace_root().join("presets/ripple-glaze.toml")).unwrap().material;
+    let size = 256;
+    let mut image = vec![f32::NAN; size * size];
+    for (p, s) in sphere_points_and_surfaces(&material, size) {
+        let x = (((p.x + 1.0) * 0.5 * size as f32) as usize).min(size - 1);
+        let y = (((1.0 - p.z) * 0.5 * size as f32) as usize).min(size - 1);
+        image[y * size + x] = luminance(s.color);
+    }
+    let half = 8; // a ripple is about 16 px long here
+    let (mut total, mut residual) = (0.0f64, 0.0f64);
+    let lines = (0..size).map(|k| (0..size).map(|i| k * size + i).collect::<Vec<_>>());
+    let columns = (0..size).map(|k| (0..size).map(|i| i * size + k).collect::<Vec<_>>());
+    for line in lines.chain(columns) {
+        let values: Vec<f32> = line.iter().map(|&i| image[i]).filter(|v| !v.is_nan()).collect();
+        if values.len() < 64 {
+            continue;
+        }
+        let mean = values.iter().sum::<f32>() / values.len() as f32;
+        for i in half..values.len() - half {
+            let local = values[i - half..=i + half].iter().sum::<f32>() / (2 * half + 1) as f32;
+            total += f64::from((values[i] - mean).powi(2));
+            residual += f64::from((values[i] - local).powi(2));
+        }
+    }
+    let share = residual / total;
+    assert!(share > 0.3, "{share} of the variance is in ripple-length swings");
+}

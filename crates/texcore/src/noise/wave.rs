@@ -56,7 +56,20 @@ impl WaveTable {
     /// One period of sin(2πx), 64 samples.
     #[must_use]
     pub fn sine() -> Self {
-        let samples = (0..64).map(|i| (std::f32::consts::TAU * i as f32 / 64.0).sin()).collect();
+        Self::sine_periods(1)
+    }
+
+    /// `periods` periods of a sine in one table period, 64 samples each
+    /// (at least one): waves with that many crests per lattice cell.
+    ///
+    /// ```
+    /// let t = texcore::WaveTable::sine_periods(3);
+    /// assert!((t.eval(0.25 / 3.0).0 - 1.0).abs() < 1e-3);
+    /// ```
+    #[must_use]
+    pub fn sine_periods(periods: u32) -> Self {
+        let n = 64 * periods.max(1) as usize;
+        let samples = (0..n).map(|i| (std::f32::consts::TAU * (i % 64) as f32 / 64.0).sin()).collect();
         Self { samples }
     }
 

@@ -26,14 +26,15 @@ choice! {
 }
 
 impl BasisChoice {
-    /// The basis, at its default settings.
-    pub(crate) fn basis(self) -> Basis {
+    /// The basis, at its default settings; a wave basis runs `ripples`
+    /// periods of its sine across each lattice cell.
+    pub(crate) fn basis(self, ripples: u32) -> Basis {
         match self {
             BasisChoice::Gradient => Basis::Gradient,
             BasisChoice::Value => Basis::Value,
             BasisChoice::Simplex => Basis::Simplex,
             BasisChoice::Cellular => Basis::Cellular(CellularConfig::default()),
-            BasisChoice::Wave => Basis::Wave(WaveTable::sine()),
+            BasisChoice::Wave => Basis::Wave(WaveTable::sine_periods(ripples)),
         }
     }
 }
@@ -66,6 +67,15 @@ impl FractalChoice {
 pub(crate) fn noise_specs(scale: f32, octaves: f32) -> Vec<ParamSpec> {
     vec![
         ParamSpec::choice("basis", "Noise basis", "The function summed in every octave", BasisChoice::Gradient),
+        ParamSpec::int(
+            "ripples",
+            "Ripples per cell",
+            "Wave crests each lattice cell's waves carry: 1 wanders, more reads as ripples",
+            1,
+            (1, 8),
+        )
+        .limited(1.0, 32.0)
+        .only_when("basis", &[BasisChoice::Wave]),
         ParamSpec::choice(
             "fractal",
             "Fractal",
@@ -106,7 +116,7 @@ pub(crate) fn noise_specs(scale: f32, octaves: f32) -> Vec<ParamSpec> {
 /// The fractal the [`noise_specs`] block describes.
 pub(crate) fn fractal(params: &ParamSet, specs: &[ParamSpec]) -> Fractal {
     Fractal {
-        basis: params.choice::<BasisChoice>(specs, "basis").basis(),
+        basis: params.choice::<BasisChoice>(specs, "basis").basis(params.int(specs, "ripples").clamp(1, 32) as u32),
         kind: params.choice::<FractalChoice>(specs, "fractal").kind(),
         scale: params.float(specs, "scale"),
         size_ratio: params.float(specs, "size_ratio"),
