@@ -456,3 +456,23 @@ fn the_ripple_glaze_ripples() {
     let share = residual / total;
     assert!(share > 0.3, "{share} of the variance is in ripple-length swings");
 }
+
+#[test]
+fn rusty_metal_rust_is_layered_and_the_paint_weathered() {
+    // Not flat cartoon patches: the rust (where red outweighs blue) spans
+    // dark undercreep to bright orange, and the paint is mottled too.
+    let material = load_preset(&workspace_root().join("presets/rusty-metal.toml")).unwrap().material;
+    let surfaces = sphere_surfaces(&material, 256);
+    let spread = |v: &[f32]| {
+        let mean = v.iter().sum::<f32>() / v.len() as f32;
+        (v.iter().map(|x| (x - mean).powi(2)).sum::<f32>() / v.len() as f32).sqrt() / mean
+    };
+    let (rust, paint): (Vec<&texcore::Surface>, Vec<_>) = surfaces.iter().partition(|s| s.color.x > s.color.z);
+    let rust_share = rust.len() as f32 / surfaces.len() as f32;
+    assert!((0.2..0.65).contains(&rust_share), "rust covers {rust_share}");
+    let rust: Vec<f32> = rust.iter().map(|s| luminance(s.color)).collect();
+    let paint: Vec<f32> = paint.iter().map(|s| luminance(s.color)).collect();
+    let (rust_spread, paint_spread) = (spread(&rust), spread(&paint));
+    assert!(rust_spread > 0.45, "the rust's luminance spreads {rust_spread}");
+    assert!(paint_spread > 0.1, "the paint's luminance spreads {paint_spread}");
+}
