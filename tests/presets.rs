@@ -476,3 +476,23 @@ fn rusty_metal_rust_is_layered_and_the_paint_weathered() {
     assert!(rust_spread > 0.45, "the rust's luminance spreads {rust_spread}");
     assert!(paint_spread > 0.1, "the paint's luminance spreads {paint_spread}");
 }
+
+#[test]
+fn the_ocean_is_deep_blue_with_rare_whitecaps_and_choppy_waves() {
+    let ocean = load_preset(&workspace_root().join("presets/ocean.toml")).unwrap().material;
+    let surfaces = sphere_surfaces(&ocean, 256);
+    let n = surfaces.len() as f32;
+    let blue = surfaces.iter().filter(|s| s.color.z > 2.0 * s.color.x).count() as f32 / n;
+    let foam = surfaces.iter().filter(|s| luminance(s.color) > 0.3).count() as f32 / n;
+    assert!(blue > 0.9, "blue water covers {blue}");
+    assert!((0.002..0.05).contains(&foam), "whitecaps cover {foam}");
+    // The fine waves roughen the normals from pixel to pixel well beyond
+    // what the swell alone does.
+    let swell = texcore::Material { layers: ocean.layers[..1].to_vec(), ..ocean.clone() };
+    let roughness = |m: &texcore::Material| {
+        let s = sphere_surfaces(m, 256);
+        s.windows(2).map(|w| (w[1].normal - w[0].normal).length()).sum::<f32>() / s.len() as f32
+    };
+    let (choppy, smooth) = (roughness(&ocean), roughness(&swell));
+    assert!(choppy > 1.5 * smooth, "normals change {choppy} per pixel with the fine waves, {smooth} without");
+}
