@@ -30,8 +30,8 @@ pub struct Args {
     /// OBJ file with UVs, for --mapping mesh.
     #[arg(long)]
     pub mesh: Option<PathBuf>,
-    /// What the maps store: color, normal, height, roughness, emission or
-    /// opacity; several separated by commas, or `all` (a material set, every
+    /// What the maps store: color, normal, height, roughness, specular, emission
+    /// or opacity; several separated by commas, or `all` (a material set, every
     /// map from one evaluation of the material, named by --names).
     #[arg(long, default_value = "color", value_parser = parse_channels)]
     pub channel: Channels,

@@ -218,7 +218,7 @@ fn sum_channel(
 
 /// Every channel's weighted sums over one texel's subsamples
 /// ([`BakeSpec::sum_set`]); opacity is color's fourth component, and the
-/// constant 1 of height, emission, roughness and the normal sums to the
+/// constant 1 of height, emission, roughness, specular and the normal sums to the
 /// weight total (`1 · w` is `w`, added in the same order).
 #[derive(Default)]
 struct SetSum {
@@ -227,6 +227,7 @@ struct SetSum {
     emission: [f32; 3],
     height: f32,
     roughness: f32,
+    specular: f32,
     total: f32,
 }
 
@@ -243,6 +244,7 @@ impl SetSum {
         }
         self.height += s.height * w;
         self.roughness += s.roughness * w;
+        self.specular += s.specular * w;
         self.total += w;
     }
 
@@ -254,6 +256,7 @@ impl SetSum {
             Channel::Opacity => [opacity, 0.0, 0.0, self.total],
             Channel::Height => [self.height, 0.0, 0.0, self.total],
             Channel::Roughness => [self.roughness, 0.0, 0.0, self.total],
+            Channel::Specular => [self.specular, 0.0, 0.0, self.total],
             Channel::Emission => [self.emission[0], self.emission[1], self.emission[2], self.total],
             Channel::Normal => [self.normal[0], self.normal[1], self.normal[2], self.total],
         }
@@ -277,6 +280,7 @@ fn texels_of_set(channel: Channel, texels: &mut [Texel], sets: &[SetSum]) {
         Channel::Emission => fill(texels, sets, false, |s| s.of(Channel::Emission)),
         Channel::Opacity => fill(texels, sets, false, |s| s.of(Channel::Opacity)),
         Channel::Roughness => fill(texels, sets, false, |s| s.of(Channel::Roughness)),
+        Channel::Specular => fill(texels, sets, false, |s| s.of(Channel::Specular)),
     }
 }
 
@@ -323,12 +327,22 @@ pub enum Channel {
     Opacity,
     /// Specular roughness, 0 (glossy) to 1 (matte).
     Roughness,
+    /// Specular level, 0 (no reflection) to 1; 0.5 reflects 4% head-on
+    /// (Blender's convention: F0 = 0.08 · specular).
+    Specular,
 }
 
 impl Channel {
     /// Every channel, in menu order (and the order of a material set).
-    pub const ALL: [Channel; 6] =
-        [Channel::Color, Channel::Normal, Channel::Height, Channel::Roughness, Channel::Emission, Channel::Opacity];
+    pub const ALL: [Channel; 7] = [
+        Channel::Color,
+        Channel::Normal,
+        Channel::Height,
+        Channel::Roughness,
+        Channel::Specular,
+        Channel::Emission,
+        Channel::Opacity,
+    ];
 
     /// The name on the command line.
     #[must_use]
@@ -340,6 +354,7 @@ impl Channel {
             Channel::Emission => "emission",
             Channel::Opacity => "opacity",
             Channel::Roughness => "roughness",
+            Channel::Specular => "specular",
         }
     }
 
@@ -353,7 +368,7 @@ impl Channel {
     #[must_use]
     pub fn components(self) -> usize {
         match self {
-            Channel::Height | Channel::Opacity | Channel::Roughness => 1,
+            Channel::Height | Channel::Opacity | Channel::Roughness | Channel::Specular => 1,
             _ => 3,
         }
     }
@@ -434,6 +449,7 @@ const NORMAL: u8 = 2;
 const EMISSION: u8 = 3;
 const OPACITY: u8 = 4;
 const ROUGHNESS: u8 = 5;
+const SPECULAR: u8 = 6;
 
 /// One texel's value (up to 4 components) and whether the surface covers it.
 pub type Texel = ([f32; 4], bool);
@@ -520,6 +536,7 @@ impl BakeSpec {
             Channel::Emission => self.value_of::<EMISSION>(s, sp),
             Channel::Opacity => self.value_of::<OPACITY>(s, sp),
             Channel::Roughness => self.value_of::<ROUGHNESS>(s, sp),
+            Channel::Specular => self.value_of::<SPECULAR>(s, sp),
         }
     }
 
@@ -533,6 +550,7 @@ impl BakeSpec {
             EMISSION => [s.emission.x, s.emission.y, s.emission.z, 1.0],
             OPACITY => [s.opacity, 0.0, 0.0, 1.0],
             ROUGHNESS => [s.roughness, 0.0, 0.0, 1.0],
+            SPECULAR => [s.specular, 0.0, 0.0, 1.0],
             _ => self.normal_value(s.normal, sp),
         }
     }
@@ -738,6 +756,9 @@ impl BakeSpec {
                     Channel::Opacity => sum_channel(slots, surfaces, weight, |s, _| self.value_of::<OPACITY>(s, None)),
                     Channel::Roughness => {
                         sum_channel(slots, surfaces, weight, |s, _| self.value_of::<ROUGHNESS>(s, None));
+                    }
+                    Channel::Specular => {
+                        sum_channel(slots, surfaces, weight, |s, _| self.value_of::<SPECULAR>(s, None));
                     }
                 }
             }

@@ -107,7 +107,7 @@ fn png_components(channel: Channel, bits: u8, v: [f32; 4]) -> [f32; 3] {
         Channel::Color | Channel::Emission => [linear_to_srgb(v[0]), linear_to_srgb(v[1]), linear_to_srgb(v[2])],
         Channel::Normal => [v[0] * 0.5 + 0.5, v[1] * 0.5 + 0.5, v[2] * 0.5 + 0.5],
         Channel::Height => [0.5 + HEIGHT_SCALE * v[0], 0.0, 0.0],
-        Channel::Opacity | Channel::Roughness => [v[0], 0.0, 0.0],
+        Channel::Opacity | Channel::Roughness | Channel::Specular => [v[0], 0.0, 0.0],
     }
 }
 
@@ -221,7 +221,7 @@ fn quantize_row(channel: Channel, y: usize, texels: &[Texel], bytes: &mut [u8]) 
                     *stored = 0.5 + HEIGHT_SCALE * v[0];
                 }
             }
-            Channel::Opacity | Channel::Roughness => {
+            Channel::Opacity | Channel::Roughness | Channel::Specular => {
                 for ((v, _), stored) in chunk.iter().zip(values.iter_mut()) {
                     *stored = v[0];
                 }
@@ -385,13 +385,13 @@ impl std::str::FromStr for Piece {
 
 /// The channels of `channel`'s EXR in the order the file stores them (by
 /// name), each with the texel component it holds: R, G, B, A for color;
-/// R, G, B for normal and emission; a single Y for height, opacity and
-/// roughness.
+/// R, G, B for normal and emission; a single Y for height, opacity,
+/// roughness and specular.
 fn exr_channels(channel: Channel) -> &'static [(&'static str, usize)] {
     match channel {
         Channel::Color => &[("A", 3), ("B", 2), ("G", 1), ("R", 0)],
         Channel::Normal | Channel::Emission => &[("B", 2), ("G", 1), ("R", 0)],
-        Channel::Height | Channel::Opacity | Channel::Roughness => &[("Y", 0)],
+        Channel::Height | Channel::Opacity | Channel::Roughness | Channel::Specular => &[("Y", 0)],
     }
 }
 

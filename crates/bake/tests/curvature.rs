@@ -14,9 +14,13 @@ use texcore::{Layer, Material, ParamValue};
 /// the lowest and in the highest third of curvature.
 fn edges_by_curvature(mesh: &Arc<UvMesh>, response: f32) -> (f32, f32) {
     let mut layer = Layer::new("dragon_scales").unwrap();
-    layer.params.set("size", ParamValue::Float(0.12));
+    layer.params.set("size", ParamValue::Float(0.3));
     layer.params.set("curvature_response", ParamValue::Float(response));
     layer.params.set("bump", ParamValue::Float(0.0));
+    // Scales told apart by color alone: strong variation between them, no
+    // darker rim.
+    layer.params.set("variation", ParamValue::Float(1.0));
+    layer.params.set("edge_color", ParamValue::Color(texcore::glam::Vec3::new(0.1, 0.35, 0.15)));
     let material = Material { layers: vec![layer], ..Material::default() }.prepare();
     let size = 384;
     let spec = BakeSpec { mapping: Mapping::Mesh(mesh.clone()), width: size, height: size, ..BakeSpec::default() };
@@ -51,9 +55,11 @@ fn dragon_scales_shrink_where_a_mesh_curves() {
     let (lo, hi) = curvatures.iter().fold((f32::MAX, f32::MIN), |(lo, hi), &k| (lo.min(k), hi.max(k)));
     assert!(hi - lo > 0.5, "curvature from {lo} to {hi}");
     // Smaller scales mean more scale edges per texel where it is high;
-    // without the response the two thirds look alike.
+    // without the response the two thirds look alike. Scales 0.3 wide and
+    // a response of 1 keep the flat third at the full size and take the
+    // curved third an octave down (stronger responses shrink both).
     let (flat_plain, curved_plain) = edges_by_curvature(&mesh, 0.0);
-    let (flat, curved) = edges_by_curvature(&mesh, 4.0);
+    let (flat, curved) = edges_by_curvature(&mesh, 1.0);
     let plain = curved_plain / flat_plain;
     let responding = curved / flat;
     assert!(

@@ -33,7 +33,7 @@ fn all_channels_write_every_map_equal_to_single_bakes() {
         let set = dir.path().join(format!("rock{k}.png"));
         let common = [&preset("granite.toml"), "--size", "64x32", "--samples", "2"];
         ok(&[&common[..], &["-o", set.to_str().unwrap(), "--channel", "all"], mapping].concat());
-        for channel in ["color", "normal", "height", "roughness", "emission", "opacity"] {
+        for channel in ["color", "normal", "height", "roughness", "specular", "emission", "opacity"] {
             let ext = if channel == "height" { "exr" } else { "png" };
             let map = dir.path().join(format!("rock{k}_{channel}.{ext}"));
             assert!(map.exists(), "{} is written", map.display());
@@ -46,6 +46,14 @@ fn all_channels_write_every_map_equal_to_single_bakes() {
     // Granite's stone is matte: its roughness map stores the layer's 0.85.
     let roughness = image::open(dir.path().join("rock0_roughness.png")).unwrap().to_luma8();
     assert!(roughness.pixels().all(|p| (i32::from(p.0[0]) - 217).abs() <= 1), "0.85 of 255");
+    // It sets no specular: the map stores the default 0.5.
+    let specular = image::open(dir.path().join("rock0_specular.png")).unwrap().to_luma8();
+    assert!(specular.pixels().all(|p| (i32::from(p.0[0]) - 128).abs() <= 1), "0.5 of 255");
+    // The ripple glaze's layer sets 0.6.
+    let glaze = dir.path().join("glaze.png");
+    ok(&[&preset("ripple-glaze.toml"), "-o", glaze.to_str().unwrap(), "--size", "16x8", "--channel", "specular"]);
+    let specular = image::open(&glaze).unwrap().to_luma8();
+    assert!(specular.pixels().all(|p| (i32::from(p.0[0]) - 153).abs() <= 1), "0.6 of 255");
 }
 
 #[test]

@@ -118,7 +118,7 @@ fn material_sets_sweep_too() {
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("m.manifest.json")).unwrap()).unwrap();
     let files = manifest["variants"][1]["files"].as_array().unwrap();
-    assert_eq!(files.len(), 6, "every map of the set");
+    assert_eq!(files.len(), 7, "every map of the set");
     assert!(files.iter().any(|f| f.as_str().unwrap().ends_with("m.seed1_height.exr")), "{files:?}");
     for f in files {
         assert!(Path::new(f.as_str().unwrap()).is_file());
