@@ -112,9 +112,10 @@ impl Texture for DragonScales {
     }
 }
 
-/// A scale's radius, in lattice cells: wide enough that the balls cover
-/// space, and under the 1.1 cells beyond which a ball could reach a point
-/// from outside the 3×3×3 neighbourhood searched.
+/// A scale's radius, in lattice cells: wide enough that the balls all but
+/// cover space (the rare point outside every ball shows the nearest
+/// scale's rim), and under the 1.1 cells beyond which a ball could reach a
+/// point from outside the 3×3×3 neighbourhood searched.
 const RADIUS: f32 = 1.0;
 /// How far lattice points stray from their cell centres.
 const JITTER: f32 = 0.8;
@@ -128,7 +129,9 @@ const RIDGE_HEIGHT: f32 = 0.2;
 /// The scale on top at a point, in lattice units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct TopScale {
-    /// Height, 0 at the rim to about 1 at the lifted free edge.
+    /// Height: about 0.3 where the scale tucks under the one above, rising
+    /// to about 1 at its free edge, and bevelled at the rim down onto the
+    /// scale beneath.
     pub height: f32,
     /// Gradient of `height` (per lattice unit).
     pub grad: Vec3,
