@@ -14,7 +14,7 @@
 //! sample glowing with its own color and hiding those behind it: with one
 //! color everywhere this is exactly the plain gas's 1 − e^(−τ).
 
-use glam::{Quat, Vec3};
+use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
 use super::{Shader, Texture, batch, texture_info};
@@ -156,9 +156,10 @@ impl Storm {
         let (x, y) = (q.dot(self.east) / (2.0 * self.size), q.dot(self.north) / self.size);
         let z = (1.0 - q.dot(self.centre)) / self.size;
         let r2 = x * x + y * y + z * z;
-        // Beyond r² = 4.5 the weight is below 2e-9: skip the exp (whose
-        // underflow is slow).
-        if r2 > 4.5 { 0.0 } else { (-r2 * r2).exp() }
+        // Beyond r² = 4.5 the weight is below 2e-9: call it 0 (a select,
+        // so the lane loop stays vectorized).
+        let w = crate::fastmath::exp(-r2 * r2);
+        if r2 > 4.5 { 0.0 } else { w }
     }
 }
 
@@ -182,27 +183,61 @@ impl Bands {
         (0..=BAND_TABLE).map(|i| 0.18 * (std::f32::consts::TAU * 1.7 * i as f32 / BAND_TABLE as f32).sin()).collect()
     }
 
-    /// The gas's color at `q` (in sphere radii), where the centred noise
-    /// is `f`.
-    fn color(&self, q: Vec3, f: f32) -> Vec3 {
-        // The direction from the centre (rotations keep it unit).
-        let mut q = q.normalize_or(Vec3::Z);
-        let mut eye = 0.0f32;
-        for storm in &self.storms {
-            let w = storm.weight(q);
-            if w > 1e-4 {
-                q = Quat::from_axis_angle(storm.centre, STORM_TWIST * w) * q;
-                eye = eye.max(w);
+    /// The gas's colors at `points` (relative to the sphere's centre)
+    /// where the centred noise is `noise`, into `colors`: all of a chord's
+    /// samples at once, [`LANES`] at a time, branch-free so that the loops
+    /// vectorize (per sample, the storms' swirl and two table lookups cost
+    /// more than the noise did).
+    fn colors(&self, points: &[Vec3], noise: &[f32], colors: &mut [Vec3]) {
+        band_colors(self, points, noise, colors);
+    }
+}
+
+/// Samples per pass of [`band_colors`]: one AVX-512 register of each
+/// coordinate.
+const LANES: usize = 16;
+
+crate::simd::multiversion! {
+    fn band_colors<>(bands: &Bands, points: &[Vec3], noise: &[f32], colors: &mut [Vec3]) {
+        for ((points, noise), colors) in points.chunks(LANES).zip(noise.chunks(LANES)).zip(colors.chunks_mut(LANES)) {
+            let (mut x, mut y, mut z) = ([0.0f32; LANES], [0.0f32; LANES], [1.0f32; LANES]);
+            for (k, p) in points.iter().enumerate() {
+                (x[k], y[k], z[k]) = (p.x, p.y, p.z);
+            }
+            // The direction from the centre (rotations keep it unit).
+            for k in 0..LANES {
+                let rcp = 1.0 / (x[k] * x[k] + y[k] * y[k] + z[k] * z[k]).sqrt();
+                let ok = rcp.is_finite() && rcp > 0.0;
+                (x[k], y[k], z[k]) = if ok { (x[k] * rcp, y[k] * rcp, z[k] * rcp) } else { (0.0, 0.0, 1.0) };
+            }
+            // Each storm turns the directions around its eye by an angle
+            // that fades over its rim (Rodrigues' rotation; a turn of 0 is
+            // exactly the identity), and tints its eye.
+            let mut eye = [0.0f32; LANES];
+            for storm in &bands.storms {
+                let a = storm.centre;
+                for k in 0..LANES {
+                    let q = Vec3::new(x[k], y[k], z[k]);
+                    let w = storm.weight(q);
+                    let inside = w > 1e-4;
+                    let (sin, cos) = crate::uv::sin_cos(if inside { STORM_TWIST * w } else { 0.0 });
+                    let turned = q * cos + a.cross(q) * sin + a * (a.dot(q) * (1.0 - cos));
+                    (x[k], y[k], z[k]) = (turned.x, turned.y, turned.z);
+                    eye[k] = if inside { eye[k].max(w) } else { eye[k] };
+                }
+            }
+            for (k, (color, &f)) in colors.iter_mut().zip(noise).enumerate() {
+                // Latitude as the height on the axis, from 0 at the south
+                // pole to 1 at the north; a band pair runs 0 → 1 → 0 along
+                // the spline.
+                let latitude = (0.5 + 0.5 * z[k]).clamp(0.0, 1.0);
+                let uneven = lerp_table(&bands.uneven, latitude);
+                let phase = bands.count * (latitude + uneven / bands.count.max(1.0)) + bands.warp * f;
+                let half = 0.5 * phase;
+                let band = lerp_table(&bands.pairs, half - half.floor());
+                *color = band.lerp(bands.storm_color, eye[k].min(1.0));
             }
         }
-        // Latitude as the height on the axis, from 0 at the south pole to
-        // 1 at the north; a band pair runs 0 → 1 → 0 along the spline.
-        let latitude = (0.5 + 0.5 * q.z).clamp(0.0, 1.0);
-        let uneven = lerp_table(&self.uneven, latitude);
-        let phase = self.count * (latitude + uneven / self.count.max(1.0)) + self.warp * f;
-        let half = 0.5 * phase;
-        let band = lerp_table(&self.pairs, half - half.floor());
-        band.lerp(self.storm_color, eye.min(1.0))
     }
 }
 
@@ -297,27 +332,27 @@ impl Prepared {
     /// values `values`, composited front to back (each glows with its
     /// color, attenuated by the gas in front of it). Returns the glow and
     /// the optical depth.
-    fn banded(
-        &self,
-        bands: &Bands,
-        points: &[Vec3],
-        values: impl Iterator<Item = f32>,
-        dt: f32,
-        footprint: f32,
-    ) -> (Vec3, f32) {
+    fn banded(&self, bands: &Bands, points: &[Vec3], values: &[f32], dt: f32, footprint: f32) -> (Vec3, f32) {
+        let centred: Vec<f32> = values.iter().map(|&v| self.table.centered_at(&self.noise, v, footprint)).collect();
+        let mut colors = vec![Vec3::ZERO; points.len()];
+        bands.colors(points, &centred, &mut colors);
+        self.composite(&colors, &centred, dt)
+    }
+
+    /// A chord's samples of `colors` and centred noise `centred`,
+    /// composited front to back: the glow and the optical depth.
+    fn composite(&self, colors: &[Vec3], centred: &[f32], dt: f32) -> (Vec3, f32) {
         let (mut glow, mut tau) = (Vec3::ZERO, 0.0f32);
         // Once the gas in front hides all but 2^-14 of what lies behind,
         // the rest of the chord only adds its depth, glowing in the last
-        // color seen: exact for a gas of one color, and a color lookup per
-        // sample saved for the deep rest of the chord.
+        // color seen: exact for a gas of one color.
         let (mut hidden_from, mut last) = (None, Vec3::ZERO);
-        for (&p, v) in points.iter().zip(values) {
-            let centred = self.table.centered_at(&self.noise, v, footprint);
+        for (&color, &centred) in colors.iter().zip(centred) {
             let sigma = (self.bias + self.contrast * centred).max(0.0) * self.density;
             let step = sigma * dt;
             if hidden_from.is_none() {
                 let absorbed = (-tau).exp() * (1.0 - (-step).exp());
-                last = bands.color(p / self.radius, centred);
+                last = color;
                 glow += last * absorbed;
                 if tau + step > HIDDEN_DEPTH {
                     hidden_from = Some(tau + step);
@@ -362,8 +397,8 @@ impl Shader for Prepared {
         if let Some(bands) = &self.bands {
             let (glow, tau) = match self.march(ctx) {
                 Some((points, dt)) => {
-                    let values = points.iter().map(|&p| self.noise.value3(p, ctx.footprint));
-                    self.banded(bands, &points, values, dt, ctx.footprint)
+                    let values: Vec<f32> = points.iter().map(|&p| self.noise.value3(p, ctx.footprint)).collect();
+                    self.banded(bands, &points, &values, dt, ctx.footprint)
                 }
                 None => (Vec3::ZERO, 0.0),
             };
@@ -395,10 +430,22 @@ impl Shader for Prepared {
             spans.push((start, points.len(), dt));
         }
         let values = batch::fractal3_at(&self.noise, &points, &footprints, false);
+        let (centred, colors) = match &self.bands {
+            Some(bands) => {
+                let centred: Vec<f32> = values
+                    .iter()
+                    .zip(&footprints)
+                    .map(|(n, &footprint)| self.table.centered_at(&self.noise, n.value, footprint))
+                    .collect();
+                let mut colors = vec![Vec3::ZERO; points.len()];
+                bands.colors(&points, &centred, &mut colors);
+                (centred, colors)
+            }
+            None => (Vec::new(), Vec::new()),
+        };
         for ((s, (start, end, dt)), ctx) in surfaces.iter_mut().zip(spans).zip(ctxs) {
-            if let Some(bands) = &self.bands {
-                let samples = values[start..end].iter().map(|n| n.value);
-                let (glow, tau) = self.banded(bands, &points[start..end], samples, dt, ctx.footprint);
+            if self.bands.is_some() {
+                let (glow, tau) = self.composite(&colors[start..end], &centred[start..end], dt);
                 self.apply_banded(s, glow, tau);
                 continue;
             }
