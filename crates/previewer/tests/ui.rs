@@ -322,6 +322,11 @@ fn the_map_view_tiles_and_shows_each_channel_and_the_box_is_a_shape() {
     h.get_by_role_and_label(Role::Button, "normal").click();
     h.run_steps(2);
     assert_eq!(h.state_mut().scene_mut().channel, Channel::Normal);
+    h.get_by_label("channel").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Button, "specular").click();
+    h.run_steps(2);
+    assert_eq!(h.state_mut().scene_mut().channel, Channel::Specular, "the specular map has its view too");
     step_until(&mut h, "the map's full refinement", |app| {
         let (shown, last) = app.shown();
         shown == app.generation() && last.is_some_and(|r| r.last)

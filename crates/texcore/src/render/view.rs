@@ -61,6 +61,9 @@ pub enum Channel {
     Height,
     /// Specular roughness.
     Roughness,
+    /// Specular level (0.5 is 4% reflectance head-on), as the bake's
+    /// specular map stores it.
+    Specular,
     /// Emitted light.
     Emission,
     /// Opacity.
@@ -72,12 +75,13 @@ pub const HEIGHT_RANGE: f32 = 0.05;
 
 impl Channel {
     /// Every channel, for menus.
-    pub const ALL: [Channel; 7] = [
+    pub const ALL: [Channel; 8] = [
         Channel::Lit,
         Channel::Color,
         Channel::Normal,
         Channel::Height,
         Channel::Roughness,
+        Channel::Specular,
         Channel::Emission,
         Channel::Opacity,
     ];
@@ -91,13 +95,14 @@ impl Channel {
             Channel::Normal => "normal",
             Channel::Height => "height",
             Channel::Roughness => "roughness",
+            Channel::Specular => "specular",
             Channel::Emission => "emission",
             Channel::Opacity => "opacity",
         }
     }
 
     /// The displayed linear color of a channel that is not lit: colors as
-    /// they are, data (normals, heights, roughness, opacity) decoded from
+    /// they are, data (normals, heights, roughness, specular, opacity) decoded from
     /// sRGB so that the screen shows the same 8-bit values a PNG bake
     /// stores. `basis` is the view's right, up and toward-the-viewer.
     #[must_use]
@@ -112,6 +117,7 @@ impl Channel {
             }
             Channel::Height => data(Vec3::splat(0.5 + 0.5 * surface.height / HEIGHT_RANGE)),
             Channel::Roughness => data(Vec3::splat(surface.roughness)),
+            Channel::Specular => data(Vec3::splat(surface.specular)),
             Channel::Opacity => data(Vec3::splat(surface.opacity)),
         }
     }
@@ -211,11 +217,12 @@ mod tests {
             opacity: 1.0,
             height: HEIGHT_RANGE,
             roughness: 0.5,
-            specular: 0.5,
+            specular: 0.25,
         };
         let basis = [Vec3::X, Vec3::Y, Vec3::Z];
         let shown = |c: Channel| crate::color::linear_to_srgb(c.value(&surface, basis).x);
         assert!((shown(Channel::Roughness) - 0.5).abs() < 1e-5);
+        assert!((shown(Channel::Specular) - 0.25).abs() < 1e-5, "the specular map's byte, not roughness");
         assert!((shown(Channel::Height) - 1.0).abs() < 1e-5, "the top of the range is white");
         assert!((shown(Channel::Normal) - 0.5).abs() < 1e-5, "a flat normal is (½, ½, 1)");
         assert_eq!(Channel::Color.value(&surface, basis), surface.color);
