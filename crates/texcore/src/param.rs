@@ -93,6 +93,27 @@ impl fmt::Display for ParamValue {
     }
 }
 
+/// When a parameter matters, by the value of another parameter of the
+/// same texture.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Gate {
+    /// While the choice `choice` is one of `options` (by name).
+    Choice {
+        /// The id of the choice parameter.
+        choice: &'static str,
+        /// The names of the options under which the parameter matters.
+        options: Vec<&'static str>,
+    },
+    /// While the number `number` (a float or an integer) is 0, or with
+    /// `positive`, above 0: a count that switches a feature off at 0.
+    Number {
+        /// The id of the number parameter.
+        number: &'static str,
+        /// Whether the parameter matters above 0 (true) or at 0 (false).
+        positive: bool,
+    },
+}
+
 /// One parameter of a texture, described as data.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParamSpec {
@@ -114,10 +135,10 @@ pub struct ParamSpec {
     /// outside them are rejected; randomize, mutate and evolution stay
     /// inside. Wider than the suggested range, which values may leave.
     pub limits: (f32, f32),
-    /// The parameter matters only while the choice parameter `.0` is one of
-    /// the names in `.1` (the levels only with the levels mapping); the
-    /// previewer greys it out otherwise and edits to it do not re-render.
-    pub only_when: Option<(&'static str, Vec<&'static str>)>,
+    /// The parameter matters only while another parameter has certain
+    /// values (the levels only with the levels mapping, the band colors
+    /// only with bands); the previewer greys it out otherwise and says why.
+    pub only_when: Option<Gate>,
     /// An internal remap of the user's value, L + x(H − L).
     pub remap: Option<Remap>,
     /// The unit shown after the value ("world units", "°", "").
@@ -265,7 +286,15 @@ impl ParamSpec {
     /// This spec, relevant only while choice `choice` is one of `options`.
     #[must_use]
     pub fn only_when<C: Choice>(mut self, choice: &'static str, options: &[C]) -> Self {
-        self.only_when = Some((choice, options.iter().map(|o| o.name()).collect()));
+        self.only_when = Some(Gate::Choice { choice, options: options.iter().map(|o| o.name()).collect() });
+        self
+    }
+
+    /// This spec, relevant only while the number `number` is above 0
+    /// (`positive`) or is 0 (not `positive`).
+    #[must_use]
+    pub fn only_when_number(mut self, number: &'static str, positive: bool) -> Self {
+        self.only_when = Some(Gate::Number { number, positive });
         self
     }
 
@@ -273,12 +302,26 @@ impl ParamSpec {
     /// (of the texture whose table is `specs`), or None when it matters.
     #[must_use]
     pub fn inactive_reason(&self, params: &ParamSet, specs: &[ParamSpec]) -> Option<String> {
-        let (choice, names) = self.only_when.as_ref()?;
-        let gate = specs.iter().find(|s| s.id == *choice)?;
-        let ParamKind::Choice(options) = gate.kind else { return None };
-        let current = options.get(params.choice_index(specs, choice)).copied().unwrap_or("");
-        (!names.contains(&current))
-            .then(|| format!("Used only when {} is {}; it is {current} now", gate.label, names.join(" or ")))
+        match self.only_when.as_ref()? {
+            Gate::Choice { choice, options: names } => {
+                let gate = specs.iter().find(|s| s.id == *choice)?;
+                let ParamKind::Choice(options) = gate.kind else { return None };
+                let current = options.get(params.choice_index(specs, choice)).copied().unwrap_or("");
+                (!names.contains(&current))
+                    .then(|| format!("Used only when {} is {}; it is {current} now", gate.label, names.join(" or ")))
+            }
+            &Gate::Number { number, positive } => {
+                let gate = specs.iter().find(|s| s.id == number)?;
+                let value = match gate.kind {
+                    ParamKind::Float => params.float(specs, number),
+                    ParamKind::Int => params.int(specs, number) as f32,
+                    _ => return None,
+                };
+                let wanted = if positive { "above 0" } else { "0" };
+                ((value > 0.0) != positive)
+                    .then(|| format!("Used only when {} is {wanted}; it is {value} now", gate.label))
+            }
+        }
     }
 
     /// `value` brought inside the hard limits: numbers clamped (integers to
@@ -927,5 +970,23 @@ mod tests {
             Some("Used only when Mapping is levels; it is spline now")
         );
         assert_eq!(specs[0].inactive_reason(&p, &specs), None);
+    }
+
+    #[test]
+    fn a_parameter_gated_by_a_count_says_why_it_is_inactive() {
+        let specs = vec![
+            ParamSpec::int("storms", "Storms", "", 0, (0, 4)),
+            ParamSpec::float("size", "Storm size", "", 0.1, (0.0, 1.0)).only_when_number("storms", true),
+            ParamSpec::color("plain", "Plain color", "", Vec3::ONE).only_when_number("storms", false),
+        ];
+        let mut p = ParamSet::defaults(&specs);
+        assert_eq!(
+            specs[1].inactive_reason(&p, &specs).as_deref(),
+            Some("Used only when Storms is above 0; it is 0 now")
+        );
+        assert_eq!(specs[2].inactive_reason(&p, &specs), None);
+        p.set("storms", ParamValue::Int(2));
+        assert_eq!(specs[1].inactive_reason(&p, &specs), None);
+        assert_eq!(specs[2].inactive_reason(&p, &specs).as_deref(), Some("Used only when Storms is 0; it is 2 now"));
     }
 }

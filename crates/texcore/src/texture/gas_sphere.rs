@@ -45,7 +45,8 @@ impl GasSphere {
             ParamSpec::float("contrast", "Contrast", "How much the noise varies the density", 1.5, (0.0, 4.0)),
             ParamSpec::float("bias", "Bias", "Density where the noise is 0", 0.4, (-1.0, 1.0)),
             ParamSpec::int("steps", "Steps", "Samples along each chord", 24, (4, 128)).limited(1.0, 512.0),
-            ParamSpec::color("gas_color", "Gas color", "Color of the glowing gas", Vec3::new(1.0, 0.55, 0.2)),
+            ParamSpec::color("gas_color", "Gas color", "Color of the glowing gas", Vec3::new(1.0, 0.55, 0.2))
+                .only_when_number("bands", false),
             ParamSpec::float("intensity", "Intensity", "Brightness of the gas", 1.5, (0.0, 8.0)),
             ParamSpec::bool("see_through", "See-through", "Thin gas lets the background through", false),
             ParamSpec::float(
@@ -62,7 +63,8 @@ impl GasSphere {
                 "How far the noise bends the band edges, in band widths",
                 0.6,
                 (0.0, 3.0),
-            ),
+            )
+            .only_when_number("bands", true),
             ParamSpec::spline(
                 "band_colors",
                 "Band colors",
@@ -78,11 +80,14 @@ impl GasSphere {
                     Interpolation::MonotoneCubic,
                     ColorSpace::Oklab,
                 ),
-            ),
+            )
+            .only_when_number("bands", true),
             ParamSpec::int("storms", "Storms", "Oval vortices that swirl the bands", 0, (0, 4)).limited(0.0, 8.0),
             ParamSpec::float("storm_size", "Storm size", "Half the height of a storm's oval", 0.16, (0.02, 0.6))
-                .with_unit("radii"),
-            ParamSpec::color("storm_color", "Storm color", "The color at a storm's eye", Vec3::new(0.75, 0.3, 0.16)),
+                .with_unit("radii")
+                .only_when_number("storms", true),
+            ParamSpec::color("storm_color", "Storm color", "The color at a storm's eye", Vec3::new(0.75, 0.3, 0.16))
+                .only_when_number("storms", true),
         ]);
         Self { specs }
     }
@@ -286,7 +291,12 @@ impl Texture for GasSphere {
                 (count > 0.0 || storms > 0).then(|| Bands {
                     count,
                     warp: params.float(s, "band_warp"),
-                    pairs: Bands::pair_table(&params.spline(s, "band_colors").prepare()),
+                    // Storms without bands swirl the one gas color.
+                    pairs: if count > 0.0 {
+                        Bands::pair_table(&params.spline(s, "band_colors").prepare())
+                    } else {
+                        vec![params.color(s, "gas_color"); BAND_TABLE + 1]
+                    },
                     uneven: Bands::uneven_table(),
                     storms: (0..storms).map(|k| Storm::nth(k, size)).collect(),
                     storm_color: params.color(s, "storm_color"),
@@ -600,6 +610,23 @@ mod tests {
         stormy.shade(&ctx, &mut x);
         shader.shade(&ctx, &mut y);
         assert!((x.emission - y.emission).abs().max_element() < 1e-4, "the far side is untouched");
+        // Storms without bands swirl the one gas color: away from the eye
+        // the gas glows as with neither.
+        p.set("bands", ParamValue::Float(0.0));
+        let (storms_only, plain) = (t.prepare(&p), {
+            let mut q = p.clone();
+            q.set("storms", ParamValue::Int(0));
+            t.prepare(&q)
+        });
+        let (mut x, mut y) = (Surface::base(&ctx), Surface::base(&ctx));
+        storms_only.shade(&ctx, &mut x);
+        plain.shade(&ctx, &mut y);
+        assert!(
+            (x.emission - y.emission).abs().max_element() < 1e-3,
+            "{} against the plain {}",
+            x.emission,
+            y.emission
+        );
     }
 
     #[test]

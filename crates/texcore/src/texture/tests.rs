@@ -4,7 +4,7 @@ use glam::Vec3;
 
 use super::registry;
 use crate::hash::SplitMix64;
-use crate::param::{ParamKind, ParamSet};
+use crate::param::{Gate, ParamKind, ParamSet};
 use crate::shading::{ShadingContext, Surface};
 
 fn random_context(rng: &mut SplitMix64) -> ShadingContext {
@@ -39,17 +39,29 @@ fn ids_are_unique_and_specs_are_sane() {
         for spec in t.params() {
             assert!(!spec.label.is_empty() && !spec.doc.is_empty(), "{}.{} needs a label and a doc", t.id(), spec.id);
             assert_eq!(spec.check(&spec.default).map(|_| ()), Ok(()), "{}.{} default", t.id(), spec.id);
-            if let Some((gate, names)) = &spec.only_when {
-                let gate = t.params().iter().find(|s| s.id == *gate);
-                let Some(ParamKind::Choice(options)) = gate.map(|g| &g.kind) else {
-                    panic!("{}.{} is gated by a parameter that is not a choice", t.id(), spec.id)
-                };
-                assert!(
-                    names.iter().all(|n| options.contains(n)),
-                    "{}.{}: {names:?} among {options:?}",
-                    t.id(),
-                    spec.id
-                );
+            match &spec.only_when {
+                Some(Gate::Choice { choice, options: names }) => {
+                    let gate = t.params().iter().find(|s| s.id == *choice);
+                    let Some(ParamKind::Choice(options)) = gate.map(|g| &g.kind) else {
+                        panic!("{}.{} is gated by a parameter that is not a choice", t.id(), spec.id)
+                    };
+                    assert!(
+                        names.iter().all(|n| options.contains(n)),
+                        "{}.{}: {names:?} among {options:?}",
+                        t.id(),
+                        spec.id
+                    );
+                }
+                Some(Gate::Number { number, .. }) => {
+                    let gate = t.params().iter().find(|s| s.id == *number);
+                    assert!(
+                        matches!(gate.map(|g| &g.kind), Some(ParamKind::Float | ParamKind::Int)),
+                        "{}.{} is gated by a parameter that is not a number",
+                        t.id(),
+                        spec.id
+                    );
+                }
+                None => {}
             }
             if matches!(spec.kind, ParamKind::Float | ParamKind::Int) {
                 let (lo, hi) = spec.range.expect("numbers have a suggested range");
