@@ -655,7 +655,19 @@ pub fn run(args: &Args) -> Result<String> {
     let frame_numbers = args.frames.map_or(0..=0, |(a, b)| a..=b);
     let path_of_frame =
         |path: &Path, f: i64| if args.frames.is_some() { frame_path(path, f) } else { path.to_path_buf() };
-    let gltf_files = args.gltf.iter().flat_map(|g| [g.clone(), g.with_extension("bin")]);
+    // The glTF's specular texture is derived from a PNG specular map.
+    let gltf_specular = args
+        .gltf
+        .as_ref()
+        .and(files.iter().find(|(path, c)| {
+            *c == Channel::Specular && crate::write::Format::of(path).ok() == Some(crate::write::Format::Png)
+        }))
+        .map(|(path, _)| path.clone());
+    let gltf_files = args
+        .gltf
+        .iter()
+        .flat_map(|g| [g.clone(), g.with_extension("bin")])
+        .chain(gltf_specular.iter().map(|p| crate::gltf_specular::texture_path(p)));
     let targets = files
         .iter()
         .flat_map(|(path, _)| [*frame_numbers.start(), *frame_numbers.end()].map(|f| path_of_frame(path, f)))
@@ -730,7 +742,10 @@ pub fn run(args: &Args) -> Result<String> {
             return Err(e.context(format!("{} {what}{done}", paths[0].display())));
         }
     }
-    if let Some(gltf) = gltf {
+    if let Some(mut gltf) = gltf {
+        if let Some(map) = &gltf_specular {
+            gltf.add(crate::gltf_specular::write_pending(map)?);
+        }
         gltf.commit()?;
     }
     Ok(String::new())
@@ -771,6 +786,15 @@ fn pending_gltf(
         }
         Mapping::Cylinder => bail!("--gltf works with the mesh, sphere and plane mappings, not the cylinder"),
     };
-    let maps: Vec<(Channel, PathBuf)> = files.iter().map(|(p, c)| (*c, p.clone())).collect();
+    // glTF's images are PNG or JPEG: an EXR specular map has no texture
+    // derived from it (the other maps are referenced as they are).
+    let specular_exr = |p: &Path, c: Channel| {
+        c == Channel::Specular && crate::write::Format::of(p).ok() != Some(crate::write::Format::Png)
+    };
+    if let Some((p, _)) = files.iter().find(|(p, c)| specular_exr(p, *c)) {
+        eprintln!("bake: warning: {}: glTF carries specular from a PNG map only; the scene leaves it out", p.display());
+    }
+    let maps: Vec<(Channel, PathBuf)> =
+        files.iter().filter(|(p, c)| !specular_exr(p, *c)).map(|(p, c)| (*c, p.clone())).collect();
     crate::gltf::write_pending(path, mesh, &maps, if name.is_empty() { "Patina material" } else { name })
 }

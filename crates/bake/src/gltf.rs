@@ -1,7 +1,9 @@
 //! glTF 2.0 output: the baked surface as a mesh (positions, normals, UVs and
 //! the MikkTSpace tangents the normal map was baked in) with a
 //! metallic-roughness material that references the maps of a material set,
-//! so Blender, Godot and three.js open it with the maps in place.
+//! so Blender, Godot and three.js open it with the maps in place; the
+//! specular map reaches it through `KHR_materials_specular`, as a texture
+//! derived from the map after the bake.
 //!
 //! Vertices are written per triangle corner, unshared, so each corner keeps
 //! exactly the frame its triangle was baked with. The binary buffer goes
@@ -27,6 +29,12 @@ pub struct PendingGltf {
 }
 
 impl PendingGltf {
+    /// Adds a file to be committed with the scene (the specular texture,
+    /// derived from a map once it is baked).
+    pub fn add(&mut self, file: PendingFile) {
+        self.files.push(file);
+    }
+
     /// Renames the files over their targets.
     ///
     /// # Errors
@@ -144,6 +152,8 @@ pub fn write_pending(path: &Path, mesh: &UvMesh, maps: &[(Channel, PathBuf)], na
     let sampler = root.push(json::texture::Sampler::default());
     let mut texture_of = |channel: Channel| -> Result<Option<json::texture::Info>> {
         let Some((_, file)) = maps.iter().find(|(c, _)| *c == channel) else { return Ok(None) };
+        // The specular map reaches glTF through the texture derived from it.
+        let file = if channel == Channel::Specular { &crate::gltf_specular::texture_path(file) } else { file };
         let image = root.push(json::Image {
             buffer_view: None,
             mime_type: None,
@@ -167,6 +177,18 @@ pub fn write_pending(path: &Path, mesh: &UvMesh, maps: &[(Channel, PathBuf)], na
     // wants; its blue (metalness) is zeroed by the metallic factor 0.
     let roughness = texture_of(Channel::Roughness)?;
     let emission = texture_of(Channel::Emission)?;
+    // KHR_materials_specular reads one derived RGBA texture twice: its
+    // alpha as the weight, its color as F0's tint (see `gltf_specular`).
+    let specular = texture_of(Channel::Specular)?.map(|t| json::extensions::material::Specular {
+        specular_factor: json::extensions::material::SpecularFactor(1.0),
+        specular_texture: Some(t.clone()),
+        specular_color_factor: json::extensions::material::SpecularColorFactor([crate::gltf_specular::COLOR_FACTOR; 3]),
+        specular_color_texture: Some(t),
+        extras: Default::default(),
+    });
+    if specular.is_some() {
+        root.extensions_used.push("KHR_materials_specular".to_string());
+    }
     let material = root.push(json::Material {
         name: Some(name.to_string()),
         pbr_metallic_roughness: json::material::PbrMetallicRoughness {
@@ -185,6 +207,7 @@ pub fn write_pending(path: &Path, mesh: &UvMesh, maps: &[(Channel, PathBuf)], na
         }),
         emissive_factor: json::material::EmissiveFactor(if emission.is_some() { [1.0; 3] } else { [0.0; 3] }),
         emissive_texture: emission,
+        extensions: specular.map(|specular| json::extensions::material::Material { specular: Some(specular) }),
         ..Default::default()
     });
     let primitive = json::mesh::Primitive {

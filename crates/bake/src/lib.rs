@@ -9,6 +9,7 @@
 
 pub mod cli;
 pub mod gltf;
+pub mod gltf_specular;
 pub mod mesh;
 pub mod obj;
 pub mod shapes;

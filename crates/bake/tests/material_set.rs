@@ -120,6 +120,25 @@ fn gltf_scenes_reference_every_map_and_hold_every_corner() {
             assert!(dir.path().join(&found).exists(), "{found} exists");
         }
         assert_eq!(pbr.metallic_factor(), 0.0);
+        // Specular through KHR_materials_specular: one derived texture,
+        // its alpha the weight min(1, 2 s) and its color max(½, s).
+        let specular = material.specular().unwrap_or_else(|| panic!("{name}: no KHR_materials_specular"));
+        assert_eq!(specular.specular_color_factor(), [2.0; 3]);
+        let texture = uri(specular.specular_texture().expect("a specular texture").texture());
+        assert_eq!(texture, format!("{name}_specular_gltf.png"));
+        assert_eq!(uri(specular.specular_color_texture().expect("a color texture").texture()), texture);
+        let map = image::open(dir.path().join(format!("{name}_specular.png"))).unwrap().to_luma8();
+        let derived = image::open(dir.path().join(&texture)).unwrap().to_rgba8();
+        assert_eq!(map.dimensions(), derived.dimensions());
+        for (gray, rgba) in map.pixels().zip(derived.pixels()) {
+            let s = f32::from(gray[0]) / 255.0;
+            let alpha = (2.0 * s).min(1.0) * 255.0;
+            let color = texcore::color::linear_to_srgb(s.max(0.5)) * 255.0;
+            assert!(
+                (f32::from(rgba[3]) - alpha).abs() <= 0.5 && (f32::from(rgba[0]) - color).abs() <= 0.5,
+                "{s}: {rgba:?}"
+            );
+        }
         let primitive = gltf.meshes().next().unwrap().primitives().next().unwrap();
         let count = primitive.get(&gltf::Semantic::Positions).unwrap().count();
         if corners > 0 {
