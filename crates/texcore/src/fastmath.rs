@@ -1,4 +1,4 @@
-//! Branch-free `exp` and `ln` for batch loops.
+//! Branch-free `exp`, `ln` and `atan2` for batch loops.
 //!
 //! The standard library's `exp`, `ln` and `powf` call libm one value at a
 //! time, which stops LLVM from vectorizing a loop around them. These are
@@ -86,9 +86,66 @@ pub fn pow(x: f32, y: f32) -> f32 {
     exp(y * ln(x))
 }
 
+/// The angle of (x, y) from the +x axis, in [−π, π], as `f32::atan2`
+/// within 5·10⁻⁷ rad (two units in the last place of π), and its signs
+/// of zero (atan2(±0, −0) = ±π).
+/// Folded into [0, π/4] by min/max, then about π/8 onto [−tan π/8,
+/// tan π/8], where Cephes' `atanf` polynomial holds; both sides of every
+/// fold are computed and one kept, so a loop of it vectorizes.
+///
+/// ```
+/// use texcore::fastmath::atan2;
+/// assert!((atan2(1.0, -1.0) - 0.75 * std::f32::consts::PI).abs() < 1e-6);
+/// assert_eq!(atan2(0.0, 0.0), 0.0);
+/// ```
+#[inline(always)]
+#[must_use]
+pub fn atan2(y: f32, x: f32) -> f32 {
+    use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+    const TAN_PI_8: f32 = 0.414_213_57;
+    let (ax, ay) = (x.abs(), y.abs());
+    let (lo, hi) = (ax.min(ay), ax.max(ay));
+    // 0/0 at the origin: the angle is 0 (or π), as atan2's.
+    let ratio = if hi > 0.0 { lo / hi } else { 0.0 };
+    let folded = ratio > TAN_PI_8;
+    let t = if folded { (ratio - 1.0) / (ratio + 1.0) } else { ratio };
+    let z = t * t;
+    let poly = (((8.053_744_6e-2 * z - 1.387_768_5e-1) * z + 1.997_771_1e-1) * z - 3.333_295e-1) * z * t + t;
+    let octant = if folded { FRAC_PI_4 + poly } else { poly };
+    let quadrant = if ay > ax { FRAC_PI_2 - octant } else { octant };
+    let half = if x.is_sign_negative() { PI - quadrant } else { quadrant };
+    half.copysign(y)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn atan2_matches_the_standard_library_all_around() {
+        let mut worst = 0.0f32;
+        for i in 0..200_000 {
+            let a = i as f32 / 200_000.0 * std::f32::consts::TAU;
+            for r in [1e-30f32, 0.3, 1.0, 7.0, 1e30] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                worst = worst.max((atan2(y, x) - y.atan2(x)).abs());
+            }
+        }
+        assert!(worst < 5e-7, "worst error {worst} rad");
+        for (y, x) in [
+            (0.0f32, 0.0f32),
+            (-0.0, 0.0),
+            (0.0, -0.0),
+            (-0.0, -0.0),
+            (0.0, -1.0),
+            (-0.0, -1.0),
+            (1.0, 0.0),
+            (-1.0, 0.0),
+        ] {
+            assert_eq!(atan2(y, x), y.atan2(x), "atan2({y}, {x})");
+        }
+        assert_eq!(atan2(f32::INFINITY, 1.0), std::f32::consts::FRAC_PI_2);
+    }
 
     fn relative(a: f32, b: f32) -> f32 {
         if a == b { 0.0 } else { ((a - b) / b).abs() }

@@ -40,11 +40,13 @@ pub struct SurfacePoint {
 
 /// Equirectangular sphere mapping: longitude = atan2(y, x), latitude =
 /// asin(z / |p|), u = longitude / 2π + ½, v = ½ − latitude / π.
+#[inline(always)]
 #[must_use]
 pub fn sphere_uv(p: Vec3) -> Vec2 {
-    let r = p.length().max(f32::MIN_POSITIVE);
-    let longitude = p.y.atan2(p.x);
-    let latitude = (p.z / r).clamp(-1.0, 1.0).asin();
+    // asin(z / r) as the angle of (√(x² + y²), z): the same latitude,
+    // accurate at the poles, and branch-free for batches.
+    let longitude = crate::fastmath::atan2(p.y, p.x);
+    let latitude = crate::fastmath::atan2(p.z, p.truncate().length());
     Vec2::new(longitude / TAU + 0.5, 0.5 - latitude / PI)
 }
 

@@ -4,12 +4,12 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
 use super::image::Image;
-use super::light::{Light, Pixels, RaysAndSurfaces};
-use super::scene::{Camera, Geometry, intersect};
+use super::light::{LANES, Light, Pixels, RaysAndSurfaces};
+use super::scene::{Camera, Geometry, Hit, intersect, sphere_hit};
 use super::view::{Channel, View, into_view, map_point};
 use crate::bump::BumpMethod;
 use crate::material::PreparedMaterial;
@@ -124,6 +124,97 @@ struct Frame<'a> {
     height: usize,
 }
 
+/// Hits of a batch of samples: the contexts of those that hit, which
+/// samples they are, and (only in the map view, one per hit) the
+/// mapping's frames.
+#[derive(Default)]
+struct Contexts {
+    ctxs: Vec<ShadingContext>,
+    frames: Vec<SurfacePoint>,
+    which: Vec<usize>,
+}
+
+/// What a frame's primary rays depend on, by value, for batch kernels.
+#[derive(Clone, Copy)]
+struct PrimaryRays {
+    eye: Vec3,
+    /// The camera's right, up and toward-the-viewer directions.
+    basis: [Vec3; 3],
+    tan_half_fov: f32,
+    width: usize,
+    height: usize,
+}
+
+impl PrimaryRays {
+    /// The ray through (px, py) in pixel coordinates: `Camera::ray` with
+    /// the basis computed once per frame (the same bits).
+    #[inline(always)]
+    fn through(&self, px: f32, py: f32) -> (Vec3, Vec3) {
+        let s = self.width.min(self.height) as f32;
+        let nx = (2.0 * px - self.width as f32) / s;
+        let ny = (self.height as f32 - 2.0 * py) / s;
+        let [right, up, toward] = self.basis;
+        (self.eye, (-toward + (right * nx + up * ny) * self.tan_half_fov).normalize())
+    }
+}
+
+/// [`LANES`] primary rays' hits on the sphere, lane-major, so the loop
+/// that finds them vectorizes.
+#[derive(Clone, Copy, Default)]
+struct SphereLanes {
+    hits: [bool; LANES],
+    dir: [[f32; LANES]; 3],
+    p: [[f32; LANES]; 3],
+    n: [[f32; LANES]; 3],
+    uv: [[f32; LANES]; 2],
+    uv_scale: [[f32; LANES]; 2],
+    distance: [f32; LANES],
+}
+
+impl SphereLanes {
+    /// Lane `k`'s hit of its ray from `eye`.
+    fn hit(&self, k: usize, eye: Vec3) -> Hit {
+        let v3 = |a: &[[f32; LANES]; 3]| Vec3::new(a[0][k], a[1][k], a[2][k]);
+        let v2 = |a: &[[f32; LANES]; 2]| Vec2::new(a[0][k], a[1][k]);
+        Hit {
+            p: v3(&self.p),
+            n: v3(&self.n),
+            ray: (eye, v3(&self.dir)),
+            distance: self.distance[k],
+            uv: v2(&self.uv),
+            curvature: 1.0,
+            uv_scale: v2(&self.uv_scale),
+        }
+    }
+}
+
+crate::simd::multiversion! {
+    /// The sphere hits of the rays through the points (`px[i]`, `py[i]`)
+    /// into `out`, [`LANES`] to an element (a last short chunk padded with
+    /// the image's corner, whose lanes the caller ignores).
+    fn sphere_lanes<>(rays: PrimaryRays, px: &[f32], py: &[f32], out: &mut [SphereLanes]) {
+        for (c, lanes) in out.iter_mut().enumerate() {
+            let mut x = [0.0f32; LANES];
+            let mut y = [0.0f32; LANES];
+            for k in 0..LANES.min(px.len().saturating_sub(c * LANES)) {
+                (x[k], y[k]) = (px[c * LANES + k], py[c * LANES + k]);
+            }
+            for k in 0..LANES {
+                let (origin, dir) = rays.through(x[k], y[k]);
+                let (hits, h) = sphere_hit(origin, dir);
+                lanes.hits[k] = hits;
+                for a in 0..3 {
+                    (lanes.dir[a][k], lanes.p[a][k], lanes.n[a][k]) = (dir[a], h.p[a], h.n[a]);
+                }
+                for a in 0..2 {
+                    (lanes.uv[a][k], lanes.uv_scale[a][k]) = (h.uv[a], h.uv_scale[a]);
+                }
+                lanes.distance[k] = h.distance;
+            }
+        }
+    }
+}
+
 /// The checkerboard behind transparent surfaces, linear RGB.
 fn background(x: usize, y: usize) -> Vec3 {
     if (x / 12 + y / 12).is_multiple_of(2) { Vec3::splat(0.05) } else { Vec3::splat(0.1) }
@@ -159,19 +250,31 @@ impl<'a> Frame<'a> {
             };
             return Some((ctx, Some(sp)));
         }
-        let s = self.width.min(self.height) as f32;
-        let nx = (2.0 * px - self.width as f32) / s;
-        let ny = (self.height as f32 - 2.0 * py) / s;
-        // Camera::ray with the basis computed once per frame (same bits).
-        let [right, up, toward] = self.basis;
-        let (origin, dir) =
-            (self.camera.eye, (-toward + (right * nx + up * ny) * self.camera.tan_half_fov).normalize());
+        let (origin, dir) = self.rays().through(px, py);
         let hit = intersect(self.scene.geometry, origin, dir)?;
-        let ctx = ShadingContext {
+        Some((self.shape_context(&hit), None))
+    }
+
+    /// What the primary rays depend on.
+    fn rays(&self) -> PrimaryRays {
+        PrimaryRays {
+            eye: self.camera.eye,
+            basis: self.basis,
+            tan_half_fov: self.camera.tan_half_fov,
+            width: self.width,
+            height: self.height,
+        }
+    }
+
+    /// The shading context of a primary ray's hit on the shape.
+    #[inline(always)]
+    fn shape_context(&self, hit: &Hit) -> ShadingContext {
+        let s = self.width.min(self.height) as f32;
+        ShadingContext {
             p: hit.p,
             n: hit.n,
-            ray_origin: origin,
-            ray_dir: dir,
+            ray_origin: hit.ray.0,
+            ray_dir: hit.ray.1,
             uv: hit.uv,
             uv_scale: hit.uv_scale,
             time: self.scene.time,
@@ -180,8 +283,37 @@ impl<'a> Frame<'a> {
             footprint: hit.distance * self.camera.tan_half_fov * 2.0 / s,
             curvature: Some(hit.curvature),
             bump: self.scene.bump,
-        };
-        Some((ctx, None))
+        }
+    }
+
+    /// The shading contexts of the samples' points (pixel coordinates)
+    /// whose rays hit the shape, with those samples' indices and, in the
+    /// map view, the mapping's frames. The sphere's hits are found
+    /// [`LANES`] rays at a time (the same bits as one at a time).
+    fn contexts(&self, points: impl ExactSizeIterator<Item = (f32, f32)>) -> Contexts {
+        let mut found = Contexts { ctxs: Vec::with_capacity(points.len()), ..Contexts::default() };
+        if self.scene.view == View::Shape && self.scene.geometry == Geometry::Sphere {
+            let (px, py): (Vec<f32>, Vec<f32>) = points.unzip();
+            let mut lanes = vec![SphereLanes::default(); px.len().div_ceil(LANES)];
+            sphere_lanes(self.rays(), &px, &py, &mut lanes);
+            for (c, chunk) in lanes.iter().enumerate() {
+                for k in 0..LANES.min(px.len() - c * LANES) {
+                    if chunk.hits[k] {
+                        found.ctxs.push(self.shape_context(&chunk.hit(k, self.camera.eye)));
+                        found.which.push(c * LANES + k);
+                    }
+                }
+            }
+            return found;
+        }
+        for (k, (px, py)) in points.enumerate() {
+            if let Some((ctx, frame)) = self.context(px, py) {
+                found.ctxs.push(ctx);
+                found.frames.extend(frame);
+                found.which.push(k);
+            }
+        }
+        found
     }
 
     /// Shades a batch of samples: (pixel index, x, y, point in pixel
@@ -200,18 +332,8 @@ impl<'a> Frame<'a> {
         samples: &[(usize, usize, usize, f32, f32)],
         mut kept: Option<&mut Vec<(usize, ShadedPixel)>>,
     ) -> Vec<(usize, Vec3)> {
-        let mut ctxs = Vec::with_capacity(samples.len());
-        // Only the map view has frames, and then every hit has one.
-        let mut frames = Vec::new();
-        let mut which = Vec::with_capacity(samples.len());
         let mut out: Vec<(usize, Vec3)> = samples.iter().map(|&(i, x, y, _, _)| (i, background(x, y))).collect();
-        for (k, &(_, _, _, px, py)) in samples.iter().enumerate() {
-            if let Some((ctx, frame)) = self.context(px, py) {
-                ctxs.push(ctx);
-                frames.extend(frame);
-                which.push(k);
-            }
-        }
+        let Contexts { ctxs, frames, which } = self.contexts(samples.iter().map(|&(_, _, _, px, py)| (px, py)));
         let mut surfaces = Vec::new();
         if self.scene.geometry == Geometry::Tile {
             self.material.shade_tiled_into(&ctxs, &mut surfaces);

@@ -72,24 +72,29 @@ impl Camera {
     }
 }
 
+/// The ray's nearer hit on the unit sphere, computed whether or not the
+/// ray hits it (branch-free, so a loop of rays vectorizes): whether it
+/// hits, and the hit (meaningless when it does not).
+#[inline(always)]
+#[must_use]
+pub fn sphere_hit(origin: Vec3, dir: Vec3) -> (bool, Hit) {
+    let b = origin.dot(dir);
+    let disc = b * b - (origin.length_squared() - 1.0);
+    let t = -b - disc.max(0.0).sqrt();
+    let p = origin + dir * t;
+    let n = p.normalize();
+    let uv = uv::sphere_uv(n);
+    let uv_scale = Vec2::new(std::f32::consts::TAU * n.truncate().length().max(1e-3), std::f32::consts::PI);
+    (disc >= 0.0 && t > 0.0, Hit { p, n, ray: (origin, dir), distance: t, uv, curvature: 1.0, uv_scale })
+}
+
 /// Intersects the ray with `geometry`.
 #[must_use]
 pub fn intersect(geometry: Geometry, origin: Vec3, dir: Vec3) -> Option<Hit> {
     match geometry {
         Geometry::Sphere => {
-            let b = origin.dot(dir);
-            let disc = b * b - (origin.length_squared() - 1.0);
-            if disc < 0.0 {
-                return None;
-            }
-            let t = -b - disc.sqrt();
-            (t > 0.0).then(|| {
-                let p = origin + dir * t;
-                let n = p.normalize();
-                let uv = uv::sphere_uv(n);
-                let uv_scale = Vec2::new(std::f32::consts::TAU * n.truncate().length().max(1e-3), std::f32::consts::PI);
-                Hit { p, n, ray: (origin, dir), distance: t, uv, curvature: 1.0, uv_scale }
-            })
+            let (hits, hit) = sphere_hit(origin, dir);
+            hits.then_some(hit)
         }
         Geometry::Plane => {
             if dir.z.abs() < 1e-6 {

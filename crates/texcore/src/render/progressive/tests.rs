@@ -215,3 +215,33 @@ fn the_frame_casts_the_cameras_rays() {
         }
     }
 }
+
+#[test]
+fn a_batch_of_rays_hits_the_sphere_as_each_ray_does_at_every_simd_level() {
+    // The sphere's hits are found sixteen rays at a time: the same
+    // samples hit, with the same contexts bit for bit, as one ray at a
+    // time, a short last chunk and the rim included.
+    let (m, _) = counting(Duration::ZERO);
+    let scene = Scene::default();
+    let frame = Frame::new(&m, &scene, 61, 47);
+    let points: Vec<(f32, f32)> =
+        (0..61 * 47 + 5).map(|i| ((i % 61) as f32 + 0.37, (i / 61 % 47) as f32 + 0.61)).collect();
+    let bits = |c: &ShadingContext| {
+        [c.p, c.n, c.ray_origin, c.ray_dir]
+            .iter()
+            .flat_map(|v| v.to_array())
+            .chain(c.uv.to_array())
+            .chain(c.uv_scale.to_array())
+            .chain([c.footprint, c.curvature.unwrap_or(-1.0)])
+            .map(f32::to_bits)
+            .collect::<Vec<_>>()
+    };
+    let one_by_one: Vec<(usize, Vec<u32>)> =
+        points.iter().enumerate().filter_map(|(k, &(x, y))| frame.context(x, y).map(|(c, _)| (k, bits(&c)))).collect();
+    assert!(one_by_one.len() > 1000 && one_by_one.len() < points.len(), "some rays hit, some miss");
+    for level in crate::simd::available_levels() {
+        let found = crate::simd::with_forced_level(level, || frame.contexts(points.iter().copied()));
+        let batched: Vec<(usize, Vec<u32>)> = found.which.iter().zip(&found.ctxs).map(|(&k, c)| (k, bits(c))).collect();
+        assert!(batched == one_by_one, "{level:?}");
+    }
+}
