@@ -121,6 +121,7 @@ pub use noise::{
     Basis, CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, Noise, Sample3, Sample4, WaveTable,
     WaveTableError, cellular3, cellular3_batch, cellular4,
 };
+pub use param::handle;
 pub use param::{ChoiceSets, Gate, ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
 pub use preset::{
     FORMAT_VERSION, Parsed, PresetError, ValueError, keys_from_toml, keys_to_toml, load_preset, parse_preset,

@@ -10,6 +10,10 @@ use crate::choice::Choice;
 use crate::keys::Keys;
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation as SplineInterpolation, Remap};
 
+pub mod handle;
+
+use handle::{Choose, Number};
+
 /// What kind of value a parameter holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ParamKind {
@@ -285,16 +289,17 @@ impl ParamSpec {
 
     /// This spec, relevant only while choice `choice` is one of `options`.
     #[must_use]
-    pub fn only_when<C: Choice>(mut self, choice: &'static str, options: &[C]) -> Self {
-        self.only_when = Some(Gate::Choice { choice, options: options.iter().map(|o| o.name()).collect() });
+    pub fn only_when<C: Choice>(mut self, choice: Choose<C>, options: &[C]) -> Self {
+        self.only_when =
+            Some(Gate::Choice { choice: choice.id(), options: options.iter().map(|o| o.name()).collect() });
         self
     }
 
     /// This spec, relevant only while the number `number` is above 0
     /// (`positive`) or is 0 (not `positive`).
     #[must_use]
-    pub fn only_when_number(mut self, number: &'static str, positive: bool) -> Self {
-        self.only_when = Some(Gate::Number { number, positive });
+    pub fn only_when_number(mut self, number: impl Number, positive: bool) -> Self {
+        self.only_when = Some(Gate::Number { number: number.id(), positive });
         self
     }
 
@@ -960,7 +965,8 @@ mod tests {
     fn a_parameter_gated_by_a_choice_says_why_it_is_inactive() {
         let specs = vec![
             ParamSpec::choice("mapping", "Mapping", "", TestMapping::Levels),
-            ParamSpec::color("color", "Color", "", Vec3::ONE).only_when("mapping", &[TestMapping::Levels]),
+            ParamSpec::color("color", "Color", "", Vec3::ONE)
+                .only_when(handle::Choose::new("mapping"), &[TestMapping::Levels]),
         ];
         let mut p = ParamSet::defaults(&specs);
         assert_eq!(specs[1].inactive_reason(&p, &specs), None);
@@ -976,8 +982,9 @@ mod tests {
     fn a_parameter_gated_by_a_count_says_why_it_is_inactive() {
         let specs = vec![
             ParamSpec::int("storms", "Storms", "", 0, (0, 4)),
-            ParamSpec::float("size", "Storm size", "", 0.1, (0.0, 1.0)).only_when_number("storms", true),
-            ParamSpec::color("plain", "Plain color", "", Vec3::ONE).only_when_number("storms", false),
+            ParamSpec::float("size", "Storm size", "", 0.1, (0.0, 1.0))
+                .only_when_number(handle::Int::new("storms"), true),
+            ParamSpec::color("plain", "Plain color", "", Vec3::ONE).only_when_number(handle::Int::new("storms"), false),
         ];
         let mut p = ParamSet::defaults(&specs);
         assert_eq!(

@@ -7,9 +7,20 @@
 use glam::Vec3;
 
 use super::{Shader, Texture, texture_info};
+use crate::handle::{Float, Int, Rgb};
 use crate::hash::SplitMix64;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const BALL_COLOR: Rgb = Rgb::new("ball_color");
+const BUMP: Float = Float::new("bump");
+const PIP_SIZE: Float = Float::new("pip_size");
+const PIPS: Int = Int::new("pips");
+const SEED: Int = Int::new("seed");
+const STRIPE_COLOR: Rgb = Rgb::new("stripe_color");
+const STRIPE_WIDTH: Float = Float::new("stripe_width");
 
 pub(crate) struct Basketball {
     specs: Vec<ParamSpec>,
@@ -19,28 +30,19 @@ impl Basketball {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::color("ball_color", "Ball color", "Color of the ball", Vec3::new(0.75, 0.22, 0.04)),
-                ParamSpec::color("stripe_color", "Stripe color", "Color of the seams", Vec3::new(0.02, 0.015, 0.01)),
-                ParamSpec::float(
-                    "stripe_width",
+                BALL_COLOR.spec("Ball color", "Color of the ball", Vec3::new(0.75, 0.22, 0.04)),
+                STRIPE_COLOR.spec("Stripe color", "Color of the seams", Vec3::new(0.02, 0.015, 0.01)),
+                STRIPE_WIDTH.spec(
                     "Stripe width",
                     "Width of the seams, as a fraction of the radius",
                     0.035,
                     (0.005, 0.1),
                 ),
-                ParamSpec::int("pips", "Pips", "Number of pebbles on the leather", 2500, (100, 20000))
-                    .limited(0.0, 100_000.0),
-                ParamSpec::float("pip_size", "Pip size", "Pip radius relative to their spacing", 0.4, (0.1, 0.6))
-                    .limited(0.0, 1.0),
-                ParamSpec::float(
-                    "bump",
-                    "Bump height",
-                    "Height of the pips and depth of the seams",
-                    0.004,
-                    (-0.02, 0.02),
-                )
-                .with_unit("world units"),
-                ParamSpec::int("seed", "Seed", "Placement of the pips", 0, (0, 1000)).limited(0.0, u32::MAX as f32),
+                PIPS.spec("Pips", "Number of pebbles on the leather", 2500, (100, 20000)).limited(0.0, 100_000.0),
+                PIP_SIZE.spec("Pip size", "Pip radius relative to their spacing", 0.4, (0.1, 0.6)).limited(0.0, 1.0),
+                BUMP.spec("Bump height", "Height of the pips and depth of the seams", 0.004, (-0.02, 0.02))
+                    .with_unit("world units"),
+                SEED.spec("Seed", "Placement of the pips", 0, (0, 1000)).limited(0.0, u32::MAX as f32),
             ],
         }
     }
@@ -140,18 +142,18 @@ impl Texture for Basketball {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
-        let count = params.int(s, "pips").clamp(1, 200_000) as usize;
+        let count = params.read(s, PIPS).clamp(1, 200_000) as usize;
         let spacing = (4.0 * std::f32::consts::PI / count as f32).sqrt();
-        let pip_radius = spacing * params.float(s, "pip_size").clamp(0.01, 1.0);
-        let points = spread_points(count, params.int(s, "seed") as u64);
+        let pip_radius = spacing * params.read(s, PIP_SIZE).clamp(0.01, 1.0);
+        let points = spread_points(count, params.read(s, SEED) as u64);
         Box::new(Prepared {
-            ball: params.color(s, "ball_color"),
-            stripe: params.color(s, "stripe_color"),
-            stripe_width: params.float(s, "stripe_width").abs(),
+            ball: params.read(s, BALL_COLOR),
+            stripe: params.read(s, STRIPE_COLOR),
+            stripe_width: params.read(s, STRIPE_WIDTH).abs(),
             // Cells one spacing wide: a pip touching q is in q's cell or a neighbour.
             grid: PointGrid::new(&points, spacing.max(pip_radius)),
             pip_radius,
-            bump: params.float(s, "bump"),
+            bump: params.read(s, BUMP),
         })
     }
 }

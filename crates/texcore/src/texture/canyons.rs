@@ -18,10 +18,24 @@ use crate::bump::FieldRidge;
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
+use crate::handle::{Float, Rgb, Spline};
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
 use crate::noise::Sample3;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const BOTTOM_SLOPE: Float = Float::new("bottom_slope");
+const DEPTH: Float = Float::new("depth");
+const FLOOR_COLOR: Rgb = Rgb::new("floor_color");
+const FLOOR_WIDTH: Float = Float::new("floor_width");
+const LEVEL: Float = Float::new("level");
+const ROCK_COLOR: Rgb = Rgb::new("rock_color");
+const STRATA: Float = Float::new("strata");
+const STRATA_COLORS: Spline = Spline::new("strata_colors");
+const TOP_SLOPE: Float = Float::new("top_slope");
+const WALL_WIDTH: Float = Float::new("wall_width");
 
 pub(crate) struct Canyons {
     specs: Vec<ParamSpec>,
@@ -31,17 +45,15 @@ impl Canyons {
     pub(crate) fn new() -> Self {
         let mut specs = noise_specs(1.5, 5.0);
         specs.extend([
-            ParamSpec::float("level", "Canyon level", "Noise value the canyons follow", 0.0, (-0.5, 0.5)),
-            ParamSpec::float("floor_width", "Floor width", "Flat canyon floor, in noise units", 0.03, (0.0, 0.3)),
-            ParamSpec::float("wall_width", "Wall width", "How far the walls climb, in noise units", 0.12, (0.01, 0.5)),
-            ParamSpec::float("bottom_slope", "Bottom slope", "Wall slope at the floor", 0.5, (0.0, 3.0)).unlimited(),
-            ParamSpec::float("top_slope", "Top slope", "Wall slope at the rim", 2.0, (0.0, 3.0)).unlimited(),
-            ParamSpec::color("rock_color", "Rock color", "Color of the plateau rock", Vec3::new(0.55, 0.3, 0.18)),
-            ParamSpec::color("floor_color", "Floor color", "Color of the canyon floor", Vec3::new(0.25, 0.2, 0.12)),
-            ParamSpec::float("strata", "Strata", "How much the walls show the strata colors", 0.3, (0.0, 1.0))
-                .limited(0.0, 1.0),
-            ParamSpec::spline(
-                "strata_colors",
+            LEVEL.spec("Canyon level", "Noise value the canyons follow", 0.0, (-0.5, 0.5)),
+            FLOOR_WIDTH.spec("Floor width", "Flat canyon floor, in noise units", 0.03, (0.0, 0.3)),
+            WALL_WIDTH.spec("Wall width", "How far the walls climb, in noise units", 0.12, (0.01, 0.5)),
+            BOTTOM_SLOPE.spec("Bottom slope", "Wall slope at the floor", 0.5, (0.0, 3.0)).unlimited(),
+            TOP_SLOPE.spec("Top slope", "Wall slope at the rim", 2.0, (0.0, 3.0)).unlimited(),
+            ROCK_COLOR.spec("Rock color", "Color of the plateau rock", Vec3::new(0.55, 0.3, 0.18)),
+            FLOOR_COLOR.spec("Floor color", "Color of the canyon floor", Vec3::new(0.25, 0.2, 0.12)),
+            STRATA.spec("Strata", "How much the walls show the strata colors", 0.3, (0.0, 1.0)).limited(0.0, 1.0),
+            STRATA_COLORS.spec(
                 "Strata colors",
                 "Rock layers up the canyon walls, from the floor (0) to the rim (1)",
                 ColorSpline::new(
@@ -58,7 +70,8 @@ impl Canyons {
                     ColorSpace::Oklab,
                 ),
             ),
-            ParamSpec::float("depth", "Depth", "Bump depth of the canyons; negative raises ridges", 0.04, (-0.2, 0.2))
+            DEPTH
+                .spec("Depth", "Bump depth of the canyons; negative raises ridges", 0.04, (-0.2, 0.2))
                 .with_unit("world units"),
         ]);
         Self { specs }
@@ -86,24 +99,24 @@ impl Texture for Canyons {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
-        let floor = params.float(s, "floor_width").max(0.0);
+        let floor = params.read(s, FLOOR_WIDTH).max(0.0);
         let f = fractal(params, s);
         Box::new(Prepared {
             noise: f.prepare(),
             table: FilteredEqualizer::new(&f, Space::Three),
-            level: params.float(s, "level"),
+            level: params.read(s, LEVEL),
             ridge: FieldRidge {
                 low: floor,
-                high: floor + params.float(s, "wall_width").max(1e-3),
-                bottom_slope: params.float(s, "bottom_slope"),
-                top_slope: params.float(s, "top_slope"),
+                high: floor + params.read(s, WALL_WIDTH).max(1e-3),
+                bottom_slope: params.read(s, BOTTOM_SLOPE),
+                top_slope: params.read(s, TOP_SLOPE),
                 fold: true,
             },
-            rock: params.color(s, "rock_color"),
-            floor: params.color(s, "floor_color"),
-            strata: params.float(s, "strata"),
-            strata_colors: params.spline(s, "strata_colors").prepare(),
-            depth: params.float(s, "depth"),
+            rock: params.read(s, ROCK_COLOR),
+            floor: params.read(s, FLOOR_COLOR),
+            strata: params.read(s, STRATA),
+            strata_colors: params.read(s, STRATA_COLORS).prepare(),
+            depth: params.read(s, DEPTH),
         })
     }
 }

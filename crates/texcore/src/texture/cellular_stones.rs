@@ -3,12 +3,23 @@
 
 use glam::Vec3;
 
+use super::common::BUMP;
 use super::common::{JointShape, ridge, ridge_specs, vary};
 use super::{Shader, Texture, texture_info};
 use crate::bump::RidgeProfile;
+use crate::handle::{Float, Int, Rgb};
 use crate::noise::{CellSample3, CellularConfig, cellular3, cellular3_batch};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const GAP_COLOR: Rgb = Rgb::new("gap_color");
+const JITTER: Float = Float::new("jitter");
+const SEED: Int = Int::new("seed");
+const SIZE: Float = Float::new("size");
+const STONE_COLOR: Rgb = Rgb::new("stone_color");
+const VARIATION: Float = Float::new("variation");
 
 pub(crate) struct CellularStones {
     specs: Vec<ParamSpec>,
@@ -17,15 +28,12 @@ pub(crate) struct CellularStones {
 impl CellularStones {
     pub(crate) fn new() -> Self {
         let mut specs = vec![
-            ParamSpec::float("size", "Stone size", "Typical stone diameter", 0.4, (0.05, 2.0)).with_unit("world units"),
-            ParamSpec::float("jitter", "Jitter", "0 a regular grid of stones, 1 fully random", 0.9, (0.0, 1.0))
-                .limited(0.0, 1.0),
-            ParamSpec::color("stone_color", "Stone color", "Base color of the stones", Vec3::new(0.45, 0.43, 0.4)),
-            ParamSpec::color("gap_color", "Gap color", "Color in the gaps", Vec3::new(0.12, 0.1, 0.08)),
-            ParamSpec::float("variation", "Variation", "Random variation of each stone's color", 0.4, (0.0, 1.0))
-                .limited(0.0, 1.0),
-            ParamSpec::int("seed", "Seed", "Different seeds give different stones", 0, (0, 1000))
-                .limited(0.0, u32::MAX as f32),
+            SIZE.spec("Stone size", "Typical stone diameter", 0.4, (0.05, 2.0)).with_unit("world units"),
+            JITTER.spec("Jitter", "0 a regular grid of stones, 1 fully random", 0.9, (0.0, 1.0)).limited(0.0, 1.0),
+            STONE_COLOR.spec("Stone color", "Base color of the stones", Vec3::new(0.45, 0.43, 0.4)),
+            GAP_COLOR.spec("Gap color", "Color in the gaps", Vec3::new(0.12, 0.1, 0.08)),
+            VARIATION.spec("Variation", "Random variation of each stone's color", 0.4, (0.0, 1.0)).limited(0.0, 1.0),
+            SEED.spec("Seed", "Different seeds give different stones", 0, (0, 1000)).limited(0.0, u32::MAX as f32),
         ];
         specs.extend(ridge_specs(0.06, 0.01, JointShape::CaulkBead));
         Self { specs }
@@ -53,14 +61,14 @@ impl Texture for CellularStones {
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         Box::new(Prepared {
-            size: params.float(s, "size").abs().max(1e-4),
-            seed: params.int(s, "seed") as u32,
-            cells: CellularConfig { jitter: params.float(s, "jitter"), ..CellularConfig::default() },
+            size: params.read(s, SIZE).abs().max(1e-4),
+            seed: params.read(s, SEED) as u32,
+            cells: CellularConfig { jitter: params.read(s, JITTER), ..CellularConfig::default() },
             profile: ridge(params, s),
-            stone: params.color(s, "stone_color"),
-            gap: params.color(s, "gap_color"),
-            variation: params.float(s, "variation"),
-            bump: params.float(s, "bump"),
+            stone: params.read(s, STONE_COLOR),
+            gap: params.read(s, GAP_COLOR),
+            variation: params.read(s, VARIATION),
+            bump: params.read(s, BUMP),
         })
     }
 }

@@ -6,8 +6,27 @@ use glam::Vec3;
 use crate::bump::RidgeProfile;
 use crate::choice::{Choice, choice};
 use crate::fractal::{DEFAULT_SIZE_RATIO, Fractal, FractalKind, MAX_OCTAVES};
+use crate::handle::{Choose, Flag, Float, Int};
 use crate::noise::{Basis, CellularConfig, WaveTable};
 use crate::param::{ChoiceSets, ParamSet, ParamSpec};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+pub(crate) const AMPLITUDE_RATIO: Float = Float::new("amplitude_ratio");
+pub(crate) const BASIS: Choose<BasisChoice> = Choose::new("basis");
+pub(crate) const BOTTOM_SLOPE: Float = Float::new("bottom_slope");
+pub(crate) const BUMP: Float = Float::new("bump");
+pub(crate) const FRACTAL: Choose<FractalChoice> = Choose::new("fractal");
+pub(crate) const OCTAVES: Float = Float::new("octaves");
+pub(crate) const PLATEAU_WIDTH: Float = Float::new("plateau_width");
+pub(crate) const PROFILE: Choose<JointShape> = Choose::new("profile");
+pub(crate) const RIDGE_WIDTH: Float = Float::new("ridge_width");
+pub(crate) const RIPPLES: Int = Int::new("ripples");
+pub(crate) const ROTATE: Flag = Flag::new("rotate");
+pub(crate) const SCALE: Float = Float::new("scale");
+pub(crate) const SEED: Int = Int::new("seed");
+pub(crate) const SIZE_RATIO: Float = Float::new("size_ratio");
+pub(crate) const TOP_SLOPE: Float = Float::new("top_slope");
 
 choice! {
     /// The noise basis a fractal sums.
@@ -66,64 +85,43 @@ impl FractalChoice {
 /// seed and rotation.
 pub(crate) fn noise_specs(scale: f32, octaves: f32) -> Vec<ParamSpec> {
     vec![
-        ParamSpec::choice("basis", "Noise basis", "The function summed in every octave", BasisChoice::Gradient),
-        ParamSpec::int(
-            "ripples",
-            "Ripples per cell",
-            "Wave crests each lattice cell's waves carry: 1 wanders, more reads as ripples",
-            1,
-            (1, 8),
-        )
-        .limited(1.0, 32.0)
-        .only_when("basis", &[BasisChoice::Wave]),
-        ParamSpec::choice(
-            "fractal",
-            "Fractal",
-            "fbm: plain sum; turbulence: sum of |N|; ridged: sharp crests",
-            FractalChoice::Fbm,
-        ),
-        ParamSpec::float("scale", "Scale", "Size of the largest features", scale, (0.05, 4.0)).with_unit("world units"),
-        ParamSpec::float(
-            "octaves",
-            "Octaves",
-            "How many scales of detail are summed (fractions blend in)",
-            octaves,
-            (1.0, 10.0),
-        )
-        .limited(1.0, MAX_OCTAVES as f32),
-        ParamSpec::float(
-            "amplitude_ratio",
-            "Amplitude ratio",
-            "Each octave's strength relative to the last: higher is rougher",
-            0.5,
-            (0.3, 0.7),
-        )
-        .limited(0.05, 0.95),
-        ParamSpec::float(
-            "size_ratio",
-            "Size ratio",
-            "Each octave's size relative to the last",
-            DEFAULT_SIZE_RATIO,
-            (0.4, 0.6),
-        )
-        .limited(0.05, 0.95),
-        ParamSpec::int("seed", "Seed", "Different seeds give unrelated patterns", 0, (0, 1000))
-            .limited(0.0, u32::MAX as f32),
-        ParamSpec::bool("rotate", "Rotate octaves", "Rotate each octave to hide lattice artifacts", true),
+        BASIS.spec("Noise basis", "The function summed in every octave", BasisChoice::Gradient),
+        RIPPLES
+            .spec(
+                "Ripples per cell",
+                "Wave crests each lattice cell's waves carry: 1 wanders, more reads as ripples",
+                1,
+                (1, 8),
+            )
+            .limited(1.0, 32.0)
+            .only_when(BASIS, &[BasisChoice::Wave]),
+        FRACTAL.spec("Fractal", "fbm: plain sum; turbulence: sum of |N|; ridged: sharp crests", FractalChoice::Fbm),
+        SCALE.spec("Scale", "Size of the largest features", scale, (0.05, 4.0)).with_unit("world units"),
+        OCTAVES
+            .spec("Octaves", "How many scales of detail are summed (fractions blend in)", octaves, (1.0, 10.0))
+            .limited(1.0, MAX_OCTAVES as f32),
+        AMPLITUDE_RATIO
+            .spec("Amplitude ratio", "Each octave's strength relative to the last: higher is rougher", 0.5, (0.3, 0.7))
+            .limited(0.05, 0.95),
+        SIZE_RATIO
+            .spec("Size ratio", "Each octave's size relative to the last", DEFAULT_SIZE_RATIO, (0.4, 0.6))
+            .limited(0.05, 0.95),
+        SEED.spec("Seed", "Different seeds give unrelated patterns", 0, (0, 1000)).limited(0.0, u32::MAX as f32),
+        ROTATE.spec("Rotate octaves", "Rotate each octave to hide lattice artifacts", true),
     ]
 }
 
 /// The fractal the [`noise_specs`] block describes.
 pub(crate) fn fractal(params: &ParamSet, specs: &[ParamSpec]) -> Fractal {
     Fractal {
-        basis: params.choice::<BasisChoice>(specs, "basis").basis(params.int(specs, "ripples").clamp(1, 32) as u32),
-        kind: params.choice::<FractalChoice>(specs, "fractal").kind(),
-        scale: params.float(specs, "scale"),
-        size_ratio: params.float(specs, "size_ratio"),
-        amplitude_ratio: params.float(specs, "amplitude_ratio"),
-        octaves: params.float(specs, "octaves"),
-        seed: params.int(specs, "seed") as u32,
-        rotate: params.bool(specs, "rotate"),
+        basis: params.read(specs, BASIS).basis(params.read(specs, RIPPLES).clamp(1, 32) as u32),
+        kind: params.read(specs, FRACTAL).kind(),
+        scale: params.read(specs, SCALE),
+        size_ratio: params.read(specs, SIZE_RATIO),
+        amplitude_ratio: params.read(specs, AMPLITUDE_RATIO),
+        octaves: params.read(specs, OCTAVES),
+        seed: params.read(specs, SEED) as u32,
+        rotate: params.read(specs, ROTATE),
     }
 }
 
@@ -164,12 +162,12 @@ impl JointShape {
 /// named shape has (`the_profile_choices_set_the_named_shapes` checks them
 /// against [`RidgeProfile::PRESETS`]).
 const PROFILE_SETS: &[ChoiceSets] = &[
-    ChoiceSets { param: "bottom_slope", values: &[f32::NAN, 1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 2.0], times: None },
-    ChoiceSets { param: "top_slope", values: &[f32::NAN, 1.0, 0.0, 1.0, -1.0, 0.0, 2.0, 0.0], times: None },
+    ChoiceSets { param: BOTTOM_SLOPE.id(), values: &[f32::NAN, 1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 2.0], times: None },
+    ChoiceSets { param: TOP_SLOPE.id(), values: &[f32::NAN, 1.0, 0.0, 1.0, -1.0, 0.0, 2.0, 0.0], times: None },
     ChoiceSets {
-        param: "plateau_width",
+        param: PLATEAU_WIDTH.id(),
         values: &[f32::NAN, 0.3, 0.3, 0.3, 0.3, 0.0, 0.3, 0.0],
-        times: Some("ridge_width"),
+        times: Some(RIDGE_WIDTH.id()),
     },
 ];
 
@@ -179,53 +177,37 @@ const PROFILE_SETS: &[ChoiceSets] = &[
 pub(crate) fn ridge_specs(width: f32, plateau: f32, shape: JointShape) -> Vec<ParamSpec> {
     let named = shape.profile().unwrap_or(RidgeProfile::BEVEL);
     vec![
-        ParamSpec::choice(
-            "profile",
-            "Profile",
-            "A starting point (Fig. 6.4's rows, mortar, caulk bead) that sets the slopes and floor width below",
-            shape,
-        )
-        .sets(PROFILE_SETS),
-        ParamSpec::float(
-            "ridge_width",
-            "Ridge width",
-            "Width of the whole joint, both sides of the edge",
-            width,
-            (0.0, 0.3),
-        )
-        .with_unit("world units"),
-        ParamSpec::float(
-            "plateau_width",
-            "Plateau width",
-            "Flat band at the joint's centre (narrower than the joint)",
-            plateau,
-            (0.0, 0.2),
-        )
-        .with_unit("world units"),
-        ParamSpec::float(
-            "bottom_slope",
-            "Bottom slope",
-            "Slope where the bevel leaves the joint floor: 1 straight, 0 soft, negative dips below it",
-            named.bottom_slope,
-            (-1.0, 3.0),
-        )
-        .unlimited(),
-        ParamSpec::float(
-            "top_slope",
-            "Top slope",
-            "Slope where the bevel meets the tile: 1 straight, 0 soft, negative overshoots the top",
-            named.top_slope,
-            (-1.0, 3.0),
-        )
-        .unlimited(),
-        ParamSpec::float(
-            "bump",
-            "Bump height",
-            "Depth of the joints; 0 turns bump off, negative raises them",
-            0.02,
-            (-0.1, 0.1),
-        )
-        .with_unit("world units"),
+        PROFILE
+            .spec(
+                "Profile",
+                "A starting point (Fig. 6.4's rows, mortar, caulk bead) that sets the slopes and floor width below",
+                shape,
+            )
+            .sets(PROFILE_SETS),
+        RIDGE_WIDTH
+            .spec("Ridge width", "Width of the whole joint, both sides of the edge", width, (0.0, 0.3))
+            .with_unit("world units"),
+        PLATEAU_WIDTH
+            .spec("Plateau width", "Flat band at the joint's centre (narrower than the joint)", plateau, (0.0, 0.2))
+            .with_unit("world units"),
+        BOTTOM_SLOPE
+            .spec(
+                "Bottom slope",
+                "Slope where the bevel leaves the joint floor: 1 straight, 0 soft, negative dips below it",
+                named.bottom_slope,
+                (-1.0, 3.0),
+            )
+            .unlimited(),
+        TOP_SLOPE
+            .spec(
+                "Top slope",
+                "Slope where the bevel meets the tile: 1 straight, 0 soft, negative overshoots the top",
+                named.top_slope,
+                (-1.0, 3.0),
+            )
+            .unlimited(),
+        BUMP.spec("Bump height", "Depth of the joints; 0 turns bump off, negative raises them", 0.02, (-0.1, 0.1))
+            .with_unit("world units"),
     ]
 }
 
@@ -233,10 +215,10 @@ pub(crate) fn ridge_specs(width: f32, plateau: f32, shape: JointShape) -> Vec<Pa
 /// the plot shows them (a named shape only set their starting values).
 pub(crate) fn ridge(params: &ParamSet, specs: &[ParamSpec]) -> RidgeProfile {
     RidgeProfile {
-        ridge_width: params.float(specs, "ridge_width"),
-        plateau_width: params.float(specs, "plateau_width"),
-        bottom_slope: params.float(specs, "bottom_slope"),
-        top_slope: params.float(specs, "top_slope"),
+        ridge_width: params.read(specs, RIDGE_WIDTH),
+        plateau_width: params.read(specs, PLATEAU_WIDTH),
+        bottom_slope: params.read(specs, BOTTOM_SLOPE),
+        top_slope: params.read(specs, TOP_SLOPE),
     }
 }
 
@@ -287,15 +269,15 @@ mod profile_tests {
         // The joint's width is not the shape's: the choice stays.
         params.set("ridge_width", crate::param::ParamValue::Float(0.2));
         params.edited(specs, "ridge_width");
-        assert_eq!(params.choice::<JointShape>(specs, "profile"), cove);
+        assert_eq!(params.read(specs, PROFILE), cove);
         // A slope set to the shape's own value keeps it too.
         params.set("top_slope", crate::param::ParamValue::Float(1.0));
         params.edited(specs, "top_slope");
-        assert_eq!(params.choice::<JointShape>(specs, "profile"), cove);
+        assert_eq!(params.read(specs, PROFILE), cove);
         // Another value is no longer a cove.
         params.set("top_slope", crate::param::ParamValue::Float(0.5));
         params.edited(specs, "top_slope");
-        assert_eq!(params.choice::<JointShape>(specs, "profile"), JointShape::Custom);
+        assert_eq!(params.read(specs, PROFILE), JointShape::Custom);
         assert_eq!(ridge(&params, specs).top_slope, 0.5);
     }
 }

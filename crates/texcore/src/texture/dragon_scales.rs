@@ -20,10 +20,21 @@ use glam::Vec3;
 
 use super::common::vary;
 use super::{Shader, Texture, texture_info};
+use crate::handle::{Float, Int, Rgb};
 use crate::hash::{floor_to_int, spread_seed};
 use crate::noise::cell_site;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const BUMP: Float = Float::new("bump");
+const CURVATURE_RESPONSE: Float = Float::new("curvature_response");
+const EDGE_COLOR: Rgb = Rgb::new("edge_color");
+const SCALE_COLOR: Rgb = Rgb::new("scale_color");
+const SEED: Int = Int::new("seed");
+const SIZE: Float = Float::new("size");
+const VARIATION: Float = Float::new("variation");
 
 pub(crate) struct DragonScales {
     specs: Vec<ParamSpec>,
@@ -33,33 +44,24 @@ impl DragonScales {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::float("size", "Scale size", "Size of a scale where the skin is flat", 0.25, (0.02, 1.0))
+                SIZE.spec("Scale size", "Size of a scale where the skin is flat", 0.25, (0.02, 1.0))
                     .with_unit("world units"),
-                ParamSpec::float(
-                    "curvature_response",
+                CURVATURE_RESPONSE.spec(
                     "Curvature response",
                     "How strongly curvature shrinks the scales (0: not at all)",
                     2.0,
                     (0.0, 8.0),
                 ),
-                ParamSpec::color(
-                    "scale_color",
+                SCALE_COLOR.spec(
                     "Scale color",
                     "Color of a scale, darkening where it tucks under the one above",
                     Vec3::new(0.1, 0.35, 0.15),
                 ),
-                ParamSpec::color("edge_color", "Edge color", "Color at a scale's rim", Vec3::new(0.02, 0.06, 0.03)),
-                ParamSpec::float("variation", "Variation", "Random variation between scales", 0.3, (0.0, 1.0))
-                    .limited(0.0, 1.0),
-                ParamSpec::float(
-                    "bump",
-                    "Bump height",
-                    "How far each scale lifts toward its free edge",
-                    0.01,
-                    (-0.05, 0.05),
-                )
-                .with_unit("world units"),
-                ParamSpec::int("seed", "Seed", "Layout of the scales", 0, (0, 1000)).limited(0.0, u32::MAX as f32),
+                EDGE_COLOR.spec("Edge color", "Color at a scale's rim", Vec3::new(0.02, 0.06, 0.03)),
+                VARIATION.spec("Variation", "Random variation between scales", 0.3, (0.0, 1.0)).limited(0.0, 1.0),
+                BUMP.spec("Bump height", "How far each scale lifts toward its free edge", 0.01, (-0.05, 0.05))
+                    .with_unit("world units"),
+                SEED.spec("Seed", "Layout of the scales", 0, (0, 1000)).limited(0.0, u32::MAX as f32),
             ],
         }
     }
@@ -101,13 +103,13 @@ impl Texture for DragonScales {
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         Box::new(Prepared {
-            size: params.float(s, "size").abs().max(1e-4),
-            response: params.float(s, "curvature_response"),
-            center: params.color(s, "scale_color"),
-            edge: params.color(s, "edge_color"),
-            variation: params.float(s, "variation"),
-            bump: params.float(s, "bump"),
-            seed: params.int(s, "seed") as u32,
+            size: params.read(s, SIZE).abs().max(1e-4),
+            response: params.read(s, CURVATURE_RESPONSE),
+            center: params.read(s, SCALE_COLOR),
+            edge: params.read(s, EDGE_COLOR),
+            variation: params.read(s, VARIATION),
+            bump: params.read(s, BUMP),
+            seed: params.read(s, SEED) as u32,
         })
     }
 }
@@ -442,8 +444,8 @@ mod tests {
         let p = ParamSet::defaults(&t.specs);
         let s = &t.specs;
         let shader = Prepared {
-            size: p.float(s, "size"),
-            response: p.float(s, "curvature_response"),
+            size: p.read(s, SIZE),
+            response: p.read(s, CURVATURE_RESPONSE),
             center: Vec3::ONE,
             edge: Vec3::ZERO,
             variation: 0.0,

@@ -21,9 +21,27 @@ use super::{Shader, Texture, batch, texture_info};
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
+use crate::handle::{Flag, Float, Int, Rgb, Spline};
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const BAND_COLORS: Spline = Spline::new("band_colors");
+const BAND_WARP: Float = Float::new("band_warp");
+const BANDS: Float = Float::new("bands");
+const BIAS: Float = Float::new("bias");
+const CONTRAST: Float = Float::new("contrast");
+const DENSITY: Float = Float::new("density");
+const GAS_COLOR: Rgb = Rgb::new("gas_color");
+const INTENSITY: Float = Float::new("intensity");
+const RADIUS: Float = Float::new("radius");
+const SEE_THROUGH: Flag = Flag::new("see_through");
+const STEPS: Int = Int::new("steps");
+const STORM_COLOR: Rgb = Rgb::new("storm_color");
+const STORM_SIZE: Float = Float::new("storm_size");
+const STORMS: Int = Int::new("storms");
 
 pub(crate) struct GasSphere {
     specs: Vec<ParamSpec>,
@@ -33,61 +51,54 @@ impl GasSphere {
     pub(crate) fn new() -> Self {
         let mut specs = noise_specs(0.6, 5.0);
         specs.extend([
-            ParamSpec::float(
-                "radius",
-                "Sphere radius",
-                "Radius of the sphere the gas fills (centred on the origin)",
-                1.0,
-                (0.1, 4.0),
-            )
-            .with_unit("world units"),
-            ParamSpec::float("density", "Density", "Optical density per world unit", 1.5, (0.0, 8.0)),
-            ParamSpec::float("contrast", "Contrast", "How much the noise varies the density", 1.5, (0.0, 4.0)),
-            ParamSpec::float("bias", "Bias", "Density where the noise is 0", 0.4, (-1.0, 1.0)),
-            ParamSpec::int("steps", "Steps", "Samples along each chord", 24, (4, 128)).limited(1.0, 512.0),
-            ParamSpec::color("gas_color", "Gas color", "Color of the glowing gas", Vec3::new(1.0, 0.55, 0.2))
-                .only_when_number("bands", false),
-            ParamSpec::float("intensity", "Intensity", "Brightness of the gas", 1.5, (0.0, 8.0)),
-            ParamSpec::bool("see_through", "See-through", "Thin gas lets the background through", false),
-            ParamSpec::float(
-                "bands",
-                "Bands",
-                "Latitude bands from pole to pole, colored by the band spline (0: one gas color)",
-                0.0,
-                (0.0, 24.0),
-            )
-            .limited(0.0, 256.0),
-            ParamSpec::float(
-                "band_warp",
-                "Band warp",
-                "How far the noise bends the band edges, in band widths",
-                0.6,
-                (0.0, 3.0),
-            )
-            .only_when_number("bands", true),
-            ParamSpec::spline(
-                "band_colors",
-                "Band colors",
-                "Color across each pair of bands: light zones at 0, dark belts at 1",
-                ColorSpline::new(
-                    &[
-                        (0.0, Vec3::new(0.88, 0.80, 0.64)),
-                        (0.3, Vec3::new(0.82, 0.70, 0.50)),
-                        (0.55, Vec3::new(0.62, 0.40, 0.22)),
-                        (0.8, Vec3::new(0.36, 0.18, 0.08)),
-                        (1.0, Vec3::new(0.26, 0.12, 0.06)),
-                    ],
-                    Interpolation::MonotoneCubic,
-                    ColorSpace::Oklab,
-                ),
-            )
-            .only_when_number("bands", true),
-            ParamSpec::int("storms", "Storms", "Oval vortices that swirl the bands", 0, (0, 4)).limited(0.0, 8.0),
-            ParamSpec::float("storm_size", "Storm size", "Half the height of a storm's oval", 0.16, (0.02, 0.6))
+            RADIUS
+                .spec("Sphere radius", "Radius of the sphere the gas fills (centred on the origin)", 1.0, (0.1, 4.0))
+                .with_unit("world units"),
+            DENSITY.spec("Density", "Optical density per world unit", 1.5, (0.0, 8.0)),
+            CONTRAST.spec("Contrast", "How much the noise varies the density", 1.5, (0.0, 4.0)),
+            BIAS.spec("Bias", "Density where the noise is 0", 0.4, (-1.0, 1.0)),
+            STEPS.spec("Steps", "Samples along each chord", 24, (4, 128)).limited(1.0, 512.0),
+            GAS_COLOR
+                .spec("Gas color", "Color of the glowing gas", Vec3::new(1.0, 0.55, 0.2))
+                .only_when_number(BANDS, false),
+            INTENSITY.spec("Intensity", "Brightness of the gas", 1.5, (0.0, 8.0)),
+            SEE_THROUGH.spec("See-through", "Thin gas lets the background through", false),
+            BANDS
+                .spec(
+                    "Bands",
+                    "Latitude bands from pole to pole, colored by the band spline (0: one gas color)",
+                    0.0,
+                    (0.0, 24.0),
+                )
+                .limited(0.0, 256.0),
+            BAND_WARP
+                .spec("Band warp", "How far the noise bends the band edges, in band widths", 0.6, (0.0, 3.0))
+                .only_when_number(BANDS, true),
+            BAND_COLORS
+                .spec(
+                    "Band colors",
+                    "Color across each pair of bands: light zones at 0, dark belts at 1",
+                    ColorSpline::new(
+                        &[
+                            (0.0, Vec3::new(0.88, 0.80, 0.64)),
+                            (0.3, Vec3::new(0.82, 0.70, 0.50)),
+                            (0.55, Vec3::new(0.62, 0.40, 0.22)),
+                            (0.8, Vec3::new(0.36, 0.18, 0.08)),
+                            (1.0, Vec3::new(0.26, 0.12, 0.06)),
+                        ],
+                        Interpolation::MonotoneCubic,
+                        ColorSpace::Oklab,
+                    ),
+                )
+                .only_when_number(BANDS, true),
+            STORMS.spec("Storms", "Oval vortices that swirl the bands", 0, (0, 4)).limited(0.0, 8.0),
+            STORM_SIZE
+                .spec("Storm size", "Half the height of a storm's oval", 0.16, (0.02, 0.6))
                 .with_unit("radii")
-                .only_when_number("storms", true),
-            ParamSpec::color("storm_color", "Storm color", "The color at a storm's eye", Vec3::new(0.75, 0.3, 0.16))
-                .only_when_number("storms", true),
+                .only_when_number(STORMS, true),
+            STORM_COLOR
+                .spec("Storm color", "The color at a storm's eye", Vec3::new(0.75, 0.3, 0.16))
+                .only_when_number(STORMS, true),
         ]);
         Self { specs }
     }
@@ -276,30 +287,30 @@ impl Texture for GasSphere {
         Box::new(Prepared {
             noise: f.prepare(),
             table: FilteredEqualizer::new(&f, Space::Three),
-            radius: params.float(s, "radius").abs().max(1e-4),
-            density: params.float(s, "density").max(0.0),
-            contrast: params.float(s, "contrast"),
-            bias: params.float(s, "bias"),
-            steps: params.int(s, "steps").clamp(1, 1024) as u32,
-            color: params.color(s, "gas_color"),
-            intensity: params.float(s, "intensity"),
-            see_through: params.bool(s, "see_through"),
+            radius: params.read(s, RADIUS).abs().max(1e-4),
+            density: params.read(s, DENSITY).max(0.0),
+            contrast: params.read(s, CONTRAST),
+            bias: params.read(s, BIAS),
+            steps: params.read(s, STEPS).clamp(1, 1024) as u32,
+            color: params.read(s, GAS_COLOR),
+            intensity: params.read(s, INTENSITY),
+            see_through: params.read(s, SEE_THROUGH),
             bands: {
-                let count = params.float(s, "bands").max(0.0);
-                let storms = params.int(s, "storms").clamp(0, 8) as usize;
-                let size = params.float(s, "storm_size").clamp(1e-3, 2.0);
+                let count = params.read(s, BANDS).max(0.0);
+                let storms = params.read(s, STORMS).clamp(0, 8) as usize;
+                let size = params.read(s, STORM_SIZE).clamp(1e-3, 2.0);
                 (count > 0.0 || storms > 0).then(|| Bands {
                     count,
-                    warp: params.float(s, "band_warp"),
+                    warp: params.read(s, BAND_WARP),
                     // Storms without bands swirl the one gas color.
                     pairs: if count > 0.0 {
-                        Bands::pair_table(&params.spline(s, "band_colors").prepare())
+                        Bands::pair_table(&params.read(s, BAND_COLORS).prepare())
                     } else {
-                        vec![params.color(s, "gas_color"); BAND_TABLE + 1]
+                        vec![params.read(s, GAS_COLOR); BAND_TABLE + 1]
                     },
                     uneven: Bands::uneven_table(),
                     storms: (0..storms).map(|k| Storm::nth(k, size)).collect(),
-                    storm_color: params.color(s, "storm_color"),
+                    storm_color: params.read(s, STORM_COLOR),
                 })
             },
         })
@@ -550,7 +561,7 @@ mod tests {
         let plain = ParamSet::defaults(&t.specs);
         let mut banded = plain.clone();
         banded.set("bands", ParamValue::Float(7.0));
-        let gas = plain.color(&t.specs, "gas_color");
+        let gas = plain.read(&t.specs, GAS_COLOR);
         let flat = ColorSpline::new(&[(0.0, gas), (1.0, gas)], Interpolation::Linear, ColorSpace::LinearRgb);
         banded.set("band_colors", ParamValue::Spline(flat));
         for see_through in [false, true] {
@@ -601,8 +612,8 @@ mod tests {
         let ctx = toward_centre(eye);
         let mut s = Surface::base(&ctx);
         stormy.shade(&ctx, &mut s);
-        let storm_color = p.color(&t.specs, "storm_color");
-        let intensity = p.float(&t.specs, "intensity");
+        let storm_color = p.read(&t.specs, STORM_COLOR);
+        let intensity = p.read(&t.specs, INTENSITY);
         assert!((s.emission - storm_color * intensity).abs().max_element() < 0.02, "{} at the eye", s.emission);
         let far = -eye;
         let ctx = toward_centre(far);
@@ -633,7 +644,7 @@ mod tests {
     fn the_band_tables_follow_the_spline_and_the_sine() {
         let t = GasSphere::new();
         let p = ParamSet::defaults(&t.specs);
-        let spline = p.spline(&t.specs, "band_colors").prepare();
+        let spline = p.read(&t.specs, BAND_COLORS).prepare();
         let (pairs, uneven) = (Bands::pair_table(&spline), Bands::uneven_table());
         for i in 0..=1000 {
             let u = i as f32 / 1000.0;

@@ -5,8 +5,14 @@ use glam::Vec3;
 
 use super::{Shader, Texture, texture_info};
 use crate::color::{hsv_to_rgb, rgb_to_hsv};
+use crate::handle::Float;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const DEGREES: Float = Float::new("degrees");
+const SPEED: Float = Float::new("speed");
 
 pub(crate) struct HueRotate {
     specs: Vec<ParamSpec>,
@@ -16,10 +22,11 @@ impl HueRotate {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::float("degrees", "Hue shift (degrees)", "How far the hue turns", 120.0, (0.0, 360.0))
+                DEGREES
+                    .spec("Hue shift (degrees)", "How far the hue turns", 120.0, (0.0, 360.0))
                     .unlimited()
                     .with_unit("°"),
-                ParamSpec::float("speed", "Speed", "Further turn per second", 0.0, (-180.0, 180.0)).with_unit("°/s"),
+                SPEED.spec("Speed", "Further turn per second", 0.0, (-180.0, 180.0)).with_unit("°/s"),
             ],
         }
     }
@@ -34,7 +41,7 @@ impl Texture for HueRotate {
     texture_info!("hue_rotate", "Hue rotation", "Rotates the incoming color's hue (HSV), optionally over time");
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
-        Box::new(Prepared { degrees: params.float(&self.specs, "degrees"), speed: params.float(&self.specs, "speed") })
+        Box::new(Prepared { degrees: params.read(&self.specs, DEGREES), speed: params.read(&self.specs, SPEED) })
     }
 
     fn animated(&self) -> bool {

@@ -14,10 +14,18 @@ use glam::{Vec2, Vec3};
 
 use super::{Shader, Texture, texture_info};
 use crate::choice::choice;
+use crate::handle::{Choose, File, Float};
 use crate::param::{ParamSet, ParamSpec};
 use crate::picture::{Picture, Wrap};
 use crate::shading::{ShadingContext, Surface};
 use crate::uv;
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const FILE: File = File::new("file");
+const PROJECTION: Choose<Projection> = Choose::new("projection");
+const SIZE: Float = Float::new("size");
+const WRAP: Choose<Wrap> = Choose::new("wrap");
 
 choice! {
     /// How the picture is laid on the surface.
@@ -41,27 +49,13 @@ impl ImageMap {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::file(
-                    "file",
-                    "Picture file",
-                    "PNG, JPEG or EXR; in a preset, relative to the preset's folder (none: mid gray)",
-                ),
-                ParamSpec::choice(
-                    "projection",
-                    "Projection",
-                    "uv: the surface's own map (a mesh's UVs); planar onto XY; cylindrical around Z; spherical from the origin",
-                    Projection::Uv,
-                ),
-                ParamSpec::float("size", "Size", "World size of one repeat of the picture (planar)", 2.0, (0.05, 10.0))
+                FILE.spec("Picture file", "PNG, JPEG or EXR; in a preset, relative to the preset's folder (none: mid gray)", ),
+                PROJECTION.spec("Projection", "uv: the surface's own map (a mesh's UVs); planar onto XY; cylindrical around Z; spherical from the origin", Projection::Uv, ),
+                SIZE.spec("Size", "World size of one repeat of the picture (planar)", 2.0, (0.05, 10.0))
                     .limited(1e-4, f32::INFINITY)
                     .with_unit("world units")
-                    .only_when("projection", &[Projection::Planar]),
-                ParamSpec::choice(
-                    "wrap",
-                    "Wrap at the edges",
-                    "Past its edges the picture repeats or its edge extends",
-                    Wrap::Tile,
-                ),
+                    .only_when(PROJECTION, &[Projection::Planar]),
+                WRAP.spec("Wrap at the edges", "Past its edges the picture repeats or its edge extends", Wrap::Tile, ),
             ],
         }
     }
@@ -83,14 +77,14 @@ impl Texture for ImageMap {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
-        let file = params.file(s, "file");
+        let file = params.read(s, FILE);
         Box::new(Prepared {
             // A picture that cannot be read shows mid gray; presets report
             // it when they load.
             picture: (!file.is_empty()).then(|| Picture::load(Path::new(&file)).ok()).flatten(),
-            projection: params.choice(s, "projection"),
-            size: params.float(s, "size").abs().max(1e-4),
-            wrap: params.choice(s, "wrap"),
+            projection: params.read(s, PROJECTION),
+            size: params.read(s, SIZE).abs().max(1e-4),
+            wrap: params.read(s, WRAP),
         })
     }
 }

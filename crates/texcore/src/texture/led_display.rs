@@ -6,8 +6,21 @@
 use glam::{Vec2, Vec3};
 
 use super::{Shader, Texture, texture_info};
+use crate::handle::{Float, Int, Rgb};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const BACKGROUND: Rgb = Rgb::new("background");
+const COUNTDOWN: Float = Float::new("countdown");
+const DECIMALS: Int = Int::new("decimals");
+const DIGIT_HEIGHT: Float = Float::new("digit_height");
+const DIGITS: Int = Int::new("digits");
+const GLOW: Float = Float::new("glow");
+const LIT_COLOR: Rgb = Rgb::new("lit_color");
+const UNLIT_COLOR: Rgb = Rgb::new("unlit_color");
+const VALUE: Float = Float::new("value");
 
 pub(crate) struct LedDisplay {
     specs: Vec<ParamSpec>,
@@ -15,7 +28,7 @@ pub(crate) struct LedDisplay {
 
 /// Segment bits a..g (bit 0 = a, the top; then clockwise b, c, d, e, f; g
 /// the middle), the standard seven-segment encoding.
-const DIGITS: [u8; 10] = [0x3f, 0x06, 0x5b, 0x4f, 0x66, 0x6d, 0x7d, 0x07, 0x7f, 0x6f];
+const SEGMENTS_OF_DIGIT: [u8; 10] = [0x3f, 0x06, 0x5b, 0x4f, 0x66, 0x6d, 0x7d, 0x07, 0x7f, 0x6f];
 /// The minus sign: the middle segment alone.
 const MINUS: u8 = 0x40;
 /// "E", shown first when the number needs more positions than there are.
@@ -27,7 +40,7 @@ const OVERFLOW_REST: u8 = 0x08;
 /// Which segments (bit 0 = a … bit 6 = g) are lit for digit `d` (0–9).
 #[cfg(test)]
 fn segments_of_digit(d: u8) -> u8 {
-    DIGITS[usize::from(d.min(9))]
+    SEGMENTS_OF_DIGIT[usize::from(d.min(9))]
 }
 
 /// Digit cell: 0.6 wide, 1 tall, in units of the digit height.
@@ -64,22 +77,16 @@ impl LedDisplay {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::float("value", "Value shown", "The number shown (at time 0)", 1234.0, (-999.0, 9999.0)),
-                ParamSpec::int("digits", "Digits", "How many digit positions", 4, (1, 8)).limited(1.0, 16.0),
-                ParamSpec::int("decimals", "Decimals", "Digits after the decimal point", 0, (0, 3)).limited(0.0, 15.0),
-                ParamSpec::float(
-                    "countdown",
-                    "Countdown rate",
-                    "Units the number falls per second, toward 0 where it stops: it shows each whole step of its last decimal place once that step has fully elapsed",
-                    0.0,
-                    (0.0, 10.0),
-                ),
-                ParamSpec::float("digit_height", "Digit height", "Height of one digit", 0.5, (0.05, 2.0))
+                VALUE.spec("Value shown", "The number shown (at time 0)", 1234.0, (-999.0, 9999.0)),
+                DIGITS.spec("Digits", "How many digit positions", 4, (1, 8)).limited(1.0, 16.0),
+                DECIMALS.spec("Decimals", "Digits after the decimal point", 0, (0, 3)).limited(0.0, 15.0),
+                COUNTDOWN.spec("Countdown rate", "Units the number falls per second, toward 0 where it stops: it shows each whole step of its last decimal place once that step has fully elapsed", 0.0, (0.0, 10.0), ),
+                DIGIT_HEIGHT.spec("Digit height", "Height of one digit", 0.5, (0.05, 2.0))
                     .with_unit("world units"),
-                ParamSpec::color("lit_color", "Lit color", "Color of lit segments", Vec3::new(1.0, 0.15, 0.05)),
-                ParamSpec::color("unlit_color", "Unlit color", "Color of dark segments", Vec3::new(0.06, 0.02, 0.02)),
-                ParamSpec::color("background", "Background", "Color of the display face", Vec3::new(0.01, 0.01, 0.01)),
-                ParamSpec::float("glow", "Glow", "Emission of lit segments", 2.0, (0.0, 8.0)),
+                LIT_COLOR.spec("Lit color", "Color of lit segments", Vec3::new(1.0, 0.15, 0.05)),
+                UNLIT_COLOR.spec("Unlit color", "Color of dark segments", Vec3::new(0.06, 0.02, 0.02)),
+                BACKGROUND.spec("Background", "Color of the display face", Vec3::new(0.01, 0.01, 0.01)),
+                GLOW.spec("Glow", "Emission of lit segments", 2.0, (0.0, 8.0)),
             ],
         }
     }
@@ -103,15 +110,15 @@ impl Texture for LedDisplay {
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         Box::new(Prepared {
-            value: params.float(s, "value"),
-            digits: params.int(s, "digits").clamp(1, 12) as usize,
-            decimals: params.int(s, "decimals").clamp(0, 6) as usize,
-            countdown: params.float(s, "countdown").max(0.0),
-            height: params.float(s, "digit_height").abs().max(1e-4),
-            lit: params.color(s, "lit_color"),
-            unlit: params.color(s, "unlit_color"),
-            background: params.color(s, "background"),
-            glow: params.float(s, "glow"),
+            value: params.read(s, VALUE),
+            digits: params.read(s, DIGITS).clamp(1, 12) as usize,
+            decimals: params.read(s, DECIMALS).clamp(0, 6) as usize,
+            countdown: params.read(s, COUNTDOWN).max(0.0),
+            height: params.read(s, DIGIT_HEIGHT).abs().max(1e-4),
+            lit: params.read(s, LIT_COLOR),
+            unlit: params.read(s, UNLIT_COLOR),
+            background: params.read(s, BACKGROUND),
+            glow: params.read(s, GLOW),
         })
     }
 
@@ -154,7 +161,7 @@ impl Prepared {
         }
         let mut rest = magnitude;
         for slot in masks.iter_mut().rev().take(needed - usize::from(negative)) {
-            *slot = DIGITS[(rest % 10) as usize];
+            *slot = SEGMENTS_OF_DIGIT[(rest % 10) as usize];
             rest /= 10;
         }
         if negative {

@@ -5,10 +5,21 @@
 use glam::Vec3;
 
 use super::{Shader, Texture, texture_info};
+use crate::handle::{Float, Int, Rgb, Spline};
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 use crate::simd::multiversion;
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const CENTER_X: Float = Float::new("center_x");
+const CENTER_Y: Float = Float::new("center_y");
+const COLORS: Spline = Spline::new("colors");
+const CYCLE: Float = Float::new("cycle");
+const INSIDE_COLOR: Rgb = Rgb::new("inside_color");
+const ITERATIONS: Int = Int::new("iterations");
+const ZOOM: Float = Float::new("zoom");
 
 pub(crate) struct Mandelbrot {
     specs: Vec<ParamSpec>,
@@ -18,38 +29,19 @@ impl Mandelbrot {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::float(
-                    "center_x",
+                CENTER_X.spec(
                     "Center x (real part)",
                     "Real part of the complex number at the origin",
                     -0.75,
                     (-2.0, 1.0),
                 ),
-                ParamSpec::float(
-                    "center_y",
-                    "Center y (imaginary part)",
-                    "Imaginary part at the origin",
-                    0.0,
-                    (-1.5, 1.5),
-                ),
-                ParamSpec::float("zoom", "Zoom", "World units per unit of the complex plane", 1.0, (0.1, 1000.0)),
-                ParamSpec::int(
-                    "iterations",
-                    "Iterations",
-                    "Iterations before a point counts as inside",
-                    200,
-                    (16, 2000),
-                )
-                .limited(1.0, 100_000.0),
-                ParamSpec::float(
-                    "cycle",
-                    "Color cycle",
-                    "Iterations per trip through the color spline",
-                    32.0,
-                    (2.0, 256.0),
-                ),
-                ParamSpec::spline(
-                    "colors",
+                CENTER_Y.spec("Center y (imaginary part)", "Imaginary part at the origin", 0.0, (-1.5, 1.5)),
+                ZOOM.spec("Zoom", "World units per unit of the complex plane", 1.0, (0.1, 1000.0)),
+                ITERATIONS
+                    .spec("Iterations", "Iterations before a point counts as inside", 200, (16, 2000))
+                    .limited(1.0, 100_000.0),
+                CYCLE.spec("Color cycle", "Iterations per trip through the color spline", 32.0, (2.0, 256.0)),
+                COLORS.spec(
                     "Colors",
                     "Color by smooth iteration count (cycled)",
                     ColorSpline::new(
@@ -64,7 +56,7 @@ impl Mandelbrot {
                         ColorSpace::Oklab,
                     ),
                 ),
-                ParamSpec::color("inside_color", "Inside color", "Color of points in the set", Vec3::ZERO),
+                INSIDE_COLOR.spec("Inside color", "Color of points in the set", Vec3::ZERO),
             ],
         }
     }
@@ -85,12 +77,12 @@ impl Texture for Mandelbrot {
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         Box::new(Prepared {
-            center: (f64::from(params.float(s, "center_x")), f64::from(params.float(s, "center_y"))),
-            zoom: f64::from(params.float(s, "zoom")).abs().max(1e-9),
-            iterations: params.int(s, "iterations").clamp(1, 100_000) as u32,
-            cycle: params.float(s, "cycle").max(1e-3),
-            colors: params.spline(s, "colors").prepare(),
-            inside: params.color(s, "inside_color"),
+            center: (f64::from(params.read(s, CENTER_X)), f64::from(params.read(s, CENTER_Y))),
+            zoom: f64::from(params.read(s, ZOOM)).abs().max(1e-9),
+            iterations: params.read(s, ITERATIONS).clamp(1, 100_000) as u32,
+            cycle: params.read(s, CYCLE).max(1e-3),
+            colors: params.read(s, COLORS).prepare(),
+            inside: params.read(s, INSIDE_COLOR),
         })
     }
 }

@@ -19,10 +19,20 @@ use crate::choice::choice;
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
+use crate::handle::{Choose, Float, Spline};
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
 use crate::noise::Sample3;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const BUMP: Float = Float::new("bump");
+const COLORS: Spline = Spline::new("colors");
+const GRAIN: Choose<Grain> = Choose::new("grain");
+const TURBULENCE: Float = Float::new("turbulence");
+const VEIN_FREQUENCY: Float = Float::new("vein_frequency");
+const VEIN_WIDTH: Float = Float::new("vein_width");
 
 pub(crate) struct Marble {
     specs: Vec<ParamSpec>,
@@ -54,29 +64,15 @@ impl Marble {
     pub(crate) fn new() -> Self {
         let mut specs = noise_specs(0.8, 6.0);
         specs.extend([
-            ParamSpec::float(
-                "vein_frequency",
-                "Vein frequency",
-                "Veins per world unit along the grain",
-                2.0,
-                (0.2, 8.0),
-            ),
-            ParamSpec::choice(
-                "grain",
+            VEIN_FREQUENCY.spec("Vein frequency", "Veins per world unit along the grain", 2.0, (0.2, 8.0)),
+            GRAIN.spec(
                 "Grain axis",
                 "The axis the veins cross: x stands them pole to pole on the sphere, z lays them down as strata",
                 Grain::X,
             ),
-            ParamSpec::float("turbulence", "Turbulence", "How far the noise bends the veins", 1.5, (0.0, 4.0)),
-            ParamSpec::float(
-                "vein_width",
-                "Vein width",
-                "Width of the raised veins, in the sine's units",
-                0.25,
-                (0.02, 1.0),
-            ),
-            ParamSpec::spline(
-                "colors",
+            TURBULENCE.spec("Turbulence", "How far the noise bends the veins", 1.5, (0.0, 4.0)),
+            VEIN_WIDTH.spec("Vein width", "Width of the raised veins, in the sine's units", 0.25, (0.02, 1.0)),
+            COLORS.spec(
                 "Stone colors",
                 "Color by |sine|: 0 at a vein's heart, 1 midway between veins",
                 ColorSpline::new(
@@ -89,8 +85,7 @@ impl Marble {
                     ColorSpace::Oklab,
                 ),
             ),
-            ParamSpec::float(
-                "bump",
+            BUMP.spec(
                 "Vein bump height",
                 "How far the veins stand out; 0 off, negative carves them",
                 0.01,
@@ -127,17 +122,17 @@ impl Texture for Marble {
         Box::new(Prepared {
             noise: f.prepare(),
             table: FilteredEqualizer::new(&f, Space::Three),
-            frequency: params.float(s, "vein_frequency"),
-            grain: params.choice::<Grain>(s, "grain").axis(),
-            turbulence: params.float(s, "turbulence"),
+            frequency: params.read(s, VEIN_FREQUENCY),
+            grain: params.read(s, GRAIN).axis(),
+            turbulence: params.read(s, TURBULENCE),
             ridge: FieldRidge {
                 low: 0.0,
-                high: params.float(s, "vein_width").max(1e-3),
+                high: params.read(s, VEIN_WIDTH).max(1e-3),
                 fold: true,
                 ..FieldRidge::default()
             },
-            colors: params.spline(s, "colors").prepare(),
-            bump: params.float(s, "bump"),
+            colors: params.read(s, COLORS).prepare(),
+            bump: params.read(s, BUMP),
         })
     }
 }

@@ -12,10 +12,21 @@ use crate::choice::choice;
 use crate::equalize::Space;
 use crate::filtered::{Filtered, FilteredEqualizer};
 use crate::fractal::PreparedFractal;
+use crate::handle::{Choose, Float, Levels, Rgb, Spline};
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Prefiltered, PreparedColorSpline, Ramp, Transition};
 use crate::noise::Sample3;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const BLEND: Float = Float::new("blend");
+const BUMP: Float = Float::new("bump");
+const COLOR: Rgb = Rgb::new("color");
+const COLORS: Spline = Spline::new("colors");
+const LEVELS: Levels = Levels::new("levels");
+const MAPPING: Choose<MappingChoice> = Choose::new("mapping");
+const RAMP: Choose<Ramp> = Choose::new("ramp");
 
 pub(crate) struct NoiseColor {
     specs: Vec<ParamSpec>,
@@ -35,48 +46,40 @@ impl NoiseColor {
     pub(crate) fn new() -> Self {
         let mut specs = noise_specs(1.0, 6.0);
         specs.extend([
-            ParamSpec::choice(
-                "mapping",
+            MAPPING.spec(
                 "Mapping",
                 "levels: one color through the transition levels; spline: a color per percentile",
                 MappingChoice::Levels,
             ),
-            ParamSpec::color("color", "Color", "The color the levels apply", Vec3::new(0.9, 0.9, 0.92))
-                .only_when("mapping", &[MappingChoice::Levels]),
-            ParamSpec::levels(
-                "levels",
-                "Levels",
-                "Percent of the surface where the color begins, is full, fades and ends",
-                [0.5, 0.7, 1.0, 1.0],
-            )
-            .only_when("mapping", &[MappingChoice::Levels]),
-            ParamSpec::choice("ramp", "Ramp", "Shape of the transitions", Ramp::Smooth)
-                .only_when("mapping", &[MappingChoice::Levels]),
-            ParamSpec::spline(
-                "colors",
-                "Colors (spline)",
-                "Color by percentile of the surface (spline mapping)",
-                ColorSpline::new(
-                    &[
-                        (0.0, Vec3::new(0.05, 0.05, 0.06)),
-                        (0.5, Vec3::new(0.35, 0.3, 0.28)),
-                        (1.0, Vec3::new(0.9, 0.88, 0.85)),
-                    ],
-                    Interpolation::MonotoneCubic,
-                    ColorSpace::Oklab,
-                ),
-            )
-            .only_when("mapping", &[MappingChoice::Spline]),
-            ParamSpec::float("blend", "Blend", "How much the result covers the incoming color", 1.0, (0.0, 1.0))
-                .limited(0.0, 1.0),
-            ParamSpec::float(
-                "bump",
-                "Bump height",
-                "Bump from the same field; 0 off, negative inverts",
-                0.0,
-                (-0.2, 0.2),
-            )
-            .with_unit("world units"),
+            COLOR
+                .spec("Color", "The color the levels apply", Vec3::new(0.9, 0.9, 0.92))
+                .only_when(MAPPING, &[MappingChoice::Levels]),
+            LEVELS
+                .spec(
+                    "Levels",
+                    "Percent of the surface where the color begins, is full, fades and ends",
+                    [0.5, 0.7, 1.0, 1.0],
+                )
+                .only_when(MAPPING, &[MappingChoice::Levels]),
+            RAMP.spec("Ramp", "Shape of the transitions", Ramp::Smooth).only_when(MAPPING, &[MappingChoice::Levels]),
+            COLORS
+                .spec(
+                    "Colors (spline)",
+                    "Color by percentile of the surface (spline mapping)",
+                    ColorSpline::new(
+                        &[
+                            (0.0, Vec3::new(0.05, 0.05, 0.06)),
+                            (0.5, Vec3::new(0.35, 0.3, 0.28)),
+                            (1.0, Vec3::new(0.9, 0.88, 0.85)),
+                        ],
+                        Interpolation::MonotoneCubic,
+                        ColorSpace::Oklab,
+                    ),
+                )
+                .only_when(MAPPING, &[MappingChoice::Spline]),
+            BLEND.spec("Blend", "How much the result covers the incoming color", 1.0, (0.0, 1.0)).limited(0.0, 1.0),
+            BUMP.spec("Bump height", "Bump from the same field; 0 off, negative inverts", 0.0, (-0.2, 0.2))
+                .with_unit("world units"),
         ]);
         Self { specs }
     }
@@ -112,13 +115,13 @@ impl Texture for NoiseColor {
 
     fn transition(&self, params: &ParamSet) -> Option<Transition> {
         let s = &self.specs;
-        let [t1_begin, t1_end, t2_begin, t2_end] = params.levels(s, "levels");
-        (params.choice::<MappingChoice>(s, "mapping") == MappingChoice::Levels).then(|| Transition {
+        let [t1_begin, t1_end, t2_begin, t2_end] = params.read(s, LEVELS);
+        (params.read(s, MAPPING) == MappingChoice::Levels).then(|| Transition {
             t1_begin,
             t1_end,
             t2_begin,
             t2_end,
-            ramp: params.choice(s, "ramp"),
+            ramp: params.read(s, RAMP),
         })
     }
 
@@ -127,13 +130,13 @@ impl Texture for NoiseColor {
         let f = fractal(params, s);
         let mapping = match self.transition(params) {
             None => {
-                let spline = params.spline(s, "colors").prepare();
+                let spline = params.read(s, COLORS).prepare();
                 let table = Prefiltered::new(|p| spline.eval(p));
                 Mapping::Spline(spline, table)
             }
             Some(transition) => {
                 let strength = Prefiltered::new(|p| transition.eval(p).0);
-                Mapping::Levels { transition, color: params.color(s, "color"), strength }
+                Mapping::Levels { transition, color: params.read(s, COLOR), strength }
             }
         };
         let table = FilteredEqualizer::new(&f, Space::Three);
@@ -142,8 +145,8 @@ impl Texture for NoiseColor {
             noise: f.prepare(),
             table,
             mapping,
-            blend: params.float(s, "blend"),
-            bump: params.float(s, "bump"),
+            blend: params.read(s, BLEND),
+            bump: params.read(s, BUMP),
         })
     }
 }

@@ -5,9 +5,24 @@
 use glam::{Vec2, Vec3};
 
 use super::{Shader, Texture, texture_info};
+use crate::handle::{Float, Int, Rgb};
 use crate::hash::SplitMix64;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const BEZEL_COLOR: Rgb = Rgb::new("bezel_color");
+const BLIP_FADE: Float = Float::new("blip_fade");
+const BLIP_SIZE: Float = Float::new("blip_size");
+const BLIPS: Int = Int::new("blips");
+const PHOSPHOR: Rgb = Rgb::new("phosphor");
+const RADIUS: Float = Float::new("radius");
+const RINGS: Int = Int::new("rings");
+const SCREEN_COLOR: Rgb = Rgb::new("screen_color");
+const SEED: Int = Int::new("seed");
+const SWEEP_SPEED: Float = Float::new("sweep_speed");
+const TRAIL: Float = Float::new("trail");
 
 pub(crate) struct Radar {
     specs: Vec<ParamSpec>,
@@ -17,43 +32,21 @@ impl Radar {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::float("radius", "Screen radius", "Radius of the round screen", 1.0, (0.1, 4.0))
-                    .with_unit("world units"),
-                ParamSpec::float("sweep_speed", "Sweep speed", "Turns of the beam per second", 0.25, (0.0, 2.0)),
-                ParamSpec::float(
-                    "trail",
-                    "Trail",
-                    "How far behind the beam its afterglow reaches (turns)",
-                    0.12,
-                    (0.01, 1.0),
-                )
-                .limited(0.0, 1.0),
-                ParamSpec::int("blips", "Blips", "Number of targets on the screen", 10, (0, 40)),
-                ParamSpec::float(
-                    "blip_size",
-                    "Blip size",
-                    "Radius of a blip, as a fraction of the screen",
-                    0.025,
-                    (0.005, 0.1),
-                ),
-                ParamSpec::float(
-                    "blip_fade",
-                    "Blip fade",
-                    "How long a blip glows after the sweep (turns)",
-                    0.7,
-                    (0.05, 1.0),
-                )
-                .limited(0.0, 1.0),
-                ParamSpec::int("rings", "Range rings", "Circles marking range", 4, (0, 10)),
-                ParamSpec::int("seed", "Seed", "Where the blips are", 1, (0, 1000)).limited(0.0, u32::MAX as f32),
-                ParamSpec::color("phosphor", "Phosphor", "Color of the glow", Vec3::new(0.2, 1.0, 0.3)),
-                ParamSpec::color(
-                    "screen_color",
-                    "Screen color",
-                    "Color of the dark screen",
-                    Vec3::new(0.01, 0.03, 0.015),
-                ),
-                ParamSpec::color("bezel_color", "Bezel color", "Color outside the screen", Vec3::new(0.05, 0.05, 0.05)),
+                RADIUS.spec("Screen radius", "Radius of the round screen", 1.0, (0.1, 4.0)).with_unit("world units"),
+                SWEEP_SPEED.spec("Sweep speed", "Turns of the beam per second", 0.25, (0.0, 2.0)),
+                TRAIL
+                    .spec("Trail", "How far behind the beam its afterglow reaches (turns)", 0.12, (0.01, 1.0))
+                    .limited(0.0, 1.0),
+                BLIPS.spec("Blips", "Number of targets on the screen", 10, (0, 40)),
+                BLIP_SIZE.spec("Blip size", "Radius of a blip, as a fraction of the screen", 0.025, (0.005, 0.1)),
+                BLIP_FADE
+                    .spec("Blip fade", "How long a blip glows after the sweep (turns)", 0.7, (0.05, 1.0))
+                    .limited(0.0, 1.0),
+                RINGS.spec("Range rings", "Circles marking range", 4, (0, 10)),
+                SEED.spec("Seed", "Where the blips are", 1, (0, 1000)).limited(0.0, u32::MAX as f32),
+                PHOSPHOR.spec("Phosphor", "Color of the glow", Vec3::new(0.2, 1.0, 0.3)),
+                SCREEN_COLOR.spec("Screen color", "Color of the dark screen", Vec3::new(0.01, 0.03, 0.015)),
+                BEZEL_COLOR.spec("Bezel color", "Color outside the screen", Vec3::new(0.05, 0.05, 0.05)),
             ],
         }
     }
@@ -77,24 +70,24 @@ impl Texture for Radar {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
-        let mut rng = SplitMix64::new(params.int(s, "seed") as u64);
-        let blips = (0..params.int(s, "blips").clamp(0, 1000))
+        let mut rng = SplitMix64::new(params.read(s, SEED) as u64);
+        let blips = (0..params.read(s, BLIPS).clamp(0, 1000))
             .map(|_| {
                 let (r, a) = (rng.range(0.15, 0.92), rng.range(0.0, std::f32::consts::TAU));
                 Vec2::new(a.cos(), a.sin()) * r
             })
             .collect();
         Box::new(Prepared {
-            radius: params.float(s, "radius").abs().max(1e-4),
-            speed: params.float(s, "sweep_speed"),
-            trail: params.float(s, "trail").max(1e-3),
+            radius: params.read(s, RADIUS).abs().max(1e-4),
+            speed: params.read(s, SWEEP_SPEED),
+            trail: params.read(s, TRAIL).max(1e-3),
             blips,
-            blip_size: params.float(s, "blip_size").max(1e-4),
-            blip_fade: params.float(s, "blip_fade").max(1e-3),
-            rings: params.int(s, "rings").clamp(0, 100) as u32,
-            phosphor: params.color(s, "phosphor"),
-            screen: params.color(s, "screen_color"),
-            bezel: params.color(s, "bezel_color"),
+            blip_size: params.read(s, BLIP_SIZE).max(1e-4),
+            blip_fade: params.read(s, BLIP_FADE).max(1e-3),
+            rings: params.read(s, RINGS).clamp(0, 100) as u32,
+            phosphor: params.read(s, PHOSPHOR),
+            screen: params.read(s, SCREEN_COLOR),
+            bezel: params.read(s, BEZEL_COLOR),
         })
     }
 
@@ -176,7 +169,7 @@ mod tests {
         let mut p = ParamSet::defaults(&t.specs);
         p.set("blips", ParamValue::Int(1));
         let shader = t.prepare(&p);
-        let mut rng = SplitMix64::new(p.int(&t.specs, "seed") as u64);
+        let mut rng = SplitMix64::new(p.read(&t.specs, SEED) as u64);
         let (r, a) = (rng.range(0.15, 0.92), rng.range(0.0, std::f32::consts::TAU));
         let blip = Vec2::new(a.cos(), a.sin()) * r;
         let glow_at = |time: f32| {

@@ -7,8 +7,16 @@
 use glam::Vec3;
 
 use super::{Shader, Texture, texture_info};
+use crate::handle::{Float, Rgb};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const COLOR: Rgb = Rgb::new("color");
+const FADE: Float = Float::new("fade");
+const FADE_SPEED: Float = Float::new("fade_speed");
+const OPACITY: Float = Float::new("opacity");
 
 pub(crate) struct SolidFade {
     specs: Vec<ParamSpec>,
@@ -18,30 +26,23 @@ impl SolidFade {
     pub(crate) fn new() -> Self {
         Self {
             specs: vec![
-                ParamSpec::color("color", "Color", "The covering color", Vec3::new(0.8, 0.1, 0.1)),
-                ParamSpec::float(
-                    "fade",
-                    "Fade",
-                    "0 leaves the surface as it was, 1 covers it completely",
-                    1.0,
-                    (0.0, 1.0),
-                )
-                .limited(0.0, 1.0),
-                ParamSpec::float(
-                    "fade_speed",
+                COLOR.spec("Color", "The covering color", Vec3::new(0.8, 0.1, 0.1)),
+                FADE.spec("Fade", "0 leaves the surface as it was, 1 covers it completely", 1.0, (0.0, 1.0))
+                    .limited(0.0, 1.0),
+                FADE_SPEED.spec(
                     "Fade speed",
                     "Change of fade per second (animates a fade in or out)",
                     0.0,
                     (-1.0, 1.0),
                 ),
-                ParamSpec::float(
-                    "opacity",
-                    "Surface opacity",
-                    "Scales the opacity of the layers below: 1 keeps it, 0 makes the surface fully transparent",
-                    1.0,
-                    (0.0, 1.0),
-                )
-                .limited(0.0, 1.0),
+                OPACITY
+                    .spec(
+                        "Surface opacity",
+                        "Scales the opacity of the layers below: 1 keeps it, 0 makes the surface fully transparent",
+                        1.0,
+                        (0.0, 1.0),
+                    )
+                    .limited(0.0, 1.0),
             ],
         }
     }
@@ -60,10 +61,10 @@ impl Texture for SolidFade {
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         Box::new(Prepared {
-            color: params.color(s, "color"),
-            fade: params.float(s, "fade"),
-            speed: params.float(s, "fade_speed"),
-            opacity: params.float(s, "opacity"),
+            color: params.read(s, COLOR),
+            fade: params.read(s, FADE),
+            speed: params.read(s, FADE_SPEED),
+            opacity: params.read(s, OPACITY),
         })
     }
 

@@ -4,10 +4,18 @@
 
 use glam::{Vec2, Vec3};
 
+use super::common::BUMP;
 use crate::bump::RidgeProfile;
+use crate::handle::{Choose, Rgb};
 use crate::param::{ParamSet, ParamSpec};
 use crate::pattern::{Figure, FigureSample};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const PROJECTION: Choose<Projection> = Choose::new("projection");
+/// The color of the joints between tiles, which every tile texture declares.
+pub(crate) const JOINT_COLOR: Rgb = Rgb::new("joint_color");
 
 crate::choice::choice! {
     /// How a plane figure is laid on a solid: box mapping picks, per point,
@@ -33,8 +41,7 @@ enum Plane {
 
 /// The projection parameter (box mapping by default).
 pub(crate) fn projection_spec() -> ParamSpec {
-    ParamSpec::choice(
-        "projection",
+    PROJECTION.spec(
         "Projection",
         "How the flat pattern is laid on the shape: box picks the plane facing each point",
         Projection::Box,
@@ -144,10 +151,10 @@ impl<F: Figure> TileShader<F> {
         Self::new(
             figure,
             feature,
-            params.choice(specs, "projection"),
+            params.read(specs, PROJECTION),
             super::common::ridge(params, specs),
-            params.float(specs, "bump"),
-            params.color(specs, "joint_color"),
+            params.read(specs, BUMP),
+            params.read(specs, JOINT_COLOR),
             tile_color,
         )
     }

@@ -10,9 +10,18 @@ use super::{Shader, Texture, batch, texture_info};
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
+use crate::handle::{Float, Spline};
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Prefiltered, PreparedColorSpline};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const BUMP: Float = Float::new("bump");
+const COLORS: Spline = Spline::new("colors");
+const CONTRAST: Float = Float::new("contrast");
+const GLOW: Float = Float::new("glow");
+const SPEED: Float = Float::new("speed");
 
 pub(crate) struct TimeNoise {
     specs: Vec<ParamSpec>,
@@ -22,16 +31,14 @@ impl TimeNoise {
     pub(crate) fn new() -> Self {
         let mut specs = noise_specs(0.8, 6.0);
         specs.extend([
-            ParamSpec::float("speed", "Speed", "How fast the pattern churns (time units per second)", 0.3, (0.0, 3.0)),
-            ParamSpec::float(
-                "contrast",
+            SPEED.spec("Speed", "How fast the pattern churns (time units per second)", 0.3, (0.0, 3.0)),
+            CONTRAST.spec(
                 "Contrast",
                 "1 uses every color of the spline equally; higher favors its ends, lower its middle",
                 1.0,
                 (0.2, 5.0),
             ),
-            ParamSpec::spline(
-                "colors",
+            COLORS.spec(
                 "Colors",
                 "Color from the noise's low to high values",
                 ColorSpline::new(
@@ -45,15 +52,8 @@ impl TimeNoise {
                     ColorSpace::Oklab,
                 ),
             ),
-            ParamSpec::float(
-                "glow",
-                "Glow",
-                "Emission strength of the color (lava glows, clouds do not)",
-                0.0,
-                (0.0, 4.0),
-            ),
-            ParamSpec::float("bump", "Bump height", "Bump from the noise; 0 off", 0.0, (-0.1, 0.1))
-                .with_unit("world units"),
+            GLOW.spec("Glow", "Emission strength of the color (lava glows, clouds do not)", 0.0, (0.0, 4.0)),
+            BUMP.spec("Bump height", "Bump from the noise; 0 off", 0.0, (-0.1, 0.1)).with_unit("world units"),
         ]);
         Self { specs }
     }
@@ -83,18 +83,18 @@ impl Texture for TimeNoise {
         let f = fractal(params, s);
         let table = FilteredEqualizer::new(&f, Space::Four);
         table.full(); // measured now, not in the first pass
-        let colors = params.spline(s, "colors").prepare();
-        let contrast = params.float(s, "contrast").max(1e-3);
+        let colors = params.read(s, COLORS).prepare();
+        let contrast = params.read(s, CONTRAST).max(1e-3);
         let mapped = Prefiltered::new(|p| colors.eval(contrast_curve(p, contrast)));
         Box::new(Prepared {
             noise: f.prepare(),
             table,
-            speed: params.float(s, "speed"),
+            speed: params.read(s, SPEED),
             contrast,
             colors,
             mapped,
-            glow: params.float(s, "glow"),
-            bump: params.float(s, "bump"),
+            glow: params.read(s, GLOW),
+            bump: params.read(s, BUMP),
         })
     }
 

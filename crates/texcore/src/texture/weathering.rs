@@ -14,8 +14,13 @@ use super::{Shader, Texture, batch, texture_info};
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
+use crate::handle::Float;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+
+// The parameters, each id written once: a handle declares the spec and
+// reads the value back.
+const ALPHA: Float = Float::new("alpha");
 
 pub(crate) struct Weathering {
     specs: Vec<ParamSpec>,
@@ -24,8 +29,7 @@ pub(crate) struct Weathering {
 impl Weathering {
     pub(crate) fn new() -> Self {
         let mut specs = noise_specs(0.5, 6.0);
-        specs.push(ParamSpec::float(
-            "alpha",
+        specs.push(ALPHA.spec(
             "Strength (alpha)",
             "α in 1 + αF: how strongly the noise varies the color",
             0.4,
@@ -53,7 +57,7 @@ impl Texture for Weathering {
         Box::new(Prepared {
             noise: f.prepare(),
             table: FilteredEqualizer::new(&f, Space::Three),
-            alpha: params.float(&self.specs, "alpha"),
+            alpha: params.read(&self.specs, ALPHA),
         })
     }
 }
