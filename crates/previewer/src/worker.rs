@@ -6,8 +6,11 @@
 //! from the last finished one only in its light is relit from that render's
 //! kept surfaces, in milliseconds, without evaluating the material.
 
+use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::Duration;
+
+use eframe::egui::{Color32, ColorImage};
 
 use texcore::Material;
 use texcore::render::{Generation, Light, PassReport, RenderSettings, Scene, Shaded, render, render_keeping};
@@ -18,8 +21,9 @@ pub struct RenderedPass {
     pub generation: u64,
     /// Its report (step, samples, time).
     pub report: PassReport,
-    /// The image so far, sRGB.
-    pub image: eframe::egui::ColorImage,
+    /// The image so far, sRGB. Shared: a relit image's buffer goes back
+    /// to the worker for the next relight once the screen has taken it.
+    pub image: Arc<ColorImage>,
 }
 
 struct Job {
@@ -73,6 +77,18 @@ fn samples_of(image: &texcore::render::Image, step: usize) -> texcore::render::I
     texcore::render::Image { width: w, height: h, pixels }
 }
 
+/// `image` made ready to be written at `size`: the same buffer when no
+/// one else holds it any more (the screen has uploaded it) and its size
+/// fits, otherwise a new one.
+fn writable_image(image: &mut Option<Arc<ColorImage>>, size: [usize; 2]) -> &mut ColorImage {
+    let blank = || Arc::new(ColorImage::filled(size, Color32::BLACK));
+    if image.as_mut().is_none_or(|i| i.size != size || Arc::get_mut(i).is_none()) {
+        *image = Some(blank());
+    }
+    // Held here alone now: make_mut does not copy.
+    Arc::make_mut(image.get_or_insert_with(blank))
+}
+
 /// Handle to the render thread. Dropping it stops the thread without
 /// waiting for it.
 pub struct RenderWorker {
@@ -97,6 +113,10 @@ impl RenderWorker {
             // what they depend on: a job that differs only in its light is
             // relit from them instead of rendered again.
             let mut kept: Option<(Material, Scene, usize, Shaded)> = None;
+            // The last relit image: the next relight writes into it again
+            // once the screen has uploaded it (a fresh 1024² buffer is 4 MB
+            // of memory touched for the first time, a few ms of the relight).
+            let mut relit: Option<Arc<ColorImage>> = None;
             while let Ok(mut job) = job_rx.recv() {
                 // Only the newest request matters.
                 while let Ok(newer) = job_rx.try_recv() {
@@ -142,8 +162,8 @@ impl RenderWorker {
                         image
                     };
                     // Opaque colors, straight into the texture's pixels.
-                    let pixels = image.map_srgb8(|[r, g, b]| eframe::egui::Color32::from_rgb(r, g, b));
-                    let image = eframe::egui::ColorImage::new([image.width, image.height], pixels);
+                    let pixels = image.map_srgb8(|[r, g, b]| Color32::from_rgb(r, g, b));
+                    let image = Arc::new(ColorImage::new([image.width, image.height], pixels));
                     let _ = pass_tx.send(RenderedPass { generation: job.generation, report: *report, image });
                     if let Some(ctx) = &repaint {
                         ctx.request_repaint();
@@ -166,9 +186,15 @@ impl RenderWorker {
                         kept.as_ref().filter(|(m, s, size, _)| *m == effective && *s == unlit && *size == job.size)
                 {
                     let start = std::time::Instant::now();
-                    let image = shaded.relight(&job.scene.light);
+                    let image = writable_image(&mut relit, [shaded.width, shaded.height]);
+                    shaded.relight_srgba8_into(&job.scene.light, bytemuck::cast_slice_mut(&mut image.pixels));
                     let report = PassReport { pass: 0, step: 1, new_samples: 0, elapsed: start.elapsed(), last: true };
-                    send(&report, &image);
+                    if let Some(image) = &relit {
+                        let _ = pass_tx.send(RenderedPass { generation: job.generation, report, image: image.clone() });
+                    }
+                    if let Some(ctx) = &repaint {
+                        ctx.request_repaint();
+                    }
                     continue;
                 }
                 // The tile shape shows what `bake --mapping tile` writes:
@@ -179,6 +205,10 @@ impl RenderWorker {
                     job.material.prepare()
                 };
                 let keep = job.mode == Mode::Still;
+                // The old surfaces describe another material: freed now,
+                // not after the render, where freeing 64 MB delayed the
+                // first relight.
+                kept = None;
                 if let Ok((_, Some(shaded))) = render_keeping(&prepared, &job.scene, &settings, cancel, &mut send, keep)
                 {
                     kept = Some((effective, unlit, job.size, shaded));

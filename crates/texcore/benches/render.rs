@@ -83,6 +83,12 @@ fn relight(c: &mut Criterion) {
     // What the previewer does with every pass: 8-bit sRGB for the screen.
     let relit = shaded.relight(&moved);
     group.bench_function("granite/to sRGB bytes", |b| b.iter(|| relit.to_srgba8()));
+    // What the previewer does when the light moves: relit straight into
+    // the screen texture's bytes, reused from one relight to the next.
+    let mut screen = vec![[0u8; 4]; 1024 * 1024];
+    group.bench_function("granite/relight to sRGB bytes", |b| {
+        b.iter(|| shaded.relight_srgba8_into(&moved, &mut screen))
+    });
     let relit_scene = Scene { light: moved, ..scene };
     group.bench_function("granite/render again", |b| {
         b.iter(|| render(&material, &relit_scene, &settings, None, &mut |_, _| {}).expect("not cancelled"));

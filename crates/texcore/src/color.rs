@@ -3,6 +3,9 @@
 
 use glam::Vec3;
 
+#[cfg(target_arch = "x86_64")]
+mod srgb8_x86;
+
 /// sRGB transfer function: linear [0, 1] to encoded [0, 1].
 #[must_use]
 pub fn linear_to_srgb(c: f32) -> f32 {
@@ -25,12 +28,76 @@ pub fn linear_to_srgb(c: f32) -> f32 {
 #[inline]
 #[must_use]
 pub fn linear_to_srgb8(c: f32) -> u8 {
-    let (codes, steps) = srgb8_tables();
+    srgb8_code(c, srgb8_tables()) as u8
+}
+
+/// The 8-bit sRGB codes of many linear values at once: `out[i]` receives
+/// [`linear_to_srgb8`]`(values[i])`, the same codes, converted with the
+/// vector instructions the processor has (the table lookups become
+/// gathers). Converting a 1024² preview image one value at a time cost
+/// more than relighting it.
+///
+/// ```
+/// use texcore::color::{linear_to_srgb8, linear_to_srgb8_slice};
+/// let values = [0.0, 0.2, 0.5, 1.0, -1.0, f32::NAN];
+/// let mut codes = [0u8; 6];
+/// linear_to_srgb8_slice(&values, &mut codes);
+/// assert_eq!(codes, values.map(linear_to_srgb8));
+/// ```
+///
+/// # Panics
+/// When `out` is shorter than `values`.
+pub fn linear_to_srgb8_slice(values: &[f32], out: &mut [u8]) {
+    assert!(out.len() >= values.len(), "{} codes for {} values", out.len(), values.len());
+    srgb8_lanes(values, &mut out[..values.len()], srgb8_tables());
+}
+
+crate::simd::multiversion! {
+    fn srgb8_lanes<>(values: &[f32], out: &mut [u8], tables: &Srgb8Tables) {
+        let mut values = values.chunks_exact(16);
+        let mut outs = out.chunks_exact_mut(16);
+        for (v, o) in (&mut values).zip(&mut outs) {
+            let lanes: &[f32; 16] = v.try_into().unwrap_or(&[0.0; 16]);
+            for (o, code) in o.iter_mut().zip(srgb8_codes(lanes, tables)) {
+                *o = code as u8;
+            }
+        }
+        // The last short chunk, padded.
+        let mut lanes = [0.0f32; 16];
+        lanes[..values.remainder().len()].copy_from_slice(values.remainder());
+        for (o, code) in outs.into_remainder().iter_mut().zip(srgb8_codes(&lanes, tables)) {
+            *o = code as u8;
+        }
+    }
+}
+
+/// The codes of 16 values ([`srgb8_code`] of each), with vector gathers
+/// where the processor has them.
+#[inline(always)]
+pub(crate) fn srgb8_codes(values: &[f32; 16], tables: &Srgb8Tables) -> [u32; 16] {
+    #[cfg(target_arch = "x86_64")]
+    match crate::simd::current_level() {
+        // SAFETY: current_level never exceeds what the processor has.
+        crate::simd::SimdLevel::Avx512 => return unsafe { srgb8_x86::srgb8_codes_avx512(values, tables) },
+        // SAFETY: as above.
+        crate::simd::SimdLevel::Avx2 => return unsafe { srgb8_x86::srgb8_codes_avx2(values, tables) },
+        crate::simd::SimdLevel::Scalar => {}
+    }
+    values.map(|c| srgb8_code(c, tables))
+}
+
+/// The code of `c` from the bucket tables, branch-free (see
+/// [`linear_to_srgb8`]).
+#[inline(always)]
+pub(crate) fn srgb8_code(c: f32, (codes, steps): &Srgb8Tables) -> u32 {
     // NaN, negatives and everything below the first step (at 1.5e-4) are
     // 0; 1 and above are 255.
     let inside = (SRGB8_FIRST_BUCKET..1.0).contains(&c);
-    let b = if inside { ((c.to_bits() >> 15) - (SRGB8_FIRST_BUCKET.to_bits() >> 15)) as usize } else { 0 };
-    let code = codes[b] + u8::from(c >= steps[b]);
+    let b = if inside { (c.to_bits() >> 15).wrapping_sub(SRGB8_FIRST_BUCKET.to_bits() >> 15) } else { 0 };
+    // Inside, b is below SRGB8_BUCKETS already; the min lets the compiler
+    // drop the bounds check, so the lookups vectorize.
+    let b = (b as usize).min(SRGB8_BUCKETS - 1);
+    let code = codes[b] + u32::from(c >= steps[b]);
     if inside {
         code
     } else if c >= 1.0 {
@@ -48,13 +115,16 @@ const SRGB8_FIRST_BUCKET: f32 = 1.0 / 8192.0;
 pub const SRGB8_BUCKETS: usize = 13 * 256;
 
 /// For each bucket, the code at its start (the steps at or below it) and
-/// the one step inside it, or +∞ when none is.
-fn srgb8_tables() -> &'static ([u8; SRGB8_BUCKETS], [f32; SRGB8_BUCKETS]) {
-    static TABLES: std::sync::OnceLock<([u8; SRGB8_BUCKETS], [f32; SRGB8_BUCKETS])> = std::sync::OnceLock::new();
+/// the one step inside it, or +∞ when none is. The codes are 32-bit, the
+/// width a vector gather loads.
+pub(crate) type Srgb8Tables = ([u32; SRGB8_BUCKETS], [f32; SRGB8_BUCKETS]);
+
+pub(crate) fn srgb8_tables() -> &'static Srgb8Tables {
+    static TABLES: std::sync::OnceLock<Srgb8Tables> = std::sync::OnceLock::new();
     TABLES.get_or_init(|| {
         let steps: Vec<f32> = (0..255).map(|k| srgb_to_linear((k as f32 + 0.5) / 255.0)).collect();
         let start = |b: usize| f32::from_bits(SRGB8_FIRST_BUCKET.to_bits() + ((b as u32) << 15));
-        let codes = std::array::from_fn(|b| steps.partition_point(|&s| s <= start(b)) as u8);
+        let codes = std::array::from_fn(|b| steps.partition_point(|&s| s <= start(b)) as u32);
         let inside = std::array::from_fn(|b| {
             let k = steps.partition_point(|&s| s <= start(b));
             steps.get(k).copied().filter(|&s| s < start(b + 1)).unwrap_or(f32::INFINITY)
@@ -164,8 +234,19 @@ mod tests {
             values.extend([s, f32::from_bits(s.to_bits() - 1), f32::from_bits(s.to_bits() + 1)]);
         }
         values.extend([-0.0, -1.0, 1.0, 1.5, f32::MIN_POSITIVE, f32::INFINITY, f32::NEG_INFINITY, f32::NAN]);
-        for c in values {
+        for &c in &values {
             assert_eq!(linear_to_srgb8(c), reference(c), "{c:e}");
+        }
+        // Many at once, with vector gathers: the same codes at every SIMD
+        // level, a last short chunk included.
+        let one_by_one: Vec<u8> = values.iter().map(|&c| reference(c)).collect();
+        for level in crate::simd::available_levels() {
+            let mut codes = vec![0u8; values.len()];
+            crate::simd::with_forced_level(level, || linear_to_srgb8_slice(&values, &mut codes));
+            assert!(!values.len().is_multiple_of(16), "the test covers a short chunk");
+            for (i, (a, b)) in codes.iter().zip(&one_by_one).enumerate() {
+                assert_eq!(a, b, "{level:?}: {:e}", values[i]);
+            }
         }
         // No bucket holds two steps, so one compare finishes every code.
         let start = |b: usize| f32::from_bits(SRGB8_FIRST_BUCKET.to_bits() + ((b as u32) << 15));
@@ -175,6 +256,25 @@ mod tests {
             assert!(held <= 1, "bucket {b} holds {held} steps");
         }
         assert!(steps[0] > SRGB8_FIRST_BUCKET, "below the first bucket every code is 0");
+    }
+
+    #[test]
+    fn srgb8_codes_many_at_once_equal_the_steps_all_over_0_to_1() {
+        let steps: [f32; 255] = std::array::from_fn(|k| srgb_to_linear((k as f32 + 0.5) / 255.0));
+        let reference = |c: f32| steps.partition_point(|&step| step <= c) as u8;
+        // Every 61st float from 0 to 1 (17 million), and the 400 floats
+        // around every step, where the codes change.
+        let mut values: Vec<f32> = (0..1.0f32.to_bits()).step_by(61).map(f32::from_bits).collect();
+        for &s in &steps {
+            values.extend((s.to_bits() - 200..s.to_bits() + 200).map(f32::from_bits));
+        }
+        for level in crate::simd::available_levels() {
+            let mut codes = vec![0u8; values.len()];
+            crate::simd::with_forced_level(level, || linear_to_srgb8_slice(&values, &mut codes));
+            for (&c, &code) in values.iter().zip(&codes) {
+                assert_eq!(code, reference(c), "{level:?}: {c:e}");
+            }
+        }
     }
 
     #[test]

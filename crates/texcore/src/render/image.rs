@@ -4,7 +4,7 @@ use glam::Vec3;
 
 use rayon::prelude::*;
 
-use crate::color::linear_to_srgb8;
+use crate::color::linear_to_srgb8_slice;
 
 /// A rendered image, row 0 at the top, linear RGB.
 #[derive(Clone, Debug, PartialEq)]
@@ -34,20 +34,13 @@ impl Image {
     /// converted in parallel: the previewer converts every pass.
     #[must_use]
     pub fn to_srgba8(&self) -> Vec<u8> {
-        let mut out = vec![255u8; self.pixels.len() * 4];
-        out.par_chunks_mut(4 * 1024).zip(self.pixels.par_chunks(1024)).for_each(|(bytes, pixels)| {
-            for (px, p) in bytes.chunks_exact_mut(4).zip(pixels) {
-                px[0] = linear_to_srgb8(p.x);
-                px[1] = linear_to_srgb8(p.y);
-                px[2] = linear_to_srgb8(p.z);
-            }
-        });
-        out
+        self.map_srgb8(|[r, g, b]| [r, g, b, 255]).into_flattened()
     }
 
     /// Each pixel's sRGB bytes made into a `T` by `make`, converted in
-    /// parallel: a screen texture's pixels without an intermediate byte
-    /// buffer.
+    /// parallel and with vector instructions
+    /// ([`crate::color::linear_to_srgb8_slice`]): a screen texture's
+    /// pixels without an intermediate byte buffer.
     ///
     /// ```
     /// use texcore::render::Image;
@@ -56,10 +49,28 @@ impl Image {
     /// ```
     #[must_use]
     pub fn map_srgb8<T: Send>(&self, make: impl Fn([u8; 3]) -> T + Sync + Send) -> Vec<T> {
-        self.pixels
-            .par_iter()
-            .map(|p| make([linear_to_srgb8(p.x), linear_to_srgb8(p.y), linear_to_srgb8(p.z)]))
-            .collect()
+        const CHUNK: usize = 1024;
+        let mut out = Vec::with_capacity(self.pixels.len());
+        out.spare_capacity_mut()[..self.pixels.len()]
+            .par_chunks_mut(CHUNK)
+            .zip(self.pixels.par_chunks(CHUNK))
+            .for_each(|(out, pixels)| {
+                let mut linear = [0.0f32; 3 * CHUNK];
+                for (l, p) in linear.chunks_exact_mut(3).zip(pixels) {
+                    l.copy_from_slice(&p.to_array());
+                }
+                let mut codes = [0u8; 3 * CHUNK];
+                let n = 3 * pixels.len();
+                linear_to_srgb8_slice(&linear[..n], &mut codes[..n]);
+                for (o, c) in out.iter_mut().zip(codes.chunks_exact(3)) {
+                    o.write(make([c[0], c[1], c[2]]));
+                }
+            });
+        // SAFETY: the loop above wrote every one of the first
+        // `pixels.len()` elements (the chunks of `out` and of the pixels
+        // pair up one to one).
+        unsafe { out.set_len(self.pixels.len()) };
+        out
     }
 
     /// Whether every pixel is the same (a degenerate render).

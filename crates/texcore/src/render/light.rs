@@ -131,61 +131,81 @@ impl Pixels for RaysAndSurfaces<'_> {
 /// Pixels lit together: a multiple of every vector width.
 pub const LANES: usize = 16;
 
-/// A lane-major copy of [`LANES`] pixels: each field one array, so the
-/// loop over lanes reads and writes contiguous memory and vectorizes.
-#[derive(Clone, Copy, Default)]
-struct Lanes {
+/// The surfaces of [`LANES`] pixels and their view directions,
+/// lane-major: each field one array, so the loop over lanes reads and
+/// writes contiguous memory and vectorizes. A relight keeps a finished
+/// render's surfaces in this form, so lighting them again needs no
+/// transposition.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct SurfaceLanes {
     rays: [[f32; LANES]; 3],
     normals: [[f32; LANES]; 3],
     colors: [[f32; LANES]; 3],
     emissions: [[f32; LANES]; 3],
-    backgrounds: [[f32; LANES]; 3],
     opacities: [f32; LANES],
     roughnesses: [f32; LANES],
     speculars: [f32; LANES],
 }
 
+/// Three channels of [`LANES`] pixels, lane-major.
+pub(crate) type ColorLanes = [[f32; LANES]; 3];
+
+impl SurfaceLanes {
+    /// Puts the pixel seen along `ray_dir` with `surface` in lane `k`.
+    #[inline(always)]
+    pub(crate) fn set(&mut self, k: usize, ray_dir: Vec3, surface: &Surface) {
+        put(&mut self.rays, k, ray_dir);
+        put(&mut self.normals, k, surface.normal);
+        put(&mut self.colors, k, surface.color);
+        put(&mut self.emissions, k, surface.emission);
+        self.opacities[k] = surface.opacity;
+        self.roughnesses[k] = surface.roughness;
+        self.speculars[k] = surface.specular;
+    }
+
+    /// [`Light::lit`] of every lane over its background, the unused lanes
+    /// of a short chunk included (they light zeros, harmlessly).
+    #[inline(always)]
+    pub(crate) fn lit(&self, light: &Light, backgrounds: &ColorLanes) -> ColorLanes {
+        let mut shown = [[0.0f32; LANES]; 3];
+        for k in 0..LANES {
+            let surface = Surface {
+                color: get(&self.colors, k),
+                normal: get(&self.normals, k),
+                emission: get(&self.emissions, k),
+                opacity: self.opacities[k],
+                height: 0.0,
+                roughness: self.roughnesses[k],
+                specular: self.speculars[k],
+            };
+            put(&mut shown, k, light.lit(get(&self.rays, k), &surface, get(backgrounds, k)));
+        }
+        shown
+    }
+}
+
+/// Sets lane `k` of `arrays` to `v`.
 #[inline(always)]
-fn put(arrays: &mut [[f32; LANES]; 3], k: usize, v: Vec3) {
+pub(crate) fn put(arrays: &mut ColorLanes, k: usize, v: Vec3) {
     (arrays[0][k], arrays[1][k], arrays[2][k]) = (v.x, v.y, v.z);
 }
 
+/// Lane `k` of `arrays`.
 #[inline(always)]
-fn get(arrays: &[[f32; LANES]; 3], k: usize) -> Vec3 {
+pub(crate) fn get(arrays: &ColorLanes, k: usize) -> Vec3 {
     Vec3::new(arrays[0][k], arrays[1][k], arrays[2][k])
 }
 
 crate::simd::multiversion! {
     fn lit_lanes<P: Pixels>(light: &Light, pixels: &P, out: &mut [Vec3]) {
         for (c, chunk) in out.chunks_mut(LANES).enumerate() {
-            let mut lanes = Lanes::default();
+            let (mut lanes, mut backgrounds) = (SurfaceLanes::default(), [[0.0f32; LANES]; 3]);
             for (k, bg) in chunk.iter().enumerate() {
                 let i = c * LANES + k;
-                let s = pixels.surface(i);
-                put(&mut lanes.rays, k, pixels.ray_dir(i));
-                put(&mut lanes.normals, k, s.normal);
-                put(&mut lanes.colors, k, s.color);
-                put(&mut lanes.emissions, k, s.emission);
-                put(&mut lanes.backgrounds, k, *bg);
-                lanes.opacities[k] = s.opacity;
-                lanes.roughnesses[k] = s.roughness;
-                lanes.speculars[k] = s.specular;
+                lanes.set(k, pixels.ray_dir(i), pixels.surface(i));
+                put(&mut backgrounds, k, *bg);
             }
-            // Every lane, the unused ones of a last short chunk included
-            // (they light zeros, harmlessly).
-            let mut shown = [[0.0f32; LANES]; 3];
-            for k in 0..LANES {
-                let surface = Surface {
-                    color: get(&lanes.colors, k),
-                    normal: get(&lanes.normals, k),
-                    emission: get(&lanes.emissions, k),
-                    opacity: lanes.opacities[k],
-                    height: 0.0,
-                    roughness: lanes.roughnesses[k],
-                    specular: lanes.speculars[k],
-                };
-                put(&mut shown, k, light.lit(get(&lanes.rays, k), &surface, get(&lanes.backgrounds, k)));
-            }
+            let shown = lanes.lit(light, &backgrounds);
             for (k, px) in chunk.iter_mut().enumerate() {
                 *px = get(&shown, k);
             }

@@ -8,10 +8,11 @@ use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
 use super::image::Image;
-use super::light::{LANES, Light, Pixels, RaysAndSurfaces};
+use super::light::{ColorLanes, LANES, Light, Pixels, RaysAndSurfaces, SurfaceLanes, get, put};
 use super::scene::{Camera, Geometry, Hit, intersect, sphere_hit};
 use super::view::{Channel, View, into_view, map_point};
 use crate::bump::BumpMethod;
+use crate::color::{linear_to_srgb8, srgb8_codes};
 use crate::material::PreparedMaterial;
 use crate::shading::{ShadingContext, Surface};
 use crate::uv::SurfacePoint;
@@ -215,9 +216,18 @@ crate::simd::multiversion! {
     }
 }
 
-/// The checkerboard behind transparent surfaces, linear RGB.
+/// The checkerboard behind transparent surfaces, linear RGB: its two
+/// colors, dark and light.
+const BACKGROUNDS: [Vec3; 2] = [Vec3::splat(0.05), Vec3::splat(0.1)];
+
+/// Which of the [`BACKGROUNDS`] shows at pixel (x, y): 12-pixel squares.
+fn background_square(x: usize, y: usize) -> usize {
+    (x / 12 + y / 12) % 2
+}
+
+/// The checkerboard behind transparent surfaces at pixel (x, y).
 fn background(x: usize, y: usize) -> Vec3 {
-    if (x / 12 + y / 12).is_multiple_of(2) { Vec3::splat(0.05) } else { Vec3::splat(0.1) }
+    BACKGROUNDS[background_square(x, y)]
 }
 
 impl<'a> Frame<'a> {
@@ -323,14 +333,14 @@ impl<'a> Frame<'a> {
         self.shade_samples_keeping(samples, None)
     }
 
-    /// [`Frame::shade_samples`], also pushing each hit's view direction
-    /// and surface onto `kept` when given (for relighting). The colors and
+    /// [`Frame::shade_samples`], also appending each hit's view direction
+    /// and surface to `kept` when given (for relighting). The colors and
     /// the kept surfaces are separate arrays, so a render that keeps
-    /// nothing moves 24 bytes a sample, not the 100 of a kept one.
+    /// nothing moves 24 bytes a sample, not the 88 of a kept one.
     fn shade_samples_keeping(
         &self,
         samples: &[(usize, usize, usize, f32, f32)],
-        mut kept: Option<&mut Vec<(usize, ShadedPixel)>>,
+        mut kept: Option<&mut Vec<KeptLanes>>,
     ) -> Vec<(usize, Vec3)> {
         let mut out: Vec<(usize, Vec3)> = samples.iter().map(|&(i, x, y, _, _)| (i, background(x, y))).collect();
         let Contexts { ctxs, frames, which } = self.contexts(samples.iter().map(|&(_, _, _, px, py)| (px, py)));
@@ -351,7 +361,8 @@ impl<'a> Frame<'a> {
         for (j, &k) in which.iter().enumerate() {
             out[k].1 = shown[j];
             if let Some(kept) = kept.as_deref_mut() {
-                kept.push((out[k].0, ShadedPixel { ray_dir: rays[j], surface: surfaces[j] }));
+                let (_, x, y, _, _) = samples[k];
+                KeptLanes::append(kept, out[k].0, background_square(x, y), rays[j], &surfaces[j]);
             }
         }
         out
@@ -371,27 +382,140 @@ fn show_batch<P: Pixels>(scene: &Scene, basis: [Vec3; 3], pixels: &P, out: &mut 
     }
 }
 
-/// What the light needs of one pixel's hit: the view direction and the
-/// shaded surface.
+/// Up to [`LANES`] kept pixels of one tile, lane-major as the light
+/// takes them: their row-major indices ([`KeptLanes::UNUSED`] in the
+/// unused lanes of a tile's last chunk) and their surfaces: 64 bytes a
+/// pixel, read once per relight.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ShadedPixel {
-    /// The primary ray's direction.
-    pub ray_dir: Vec3,
-    /// The material's surface there.
-    pub surface: Surface,
+struct KeptLanes {
+    index: [u32; LANES],
+    /// Bit k: which of the [`BACKGROUNDS`] lies behind lane k (a
+    /// transparent surface shows it).
+    squares: u16,
+    surfaces: SurfaceLanes,
 }
 
-/// A run of kept pixels, lit as a batch.
-struct Kept<'a>(&'a [(usize, ShadedPixel)]);
+impl KeptLanes {
+    /// The index of a lane that holds no pixel.
+    const UNUSED: u32 = u32::MAX;
 
-impl Pixels for Kept<'_> {
+    /// Appends pixel `index`, seen along `ray_dir` with `surface`, to the
+    /// last chunk of `kept` (a new one when it is full).
+    fn append(kept: &mut Vec<Self>, index: usize, square: usize, ray_dir: Vec3, surface: &Surface) {
+        let full = kept.last().is_none_or(|c| c.index[LANES - 1] != Self::UNUSED);
+        if full {
+            kept.push(Self { index: [Self::UNUSED; LANES], squares: 0, surfaces: SurfaceLanes::default() });
+        }
+        if let Some(chunk) = kept.last_mut() {
+            let k = chunk.index.iter().position(|&i| i == Self::UNUSED).unwrap_or(0);
+            // Renders that keep surfaces have fewer than u32::MAX pixels
+            // (render_keeping checks).
+            chunk.index[k] = index as u32;
+            chunk.squares |= u16::from(square == 1) << k;
+            chunk.surfaces.set(k, ray_dir, surface);
+        }
+    }
+
+    /// How many lanes hold a pixel.
+    fn len(&self) -> usize {
+        self.index.iter().filter(|&&i| i != Self::UNUSED).count()
+    }
+}
+
+/// Where a band of relit pixels goes: linear colors ([`Image`]) or the
+/// screen's sRGB bytes. The band holds its backgrounds before the kept
+/// chunks are lit over them.
+trait RelitBand {
+    /// The band's pixel at row-major image index `i` set to background
+    /// `square` (an index into [`BACKGROUNDS`]).
+    fn background(&mut self, i: usize, square: usize);
+    /// Lane `k` of `shown` stored at band pixel `i` for every lane `k`
+    /// whose index `i` is not [`KeptLanes::UNUSED`].
+    fn store(&mut self, index: &[u32; LANES], shown: &ColorLanes);
+}
+
+/// A band of a linear image, starting at row-major index `start`.
+struct LinearBand<'a> {
+    pixels: &'a mut [Vec3],
+    start: usize,
+}
+
+impl RelitBand for LinearBand<'_> {
     #[inline(always)]
-    fn ray_dir(&self, i: usize) -> Vec3 {
-        self.0[i].1.ray_dir
+    fn background(&mut self, i: usize, square: usize) {
+        self.pixels[i - self.start] = BACKGROUNDS[square];
     }
     #[inline(always)]
-    fn surface(&self, i: usize) -> &Surface {
-        &self.0[i].1.surface
+    fn store(&mut self, index: &[u32; LANES], shown: &ColorLanes) {
+        for (k, &i) in index.iter().enumerate() {
+            if i != KeptLanes::UNUSED {
+                self.pixels[i as usize - self.start] = get(shown, k);
+            }
+        }
+    }
+}
+
+/// A band of opaque sRGB pixels (RGBA bytes), starting at row-major
+/// index `start`: the lit colors encoded lane by lane as they come, so
+/// no linear image is written and read again.
+struct Srgba8Band<'a> {
+    pixels: &'a mut [[u8; 4]],
+    start: usize,
+    tables: &'static crate::color::Srgb8Tables,
+    /// The [`BACKGROUNDS`], encoded.
+    backgrounds: [[u8; 4]; 2],
+}
+
+impl RelitBand for Srgba8Band<'_> {
+    #[inline(always)]
+    fn background(&mut self, i: usize, square: usize) {
+        self.pixels[i - self.start] = self.backgrounds[square];
+    }
+    #[inline(always)]
+    fn store(&mut self, index: &[u32; LANES], shown: &ColorLanes) {
+        let [r, g, b] = shown;
+        let codes = [srgb8_codes(r, self.tables), srgb8_codes(g, self.tables), srgb8_codes(b, self.tables)];
+        for (k, &i) in index.iter().enumerate() {
+            if i != KeptLanes::UNUSED {
+                self.pixels[i as usize - self.start] = [codes[0][k] as u8, codes[1][k] as u8, codes[2][k] as u8, 255];
+            }
+        }
+    }
+}
+
+crate::simd::multiversion! {
+    /// Lights the kept chunks of one band of rows into `band`, the pixels
+    /// no chunk covers left as they are.
+    fn relight_band<B: RelitBand>(light: &Light, chunks: &[KeptLanes], band: &mut B) {
+        for (c, chunk) in chunks.iter().enumerate() {
+            // The kept chunks are read once per relight, straight from
+            // memory: ask for the next one while this one is lit (the
+            // hardware's prefetcher stops at page boundaries).
+            if let Some(next) = chunks.get(c + 1) {
+                prefetch(next);
+            }
+            let mut backgrounds: ColorLanes = [[0.0; LANES]; 3];
+            for k in 0..LANES {
+                put(&mut backgrounds, k, BACKGROUNDS[usize::from(chunk.squares >> k & 1)]);
+            }
+            let shown = chunk.surfaces.lit(light, &backgrounds);
+            band.store(&chunk.index, &shown);
+        }
+    }
+}
+
+/// Asks the processor to bring `value`'s cache lines in, without waiting.
+#[inline(always)]
+fn prefetch<T>(value: &T) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        let start = std::ptr::from_ref(value).cast::<i8>();
+        for line in (0..size_of::<T>()).step_by(64) {
+            // SAFETY: SSE is part of x86_64, and a prefetch never faults,
+            // whatever the address.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(start.wrapping_add(line)) };
+        }
     }
 }
 
@@ -409,30 +533,24 @@ pub struct Shaded {
     pub scene: Scene,
     /// The view's right, up and toward-the-viewer directions.
     pub basis: [Vec3; 3],
-    /// The covered pixels (by row-major index) in the batches the passes
-    /// shaded them in, each pixel once; the others show the background.
-    /// Kept as they came: putting a 1024² render's surfaces in row order
-    /// cost more than lighting them.
-    batches: Vec<Vec<(usize, ShadedPixel)>>,
-    /// For each band of [`TILE`] rows, the batches in it (a batch is one
-    /// tile's pixels), so bands are relit in parallel, each in place.
+    /// The covered pixels in the batches the passes shaded them in (a
+    /// batch is one tile's pixels), each pixel once; the others show the
+    /// background. Kept as they came: putting a 1024² render's surfaces
+    /// in row order cost more than lighting them.
+    batches: Vec<Vec<KeptLanes>>,
+    /// For each band of [`TILE`] rows, the batches in it, so bands are
+    /// relit in parallel, each in place.
     bands: Vec<Vec<usize>>,
 }
 
 impl Shaded {
     /// The kept surfaces of a `width` × `height` render in `scene`, as the
     /// passes shaded them: batches in any order, each pixel once.
-    fn new(
-        width: usize,
-        height: usize,
-        batches: Vec<Vec<(usize, ShadedPixel)>>,
-        scene: Scene,
-        basis: [Vec3; 3],
-    ) -> Self {
+    fn new(width: usize, height: usize, batches: Vec<Vec<KeptLanes>>, scene: Scene, basis: [Vec3; 3]) -> Self {
         let mut bands = vec![Vec::new(); height.div_ceil(TILE)];
         for (b, batch) in batches.iter().enumerate() {
-            if let Some((i, _)) = batch.first() {
-                bands[i / width.max(1) / TILE].push(b);
+            if let Some(chunk) = batch.first() {
+                bands[chunk.index[0] as usize / width.max(1) / TILE].push(b);
             }
         }
         Self { width, height, scene, basis, batches, bands }
@@ -441,37 +559,67 @@ impl Shaded {
     /// How many pixels the shape covers.
     #[must_use]
     pub fn covered(&self) -> usize {
-        self.batches.iter().map(Vec::len).sum()
+        self.batches.iter().flatten().map(KeptLanes::len).sum()
     }
 
     /// The image under `light`: equal, bit for bit, to rendering the
     /// material with that light at pixel level (no antialiasing).
     #[must_use]
     pub fn relight(&self, light: &Light) -> Image {
-        let scene = Scene { light: *light, ..self.scene };
         let mut image = Image::new(self.width, self.height);
+        self.relight_into(light, &mut image);
+        image
+    }
+
+    /// [`Shaded::relight`] into `image`, resized to fit: a caller that
+    /// relights again and again (the light being dragged) reuses one
+    /// buffer instead of touching fresh memory every time.
+    pub fn relight_into(&self, light: &Light, image: &mut Image) {
+        (image.width, image.height) = (self.width, self.height);
+        image.pixels.resize(self.width * self.height, Vec3::ZERO);
+        self.relight_bands(light, &mut image.pixels, |pixels, start| LinearBand { pixels, start });
+    }
+
+    /// The image under `light` as the screen shows it: opaque sRGB pixels
+    /// (RGBA bytes, row-major) into `pixels`. Equal to [`Shaded::relight`]
+    /// then [`Image::to_srgba8`], without the linear image between them,
+    /// into the caller's buffer (a screen texture's, reused).
+    ///
+    /// # Panics
+    /// When `pixels` does not hold `width × height` pixels.
+    pub fn relight_srgba8_into(&self, light: &Light, pixels: &mut [[u8; 4]]) {
+        assert_eq!(pixels.len(), self.width * self.height, "a {}×{} image", self.width, self.height);
+        let tables = crate::color::srgb8_tables();
+        let backgrounds = BACKGROUNDS.map(|c| {
+            let [r, g, b] = c.to_array().map(linear_to_srgb8);
+            [r, g, b, 255]
+        });
+        self.relight_bands(light, pixels, |pixels, start| Srgba8Band { pixels, start, tables, backgrounds });
+    }
+
+    /// Relights `pixels` band by band in parallel, `band` making each
+    /// band's writer: the background, then each of the band's batches lit
+    /// over it in place.
+    fn relight_bands<'a, P: Send + 'a, B: RelitBand>(
+        &self,
+        light: &Light,
+        pixels: &'a mut [P],
+        band: impl Fn(&'a mut [P], usize) -> B + Sync,
+    ) {
         let w = self.width.max(1);
-        // Band by band in parallel: the background, then each of the
-        // band's batches lit over it in place.
-        image.pixels.par_chunks_mut(TILE * w).zip(&self.bands).enumerate().for_each(|(band, (pixels, batches))| {
-            let start = band * TILE * w;
-            for (r, row) in pixels.chunks_mut(w).enumerate() {
-                for (x, px) in row.iter_mut().enumerate() {
-                    *px = background(x, band * TILE + r);
+        pixels.par_chunks_mut(TILE * w).zip(&self.bands).enumerate().for_each(|(b, (pixels, batches))| {
+            let start = b * TILE * w;
+            let rows = pixels.len() / w;
+            let mut out = band(pixels, start);
+            for r in 0..rows {
+                for x in 0..w {
+                    out.background(start + r * w + x, background_square(x, b * TILE + r));
                 }
             }
-            let mut shown = Vec::new();
-            for &b in batches {
-                let batch = &self.batches[b];
-                shown.clear();
-                shown.extend(batch.iter().map(|(i, _)| pixels[i - start]));
-                show_batch(&scene, self.basis, &Kept(batch), &mut shown);
-                for ((i, _), c) in batch.iter().zip(&shown) {
-                    pixels[i - start] = *c;
-                }
+            for &batch in batches {
+                relight_band(light, &self.batches[batch], &mut out);
             }
         });
-        image
     }
 }
 
@@ -526,7 +674,8 @@ pub fn render(
 }
 
 /// [`render`], also returning the shaded surfaces of every pixel when
-/// `keep` is set and the render reached pixel level (see [`Shaded`]).
+/// `keep` is set, the scene shows the lit surface ([`Channel::Lit`]) and
+/// the render reached pixel level (see [`Shaded`]).
 ///
 /// # Errors
 /// [`Cancelled`] when the generation went stale.
@@ -574,7 +723,11 @@ pub fn render_keeping(
     // Kept surfaces stay in the batches they were shaded in: a full-size
     // array of them made up front cost more than a 1024² first pass, and
     // one list grown as they come copied them again and again.
-    let mut kept: Vec<Vec<(usize, ShadedPixel)>> = Vec::new();
+    let mut kept: Vec<Vec<KeptLanes>> = Vec::new();
+    // Kept lanes index pixels by u32, and hold what the light needs, so
+    // only a lit view keeps them (a channel view does not change with the
+    // light).
+    let keep = keep && scene.channel == Channel::Lit && u32::try_from(w * h).is_ok_and(|n| n < KeptLanes::UNUSED);
     let mut display = Image::new(w, h);
     let mut step = first_step;
     let mut pass = 0;

@@ -194,6 +194,35 @@ fn relighting_kept_surfaces_equals_rendering_with_the_new_light() {
     let rendered = render(&material, &moved, &settings, None, &mut |_, _| {}).unwrap();
     assert_eq!(bits(&shaded.relight(&moved.light)), bits(&rendered), "a new light, without shading again");
     assert_ne!(bits(&rendered), bits(&image));
+    // At every SIMD level, into a reused buffer of another size.
+    for level in crate::simd::available_levels() {
+        crate::simd::with_forced_level(level, || {
+            let rendered = render(&material, &moved, &settings, None, &mut |_, _| {}).unwrap();
+            let mut reused = Image::new(7, 3);
+            shaded.relight_into(&moved.light, &mut reused);
+            assert_eq!(bits(&reused), bits(&rendered), "{level:?}");
+            assert_eq!((reused.width, reused.height), (64, 48));
+            // Straight to the screen's bytes: what converting the image gives.
+            let mut screen = vec![[0u8; 4]; 64 * 48];
+            shaded.relight_srgba8_into(&moved.light, &mut screen);
+            assert_eq!(screen.into_flattened(), rendered.to_srgba8(), "{level:?}");
+        });
+    }
+    // A half-transparent surface: the checkerboard behind it shows through
+    // the relit image as it does through the render.
+    let mut glass = m.clone();
+    let mut fade = crate::material::Layer::new("solid_fade").unwrap();
+    fade.params.set("opacity", crate::param::ParamValue::Float(0.5));
+    glass.layers.push(fade);
+    let glass = glass.prepare();
+    let (_, see_through) = render_keeping(&glass, &scene, &settings, None, &mut |_, _| {}, true).unwrap();
+    let rendered = render(&glass, &moved, &settings, None, &mut |_, _| {}).unwrap();
+    let mut screen = vec![[0u8; 4]; 64 * 48];
+    see_through.expect("kept").relight_srgba8_into(&moved.light, &mut screen);
+    assert_eq!(screen.into_flattened(), rendered.to_srgba8(), "the background behind a transparent surface");
+    // A channel view does not change with the light: it keeps nothing.
+    let normals = Scene { channel: Channel::Normal, ..scene };
+    assert!(render_keeping(&material, &normals, &settings, None, &mut |_, _| {}, true).unwrap().1.is_none());
     // A render stopped before pixel level keeps nothing.
     let coarse = RenderSettings { max_passes: Some(1), ..settings };
     assert!(render_keeping(&material, &scene, &coarse, None, &mut |_, _| {}, true).unwrap().1.is_none());
