@@ -2,8 +2,8 @@
 //! as the previewer drives it (a request per change, passes drained as
 //! they arrive, sRGB images ready to upload): for each preset and size, the
 //! time from a parameter change to the first pass and to full refinement,
-//! the time to relight after the light moves, and playback frames per
-//! second.
+//! the time to relight after the light moves (to the relit image, before
+//! its antialiasing), and playback frames per second.
 //!
 //! ```sh
 //! cargo run --release -p previewer --example live_preview [PRESET ...]
@@ -16,15 +16,15 @@ use texcore::render::{Geometry, Light, PassReport, Scene};
 use texcore::{Material, ParamValue};
 
 /// Waits for the passes of `generation`: the time the first arrived and the
-/// time the last arrived, from `start`.
+/// time the last arrived, from `start`, and the first pass's report.
 fn passes(worker: &RenderWorker, generation: u64, start: Instant) -> (Duration, Duration, PassReport) {
     let mut first = None;
     loop {
         if let Some(pass) = worker.latest().filter(|p| p.generation == generation) {
             let at = start.elapsed();
-            first.get_or_insert(at);
+            let (first_at, first_report) = *first.get_or_insert((at, pass.report));
             if pass.report.last {
-                return (first.unwrap_or(at), at, pass.report);
+                return (first_at, at, first_report);
             }
         }
         std::thread::sleep(Duration::from_micros(200));
@@ -85,7 +85,8 @@ fn main() {
                 };
                 let start = Instant::now();
                 let g = worker.request(&m, Scene { light: moved, ..scene }, size, Mode::Still);
-                let (_, relit, report) = passes(&worker, g, start);
+                // The relit image is the first pass; antialiasing follows.
+                let (relit, _, report) = passes(&worker, g, start);
                 assert_eq!(report.new_samples, 0, "relit, not rendered again");
                 relights.push(relit.as_secs_f64() * 1e3);
             }

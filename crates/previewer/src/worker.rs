@@ -4,7 +4,8 @@
 //! After each pass it sends the image back and asks egui for a repaint; the
 //! UI only drains what has arrived and never waits. A request that differs
 //! from the last finished one only in its light is relit from that render's
-//! kept surfaces, in milliseconds, without evaluating the material.
+//! kept surfaces, in milliseconds, without evaluating the material, and
+//! antialiased after that unless the light moves again.
 
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -12,8 +13,10 @@ use std::time::Duration;
 
 use eframe::egui::{Color32, ColorImage};
 
-use texcore::Material;
-use texcore::render::{Generation, Light, PassReport, RenderSettings, Scene, Shaded, render, render_keeping};
+use texcore::render::{
+    Generation, Light, PassReport, RenderSettings, Scene, Shaded, antialias, render, render_keeping,
+};
+use texcore::{Material, PreparedMaterial};
 
 /// A pass the worker finished.
 pub struct RenderedPass {
@@ -77,6 +80,19 @@ fn samples_of(image: &texcore::render::Image, step: usize) -> texcore::render::I
     texcore::render::Image { width: w, height: h, pixels }
 }
 
+/// The shaded surfaces of the last finished still render, with what they
+/// depend on: a job that differs only in its light is relit from them
+/// (and antialiased with the prepared material) instead of rendered again.
+struct Kept {
+    /// The material, as [`Material::effective`] gives it.
+    material: Material,
+    /// The scene with the default light (the light does not matter).
+    scene: Scene,
+    size: usize,
+    shaded: Shaded,
+    prepared: PreparedMaterial,
+}
+
 /// `image` made ready to be written at `size`: the same buffer when no
 /// one else holds it any more (the screen has uploaded it) and its size
 /// fits, otherwise a new one.
@@ -109,14 +125,14 @@ impl RenderWorker {
             // The measured cost of a sample, from the largest pass of the
             // last render: it sets the next first pass.
             let mut ns_per_sample: Option<f64> = None;
-            // The shaded surfaces of the last finished still render, with
-            // what they depend on: a job that differs only in its light is
-            // relit from them instead of rendered again.
-            let mut kept: Option<(Material, Scene, usize, Shaded)> = None;
+            // The last finished still render's surfaces.
+            let mut kept: Option<Kept> = None;
             // The last relit image: the next relight writes into it again
             // once the screen has uploaded it (a fresh 1024² buffer is 4 MB
             // of memory touched for the first time, a few ms of the relight).
             let mut relit: Option<Arc<ColorImage>> = None;
+            // The relit image in linear color, which antialiasing starts from.
+            let mut relit_linear = texcore::render::Image::new(0, 0);
             while let Ok(mut job) = job_rx.recv() {
                 // Only the newest request matters.
                 while let Ok(newer) = job_rx.try_recv() {
@@ -182,18 +198,27 @@ impl RenderWorker {
                 let effective = job.material.effective();
                 let unlit = Scene { light: Light::default(), ..job.scene };
                 if job.mode == Mode::Still
-                    && let Some((_, _, _, shaded)) =
-                        kept.as_ref().filter(|(m, s, size, _)| *m == effective && *s == unlit && *size == job.size)
+                    && let Some(Kept { shaded, prepared, .. }) =
+                        kept.as_ref().filter(|k| k.material == effective && k.scene == unlit && k.size == job.size)
                 {
                     let start = std::time::Instant::now();
                     let image = writable_image(&mut relit, [shaded.width, shaded.height]);
                     shaded.relight_srgba8_into(&job.scene.light, bytemuck::cast_slice_mut(&mut image.pixels));
-                    let report = PassReport { pass: 0, step: 1, new_samples: 0, elapsed: start.elapsed(), last: true };
+                    let last = settings.antialias_passes == 0;
+                    let report = PassReport { pass: 0, step: 1, new_samples: 0, elapsed: start.elapsed(), last };
                     if let Some(image) = &relit {
                         let _ = pass_tx.send(RenderedPass { generation: job.generation, report, image: image.clone() });
                     }
                     if let Some(ctx) = &repaint {
                         ctx.request_repaint();
+                    }
+                    // Once the light rests (no newer request came while it
+                    // was relit), the relit image is antialiased as a render
+                    // would have been; the next light move cancels it.
+                    if !last && job.generation == shared.current() {
+                        shaded.relight_into(&job.scene.light, &mut relit_linear);
+                        let start = std::time::Instant::now();
+                        let _ = antialias(prepared, &job.scene, &settings, &relit_linear, start, cancel, &mut send);
                     }
                     continue;
                 }
@@ -211,7 +236,7 @@ impl RenderWorker {
                 kept = None;
                 if let Ok((_, Some(shaded))) = render_keeping(&prepared, &job.scene, &settings, cancel, &mut send, keep)
                 {
-                    kept = Some((effective, unlit, job.size, shaded));
+                    kept = Some(Kept { material: effective, scene: unlit, size: job.size, shaded, prepared });
                 }
             }
         });

@@ -292,9 +292,20 @@ fn moving_the_light_relights_the_finished_image_without_shading_again() {
     let light = &mut h.state_mut().scene_mut().light;
     light.direction = texcore::glam::Vec3::new(0.7, 0.2, 0.7).normalize();
     h.step();
-    step_until(&mut h, "the relit image", finished);
-    let report = h.state().shown().1.unwrap();
+    // Relit at full resolution with no sample evaluated, then antialiased.
+    let relit = std::cell::Cell::new(None);
+    step_until(&mut h, "the relit image, antialiased", |app: &PatinaApp| {
+        let (shown, last) = app.shown();
+        if shown == app.generation()
+            && let Some(report) = last.filter(|r| r.pass == 0)
+        {
+            relit.set(Some(report));
+        }
+        finished(app)
+    });
+    let report = relit.get().expect("the relit pass was shown before the antialiased ones");
     assert_eq!((report.step, report.new_samples), (1, 0), "relit at full resolution, no sample evaluated: {report:?}");
+    assert!(h.state().shown().1.unwrap().new_samples > 0, "then antialiased");
     // A change to the material renders again.
     h.get_by_role_and_label(Role::Slider, "Scale").set_value_accesskit(1.5);
     h.step();

@@ -24,7 +24,7 @@ pub use light::{
     LANES, Light, Pixels, RaysAndSurfaces, TONE_KNEE, blinn_phong_exponent, fresnel, reflectance, tone_map,
 };
 pub use progressive::{
-    Cancelled, Generation, PassReport, RenderSettings, Scene, Shaded, render, render_keeping, render_once,
+    Cancelled, Generation, PassReport, RenderSettings, Scene, Shaded, antialias, render, render_keeping, render_once,
     render_thumbnails,
 };
 pub use scene::{Camera, Geometry, Hit, intersect};

@@ -693,31 +693,8 @@ pub fn render_keeping(
     let stale = || cancel.is_some_and(|(g, mine)| g.current() != mine);
     let first_step = settings.first_step.max(1).next_power_of_two().min(w.max(h).next_power_of_two());
     let all_tiles = tiles(w, h);
-    // Shades, tile by tile in parallel, the pixels `pick` places a sample in
-    // (and where in the pixel), among those on a grid of `stride` (a
-    // power of two: a pass at step S looks at multiples of S only); stops
-    // between tiles once stale.
     let shade_tiles = |stride: usize, pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync), keep: bool| {
-        all_tiles
-            .par_iter()
-            .map(|&(x0, y0)| {
-                if stale() {
-                    return Err(Cancelled);
-                }
-                let mut todo = Vec::new();
-                let up = |v: usize| (v + stride - 1) & !(stride - 1);
-                for y in (up(y0)..(y0 + TILE).min(h)).step_by(stride) {
-                    for x in (up(x0)..(x0 + TILE).min(w)).step_by(stride) {
-                        if let Some((px, py)) = pick(x, y) {
-                            todo.push((y * w + x, x, y, px, py));
-                        }
-                    }
-                }
-                let mut kept = Vec::new();
-                let colors = frame.shade_samples_keeping(&todo, keep.then_some(&mut kept));
-                Ok((colors, kept))
-            })
-            .collect::<Result<Vec<_>, Cancelled>>()
+        shade_tiles(&frame, &all_tiles, &stale, stride, pick, keep)
     };
     let mut samples = vec![Vec3::ZERO; w * h];
     // Kept surfaces stay in the batches they were shaded in: a full-size
@@ -759,11 +736,71 @@ pub fn render_keeping(
         step /= 2;
         pass += 1;
     }
-    // Antialiasing: the running mean of the pixel sample and k jittered ones.
-    let mut sums = samples.clone();
-    for k in 1..=settings.antialias_passes {
-        pass += 1;
+    antialias_passes(&frame, &all_tiles, &stale, settings.antialias_passes, &samples, &mut display, pass, start, sink)?;
+    let shaded = keep.then(|| Shaded::new(w, h, kept, *scene, frame.basis));
+    Ok((display, shaded))
+}
+
+/// One tile's shaded samples, as (pixel index, color), and its kept
+/// surfaces.
+type ShadedTile = (Vec<(usize, Vec3)>, Vec<KeptLanes>);
+
+/// Shades, tile by tile in parallel, the pixels `pick` places a sample in
+/// (and where in the pixel), among those on a grid of `stride` (a power of
+/// two: a pass at step S looks at multiples of S only), keeping their
+/// surfaces when `keep` is set; stops between tiles once `stale`.
+fn shade_tiles(
+    frame: &Frame,
+    tiles: &[(usize, usize)],
+    stale: &(dyn Fn() -> bool + Sync),
+    stride: usize,
+    pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync),
+    keep: bool,
+) -> Result<Vec<ShadedTile>, Cancelled> {
+    let (w, h) = (frame.width, frame.height);
+    tiles
+        .par_iter()
+        .map(|&(x0, y0)| {
+            if stale() {
+                return Err(Cancelled);
+            }
+            let mut todo = Vec::new();
+            let up = |v: usize| (v + stride - 1) & !(stride - 1);
+            for y in (up(y0)..(y0 + TILE).min(h)).step_by(stride) {
+                for x in (up(x0)..(x0 + TILE).min(w)).step_by(stride) {
+                    if let Some((px, py)) = pick(x, y) {
+                        todo.push((y * w + x, x, y, px, py));
+                    }
+                }
+            }
+            let mut kept = Vec::new();
+            let colors = frame.shade_samples_keeping(&todo, keep.then_some(&mut kept));
+            Ok((colors, kept))
+        })
+        .collect()
+}
+
+/// The antialiasing passes over the pixel-level image `samples`: after
+/// pass k, `display` is the running mean of each pixel's sample and k
+/// jittered ones, sent to `sink` as pass `after + k`.
+#[allow(clippy::too_many_arguments)] // one caller's state, passed through
+fn antialias_passes(
+    frame: &Frame,
+    tiles: &[(usize, usize)],
+    stale: &(dyn Fn() -> bool + Sync),
+    passes: usize,
+    samples: &[Vec3],
+    display: &mut Image,
+    after: usize,
+    start: Instant,
+    sink: &mut dyn FnMut(&PassReport, &Image),
+) -> Result<(), Cancelled> {
+    let mut sums = samples.to_vec();
+    for k in 1..=passes {
         let results = shade_tiles(
+            frame,
+            tiles,
+            stale,
             1,
             &|x, y| {
                 let (jx, jy) = crate::hash::pixel_jitter(x, y, k);
@@ -778,11 +815,37 @@ pub fn render_keeping(
         }
         let scale = 1.0 / (k + 1) as f32;
         display.pixels.par_iter_mut().zip(&sums).for_each(|(d, s)| *d = *s * scale);
-        let last = k == settings.antialias_passes;
-        sink(&PassReport { pass, step: 1, new_samples: w * h, elapsed: start.elapsed(), last }, &display);
+        let (w, h) = (frame.width, frame.height);
+        let report =
+            PassReport { pass: after + k, step: 1, new_samples: w * h, elapsed: start.elapsed(), last: k == passes };
+        sink(&report, display);
     }
-    let shaded = keep.then(|| Shaded::new(w, h, kept, *scene, frame.basis));
-    Ok((display, shaded))
+    Ok(())
+}
+
+/// The antialiasing passes of [`render`] over `pixels`, the pixel-level
+/// image of `material` in `scene` (a [`Shaded::relight_into`] under the
+/// scene's light, say): passes 1 to `settings.antialias_passes`, timed from
+/// `start`, the last one equal, bit for bit, to what [`render`] ends
+/// with. A relit preview is antialiased this way once the light stops.
+///
+/// # Errors
+/// [`Cancelled`] when the generation went stale.
+pub fn antialias(
+    material: &PreparedMaterial,
+    scene: &Scene,
+    settings: &RenderSettings,
+    pixels: &Image,
+    start: Instant,
+    cancel: Option<(&Generation, u64)>,
+    sink: &mut dyn FnMut(&PassReport, &Image),
+) -> Result<Image, Cancelled> {
+    let frame = Frame::new(material, scene, pixels.width.max(1), pixels.height.max(1));
+    let stale = || cancel.is_some_and(|(g, mine)| g.current() != mine);
+    let mut display = pixels.clone();
+    let tiles = tiles(frame.width, frame.height);
+    antialias_passes(&frame, &tiles, &stale, settings.antialias_passes, &pixels.pixels, &mut display, 0, start, sink)?;
+    Ok(display)
 }
 
 /// Renders every pixel in one pass (no progressive schedule, no

@@ -220,6 +220,16 @@ fn relighting_kept_surfaces_equals_rendering_with_the_new_light() {
     let mut screen = vec![[0u8; 4]; 64 * 48];
     see_through.expect("kept").relight_srgba8_into(&moved.light, &mut screen);
     assert_eq!(screen.into_flattened(), rendered.to_srgba8(), "the background behind a transparent surface");
+    // Antialiased after the relight: what the whole render ends with.
+    let antialiased = RenderSettings { antialias_passes: 2, ..settings };
+    let full = render(&material, &moved, &antialiased, None, &mut |_, _| {}).unwrap();
+    let mut reports = Vec::new();
+    let relit = shaded.relight(&moved.light);
+    let smooth =
+        antialias(&material, &moved, &antialiased, &relit, Instant::now(), None, &mut |r, _| reports.push(*r)).unwrap();
+    assert_eq!(bits(&smooth), bits(&full), "a relit image antialiased is the render");
+    assert_eq!(reports.iter().map(|r| (r.pass, r.last)).collect::<Vec<_>>(), [(1, false), (2, true)]);
+    assert_ne!(bits(&smooth), bits(&relit), "antialiasing changes the rim");
     // A channel view does not change with the light: it keeps nothing.
     let normals = Scene { channel: Channel::Normal, ..scene };
     assert!(render_keeping(&material, &normals, &settings, None, &mut |_, _| {}, true).unwrap().1.is_none());
