@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use texcore::{Material, ParamValue, find_texture};
+use texcore::{Edit, Material, ParamValue, find_texture};
 
 /// The most variants one plan holds.
 pub const MAX_VARIANTS: usize = 100_000;
@@ -153,7 +153,12 @@ pub fn offset_seeds(material: &mut Material, offset: u32) {
         let seed = layer.params.int(texture.params(), "seed");
         let (lo, hi) = spec.range.map_or((0, i64::from(u32::MAX)), |(lo, hi)| (lo as i64, hi as i64));
         let span = (hi - lo + 1).max(1);
-        layer.params.set("seed", ParamValue::Int(lo + (seed - lo + i64::from(offset)).rem_euclid(span)));
+        // Within the range by construction, so the value always applies.
+        let _ = layer.set_param(
+            "seed",
+            ParamValue::Int(lo + (seed - lo + i64::from(offset)).rem_euclid(span)),
+            Edit::Replace,
+        );
     }
 }
 

@@ -4,7 +4,7 @@
 use std::collections::BTreeSet;
 
 use texcore::glam::Vec3;
-use texcore::{Material, ParamKind, ParamSpec, ParamValue, SplitMix64};
+use texcore::{Edit, Material, ParamKind, ParamSpec, ParamValue, SplitMix64};
 
 /// Sets every unlocked parameter of every layer to a new random value over
 /// its suggested range, widened by `beyond` (0 stays inside); a draw equal
@@ -35,9 +35,11 @@ fn for_each_unlocked(
 ) {
     let free: Vec<_> = material.free_params(locks).collect();
     for (layer, spec) in free {
-        let params = &mut material.layers[layer].params;
-        let current = params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
-        params.set(spec.id, change(spec, current));
+        let layer = &mut material.layers[layer];
+        let current = layer.params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
+        // A drawn value the parameter cannot take (none should be) leaves
+        // it as it was.
+        let _ = layer.set_param(spec.id, change(spec, current), Edit::Drawn);
     }
 }
 

@@ -43,15 +43,15 @@ pub fn params_panel(ui: &mut Ui, editor: &mut Editor, locks: &mut Locks, time: &
     ui.label(texture.doc());
     ui.separator();
     let before = layer.params.clone();
-    let mut params = before.clone();
+    let mut edited = layer.clone();
     let (mut key, mut continuing) = (None, false);
     for spec in texture.params() {
         let lock_key = (selected, spec.id.to_string());
         let mut locked = locks.contains(&lock_key);
         let inactive = spec.inactive_reason(&before, texture.params());
         // The row shows and edits the value at the current time.
-        let mut shown = params.at(*time).into_owned();
-        let keying = texcore::keys::keyable(spec.kind).then(|| Keying::of(&params, spec.id, *time));
+        let mut shown = edited.params.at(*time).into_owned();
+        let keying = texcore::keys::keyable(spec.kind).then(|| Keying::of(&edited.params, spec.id, *time));
         let row = ui.add_enabled_ui(inactive.is_none(), |ui| param_row(ui, spec, &mut shown, &mut locked, keying));
         if let Some(why) = inactive {
             row.response.on_disabled_hover_text(why);
@@ -61,22 +61,15 @@ pub fn params_panel(ui: &mut Ui, editor: &mut Editor, locks: &mut Locks, time: &
         {
             key = Some(format!("{selected}.{}", spec.id));
             continuing |= row.inner.dragging;
-            if params.keys(spec.id).is_some() {
-                params.key(spec.id, *time, value);
-            } else {
-                params.set(spec.id, value);
-            }
-            // A named starting point sets its parameters; editing one of
-            // them by hand makes the choice "custom".
-            match params.get(spec.id) {
-                Some(&ParamValue::Choice(i)) if !spec.sets.is_empty() => params.choose(texture.params(), spec.id, i),
-                _ => params.edited(texture.params(), spec.id),
-            }
+            // The row gives only values of the parameter's kind, within its
+            // hard limits; one it could not take would be left out.
+            let _ = edited.set_param(spec.id, value, texcore::Edit::ByHand { time: *time });
         }
         if row.inner.key_toggled
             && let Some(value) = shown.get(spec.id).cloned()
         {
             key = Some(format!("{selected}.{}.keys", spec.id));
+            let params = &mut edited.params;
             match params.keys(spec.id) {
                 Some(keys) if keys.has_key_at(*time) => {
                     let rest = keys.clone().without(*time);
@@ -92,9 +85,9 @@ pub fn params_panel(ui: &mut Ui, editor: &mut Editor, locks: &mut Locks, time: &
             locks.remove(&lock_key);
         }
     }
-    key_strip(ui, &params, time);
+    key_strip(ui, &edited.params, time);
     if let Some(key) = key {
-        editor.edit(&key, continuing, |d| d.material.layers[selected].params = params);
+        editor.edit(&key, continuing, |d| d.material.layers[selected].params = edited.params);
     }
 }
 

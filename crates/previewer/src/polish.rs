@@ -4,7 +4,7 @@
 
 use eframe::egui::{self, Ui};
 use texcore::render::Scene;
-use texcore::{Material, ParamKind, ParamSpec, find_texture};
+use texcore::{Edit, Material, ParamKind, ParamSpec, find_texture};
 
 use crate::editor::Editor;
 use crate::thumbnails::Thumbnails;
@@ -41,12 +41,16 @@ impl Polish {
     pub fn new(material: &Material, layer: usize, index: usize, scene: Scene, ctx: Option<&egui::Context>) -> Self {
         let mut candidates = vec![("current", material.clone())];
         if let Some(spec) = numeric_specs(material, layer).get(index) {
-            let current = material.layers[layer].params.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
+            // The value shown at the preview's time, which a pick keys
+            // there when the parameter is animated.
+            let shown = material.layers[layer].params.at(scene.time);
+            let current = shown.get(spec.id).cloned().unwrap_or_else(|| spec.default.clone());
             if let Some(u) = spec.to_unit(&current) {
                 for (name, delta) in [("higher", STEP), ("lower", -STEP)] {
-                    if let Some(v) = spec.from_unit(u + delta).filter(|v| *v != current) {
-                        let mut m = material.clone();
-                        m.layers[layer].params.set(spec.id, v);
+                    let mut m = material.clone();
+                    if let Some(v) = spec.from_unit(u + delta).filter(|v| *v != current)
+                        && m.layers[layer].set_param(spec.id, v, Edit::ByHand { time: scene.time }).is_ok()
+                    {
                         candidates.push((name, m));
                     }
                 }

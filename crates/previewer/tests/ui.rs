@@ -411,3 +411,36 @@ fn a_parameter_is_keyed_at_the_current_time_and_stepped_between_keys() {
     h.run_steps(2);
     assert_eq!(fade_keys(&h).len(), 2, "undo restores the key");
 }
+
+#[test]
+fn a_slope_edited_by_hand_makes_the_joint_shape_custom() {
+    // The sliders set parameters the way `bake --set` and presets do: a
+    // named joint shape no longer describes slopes moved by hand.
+    let mut h = harness_for(one_layer("checker_tiles"));
+    h.run_steps(2);
+    let profile = |h: &Harness<'_, PatinaApp>| h.state().material().layers[0].params.get("profile").cloned();
+    assert_ne!(profile(&h), Some(ParamValue::Choice(0)), "checker tiles start from a named shape");
+    h.get_by_role_and_label(Role::Slider, "Top slope").set_value_accesskit(0.5);
+    h.run_steps(2);
+    assert_eq!(h.state().material().layers[0].params.get("top_slope"), Some(&ParamValue::Float(0.5)));
+    assert_eq!(profile(&h), Some(ParamValue::Choice(0)), "the shape is now custom");
+}
+
+#[test]
+fn polishing_an_animated_parameter_keys_the_pick_at_the_current_time() {
+    let mut h = harness_for(one_layer("solid_fade"));
+    h.run_steps(2);
+    h.get_by_label("Key Fade at this time (animate it)").click();
+    h.run_steps(2);
+    h.state_mut().scene_mut().time = 2.0;
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Button, "Polish").click();
+    h.run_steps(2);
+    // Fade is at its top (1), so polish offers only the lower value.
+    h.get_by_role_and_label(Role::Button, "Keep lower").click();
+    h.run_steps(2);
+    let keys = h.state().material().layers[0].params.keys("fade").map(|k| k.keys().to_vec()).unwrap_or_default();
+    assert_eq!(keys.len(), 2, "{keys:?}");
+    assert_eq!(keys[0], (0.0, ParamValue::Float(1.0)), "the key at 0 stays");
+    assert!(matches!(keys[1], (2.0, ParamValue::Float(v)) if v < 1.0), "the pick is keyed at 2 s: {keys:?}");
+}

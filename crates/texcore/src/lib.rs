@@ -116,7 +116,7 @@ pub use hash::{SplitMix64, jitter_from_seed, jitter_seed};
 pub use mapping::{
     ColorSpace, ColorSpline, Interpolation, Knot, Prefiltered, PreparedColorSpline, Ramp, Remap, Spline, Transition,
 };
-pub use material::{Layer, Material, PreparedMaterial};
+pub use material::{Edit, Layer, Material, PreparedMaterial};
 pub use noise::{
     Basis, CellSample3, CellSample4, CellularConfig, CellularOutput, Metric, Noise, Sample3, Sample4, WaveTable,
     WaveTableError, cellular3, cellular3_batch, cellular4,

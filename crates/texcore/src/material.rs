@@ -7,6 +7,29 @@ use crate::param::{ParamError, ParamSet, ParamSpec, ParamValue};
 use crate::shading::{ShadingContext, Surface};
 use crate::texture::{Shader, Texture, find_texture};
 
+/// How [`Layer::set_param`] applies a value: what happens to the
+/// parameter's keys, and to the choices that name a starting point for
+/// other parameters ([`ParamSpec::sets`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Edit {
+    /// Edited by hand at `time` of the animation (a slider, a polish
+    /// pick): a keyed parameter gets a key there, any other its value.
+    /// Choosing a named starting point sets its parameters, and editing
+    /// one of them makes the choice "custom".
+    ByHand {
+        /// Animation time in seconds.
+        time: f32,
+    },
+    /// The value replaces any keys the parameter had (`bake --set`,
+    /// scripts); otherwise as by hand.
+    Replace,
+    /// As drawn (randomize, mutate, evolution, a preset's own values):
+    /// only the value, its keys and the choices left as they are. A drawn
+    /// joint shape does not set its slopes, which may be locked, and which
+    /// are drawn themselves when they are not.
+    Drawn,
+}
+
 /// One layer of a material.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layer {
@@ -48,6 +71,54 @@ impl Layer {
     #[must_use]
     pub fn transition(&self) -> Option<crate::mapping::Transition> {
         find_texture(&self.texture)?.transition(&self.params)
+    }
+
+    /// Sets parameter `id` of this layer to `value`, the one way every
+    /// editor changes a parameter: the value is checked against the
+    /// parameter's kind and hard limits, then applied as `how` says.
+    /// Returns the check's note when a number lies outside the suggested
+    /// range (allowed, but worth telling).
+    ///
+    /// # Errors
+    /// [`ParamError::UnknownTexture`], [`ParamError::UnknownParam`]
+    /// (listing the valid ids) or what [`ParamSpec::check`] finds wrong
+    /// with the value; the layer is unchanged.
+    ///
+    /// ```
+    /// use texcore::{Edit, Layer, ParamValue};
+    /// let mut joints = Layer::new("checker_tiles").unwrap();
+    /// // Choosing a named joint shape sets the slopes it names ...
+    /// joints.set_param("profile", ParamValue::Choice(4), Edit::Replace).unwrap();
+    /// assert_eq!(joints.params.get("top_slope"), Some(&ParamValue::Float(-1.0)));
+    /// // ... and a slope edited by hand makes the shape "custom" (option 0).
+    /// joints.set_param("top_slope", ParamValue::Float(0.5), Edit::ByHand { time: 0.0 }).unwrap();
+    /// assert_eq!(joints.params.get("profile"), Some(&ParamValue::Choice(0)));
+    /// ```
+    pub fn set_param(&mut self, id: &str, value: ParamValue, how: Edit) -> Result<Option<String>, ParamError> {
+        let texture =
+            find_texture(&self.texture).ok_or_else(|| ParamError::UnknownTexture { texture: self.texture.clone() })?;
+        let specs = texture.params();
+        let spec = ParamSpec::find(specs, texture.id(), id)?;
+        let note = spec.check(&value)?;
+        let params = &mut self.params;
+        match how {
+            Edit::ByHand { time } if params.keys(spec.id).is_some() => params.key(spec.id, time, value),
+            Edit::Replace => {
+                params.set_keys(spec.id, None);
+                params.set(spec.id, value);
+            }
+            _ => params.set(spec.id, value),
+        }
+        if how != Edit::Drawn {
+            // A named starting point sets its parameters; editing one of
+            // them by hand makes the choice "custom", so the choice and the
+            // sliders always agree.
+            match params.get(spec.id) {
+                Some(&ParamValue::Choice(i)) if !spec.sets.is_empty() => params.choose(specs, spec.id, i),
+                _ => params.edited(specs, spec.id),
+            }
+        }
+        Ok(note)
     }
 
     /// A layer of texture `id` at its default parameters (None for an
@@ -113,15 +184,9 @@ impl Material {
     /// assert!(matches!(typo, Err(ParamError::UnknownParam { .. })));
     /// ```
     pub fn set_param(&mut self, layer: usize, id: &str, value: ParamValue) -> Result<Option<String>, ParamError> {
-        let (texture, spec) = self.param_spec(layer, id)?;
-        let note = spec.check(&value)?;
-        let target = &mut self.layers[layer];
-        target.params.set_keys(spec.id, None);
-        match value {
-            ParamValue::Choice(i) => target.params.choose(texture.params(), spec.id, i),
-            v => target.params.set(spec.id, v),
-        }
-        Ok(note)
+        let count = self.layers.len();
+        let target = self.layers.get_mut(layer).ok_or(ParamError::NoLayer { layer, count })?;
+        target.set_param(id, value, Edit::Replace)
     }
 
     /// The parameters that randomize, mutate and evolution may change, as
@@ -167,12 +232,7 @@ impl Material {
         let target = self.layers.get(layer).ok_or(ParamError::NoLayer { layer, count })?;
         let texture = find_texture(&target.texture)
             .ok_or_else(|| ParamError::UnknownTexture { texture: target.texture.clone() })?;
-        let spec = texture.params().iter().find(|s| s.id == id).ok_or_else(|| ParamError::UnknownParam {
-            texture: texture.id().to_string(),
-            param: id.to_string(),
-            valid: texture.params().iter().map(|s| s.id).collect::<Vec<_>>().join(", "),
-        })?;
-        Ok((texture, spec))
+        Ok((texture, ParamSpec::find(texture.params(), texture.id(), id)?))
     }
 
     /// Prepares every enabled layer (unknown textures are skipped; presets
@@ -406,6 +466,68 @@ mod tests {
         assert_eq!(m, before, "refused values change nothing");
         m.layers[0].texture = "no_such_texture".into();
         assert!(matches!(m.set_param(0, "size", ParamValue::Float(0.5)), Err(ParamError::UnknownTexture { .. })));
+    }
+
+    #[test]
+    fn each_edit_keys_replaces_or_draws_as_its_mode_says() {
+        use crate::keys::{Interpolation, Keys};
+        let slope = |l: &Layer| l.params.get("top_slope").cloned();
+        let profile = |l: &Layer| l.params.get("profile").cloned();
+        let lipped = ParamValue::Choice(4);
+        let fresh = Layer::new("checker_tiles").unwrap();
+        let mut keyed = fresh.clone();
+        let keys = vec![(0.0, ParamValue::Float(0.1)), (2.0, ParamValue::Float(0.2))];
+        keyed.params.set_keys("ridge_width", Some(Keys::new(Interpolation::Linear, keys).unwrap()));
+        let times =
+            |l: &Layer| l.params.keys("ridge_width").map(|k| k.keys().iter().map(|(t, _)| *t).collect::<Vec<_>>());
+
+        // By hand: a keyed parameter gets a key at the time, the others stay.
+        let mut by_hand = keyed.clone();
+        by_hand.set_param("ridge_width", ParamValue::Float(0.15), Edit::ByHand { time: 1.0 }).unwrap();
+        assert_eq!(times(&by_hand), Some(vec![0.0, 1.0, 2.0]));
+        // Replace: the keys go, the value stays.
+        let mut replaced = keyed.clone();
+        replaced.set_param("ridge_width", ParamValue::Float(0.15), Edit::Replace).unwrap();
+        assert_eq!(times(&replaced), None);
+        assert_eq!(replaced.params.get("ridge_width"), Some(&ParamValue::Float(0.15)));
+        // Drawn: the value only, the keys kept (they still decide).
+        let mut drawn = keyed.clone();
+        drawn.set_param("ridge_width", ParamValue::Float(0.15), Edit::Drawn).unwrap();
+        assert_eq!(times(&drawn), Some(vec![0.0, 2.0]));
+
+        // A named shape sets its slopes by hand or replaced, not drawn;
+        // a slope edited by hand makes the shape custom, a drawn one not.
+        for how in [Edit::ByHand { time: 0.0 }, Edit::Replace] {
+            let mut l = fresh.clone();
+            l.set_param("profile", lipped.clone(), how).unwrap();
+            assert_eq!(slope(&l), Some(ParamValue::Float(-1.0)), "{how:?}");
+            l.set_param("top_slope", ParamValue::Float(0.5), how).unwrap();
+            assert_eq!(profile(&l), Some(ParamValue::Choice(0)), "{how:?}: custom");
+        }
+        let mut l = fresh.clone();
+        l.set_param("profile", lipped.clone(), Edit::Drawn).unwrap();
+        assert_eq!(slope(&l), slope(&fresh), "a drawn shape leaves the slopes");
+        l.set_param("top_slope", ParamValue::Float(0.5), Edit::Drawn).unwrap();
+        assert_eq!(profile(&l), Some(lipped), "a drawn slope leaves the shape");
+
+        // Every mode refuses what the parameter cannot take, changing nothing.
+        for how in [Edit::ByHand { time: 1.0 }, Edit::Replace, Edit::Drawn] {
+            let mut l = keyed.clone();
+            assert!(matches!(
+                l.set_param("ridge_width", ParamValue::Bool(true), how),
+                Err(ParamError::WrongKind { .. })
+            ));
+            assert!(matches!(
+                l.set_param("ridge_width", ParamValue::Float(f32::NAN), how),
+                Err(ParamError::NotFinite { .. })
+            ));
+            assert!(matches!(
+                l.set_param("ridge_wdth", ParamValue::Float(0.1), how),
+                Err(ParamError::UnknownParam { .. })
+            ));
+            assert!(l.set_param("profile", ParamValue::Choice(99), how).is_err());
+            assert_eq!(l, keyed, "{how:?}");
+        }
     }
 
     #[test]

@@ -374,6 +374,27 @@ impl ParamSpec {
         self
     }
 
+    /// The spec of parameter `id` among `specs`, the table of texture
+    /// `texture` (named in the error).
+    ///
+    /// # Errors
+    /// [`ParamError::UnknownParam`], listing the valid ids.
+    ///
+    /// ```
+    /// use texcore::{ParamSpec, find_texture};
+    /// let specs = find_texture("marble").unwrap().params();
+    /// assert_eq!(ParamSpec::find(specs, "marble", "turbulence").unwrap().label, "Turbulence");
+    /// let typo = ParamSpec::find(specs, "marble", "turbulance").unwrap_err().to_string();
+    /// assert!(typo.starts_with("marble has no parameter \"turbulance\"; valid: "), "{typo}");
+    /// ```
+    pub fn find<'a>(specs: &'a [ParamSpec], texture: &str, id: &str) -> Result<&'a ParamSpec, ParamError> {
+        specs.iter().find(|s| s.id == id).ok_or_else(|| ParamError::UnknownParam {
+            texture: texture.to_string(),
+            param: id.to_string(),
+            valid: specs.iter().map(|s| s.id).collect::<Vec<_>>().join(", "),
+        })
+    }
+
     /// Checks `value` against this spec: the kind must match and numbers
     /// must be finite. Returns a note when a number lies outside the
     /// suggested range (allowed, but the user should know).

@@ -38,7 +38,7 @@ use toml::Spanned;
 use crate::color::srgb_to_linear;
 use crate::keys::Keys;
 use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Knot, Spline};
-use crate::material::{Layer, Material};
+use crate::material::{Edit, Layer, Material};
 use crate::param::{ParamError, ParamKind, ParamSet, ParamSpec, ParamValue};
 use crate::shape::Geometry;
 use crate::texture::{find_texture, registry};
@@ -206,23 +206,30 @@ pub fn parse_preset_in(text: &str, origin: &str, base: Option<&Path>) -> Result<
         };
         let roughness = unit(&layer.roughness, "roughness must be a number from 0 (glossy) to 1 (matte)")?;
         let specular = unit(&layer.specular, "specular must be a number from 0 (no highlight) to 1")?;
-        let mut params = ParamSet::defaults(texture.params());
+        let mut built = Layer {
+            texture: id.clone(),
+            params: ParamSet::defaults(texture.params()),
+            opacity: opacity as f32,
+            enabled: layer.enabled,
+            roughness,
+            specular,
+        };
         for (key, value) in &layer.params {
-            let Some(spec) = texture.params().iter().find(|s| s.id == key.get_ref().as_str()) else {
-                let valid: Vec<&str> = texture.params().iter().map(|s| s.id).collect();
-                return Err(cx.error(
-                    Some(key.span()),
-                    format!("{} has no parameter {:?}; valid: {}", texture.id(), key.get_ref(), valid.join(", ")),
-                ));
-            };
+            let spec = ParamSpec::find(texture.params(), texture.id(), key.get_ref())
+                .map_err(|e| cx.error(Some(key.span()), e.to_string()))?;
             let keyed = value.get_ref().as_table().filter(|_| crate::keys::keyable(spec.kind));
-            let values = match keyed {
+            let check = |v: &ParamValue| match spec.check(v) {
+                Ok(note) => Ok(note.map(|n| cx.note(value.span(), &n))),
+                Err(e) => Err(cx.error(Some(value.span()), e.to_string())),
+            };
+            match keyed {
                 Some(table) => {
                     let keys = keys_from_toml(spec, table).map_err(|m| cx.error(Some(value.span()), m.to_string()))?;
-                    let values: Vec<ParamValue> = keys.keys().iter().map(|(_, v)| v.clone()).collect();
-                    params.set(spec.id, keys.at(0.0));
-                    params.set_keys(spec.id, Some(keys));
-                    values
+                    for (_, v) in keys.keys() {
+                        notes.extend(check(v)?);
+                    }
+                    built.params.set(spec.id, keys.at(0.0));
+                    built.params.set_keys(spec.id, Some(keys));
                 }
                 None => {
                     let mut v = value_from_toml(spec, value.get_ref())
@@ -239,18 +246,16 @@ pub fn parse_preset_in(text: &str, origin: &str, base: Option<&Path>) -> Result<
                         })?;
                         v = ParamValue::File(resolved.display().to_string());
                     }
-                    params.set(spec.id, v.clone());
-                    vec![v]
-                }
-            };
-            for v in &values {
-                match spec.check(v) {
-                    Ok(Some(note)) => notes.push(cx.note(value.span(), &note)),
-                    Ok(None) => {}
-                    Err(e) => return Err(cx.error(Some(value.span()), e.to_string())),
+                    // Set as drawn: the named starting points are applied
+                    // below, once every value the preset gives is known.
+                    let note = built
+                        .set_param(spec.id, v, Edit::Drawn)
+                        .map_err(|e| cx.error(Some(value.span()), e.to_string()))?;
+                    notes.extend(note.map(|n| cx.note(value.span(), &n)));
                 }
             }
         }
+        let params = &mut built.params;
         // A named starting point (a ridge shape) sets the parameters it is
         // for, except those the preset gives itself.
         for spec in texture.params().iter().filter(|s| !s.sets.is_empty()) {
@@ -265,14 +270,7 @@ pub fn parse_preset_in(text: &str, origin: &str, base: Option<&Path>) -> Result<
                 }
             }
         }
-        layers.push(Layer {
-            texture: id.clone(),
-            params,
-            opacity: opacity as f32,
-            enabled: layer.enabled,
-            roughness,
-            specular,
-        });
+        layers.push(built);
     }
     Ok(Parsed {
         material: Material { name: file.name, description: file.description, tags: file.tags, layers, preview },

@@ -10,7 +10,7 @@ use std::collections::BTreeSet;
 use glam::Vec3;
 
 use crate::color::{linear_to_oklab, oklab_to_linear};
-use crate::material::Material;
+use crate::material::{Edit, Material};
 use crate::param::{ParamKind, ParamValue};
 use crate::texture::find_texture;
 
@@ -164,8 +164,10 @@ impl Genome {
                     })
                 }
             };
+            // A value the parameter cannot take (none should come from
+            // genes, which stay in the unit interval) leaves it as it was.
             if let Some(v) = value {
-                m.layers[g.layer].params.set(g.param, v);
+                let _ = m.layers[g.layer].set_param(g.param, v, Edit::Drawn);
             }
         }
         m

@@ -1,7 +1,7 @@
 use std::collections::BTreeSet;
 
 use super::*;
-use crate::material::Layer;
+use crate::material::{Edit, Layer};
 use crate::param::ParamValue;
 
 const DIM: usize = 6;
@@ -269,4 +269,21 @@ fn keyed_parameters_are_not_genes() {
     let locked = Genome::new(&material(), &[(0, "scale".to_string())].into());
     assert_eq!(genome.len() - keyed.len(), 1);
     assert_eq!(keyed.len(), locked.len());
+}
+
+#[test]
+fn genes_set_values_as_drawn_so_a_joint_shape_never_moves_the_slopes_beside_it() {
+    // Each gene is its own value: decoding the shape must not reset the
+    // slopes to the shape's, nor a slope turn the shape to "custom".
+    let mut m = Material { layers: vec![Layer::new("checker_tiles").unwrap()], ..Material::default() };
+    let lipped = ParamValue::Choice(4);
+    m.layers[0].set_param("profile", lipped.clone(), Edit::Replace).unwrap();
+    m.layers[0].set_param("top_slope", ParamValue::Float(0.5), Edit::Drawn).unwrap();
+    let genome = Genome::new(&m, &BTreeSet::new());
+    let back = genome.decode(&genome.encode(&m));
+    assert_eq!(back.layers[0].params.get("profile"), Some(&lipped));
+    match back.layers[0].params.get("top_slope") {
+        Some(&ParamValue::Float(v)) => assert!((v - 0.5).abs() < 1e-4, "top slope {v}"),
+        other => panic!("top slope {other:?}"),
+    }
 }
