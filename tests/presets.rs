@@ -253,6 +253,7 @@ fn line_steps(image: &texcore::render::Image, lines: impl Iterator<Item = usize>
 
 #[test]
 fn the_tiling_views_show_no_seam_where_tiles_meet() {
+    use texcore::MapChannel;
     use texcore::render::{Channel, Geometry, MapView, View};
     // The map view tiled 2 × 2 at 256 px shows 128-px copies of the tile
     // map; the 3D tile shape shows four copies over its square. Where the
@@ -260,7 +261,7 @@ fn the_tiling_views_show_no_seam_where_tiles_meet() {
     // copy, for textures, figures and bumps (color and normal channels).
     for name in ["granite", "brick-wall", "marble", "mortared-tiles", "canyon-lands"] {
         let material = load_preset(&workspace_root().join(format!("presets/{name}.toml"))).unwrap().material.prepare();
-        for channel in [Channel::Color, Channel::Normal] {
+        for channel in [Channel::Map(MapChannel::Color), Channel::Map(MapChannel::Normal)] {
             let map = View::Map(MapView { tiled: true, ..MapView::default() });
             let scene = Scene { geometry: Geometry::Tile, view: map, channel, ..Scene::default() };
             let image = render_once(&material, &scene, 256, 256);
@@ -270,7 +271,7 @@ fn the_tiling_views_show_no_seam_where_tiles_meet() {
         }
         // The 3D square spans the whole square image; its copies meet in
         // the middle.
-        let scene = Scene { geometry: Geometry::Tile, channel: Channel::Color, ..Scene::default() };
+        let scene = Scene { geometry: Geometry::Tile, channel: Channel::Map(MapChannel::Color), ..Scene::default() };
         let image = render_once(&material, &scene, 256, 256);
         let meet = line_steps(&image, [128].into_iter());
         let inner = line_steps(&image, (40..216usize).filter(|k| k.abs_diff(128) > 2));
@@ -279,7 +280,8 @@ fn the_tiling_views_show_no_seam_where_tiles_meet() {
     // The plane's own square, repeated the same way, does show its seam.
     let granite = load_preset(&workspace_root().join("presets/granite.toml")).unwrap().material.prepare();
     let map = View::Map(MapView { tiled: true, ..MapView::default() });
-    let plane = Scene { geometry: Geometry::Plane, view: map, channel: Channel::Color, ..Scene::default() };
+    let plane =
+        Scene { geometry: Geometry::Plane, view: map, channel: Channel::Map(MapChannel::Color), ..Scene::default() };
     let image = render_once(&granite, &plane, 256, 256);
     let (meet, inner) = (line_steps(&image, [128].into_iter()), line_steps(&image, (1..256).filter(|k| k % 128 != 0)));
     assert!(meet > inner * 1.5, "the plane's seam: {meet} vs {inner}");

@@ -11,6 +11,11 @@ use texcore::{BumpMethod, PreparedMaterial, ShadingContext, Surface, jitter_from
 use crate::mesh::UvMesh;
 use texcore::uv::{self as mapping, SurfacePoint};
 
+/// What a map stores: one quantity of the surface, texcore's
+/// [`MapChannel`](texcore::MapChannel), which the previewer's channel views
+/// show too.
+pub use texcore::MapChannel as Channel;
+
 /// How texels map to the surface.
 #[derive(Clone)]
 pub enum Mapping {
@@ -309,68 +314,6 @@ impl Trig {
     fn pairs(&mut self) -> [(&mut Vec<f32>, &mut Vec<f32>); 2] {
         let [a, b, c, d] = &mut self.0;
         [(a, b), (c, d)]
-    }
-}
-
-/// What a map stores.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Channel {
-    /// Diffuse color (linear RGB; sRGB in PNG) and opacity.
-    Color,
-    /// The bump height field, world units.
-    Height,
-    /// The shading normal (object or tangent space).
-    Normal,
-    /// Emitted light.
-    Emission,
-    /// Opacity.
-    Opacity,
-    /// Specular roughness, 0 (glossy) to 1 (matte).
-    Roughness,
-    /// Specular level, 0 (no reflection) to 1; 0.5 reflects 4% head-on
-    /// (Blender's convention: F0 = 0.08 · specular).
-    Specular,
-}
-
-impl Channel {
-    /// Every channel, in menu order (and the order of a material set).
-    pub const ALL: [Channel; 7] = [
-        Channel::Color,
-        Channel::Normal,
-        Channel::Height,
-        Channel::Roughness,
-        Channel::Specular,
-        Channel::Emission,
-        Channel::Opacity,
-    ];
-
-    /// The name on the command line.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Channel::Color => "color",
-            Channel::Height => "height",
-            Channel::Normal => "normal",
-            Channel::Emission => "emission",
-            Channel::Opacity => "opacity",
-            Channel::Roughness => "roughness",
-            Channel::Specular => "specular",
-        }
-    }
-
-    /// The channel called `name` on the command line.
-    #[must_use]
-    pub fn from_name(name: &str) -> Option<Channel> {
-        Channel::ALL.into_iter().find(|c| c.name() == name)
-    }
-
-    /// Values per texel in the output (1 gray, 3 RGB).
-    #[must_use]
-    pub fn components(self) -> usize {
-        match self {
-            Channel::Height | Channel::Opacity | Channel::Roughness | Channel::Specular => 1,
-            _ => 3,
-        }
     }
 }
 

@@ -4,7 +4,8 @@
 
 use std::path::Path;
 
-use bake::{BakeSpec, Channel as Map, Mapping};
+use bake::{BakeSpec, Mapping};
+use texcore::MapChannel;
 use texcore::color::linear_to_srgb;
 use texcore::glam::Vec3;
 use texcore::render::{Channel, Geometry, MapView, Scene, View, render_once};
@@ -24,8 +25,9 @@ fn the_map_view_shows_the_texels_the_bake_writes() {
         let (width, height) = (side, (side as f32 / texcore::render::map_aspect(geometry)) as usize);
         let top = (side - height) / 2;
         let spec = BakeSpec { mapping, width, height, ..BakeSpec::default() };
-        let maps = bake::finished_rows_of(&material, &spec, &[Map::Color, Map::Normal], 0..height, 0);
-        for (channel, texels) in [Channel::Color, Channel::Normal].into_iter().zip(&maps) {
+        let shown = [MapChannel::Color, MapChannel::Normal];
+        let maps = bake::finished_rows_of(&material, &spec, &shown, 0..height, 0);
+        for (channel, texels) in shown.map(Channel::Map).into_iter().zip(&maps) {
             let scene = Scene { geometry, view: View::Map(MapView::default()), channel, ..Scene::default() };
             let image = render_once(&material, &scene, side, side);
             let mut worst = 0.0f32;
@@ -37,7 +39,7 @@ fn the_map_view_shows_the_texels_the_bake_writes() {
                     let (shown, baked) = match channel {
                         // The normal view shows the bytes a normal map
                         // stores: ½ + ½·n, decoded from sRGB for display.
-                        Channel::Normal => {
+                        Channel::Map(MapChannel::Normal) => {
                             (shown.to_array().map(linear_to_srgb).into(), baked * 0.5 + Vec3::splat(0.5))
                         }
                         _ => (shown, baked),

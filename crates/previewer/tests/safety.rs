@@ -251,6 +251,7 @@ fn a_broken_session_is_reported_kept_and_never_crashes_the_start() {
 
 #[test]
 fn the_preview_s_view_and_channel_come_back_with_the_session() {
+    use texcore::MapChannel;
     use texcore::render::{Channel, MapView, View};
     let world = World::new();
     let data = world.paths.data.clone().unwrap();
@@ -258,12 +259,12 @@ fn the_preview_s_view_and_channel_come_back_with_the_session() {
     h.run_steps(2);
     let scene = h.state_mut().scene_mut();
     scene.view = View::Map(MapView { tiled: true, ..MapView::default() });
-    scene.channel = Channel::Normal;
+    scene.channel = Channel::Map(MapChannel::Normal);
     h.state().session().save(&data).unwrap();
     let mut again = world.app(None);
     let scene = again.state_mut().scene_mut();
     assert!(matches!(scene.view, View::Map(m) if m.tiled), "{:?}", scene.view);
-    assert_eq!(scene.channel, Channel::Normal);
+    assert_eq!(scene.channel, Channel::Map(MapChannel::Normal));
 }
 
 #[test]

@@ -315,6 +315,7 @@ fn moving_the_light_relights_the_finished_image_without_shading_again() {
 
 #[test]
 fn the_map_view_tiles_and_shows_each_channel_and_the_box_is_a_shape() {
+    use texcore::MapChannel;
     use texcore::render::{Channel, Geometry, View};
     let mut h = harness_for(one_layer("checker_tiles"));
     h.run_steps(2);
@@ -332,12 +333,16 @@ fn the_map_view_tiles_and_shows_each_channel_and_the_box_is_a_shape() {
     h.run_steps(2);
     h.get_by_role_and_label(Role::Button, "normal").click();
     h.run_steps(2);
-    assert_eq!(h.state_mut().scene_mut().channel, Channel::Normal);
+    assert_eq!(h.state_mut().scene_mut().channel, Channel::Map(MapChannel::Normal));
     h.get_by_label("channel").click();
     h.run_steps(2);
     h.get_by_role_and_label(Role::Button, "specular").click();
     h.run_steps(2);
-    assert_eq!(h.state_mut().scene_mut().channel, Channel::Specular, "the specular map has its view too");
+    assert_eq!(
+        h.state_mut().scene_mut().channel,
+        Channel::Map(MapChannel::Specular),
+        "the specular map has its view too"
+    );
     step_until(&mut h, "the map's full refinement", |app| {
         let (shown, last) = app.shown();
         shown == app.generation() && last.is_some_and(|r| r.last)

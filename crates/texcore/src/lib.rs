@@ -128,7 +128,7 @@ pub use preset::{
     parse_preset_in, preset_to_toml, save_preset, value_from_toml, value_to_toml,
 };
 pub use rotation::{MIN_SEPARATION_DEGREES, RotationTable, lattice_separation_degrees};
-pub use shading::{ShadingContext, Surface};
+pub use shading::{MapChannel, ShadingContext, Surface};
 pub use simd::{SimdLevel, available_levels, avx512_active, simd_level};
 pub use texture::{Shader, Texture, find_texture, registry};
 /// The TOML crate texcore reads and writes presets with, so that the

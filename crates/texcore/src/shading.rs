@@ -74,6 +74,77 @@ pub struct Surface {
     pub specular: f32,
 }
 
+/// One quantity of a [`Surface`] as a map stores it: what `bake` writes
+/// and what the previewer shows beside the lit surface.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MapChannel {
+    /// Diffuse color (linear RGB; sRGB in PNG) and opacity.
+    Color,
+    /// The shading normal (object or tangent space).
+    Normal,
+    /// The bump height field, world units.
+    Height,
+    /// Specular roughness, 0 (glossy) to 1 (matte).
+    Roughness,
+    /// Specular level, 0 (no reflection) to 1; 0.5 reflects 4% head-on
+    /// (Blender's convention: F0 = 0.08 · specular).
+    Specular,
+    /// Emitted light.
+    Emission,
+    /// Opacity.
+    Opacity,
+}
+
+impl MapChannel {
+    /// Every channel, in menu order (and the order of a material set).
+    pub const ALL: [MapChannel; 7] = [
+        MapChannel::Color,
+        MapChannel::Normal,
+        MapChannel::Height,
+        MapChannel::Roughness,
+        MapChannel::Specular,
+        MapChannel::Emission,
+        MapChannel::Opacity,
+    ];
+
+    /// Its lowercase name, as the command line and saved sessions spell it.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            MapChannel::Color => "color",
+            MapChannel::Normal => "normal",
+            MapChannel::Height => "height",
+            MapChannel::Roughness => "roughness",
+            MapChannel::Specular => "specular",
+            MapChannel::Emission => "emission",
+            MapChannel::Opacity => "opacity",
+        }
+    }
+
+    /// The channel called `name`.
+    ///
+    /// ```
+    /// use texcore::MapChannel;
+    /// for c in MapChannel::ALL {
+    ///     assert_eq!(MapChannel::from_name(c.name()), Some(c));
+    /// }
+    /// assert_eq!(MapChannel::from_name("lit"), None);
+    /// ```
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<MapChannel> {
+        MapChannel::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    /// Values per texel in a map (1 gray, 3 RGB).
+    #[must_use]
+    pub fn components(self) -> usize {
+        match self {
+            MapChannel::Height | MapChannel::Opacity | MapChannel::Roughness | MapChannel::Specular => 1,
+            MapChannel::Color | MapChannel::Normal | MapChannel::Emission => 3,
+        }
+    }
+}
+
 impl Surface {
     /// The surface before any layer: mid gray, the geometric normal, opaque.
     #[must_use]

@@ -12,7 +12,7 @@ use glam::{Vec2, Vec3};
 
 use super::scene::Geometry;
 use crate::color::srgb_to_linear;
-use crate::shading::Surface;
+use crate::shading::{MapChannel, Surface};
 use crate::uv::{self, SurfacePoint};
 
 /// How the preview looks at the material.
@@ -44,60 +44,41 @@ impl Default for MapView {
     }
 }
 
-/// What the preview's pixels show.
+/// What the preview's pixels show: the lit surface, or one of the maps a
+/// bake writes as that map stores it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Channel {
     /// The lit surface.
     #[default]
     Lit,
-    /// Diffuse color.
-    Color,
-    /// The shading normal as a normal map stores it: (x, y, z) ↦ ½ + ½·(x,
-    /// y, z) in the view's frame (in the map view, the tangent frame, as
-    /// the bake's tangent-space maps).
-    Normal,
-    /// The bump height field: mid gray at 0, white and black at
-    /// ±[`HEIGHT_RANGE`] world units.
-    Height,
-    /// Specular roughness.
-    Roughness,
-    /// Specular level (0.5 is 4% reflectance head-on), as the bake's
-    /// specular map stores it.
-    Specular,
-    /// Emitted light.
-    Emission,
-    /// Opacity.
-    Opacity,
+    /// One quantity of the surface, as its map stores it: normals as
+    /// (x, y, z) ↦ ½ + ½·(x, y, z) in the view's frame (in the map view,
+    /// the tangent frame, as the bake's tangent-space maps), heights mid
+    /// gray at 0, white and black at ±[`HEIGHT_RANGE`] world units.
+    Map(MapChannel),
 }
 
 /// The heights the height view shows from black to white (±, world units).
 pub const HEIGHT_RANGE: f32 = 0.05;
 
 impl Channel {
-    /// Every channel, for menus.
-    pub const ALL: [Channel; 8] = [
-        Channel::Lit,
-        Channel::Color,
-        Channel::Normal,
-        Channel::Height,
-        Channel::Roughness,
-        Channel::Specular,
-        Channel::Emission,
-        Channel::Opacity,
-    ];
+    /// Every channel, for menus: the lit surface, then every map.
+    pub const ALL: [Channel; 1 + MapChannel::ALL.len()] = {
+        let mut all = [Channel::Lit; 1 + MapChannel::ALL.len()];
+        let mut i = 0;
+        while i < MapChannel::ALL.len() {
+            all[i + 1] = Channel::Map(MapChannel::ALL[i]);
+            i += 1;
+        }
+        all
+    };
 
-    /// Lowercase name.
+    /// Lowercase name (a map's is the bake's).
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
             Channel::Lit => "lit",
-            Channel::Color => "color",
-            Channel::Normal => "normal",
-            Channel::Height => "height",
-            Channel::Roughness => "roughness",
-            Channel::Specular => "specular",
-            Channel::Emission => "emission",
-            Channel::Opacity => "opacity",
+            Channel::Map(map) => map.name(),
         }
     }
 
@@ -108,17 +89,18 @@ impl Channel {
     #[must_use]
     pub fn value(self, surface: &Surface, basis: [Vec3; 3]) -> Vec3 {
         let data = |v: Vec3| v.clamp(Vec3::ZERO, Vec3::ONE).to_array().map(srgb_to_linear).into();
-        match self {
-            Channel::Lit | Channel::Color => surface.color,
-            Channel::Emission => surface.emission,
-            Channel::Normal => {
+        let Channel::Map(map) = self else { return surface.color };
+        match map {
+            MapChannel::Color => surface.color,
+            MapChannel::Emission => surface.emission,
+            MapChannel::Normal => {
                 let n = surface.normal;
                 data(Vec3::new(n.dot(basis[0]), n.dot(basis[1]), n.dot(basis[2])) * 0.5 + Vec3::splat(0.5))
             }
-            Channel::Height => data(Vec3::splat(0.5 + 0.5 * surface.height / HEIGHT_RANGE)),
-            Channel::Roughness => data(Vec3::splat(surface.roughness)),
-            Channel::Specular => data(Vec3::splat(surface.specular)),
-            Channel::Opacity => data(Vec3::splat(surface.opacity)),
+            MapChannel::Height => data(Vec3::splat(0.5 + 0.5 * surface.height / HEIGHT_RANGE)),
+            MapChannel::Roughness => data(Vec3::splat(surface.roughness)),
+            MapChannel::Specular => data(Vec3::splat(surface.specular)),
+            MapChannel::Opacity => data(Vec3::splat(surface.opacity)),
         }
     }
 }
@@ -221,11 +203,14 @@ mod tests {
         };
         let basis = [Vec3::X, Vec3::Y, Vec3::Z];
         let shown = |c: Channel| crate::color::linear_to_srgb(c.value(&surface, basis).x);
-        assert!((shown(Channel::Roughness) - 0.5).abs() < 1e-5);
-        assert!((shown(Channel::Specular) - 0.25).abs() < 1e-5, "the specular map's byte, not roughness");
-        assert!((shown(Channel::Height) - 1.0).abs() < 1e-5, "the top of the range is white");
-        assert!((shown(Channel::Normal) - 0.5).abs() < 1e-5, "a flat normal is (½, ½, 1)");
-        assert_eq!(Channel::Color.value(&surface, basis), surface.color);
+        assert!((shown(Channel::Map(MapChannel::Roughness)) - 0.5).abs() < 1e-5);
+        assert!(
+            (shown(Channel::Map(MapChannel::Specular)) - 0.25).abs() < 1e-5,
+            "the specular map's byte, not roughness"
+        );
+        assert!((shown(Channel::Map(MapChannel::Height)) - 1.0).abs() < 1e-5, "the top of the range is white");
+        assert!((shown(Channel::Map(MapChannel::Normal)) - 0.5).abs() < 1e-5, "a flat normal is (½, ½, 1)");
+        assert_eq!(Channel::Map(MapChannel::Color).value(&surface, basis), surface.color);
     }
 
     #[test]

@@ -1,7 +1,7 @@
 use std::sync::atomic::AtomicUsize;
 
 use super::*;
-use crate::shading::Surface;
+use crate::shading::{MapChannel, Surface};
 use crate::texture::Shader;
 
 /// Counts its evaluations; optionally slow.
@@ -231,7 +231,7 @@ fn relighting_kept_surfaces_equals_rendering_with_the_new_light() {
     assert_eq!(reports.iter().map(|r| (r.pass, r.last)).collect::<Vec<_>>(), [(1, false), (2, true)]);
     assert_ne!(bits(&smooth), bits(&relit), "antialiasing changes the rim");
     // A channel view does not change with the light: it keeps nothing.
-    let normals = Scene { channel: Channel::Normal, ..scene };
+    let normals = Scene { channel: Channel::Map(MapChannel::Normal), ..scene };
     assert!(render_keeping(&material, &normals, &settings, None, &mut |_, _| {}, true).unwrap().1.is_none());
     // A render stopped before pixel level keeps nothing.
     let coarse = RenderSettings { max_passes: Some(1), ..settings };
