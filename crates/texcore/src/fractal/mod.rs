@@ -706,12 +706,14 @@ impl PreparedFractal {
         use crate::noise::gradient_avx512::{FbmOctave, WIDTH, fbm3};
         let mut octaves = [FbmOctave::default(); MAX_OCTAVES];
         for (slot, o) in octaves.iter_mut().zip(&self.octaves) {
+            let offset = [o.offset[0], o.offset[1], o.offset[2]];
             *slot = FbmOctave {
                 m: o.m,
-                offset: [o.offset[0], o.offset[1], o.offset[2]],
+                offset,
                 seed: o.seed,
                 weight: o.weight,
                 wavelength: o.wavelength,
+                unclamped_reach: FbmOctave::unclamped_reach(o.m, offset),
             };
         }
         let n = value.len();

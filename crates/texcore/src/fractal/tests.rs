@@ -197,23 +197,41 @@ fn every_level_gives_the_same_bits_over_many_chunks() {
     // with gradients), the AVX2 and the scalar loops must agree bit for bit.
     let mut rng = SplitMix64::new(41);
     let n = 3 * 512 + 37;
-    let pts: Vec<Vec3> = (0..n).map(|_| random_point(&mut rng) * 7.0).collect();
+    let mut pts: Vec<Vec3> = (0..n).map(|_| random_point(&mut rng) * 7.0).collect();
+    // Far and non-finite coordinates, alone in a vector of ordinary points
+    // and filling whole vectors: the kernels skip the lattice's coordinate
+    // clamp only where it changes nothing.
+    let far = [3.0e8, -5.4e8, 6.0e8, 1.2e9, -1.5e9, -1.0e12, f32::MAX, f32::INFINITY, f32::NEG_INFINITY, f32::NAN];
+    for (i, &c) in far.iter().enumerate() {
+        pts[40 * i + 3][i % 3] = c;
+        for lane in 0..16 {
+            pts[1024 + 16 * i + lane][(i + lane) % 3] = c;
+        }
+    }
+    // And a whole run of coordinates around the limit, 2^30.
+    for (i, p) in pts[1200..1500].iter_mut().enumerate() {
+        p[i % 3] = (0.5 + i as f32 / 100.0) * 1.0e9;
+    }
     let fps: Vec<f32> = (0..n).map(|i| if i % 5 == 0 { 0.0 } else { rng.range(0.0, 0.5) }).collect();
     let axis = |k: usize| pts.iter().map(|p| p[k]).collect::<Vec<f32>>();
     let (x, y, z) = (axis(0), axis(1), axis(2));
-    for kind in kinds() {
-        let f = Fractal { octaves: 7.5, kind, ..Fractal::default() }.prepare();
-        // Values alone, then values and gradients, as bits.
+    // One octave too: there a far coordinate's result is not hidden by the
+    // NaN of a finer octave beyond every limit.
+    for (kind, octaves) in kinds().into_iter().map(|k| (k, 7.5)).chain([(FractalKind::Fbm, 1.0)]) {
+        let f = Fractal { octaves, kind, ..Fractal::default() }.prepare();
+        // Values alone, then values and gradients, as bits (every NaN as
+        // one: a NaN coordinate gives NaN, whose payload may differ).
+        let bits = |v: &f32| if v.is_nan() { u32::MAX } else { v.to_bits() };
         let at = |level, footprint: Footprint<'_>| {
             with_forced_level(level, || {
                 let mut v = vec![0.0; n];
                 f.values3_batch([&x, &y, &z], footprint, &mut v);
-                let mut bits: Vec<u32> = v.iter().map(|v| v.to_bits()).collect();
+                let mut out: Vec<u32> = v.iter().map(bits).collect();
                 let mut g = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
                 let [gx, gy, gz] = &mut g;
                 f.samples3_batch([&x, &y, &z], footprint, &mut v, [gx, gy, gz]);
-                bits.extend(v.iter().chain(&g[0]).chain(&g[1]).chain(&g[2]).map(|v| v.to_bits()));
-                bits
+                out.extend(v.iter().chain(&g[0]).chain(&g[1]).chain(&g[2]).map(bits));
+                out
             })
         };
         for footprint in [Footprint::PerPoint(&fps), Footprint::Uniform(0.02), Footprint::None] {

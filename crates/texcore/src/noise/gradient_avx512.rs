@@ -13,10 +13,11 @@
 //! fused operations, so they round identically too.
 
 use std::arch::x86_64::{
-    __m512, __m512i, _MM_FROUND_NO_EXC, _MM_FROUND_TO_NEG_INF, _mm512_add_epi32, _mm512_add_ps, _mm512_cvtepi32_ps,
-    _mm512_cvttps_epi32, _mm512_fmadd_ps, _mm512_loadu_ps, _mm512_max_ps, _mm512_min_ps, _mm512_mul_ps,
-    _mm512_mullo_epi32, _mm512_permutexvar_ps, _mm512_reduce_min_ps, _mm512_roundscale_ps, _mm512_set1_epi32,
-    _mm512_set1_ps, _mm512_srli_epi32, _mm512_storeu_ps, _mm512_sub_ps, _mm512_xor_si512,
+    __m512, __m512i, _MM_FROUND_NO_EXC, _MM_FROUND_TO_NEG_INF, _mm512_add_epi32, _mm512_add_ps, _mm512_and_si512,
+    _mm512_castps_si512, _mm512_cvt_roundps_epi32, _mm512_cvtepi32_ps, _mm512_fmadd_ps, _mm512_loadu_ps,
+    _mm512_max_epi32, _mm512_max_ps, _mm512_min_ps, _mm512_mul_ps, _mm512_mullo_epi32, _mm512_permutexvar_ps,
+    _mm512_reduce_max_epi32, _mm512_reduce_min_ps, _mm512_set1_epi32, _mm512_set1_ps, _mm512_srli_epi32,
+    _mm512_storeu_ps, _mm512_sub_ps, _mm512_xor_si512,
 };
 
 use crate::hash::{COORD_LIMIT, MIX_MULTIPLIER, PRIME_X, PRIME_Y, PRIME_Z};
@@ -40,7 +41,7 @@ pub(crate) const GRADIENT_Z: [f32; 16] = [0., 0., 0., 0., 1., 1., -1., -1., 1., 
 #[target_feature(enable = "avx512f")]
 pub(crate) unsafe fn values3(seed: i32, p: [&[f32]; 3], out: &mut [f32]) -> usize {
     // SAFETY: the caller's.
-    unsafe { lanes3::<false>(p, out, [&mut [], &mut [], &mut []], |p, tables| block::<false>(seed, p, tables)) }
+    unsafe { lanes3::<false>(p, out, [&mut [], &mut [], &mut []], |p, tables| block::<false, true>(seed, p, tables)) }
 }
 
 /// Gradient noise values and gradients at the points `(x[l], y[l], z[l])`
@@ -52,7 +53,7 @@ pub(crate) unsafe fn values3(seed: i32, p: [&[f32]; 3], out: &mut [f32]) -> usiz
 #[target_feature(enable = "avx512f")]
 pub(crate) unsafe fn samples3(seed: i32, p: [&[f32]; 3], value: &mut [f32], grad: [&mut [f32]; 3]) -> usize {
     // SAFETY: the caller's.
-    unsafe { lanes3::<true>(p, value, grad, |p, tables| block::<true>(seed, p, tables)) }
+    unsafe { lanes3::<true>(p, value, grad, |p, tables| block::<true, true>(seed, p, tables)) }
 }
 
 /// `block` (of 16 points and the gradient tables) at every whole vector of
@@ -106,6 +107,27 @@ pub(crate) struct FbmOctave {
     /// Amplitude with normalization, and the wavelength for the footprint fade.
     pub weight: f32,
     pub wavelength: f32,
+    /// Points no farther than this along any axis land, in this octave,
+    /// well inside the lattice's coordinate limit, so their clamp is the
+    /// identity and may be skipped (see [`FbmOctave::unclamped_reach`]).
+    pub unclamped_reach: f32,
+}
+
+impl FbmOctave {
+    /// The largest |coordinate| whose octave coordinates `m p + offset`
+    /// stay within half of [`COORD_LIMIT`]: that half leaves room for every
+    /// rounding of the products and sums. 0 (always clamp) when the octave
+    /// is degenerate.
+    pub(crate) fn unclamped_reach(m: [[f32; 3]; 3], offset: [f32; 3]) -> f32 {
+        let half = f64::from(COORD_LIMIT) / 2.0;
+        let reach = (0..3)
+            .map(|r| {
+                let spread: f64 = m[r].iter().map(|v| f64::from(v.abs())).sum();
+                (half - f64::from(offset[r].abs())) / spread
+            })
+            .fold(f64::INFINITY, f64::min);
+        if reach.is_finite() && reach > 0.0 { reach as f32 } else { 0.0 }
+    }
 }
 
 /// A whole fBm sum of 3D gradient noise, 16 points at a time with every
@@ -146,6 +168,12 @@ pub(crate) unsafe fn fbm3<const G: bool>(
         // Where even the finest-featured lane keeps an octave whole, its
         // fade is 1 in every lane and the weight needs no per-lane work.
         let least_inverse = _mm512_reduce_min_ps(inverse);
+        // The farthest coordinate of the block, by its bits: NaN and the
+        // infinities rank above every finite float, so they never pass for
+        // near.
+        let magnitude = |c: __m512| _mm512_and_si512(_mm512_castps_si512(c), _mm512_set1_epi32(i32::MAX));
+        let farthest = _mm512_max_epi32(_mm512_max_epi32(magnitude(p[0]), magnitude(p[1])), magnitude(p[2]));
+        let reach = f32::from_bits(_mm512_reduce_max_epi32(farthest) as u32);
         let mut acc = zero;
         let mut acc_g = [zero; 3];
         for o in octaves {
@@ -155,7 +183,12 @@ pub(crate) unsafe fn fbm3<const G: bool>(
                 let sum = _mm512_add_ps(sum, _mm512_mul_ps(c, p[2]));
                 _mm512_add_ps(sum, _mm512_set1_ps(o.offset[r]))
             });
-            let noise = block::<G>(o.seed, q, tables);
+            // In reach, the clamp changes no lane: skip it.
+            let noise = if reach < o.unclamped_reach {
+                block::<G, false>(o.seed, q, tables)
+            } else {
+                block::<G, true>(o.seed, q, tables)
+            };
             let w = if o.wavelength * least_inverse - 1.0 >= 1.0 {
                 _mm512_set1_ps(o.weight)
             } else {
@@ -199,10 +232,11 @@ pub(crate) struct Dual16 {
 /// One vector of points: locate the cell, hash its corners, blend.
 #[inline]
 #[target_feature(enable = "avx512f")]
-fn block<const G: bool>(seed: i32, [x, y, z]: [__m512; 3], tables: [__m512; 3]) -> Dual16 {
-    let (ix, fx) = floor_and_fraction(x);
-    let (iy, fy) = floor_and_fraction(y);
-    let (iz, fz) = floor_and_fraction(z);
+fn block<const G: bool, const CLAMP: bool>(seed: i32, [x, y, z]: [__m512; 3], tables: [__m512; 3]) -> Dual16 {
+    let locate = |c| if CLAMP { floor_and_fraction(c) } else { floor_and_fraction_in_range(c) };
+    let (ix, fx) = locate(x);
+    let (iy, fy) = locate(y);
+    let (iz, fz) = locate(z);
     let hx0 = _mm512_mullo_epi32(ix, _mm512_set1_epi32(PRIME_X));
     let hy0 = _mm512_mullo_epi32(iy, _mm512_set1_epi32(PRIME_Y));
     let hz = _mm512_mullo_epi32(iz, _mm512_set1_epi32(PRIME_Z));
@@ -242,8 +276,18 @@ fn block<const G: bool>(seed: i32, [x, y, z]: [__m512; 3], tables: [__m512; 3]) 
 pub(crate) fn floor_and_fraction(x: __m512) -> (__m512i, __m512) {
     // maxps returns its second operand when the first is NaN.
     let clamped = _mm512_min_ps(_mm512_max_ps(x, _mm512_set1_ps(-COORD_LIMIT)), _mm512_set1_ps(COORD_LIMIT));
-    let floor = _mm512_roundscale_ps::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(clamped);
-    let ints = _mm512_cvttps_epi32(floor);
+    let (ints, _) = floor_and_fraction_in_range(clamped);
+    // The fraction is of x itself, as the portable `x - i as f32`.
+    (ints, _mm512_sub_ps(x, _mm512_cvtepi32_ps(ints)))
+}
+
+/// [`floor_and_fraction`] of coordinates known to lie within ±`COORD_LIMIT`
+/// (and not NaN), where its clamp changes nothing.
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn floor_and_fraction_in_range(x: __m512) -> (__m512i, __m512) {
+    // One conversion rounding down gives the floor as integers.
+    let ints = _mm512_cvt_roundps_epi32::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(x);
     // Back from the integers, as the portable `x - i as f32`: floor(-0) is
     // -0, the integer 0 is +0, and the fraction's zero keeps x's sign.
     (ints, _mm512_sub_ps(x, _mm512_cvtepi32_ps(ints)))
