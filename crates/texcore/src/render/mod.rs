@@ -13,12 +13,14 @@
 //! so bright emission rolls off. Besides the lit shape, the preview shows
 //! any shaded channel, and the map view shows the map the bake writes.
 
+mod contrast;
 mod image;
 mod light;
 mod progressive;
 mod scene;
 mod view;
 
+pub use contrast::{VISIBLE_STEP, needs_more_samples};
 pub use image::Image;
 pub use light::{
     LANES, Light, Pixels, RaysAndSurfaces, TONE_KNEE, blinn_phong_exponent, fresnel, reflectance, tone_map,

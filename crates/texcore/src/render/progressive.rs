@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
+use super::contrast::needs_more_samples;
 use super::image::Image;
 use super::light::{ColorLanes, LANES, Light, Pixels, RaysAndSurfaces, SurfaceLanes, get, put};
 use super::scene::{Camera, Geometry, Hit, intersect, sphere_hit};
@@ -782,7 +783,10 @@ fn shade_tiles(
 
 /// The antialiasing passes over the pixel-level image `samples`: after
 /// pass k, `display` is the running mean of each pixel's sample and k
-/// jittered ones, sent to `sink` as pass `after + k`.
+/// jittered ones, sent to `sink` as pass `after + k`. Only the pixels
+/// [`needs_more_samples`] marks are sampled again; the others keep their
+/// one sample, which differs from every neighbour's by less than a visible
+/// step.
 #[allow(clippy::too_many_arguments)] // one caller's state, passed through
 fn antialias_passes(
     frame: &Frame,
@@ -795,6 +799,9 @@ fn antialias_passes(
     start: Instant,
     sink: &mut dyn FnMut(&PassReport, &Image),
 ) -> Result<(), Cancelled> {
+    let (w, h) = (frame.width, frame.height);
+    let needs = if passes > 0 { needs_more_samples(samples, w, h) } else { Vec::new() };
+    let marked = needs.iter().filter(|&&n| n).count();
     let mut sums = samples.to_vec();
     for k in 1..=passes {
         let results = shade_tiles(
@@ -804,7 +811,7 @@ fn antialias_passes(
             1,
             &|x, y| {
                 let (jx, jy) = crate::hash::pixel_jitter(x, y, k);
-                Some((x as f32 + jx, y as f32 + jy))
+                needs[y * w + x].then_some((x as f32 + jx, y as f32 + jy))
             },
             false,
         )?;
@@ -814,10 +821,13 @@ fn antialias_passes(
             }
         }
         let scale = 1.0 / (k + 1) as f32;
-        display.pixels.par_iter_mut().zip(&sums).for_each(|(d, s)| *d = *s * scale);
-        let (w, h) = (frame.width, frame.height);
+        display.pixels.par_iter_mut().zip(&sums).zip(&needs).for_each(|((d, s), &need)| {
+            if need {
+                *d = *s * scale;
+            }
+        });
         let report =
-            PassReport { pass: after + k, step: 1, new_samples: w * h, elapsed: start.elapsed(), last: k == passes };
+            PassReport { pass: after + k, step: 1, new_samples: marked, elapsed: start.elapsed(), last: k == passes };
         sink(&report, display);
     }
     Ok(())

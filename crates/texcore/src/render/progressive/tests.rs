@@ -145,6 +145,18 @@ fn antialiasing_passes_add_jittered_samples() {
     assert_ne!(aa, plain);
     let again = render(&m, &Scene::default(), &settings, None, &mut |_, _| {}).unwrap();
     assert_eq!(aa, again, "antialiasing is deterministic");
+    // Only pixels beside a visible step are sampled again (the silhouette
+    // and the joints here); every other keeps its one centre sample.
+    let needs = crate::render::needs_more_samples(&plain.pixels, 48, 48);
+    let marked = needs.iter().filter(|&&n| n).count();
+    assert!(marked > 0 && marked < 48 * 48, "{marked} pixels marked");
+    assert!(reports.iter().filter(|r| r.pass > 0 && r.step == 1).skip(1).all(|r| r.new_samples == marked));
+    for (i, need) in needs.iter().enumerate() {
+        if !need {
+            assert_eq!(aa.pixels[i], plain.pixels[i], "pixel {i} is unmarked");
+        }
+    }
+    assert!(needs.iter().zip(aa.pixels.iter().zip(&plain.pixels)).any(|(&n, (a, p))| n && a != p));
 }
 
 #[test]
