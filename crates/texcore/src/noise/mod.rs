@@ -261,12 +261,7 @@ fn eval_lanes_with_avx512<K: Kernel, const D: usize, const G: bool>(
         };
         if G {
             // The kernels leave lattice gradients; bring them back.
-            for l in 0..done {
-                let g = back(std::array::from_fn(|a| grad[a][l]));
-                for a in 0..D {
-                    grad[a][l] = g[a];
-                }
-            }
+            bring_back(&mut grad, done, &back);
         }
         let rest = value.len().min(q[0].len());
         // Without gradients the slices are empty and stay so.
@@ -275,6 +270,20 @@ fn eval_lanes_with_avx512<K: Kernel, const D: usize, const G: bool>(
         return;
     }
     eval_lanes_portable::<K, D, G>(k, q, value, grad, back);
+}
+
+/// Applies `back` to the first `n` gradients of `grad` in place. Each slice
+/// is cut to exactly `n` first, so the loop has no bounds checks and
+/// vectorizes (and an identity `back` compiles to nothing).
+#[inline(always)]
+fn bring_back<const D: usize>(grad: &mut [&mut [f32]; D], n: usize, back: &impl Fn([f32; D]) -> [f32; D]) {
+    let mut grad = grad.each_mut().map(|g| &mut g[..n]);
+    for l in 0..n {
+        let g = back(std::array::from_fn(|a| grad[a][l]));
+        for (axis, value) in grad.iter_mut().zip(g) {
+            axis[l] = value;
+        }
+    }
 }
 
 /// A lattice kernel `$name` of `$module`'s per-point functions; `$fast`
