@@ -91,11 +91,7 @@ struct Prepared {
 }
 
 impl Texture for Canyons {
-    texture_info!("canyons", "Canyons", "Fractal noise cut into squiggly canyons by a ridge on the noise field");
-
-    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
-        Some(fractal(params, &self.specs))
-    }
+    texture_info!("canyons", "Canyons", "Fractal noise cut into squiggly canyons by a ridge on the noise field", with fractal);
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;

@@ -275,11 +275,7 @@ impl Texture for GasSphere {
         "gas_sphere",
         "Gas sphere",
         "Integrates a fractal density along the ray's chord through a sphere, as emission"
-    );
-
-    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
-        Some(fractal(params, &self.specs))
-    }
+    , with fractal);
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;

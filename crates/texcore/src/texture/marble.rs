@@ -110,11 +110,7 @@ struct Prepared {
 }
 
 impl Texture for Marble {
-    texture_info!("marble", "Marble", "Turbulence-perturbed sine veins through a color spline, with raised veins");
-
-    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
-        Some(fractal(params, &self.specs))
-    }
+    texture_info!("marble", "Marble", "Turbulence-perturbed sine veins through a color spline, with raised veins", with fractal);
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;

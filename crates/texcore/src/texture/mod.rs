@@ -46,6 +46,14 @@ macro_rules! texture_info {
             &self.specs
         }
     };
+    // A texture built on the common noise parameters (`common::noise_specs`)
+    // also says which fractal they describe, for the plots.
+    ($id:literal, $label:literal, $doc:literal, with fractal) => {
+        texture_info!($id, $label, $doc);
+        fn fractal(&self, params: &crate::param::ParamSet) -> Option<crate::fractal::Fractal> {
+            Some(crate::texture::common::fractal(params, &self.specs))
+        }
+    };
 }
 use texture_info;
 

@@ -107,11 +107,7 @@ impl Texture for NoiseColor {
         "noise_color",
         "Noise color",
         "Fractal noise mapped to color by equalized percentage levels or a color spline"
-    );
-
-    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
-        Some(fractal(params, &self.specs))
-    }
+    , with fractal);
 
     fn transition(&self, params: &ParamSet) -> Option<Transition> {
         let s = &self.specs;

@@ -72,11 +72,7 @@ struct Prepared {
 }
 
 impl Texture for TimeNoise {
-    texture_info!("time_noise", "4D animated noise", "Fractal noise in space and time: lava, boiling clouds");
-
-    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
-        Some(fractal(params, &self.specs))
-    }
+    texture_info!("time_noise", "4D animated noise", "Fractal noise in space and time: lava, boiling clouds", with fractal);
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;

@@ -46,11 +46,7 @@ struct Prepared {
 }
 
 impl Texture for Weathering {
-    texture_info!("weathering", "Weathering", "Scales the incoming color by 1 + αF for a fractal noise F");
-
-    fn fractal(&self, params: &ParamSet) -> Option<crate::fractal::Fractal> {
-        Some(fractal(params, &self.specs))
-    }
+    texture_info!("weathering", "Weathering", "Scales the incoming color by 1 + αF for a fractal noise F", with fractal);
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let f = fractal(params, &self.specs);
