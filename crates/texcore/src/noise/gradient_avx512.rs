@@ -9,8 +9,10 @@
 //! by 0 or ±1, so exact: the sum rounds once, like the portable `±u ± v`,
 //! and the values are the same bits (only the sign of an exact zero can
 //! differ, which every fractal sum's first addition erases). The fades and
-//! blends repeat the portable arithmetic operation for operation, with no
-//! fused operations, so they round identically too.
+//! blends repeat the portable arithmetic operation for operation, so they
+//! round identically too; the only other fused operations sum the corner
+//! gradients by their weights, products by 0 or ±1 again (see
+//! `Cell3::blend`).
 
 use std::arch::x86_64::{
     __m512, __m512i, _MM_FROUND_NO_EXC, _MM_FROUND_TO_NEG_INF, _mm512_add_epi32, _mm512_add_ps, _mm512_and_si512,
@@ -257,16 +259,55 @@ fn block<const G: bool, const CLAMP: bool>(seed: i32, [x, y, z]: [__m512; 3], ta
     let c = |hxy: __m512i, hz: __m512i, dx: __m512, dy: __m512, dz: __m512| {
         corner::<G>(_mm512_xor_si512(hxy, hz), dx, dy, dz, tables)
     };
-    let u = quintic::<G>(fx);
-    let v = quintic::<G>(fy);
-    let w = quintic::<G>(fz);
-    let x00 = lerp::<G>(c(h00, hz0, gx0, gy0, gz0), c(h10, hz0, gx1, gy0, gz0), u, 0);
-    let x10 = lerp::<G>(c(h01, hz0, gx0, gy1, gz0), c(h11, hz0, gx1, gy1, gz0), u, 0);
-    let x01 = lerp::<G>(c(h00, hz1, gx0, gy0, gz1), c(h10, hz1, gx1, gy0, gz1), u, 0);
-    let x11 = lerp::<G>(c(h01, hz1, gx0, gy1, gz1), c(h11, hz1, gx1, gy1, gz1), u, 0);
-    let y0 = lerp::<G>(x00, x10, v, 1);
-    let y1 = lerp::<G>(x01, x11, v, 1);
-    lerp::<G>(y0, y1, w, 2)
+    let (u, du) = quintic::<G>(fx);
+    let (v, dv) = quintic::<G>(fy);
+    let (w, dw) = quintic::<G>(fz);
+    let lerp = |a: __m512, b: __m512, t: __m512| {
+        let diff = _mm512_sub_ps(b, a);
+        (_mm512_add_ps(a, _mm512_mul_ps(t, diff)), diff)
+    };
+    // With G, the corners' gradients by their trilinear weights, summed
+    // in `Cell3::blend`'s order as the edges are met (so they need not stay
+    // in registers); the weights of the x edges first.
+    let (iu, iv, iw) = (_mm512_sub_ps(one, u), _mm512_sub_ps(one, v), _mm512_sub_ps(one, w));
+    let yz = [_mm512_mul_ps(iv, iw), _mm512_mul_ps(v, iw), _mm512_mul_ps(iv, w), _mm512_mul_ps(v, w)];
+    let mut gsum = [_mm512_set1_ps(0.0); 3];
+    let mut edge = |hxy: [__m512i; 2], hz: __m512i, dy: __m512, dz: __m512, e: usize| {
+        let (a, b) = (c(hxy[0], hz, gx0, dy, dz), c(hxy[1], hz, gx1, dy, dz));
+        if G {
+            let (wa, wb) = (_mm512_mul_ps(iu, yz[e]), _mm512_mul_ps(u, yz[e]));
+            for k in 0..3 {
+                // Products by 0 or ±1 are exact: fused, they round as the
+                // portable product and sum do.
+                let first = if e == 0 { _mm512_mul_ps(wa, a.grad[k]) } else { _mm512_fmadd_ps(wa, a.grad[k], gsum[k]) };
+                gsum[k] = _mm512_fmadd_ps(wb, b.grad[k], first);
+            }
+        }
+        lerp(a.value, b.value, u)
+    };
+    let (x00, dx00) = edge([h00, h10], hz0, gy0, gz0, 0);
+    let (x10, dx10) = edge([h01, h11], hz0, gy1, gz0, 1);
+    let (x01, dx01) = edge([h00, h10], hz1, gy0, gz1, 2);
+    let (x11, dx11) = edge([h01, h11], hz1, gy1, gz1, 3);
+    let (y0, dy0) = lerp(x00, x10, v);
+    let (y1, dy1) = lerp(x01, x11, v);
+    let (value, dz) = lerp(y0, y1, w);
+    if !G {
+        return Dual16 { value, grad: [value; 3] };
+    }
+    // Each fade's slope times the differences along its axis, blended
+    // over the other two.
+    let sx = _mm512_add_ps(
+        _mm512_add_ps(_mm512_mul_ps(yz[0], dx00), _mm512_mul_ps(yz[1], dx10)),
+        _mm512_add_ps(_mm512_mul_ps(yz[2], dx01), _mm512_mul_ps(yz[3], dx11)),
+    );
+    let sy = _mm512_add_ps(_mm512_mul_ps(iw, dy0), _mm512_mul_ps(w, dy1));
+    let grad = [
+        _mm512_add_ps(gsum[0], _mm512_mul_ps(du, sx)),
+        _mm512_add_ps(gsum[1], _mm512_mul_ps(dv, sy)),
+        _mm512_add_ps(gsum[2], _mm512_mul_ps(dw, dz)),
+    ];
+    Dual16 { value, grad }
 }
 
 /// `floor(x)` as integers and `x - floor(x)`, as `Cell3::locate` computes
@@ -314,7 +355,7 @@ pub(crate) fn corner<const G: bool>(
 }
 
 /// The quintic fade 6t^5 - 15t^4 + 10t^3 and, when `G`, its derivative
-/// 30t^2(t - 1)^2, in `lattice::quintic`'s order.
+/// 30(t^2 - t)^2, in `lattice::quintic`'s order.
 #[inline]
 #[target_feature(enable = "avx512f")]
 fn quintic<const G: bool>(t: __m512) -> (__m512, __m512) {
@@ -325,26 +366,9 @@ fn quintic<const G: bool>(t: __m512) -> (__m512, __m512) {
     if !G {
         return (fade, t);
     }
-    let tm1 = _mm512_sub_ps(t, _mm512_set1_ps(1.0));
-    let slope = _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(30.0), t2), tm1), tm1);
+    let s = _mm512_sub_ps(t2, t);
+    let slope = _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(30.0), s), s);
     (fade, slope)
-}
-
-/// a + t (b - a), unfused, as `lattice::lerp`; with `G` the gradients blend
-/// the same way and gain the fade's slope times the difference on `axis`.
-#[inline]
-#[target_feature(enable = "avx512f")]
-fn lerp<const G: bool>(a: Dual16, b: Dual16, (t, slope): (__m512, __m512), axis: usize) -> Dual16 {
-    let diff = _mm512_sub_ps(b.value, a.value);
-    let value = _mm512_add_ps(a.value, _mm512_mul_ps(t, diff));
-    let mut grad = a.grad;
-    if G {
-        for (k, g) in grad.iter_mut().enumerate() {
-            *g = _mm512_add_ps(a.grad[k], _mm512_mul_ps(t, _mm512_sub_ps(b.grad[k], a.grad[k])));
-        }
-        grad[axis] = _mm512_add_ps(grad[axis], _mm512_mul_ps(slope, diff));
-    }
-    Dual16 { value, grad }
 }
 
 #[cfg(test)]

@@ -8,8 +8,9 @@
 pub(crate) fn quintic(t: f32) -> (f32, f32) {
     let t2 = t * t;
     let fade = t2 * t * (t * (t * 6.0 - 15.0) + 10.0);
-    let tm1 = t - 1.0;
-    (fade, 30.0 * t2 * tm1 * tm1)
+    // 30 (t(t - 1))², with t(t - 1) as t² - t: the square is at hand.
+    let s = t2 - t;
+    (fade, 30.0 * s * s)
 }
 
 /// A value with its gradient in N dimensions.
@@ -70,6 +71,15 @@ impl Cell3 {
     /// corners with the fades `fade(frac)`. Written out corner by corner (no
     /// loops, no arrays indexed at run time) so the whole cell stays in
     /// registers and the loop over points vectorizes.
+    ///
+    /// The value is three levels of [`lerp`] (x, then y, then z). With `G`
+    /// the gradient is summed in the form the AVX-512 gradient kernel
+    /// computes fastest, so both give the same bits: the corners' own
+    /// gradients weighted by their trilinear weights, in corner order (x
+    /// fastest), plus each fade's slope times the differences along its
+    /// axis, blended over the other two. Gradient noise's corner gradients
+    /// are 0 or ±1, so there every weighted gradient is exact and the
+    /// kernel may fuse its multiply-adds.
     #[inline(always)]
     pub(crate) fn blend<const G: bool>(
         &self,
@@ -84,13 +94,36 @@ impl Cell3 {
         let (u, du) = fade(fx);
         let (v, dv) = fade(fy);
         let (w, dw) = fade(fz);
-        let x00 = lerp::<3, G>(c(0, 0, 0), c(1, 0, 0), u, du, 0);
-        let x10 = lerp::<3, G>(c(0, 1, 0), c(1, 1, 0), u, du, 0);
-        let x01 = lerp::<3, G>(c(0, 0, 1), c(1, 0, 1), u, du, 0);
-        let x11 = lerp::<3, G>(c(0, 1, 1), c(1, 1, 1), u, du, 0);
-        let y0 = lerp::<3, G>(x00, x10, v, dv, 1);
-        let y1 = lerp::<3, G>(x01, x11, v, dv, 1);
-        lerp::<3, G>(y0, y1, w, dw, 2)
+        let lerp = |a: f32, b: f32, t: f32| {
+            let diff = b - a;
+            (a + t * diff, diff)
+        };
+        // The x edges in order: (y, z) = (0, 0), (1, 0), (0, 1), (1, 1).
+        let edges =
+            [(c(0, 0, 0), c(1, 0, 0)), (c(0, 1, 0), c(1, 1, 0)), (c(0, 0, 1), c(1, 0, 1)), (c(0, 1, 1), c(1, 1, 1))];
+        let (x00, dx00) = lerp(edges[0].0.value, edges[0].1.value, u);
+        let (x10, dx10) = lerp(edges[1].0.value, edges[1].1.value, u);
+        let (x01, dx01) = lerp(edges[2].0.value, edges[2].1.value, u);
+        let (x11, dx11) = lerp(edges[3].0.value, edges[3].1.value, u);
+        let (y0, dy0) = lerp(x00, x10, v);
+        let (y1, dy1) = lerp(x01, x11, v);
+        let (value, dz) = lerp(y0, y1, w);
+        if !G {
+            return Dual { value, grad: [0.0; 3] };
+        }
+        let (iu, iv, iw) = (1.0 - u, 1.0 - v, 1.0 - w);
+        let yz = [iv * iw, v * iw, iv * w, v * w];
+        let mut gsum = [0.0f32; 3];
+        for (e, (a, b)) in edges.iter().enumerate() {
+            let (wa, wb) = (iu * yz[e], u * yz[e]);
+            for k in 0..3 {
+                let first = if e == 0 { wa * a.grad[k] } else { gsum[k] + wa * a.grad[k] };
+                gsum[k] = first + wb * b.grad[k];
+            }
+        }
+        let sx = (yz[0] * dx00 + yz[1] * dx10) + (yz[2] * dx01 + yz[3] * dx11);
+        let sy = iw * dy0 + w * dy1;
+        Dual { value, grad: [gsum[0] + du * sx, gsum[1] + dv * sy, gsum[2] + dw * dz] }
     }
 }
 
