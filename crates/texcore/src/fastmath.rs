@@ -16,7 +16,12 @@ pub fn exp(x: f32) -> f32 {
     // ln 2 split in two, the first exact in few bits, so n·ln 2 is exact.
     const C1: f32 = 0.693_359_4;
     const C2: f32 = -2.121_944_4e-4;
-    let clamped = x.clamp(-87.3, 88.0);
+    // f32::max drops NaN (whose result is chosen below), so `n` is a
+    // whole number in [−126, 127]: the unchecked conversion is sound and
+    // one vector instruction, where `as i32` saturates and LLVM converts
+    // lane by lane.
+    #[allow(clippy::manual_clamp)] // clamp would pass NaN through
+    let clamped = x.max(-87.3).min(88.0);
     let n = (clamped * LOG2E + 0.5).floor();
     let r = clamped - n * C1 - n * C2;
     let mut p = 1.987_569_1e-4;
@@ -26,7 +31,9 @@ pub fn exp(x: f32) -> f32 {
     p = p * r + 1.666_666_5e-1;
     p = p * r + 0.5; // Cephes' 5.0000001e-1, which is 0.5 in f32
     let e_r = p * r * r + r + 1.0;
-    let scale = f32::from_bits(((n as i32 + 127) as u32) << 23);
+    // SAFETY: `n` is finite and within i32's range (see above).
+    let whole: i32 = unsafe { n.to_int_unchecked() };
+    let scale = f32::from_bits(((whole + 127) as u32) << 23);
     let y = e_r * scale;
     if x > 88.0 {
         f32::INFINITY

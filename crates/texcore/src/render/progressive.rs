@@ -427,12 +427,21 @@ impl KeptLanes {
 /// screen's sRGB bytes. The band holds its backgrounds before the kept
 /// chunks are lit over them.
 trait RelitBand {
-    /// The band's pixel at row-major image index `i` set to background
-    /// `square` (an index into [`BACKGROUNDS`]).
-    fn background(&mut self, i: usize, square: usize);
+    /// The band's `len` pixels from row-major image index `i` set to
+    /// background `square` (an index into [`BACKGROUNDS`]).
+    fn background(&mut self, i: usize, len: usize, square: usize);
     /// Lane `k` of `shown` stored at band pixel `i` for every lane `k`
     /// whose index `i` is not [`KeptLanes::UNUSED`].
     fn store(&mut self, index: &[u32; LANES], shown: &ColorLanes);
+}
+
+/// The image index of lane 0 when a chunk's sixteen lanes hold sixteen
+/// consecutive pixels (a whole row of a tile).
+#[inline(always)]
+fn contiguous(index: &[u32; LANES]) -> Option<usize> {
+    let first = index[0];
+    let consecutive = index.iter().zip(0..).all(|(&i, k)| i == first.wrapping_add(k));
+    (first != KeptLanes::UNUSED && consecutive).then_some(first as usize)
 }
 
 /// A band of a linear image, starting at row-major index `start`.
@@ -443,8 +452,9 @@ struct LinearBand<'a> {
 
 impl RelitBand for LinearBand<'_> {
     #[inline(always)]
-    fn background(&mut self, i: usize, square: usize) {
-        self.pixels[i - self.start] = BACKGROUNDS[square];
+    fn background(&mut self, i: usize, len: usize, square: usize) {
+        let at = i - self.start;
+        self.pixels[at..at + len].fill(BACKGROUNDS[square]);
     }
     #[inline(always)]
     fn store(&mut self, index: &[u32; LANES], shown: &ColorLanes) {
@@ -469,13 +479,26 @@ struct Srgba8Band<'a> {
 
 impl RelitBand for Srgba8Band<'_> {
     #[inline(always)]
-    fn background(&mut self, i: usize, square: usize) {
-        self.pixels[i - self.start] = self.backgrounds[square];
+    fn background(&mut self, i: usize, len: usize, square: usize) {
+        let at = i - self.start;
+        self.pixels[at..at + len].fill(self.backgrounds[square]);
     }
     #[inline(always)]
     fn store(&mut self, index: &[u32; LANES], shown: &ColorLanes) {
         let [r, g, b] = shown;
         let codes = [srgb8_codes(r, self.tables), srgb8_codes(g, self.tables), srgb8_codes(b, self.tables)];
+        let encoded = |k: usize| [codes[0][k] as u8, codes[1][k] as u8, codes[2][k] as u8, 255];
+        // Most chunks are one whole row of a tile: sixteen neighbours,
+        // written together (the scattered stores below cost as much as
+        // encoding the colors).
+        if let Some(row) =
+            contiguous(index).and_then(|at| self.pixels.get_mut(at - self.start..at - self.start + LANES))
+        {
+            for (k, px) in row.iter_mut().enumerate() {
+                *px = encoded(k);
+            }
+            return;
+        }
         for (k, &i) in index.iter().enumerate() {
             if i != KeptLanes::UNUSED {
                 self.pixels[i as usize - self.start] = [codes[0][k] as u8, codes[1][k] as u8, codes[2][k] as u8, 255];
@@ -612,9 +635,10 @@ impl Shaded {
             let start = b * TILE * w;
             let rows = pixels.len() / w;
             let mut out = band(pixels, start);
+            // The checkerboard's squares are runs of 12 pixels along a row.
             for r in 0..rows {
-                for x in 0..w {
-                    out.background(start + r * w + x, background_square(x, b * TILE + r));
+                for x in (0..w).step_by(12) {
+                    out.background(start + r * w + x, 12.min(w - x), background_square(x, b * TILE + r));
                 }
             }
             for &batch in batches {
