@@ -89,7 +89,7 @@ pub(crate) fn srgb8_codes(values: &[f32; 16], tables: &Srgb8Tables) -> [u32; 16]
 /// The code of `c` from the bucket tables, branch-free (see
 /// [`linear_to_srgb8`]).
 #[inline(always)]
-pub(crate) fn srgb8_code(c: f32, (codes, steps): &Srgb8Tables) -> u32 {
+pub(crate) fn srgb8_code(c: f32, table: &Srgb8Tables) -> u32 {
     // NaN, negatives and everything below the first step (at 1.5e-4) are
     // 0; 1 and above are 255.
     let inside = (SRGB8_FIRST_BUCKET..1.0).contains(&c);
@@ -97,7 +97,8 @@ pub(crate) fn srgb8_code(c: f32, (codes, steps): &Srgb8Tables) -> u32 {
     // Inside, b is below SRGB8_BUCKETS already; the min lets the compiler
     // drop the bounds check, so the lookups vectorize.
     let b = (b as usize).min(SRGB8_BUCKETS - 1);
-    let code = codes[b] + u32::from(c >= steps[b]);
+    let entry = table[b];
+    let code = (entry & 0xff) + u32::from(c.to_bits() & SRGB8_OFFSET_MASK >= entry >> 8);
     if inside {
         code
     } else if c >= 1.0 {
@@ -114,22 +115,31 @@ const SRGB8_FIRST_BUCKET: f32 = 1.0 / 8192.0;
 /// Buckets between 2^−13 (below the first code step) and 1: 13 binades of 256.
 pub const SRGB8_BUCKETS: usize = 13 * 256;
 
-/// For each bucket, the code at its start (the steps at or below it) and
-/// the one step inside it, or +∞ when none is. The codes are 32-bit, the
-/// width a vector gather loads.
-pub(crate) type Srgb8Tables = ([u32; SRGB8_BUCKETS], [f32; SRGB8_BUCKETS]);
+/// The low bits of a float inside its bucket: every bucket starts at a
+/// multiple of 2^15 in the bits.
+const SRGB8_OFFSET_MASK: u32 = (1 << 15) - 1;
+
+/// For each bucket, one 32-bit entry (the width a vector gather loads, so
+/// one gather finds a code): the code at its start (the steps at or below
+/// it) in the low 8 bits, and above them where the one step inside the
+/// bucket lies, as its bits' offset from the bucket's start (2^15, past
+/// every offset, when the bucket holds no step). A value steps up when
+/// its own offset reaches the step's.
+pub(crate) type Srgb8Tables = [u32; SRGB8_BUCKETS];
 
 pub(crate) fn srgb8_tables() -> &'static Srgb8Tables {
     static TABLES: std::sync::OnceLock<Srgb8Tables> = std::sync::OnceLock::new();
     TABLES.get_or_init(|| {
         let steps: Vec<f32> = (0..255).map(|k| srgb_to_linear((k as f32 + 0.5) / 255.0)).collect();
         let start = |b: usize| f32::from_bits(SRGB8_FIRST_BUCKET.to_bits() + ((b as u32) << 15));
-        let codes = std::array::from_fn(|b| steps.partition_point(|&s| s <= start(b)) as u32);
-        let inside = std::array::from_fn(|b| {
-            let k = steps.partition_point(|&s| s <= start(b));
-            steps.get(k).copied().filter(|&s| s < start(b + 1)).unwrap_or(f32::INFINITY)
-        });
-        (codes, inside)
+        std::array::from_fn(|b| {
+            let code = steps.partition_point(|&s| s <= start(b));
+            let offset = steps
+                .get(code)
+                .filter(|&&s| s < start(b + 1))
+                .map_or(SRGB8_OFFSET_MASK + 1, |s| s.to_bits() - start(b).to_bits());
+            code as u32 | offset << 8
+        })
     })
 }
 
