@@ -104,8 +104,11 @@ pub(crate) fn fractal4(
 pub(crate) trait FieldShader: Send + Sync {
     /// The fractal sampled at each shading point.
     fn field(&self) -> &PreparedFractal;
-    /// Whether `apply` needs the gradient.
-    fn needs_gradient(&self) -> bool;
+    /// Whether `apply` needs the gradient: by default it does (the field
+    /// bends the surface); a shader that can do without says when.
+    fn needs_gradient(&self) -> bool {
+        true
+    }
     /// Everything after the noise.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3);
     /// [`FieldShader::apply`] at every point of a batch; shaders with a

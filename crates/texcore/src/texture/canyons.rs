@@ -128,10 +128,6 @@ impl FieldShader for Prepared {
         &self.noise
     }
 
-    fn needs_gradient(&self) -> bool {
-        true
-    }
-
     /// The canyon from the noise sample `n`.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
         let value = self.table.mean_preserving_at(&self.noise, n.value, ctx.footprint);

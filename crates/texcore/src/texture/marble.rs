@@ -138,10 +138,6 @@ impl FieldShader for Prepared {
         &self.noise
     }
 
-    fn needs_gradient(&self) -> bool {
-        true
-    }
-
     /// The veins from the noise sample `n`.
     fn apply(&self, ctx: &ShadingContext, s: &mut Surface, n: Sample3) {
         let tau = std::f32::consts::TAU;
