@@ -734,10 +734,21 @@ impl PreparedFractal {
             let largest = inverse[..m].iter().copied().fold(0.0, f32::max);
             let count = self.octaves.iter().take_while(|o| fade_per_inverse(o.wavelength, largest) > 0.0).count();
             let octaves = &octaves[..count];
-            // Whole vectors in place; the last few lanes padded to one (at
-            // the origin, inverse footprint 0: they keep nothing).
+            // Whole vectors in place; the last few lanes, if any, padded to
+            // one (at the origin, inverse footprint 0: they keep nothing).
             let full = m - m % WIDTH;
             let in_place = start..start + full;
+            let no_grad = || -> [&mut [f32]; 3] { [&mut [], &mut [], &mut []] };
+            // SAFETY: the level is only Avx512 when the processor has AVX-512F.
+            unsafe {
+                let grad_in_place = if G { grad.each_mut().map(|g| &mut g[in_place.clone()]) } else { no_grad() };
+                let points = p.map(|c| &c[in_place.clone()]);
+                fbm3::<G>(octaves, points, &inverse[..full], &mut value[in_place.clone()], grad_in_place);
+            }
+            if full == m {
+                start = end;
+                continue;
+            }
             let mut padded = [[0.0f32; WIDTH]; 3];
             for (pad, c) in padded.iter_mut().zip(p) {
                 pad[..m - full].copy_from_slice(&c[start + full..end]);
@@ -745,12 +756,8 @@ impl PreparedFractal {
             let mut padded_inverse = [0.0f32; WIDTH];
             padded_inverse[..m - full].copy_from_slice(&inverse[full..m]);
             let (mut padded_value, mut padded_grad) = ([0.0f32; WIDTH], [[0.0f32; WIDTH]; 3]);
-            let no_grad = || -> [&mut [f32]; 3] { [&mut [], &mut [], &mut []] };
-            // SAFETY: the level is only Avx512 when the processor has AVX-512F.
+            // SAFETY: as above.
             unsafe {
-                let grad_in_place = if G { grad.each_mut().map(|g| &mut g[in_place.clone()]) } else { no_grad() };
-                let points = p.map(|c| &c[in_place.clone()]);
-                fbm3::<G>(octaves, points, &inverse[..full], &mut value[in_place.clone()], grad_in_place);
                 let points = padded.each_ref().map(|c| &c[..]);
                 let grad_padded = if G { padded_grad.each_mut().map(|g| &mut g[..]) } else { no_grad() };
                 fbm3::<G>(octaves, points, &padded_inverse, &mut padded_value, grad_padded);
