@@ -68,9 +68,10 @@ impl Cell3 {
     }
 
     /// Blends `corner(hashed corner, offset from corner)` over the eight
-    /// corners with the fades `fade(frac)`. Written out corner by corner (no
-    /// loops, no arrays indexed at run time) so the whole cell stays in
-    /// registers and the loop over points vectorizes.
+    /// corners with the fades `fade(frac)`. Written out corner by corner (its
+    /// short loops have constant bounds and unroll, so no array is indexed
+    /// at run time) so the whole cell stays in registers and the loop over
+    /// points vectorizes.
     ///
     /// The value is three levels of [`lerp`] (x, then y, then z). With `G`
     /// the gradient is summed in the form the AVX-512 gradient kernel

@@ -223,8 +223,11 @@ const BACKGROUNDS: [Vec3; 2] = [Vec3::splat(0.05), Vec3::splat(0.1)];
 
 /// Which of the [`BACKGROUNDS`] shows at pixel (x, y): 12-pixel squares.
 fn background_square(x: usize, y: usize) -> usize {
-    (x / 12 + y / 12) % 2
+    (x / CHECKER_SQUARE + y / CHECKER_SQUARE) % 2
 }
+
+/// The checkerboard's squares, in pixels.
+const CHECKER_SQUARE: usize = 12;
 
 /// The checkerboard behind transparent surfaces at pixel (x, y).
 fn background(x: usize, y: usize) -> Vec3 {
@@ -489,8 +492,7 @@ impl RelitBand for Srgba8Band<'_> {
         let codes = [srgb8_codes(r, self.tables), srgb8_codes(g, self.tables), srgb8_codes(b, self.tables)];
         let encoded = |k: usize| [codes[0][k] as u8, codes[1][k] as u8, codes[2][k] as u8, 255];
         // Most chunks are one whole row of a tile: sixteen neighbours,
-        // written together (the scattered stores below cost as much as
-        // encoding the colors).
+        // written together rather than one lane at a time.
         if let Some(row) =
             contiguous(index).and_then(|at| self.pixels.get_mut(at - self.start..at - self.start + LANES))
         {
@@ -501,7 +503,7 @@ impl RelitBand for Srgba8Band<'_> {
         }
         for (k, &i) in index.iter().enumerate() {
             if i != KeptLanes::UNUSED {
-                self.pixels[i as usize - self.start] = [codes[0][k] as u8, codes[1][k] as u8, codes[2][k] as u8, 255];
+                self.pixels[i as usize - self.start] = encoded(k);
             }
         }
     }
@@ -635,10 +637,11 @@ impl Shaded {
             let start = b * TILE * w;
             let rows = pixels.len() / w;
             let mut out = band(pixels, start);
-            // The checkerboard's squares are runs of 12 pixels along a row.
+            // Along a row, the checkerboard is runs of one square's width.
             for r in 0..rows {
-                for x in (0..w).step_by(12) {
-                    out.background(start + r * w + x, 12.min(w - x), background_square(x, b * TILE + r));
+                for x in (0..w).step_by(CHECKER_SQUARE) {
+                    let run = CHECKER_SQUARE.min(w - x);
+                    out.background(start + r * w + x, run, background_square(x, b * TILE + r));
                 }
             }
             for &batch in batches {
