@@ -352,10 +352,15 @@ impl FilteredEqualizer {
     /// world size `footprint`.
     #[must_use]
     pub fn centered_at(&self, field: &PreparedFractal, value: f32, footprint: f32) -> f32 {
-        if self.zero_mean {
-            return value;
-        }
-        self.centered(value, field.resolution(footprint))
+        value - self.mean_at_footprint(field, footprint)
+    }
+
+    /// What [`FilteredEqualizer::centered_at`] subtracts at a pixel of
+    /// world size `footprint`: the same for every value there, so the
+    /// samples of one pixel look it up once.
+    #[must_use]
+    pub fn mean_at_footprint(&self, field: &PreparedFractal, footprint: f32) -> f32 {
+        if self.zero_mean { 0.0 } else { self.mean_at(field.resolution(footprint)) }
     }
 
     /// The zero-mean value of a pixel's sum: its mean removed at every

@@ -124,9 +124,9 @@ struct Bands {
     count: f32,
     warp: f32,
     /// [`Bands::pair_table`].
-    pairs: Vec<Vec3>,
+    pairs: Box<BandTable<Vec3>>,
     /// [`Bands::uneven_table`].
-    uneven: Vec<f32>,
+    uneven: Box<BandTable<f32>>,
     storms: Vec<Storm>,
     storm_color: Vec3,
 }
@@ -138,12 +138,9 @@ struct Storm {
     /// Unit east and north directions at the eye.
     east: Vec3,
     north: Vec3,
-    /// Half its height (radii); it is twice as wide.
-    size: f32,
+    /// The reciprocal of half its height (radii): it is twice as wide.
+    inverse_size: f32,
 }
-
-/// The optical depth past which a chord's gas is hidden (e^−9.7 ≈ 2^−14).
-const HIDDEN_DEPTH: f32 = 9.7;
 
 /// How far a storm's eye turns the bands (radians).
 const STORM_TWIST: f32 = 4.0;
@@ -160,7 +157,7 @@ impl Storm {
         let (so, co) = longitude.sin_cos();
         let centre = Vec3::new(cl * co, cl * so, sl);
         let east = Vec3::new(-so, co, 0.0);
-        Self { centre, east, north: centre.cross(east), size }
+        Self { centre, east, north: centre.cross(east), inverse_size: 1.0 / size }
     }
 
     /// 1 inside the oval, falling to 0 across its rim (e^(−r⁴), r the
@@ -169,8 +166,8 @@ impl Storm {
         // East-west twice as wide as north-south; the depth term keeps the
         // far side of the sphere (where the tangent offsets are small
         // again) out of the storm.
-        let (x, y) = (q.dot(self.east) / (2.0 * self.size), q.dot(self.north) / self.size);
-        let z = (1.0 - q.dot(self.centre)) / self.size;
+        let (x, y) = (q.dot(self.east) * (0.5 * self.inverse_size), q.dot(self.north) * self.inverse_size);
+        let z = (1.0 - q.dot(self.centre)) * self.inverse_size;
         let r2 = x * x + y * y + z * z;
         // Beyond r² = 4.5 the weight is below 2e-9: call it 0 (a select,
         // so the lane loop stays vectorized).
@@ -183,20 +180,25 @@ impl Storm {
 /// interpolation is within 1e-4 of the spline and the sine.
 const BAND_TABLE: usize = 512;
 
+/// A band table: entries at 0, 1/[`BAND_TABLE`], …, 1. Its length is in
+/// its type, so a lookup needs no bounds check and a lane loop of them
+/// vectorizes.
+type BandTable<T> = [T; BAND_TABLE + 1];
+
 impl Bands {
     /// The colors of a band pair, tabulated over its phase u in [0, 1]:
     /// the spline at ½ − ½ cos 2πu, light zones at u = 0 and dark belts at
     /// u = ½ (a spline and a cosine per sample cost more than the noise).
-    fn pair_table(colors: &PreparedColorSpline) -> Vec<Vec3> {
-        (0..=BAND_TABLE)
-            .map(|i| colors.eval(0.5 - 0.5 * (std::f32::consts::TAU * i as f32 / BAND_TABLE as f32).cos()))
-            .collect()
+    fn pair_table(colors: &PreparedColorSpline) -> Box<BandTable<Vec3>> {
+        Box::new(std::array::from_fn(|i| {
+            colors.eval(0.5 - 0.5 * (std::f32::consts::TAU * i as f32 / BAND_TABLE as f32).cos())
+        }))
     }
 
     /// How much the bands' widths vary with latitude (0 to 1), tabulated:
     /// bands of unequal width, as a real planet's are.
-    fn uneven_table() -> Vec<f32> {
-        (0..=BAND_TABLE).map(|i| 0.18 * (std::f32::consts::TAU * 1.7 * i as f32 / BAND_TABLE as f32).sin()).collect()
+    fn uneven_table() -> Box<BandTable<f32>> {
+        Box::new(std::array::from_fn(|i| 0.18 * (std::f32::consts::TAU * 1.7 * i as f32 / BAND_TABLE as f32).sin()))
     }
 
     /// The gas's colors at `points` (relative to the sphere's centre)
@@ -257,15 +259,21 @@ crate::simd::multiversion! {
     }
 }
 
-/// `table` (entries at 0, 1/N, …, 1) read at `u` in [0, 1] by linear
-/// interpolation.
+/// `table` read at `u` in [0, 1] by linear interpolation (NaN reads the
+/// first entry).
+#[inline(always)]
 fn lerp_table<T: Copy + std::ops::Add<Output = T> + std::ops::Sub<Output = T> + std::ops::Mul<f32, Output = T>>(
-    table: &[T],
+    table: &BandTable<T>,
     u: f32,
 ) -> T {
-    let last = table.len() - 1;
-    let x = (u * last as f32).clamp(0.0, last as f32);
-    let i = (x as usize).min(last - 1);
+    const LAST: f32 = BAND_TABLE as f32;
+    // max and min drop NaN, so x is a number in [0, LAST].
+    #[allow(clippy::manual_clamp)] // clamp would pass NaN through
+    let x = (u * LAST).max(0.0).min(LAST);
+    // SAFETY: x is finite and within [0, BAND_TABLE]. Unlike `as`, which
+    // saturates and keeps the loop scalar, this converts a whole vector.
+    let whole: i32 = unsafe { x.to_int_unchecked() };
+    let i = (whole as usize).min(BAND_TABLE - 1);
     let t = x - i as f32;
     table[i] + (table[i + 1] - table[i]) * t
 }
@@ -302,7 +310,7 @@ impl Texture for GasSphere {
                     pairs: if count > 0.0 {
                         Bands::pair_table(&params.read(s, BAND_COLORS).prepare())
                     } else {
-                        vec![params.read(s, GAS_COLOR); BAND_TABLE + 1]
+                        Box::new([params.read(s, GAS_COLOR); BAND_TABLE + 1])
                     },
                     uneven: Bands::uneven_table(),
                     storms: (0..storms).map(|k| Storm::nth(k, size)).collect(),
@@ -327,13 +335,23 @@ impl Prepared {
         (t1 > t0).then_some((t0, t1))
     }
 
-    /// The midpoint-rule sample points along the ray's chord, and the step.
-    fn march(&self, ctx: &ShadingContext) -> Option<(Vec<Vec3>, f32)> {
+    /// Appends the midpoint-rule sample points along the ray's chord to
+    /// `points` and returns the step; None, appending nothing, where the
+    /// ray misses. A batch appends every chord to one list: no list per
+    /// pixel.
+    fn march_into(&self, ctx: &ShadingContext, points: &mut Vec<Vec3>) -> Option<f32> {
         let dir = ctx.ray_dir.try_normalize().unwrap_or(-ctx.n);
         let (t0, t1) = self.chord(ctx.ray_origin, dir)?;
         let dt = (t1 - t0) / self.steps as f32;
-        let points = (0..self.steps).map(|i| ctx.ray_origin + dir * (t0 + (i as f32 + 0.5) * dt)).collect();
-        Some((points, dt))
+        points.extend((0..self.steps).map(|i| ctx.ray_origin + dir * (t0 + (i as f32 + 0.5) * dt)));
+        Some(dt)
+    }
+
+    /// The optical depth of a step `dt` through gas of centred noise
+    /// `centred`.
+    fn step_depth(&self, centred: f32, dt: f32) -> f32 {
+        let sigma = (self.bias + self.contrast * centred).max(0.0) * self.density;
+        sigma * dt
     }
 
     /// Optical depth from the noise values along a chord: ∫ density ds by
@@ -350,44 +368,21 @@ impl Prepared {
     /// color, attenuated by the gas in front of it). Returns the glow and
     /// the optical depth.
     fn banded(&self, bands: &Bands, points: &[Vec3], values: &[f32], dt: f32, footprint: f32) -> (Vec3, f32) {
-        let centred: Vec<f32> = values.iter().map(|&v| self.table.centered_at(&self.noise, v, footprint)).collect();
+        let mean = self.table.mean_at_footprint(&self.noise, footprint);
+        let centred: Vec<f32> = values.iter().map(|&v| v - mean).collect();
         let mut colors = vec![Vec3::ZERO; points.len()];
         bands.colors(points, &centred, &mut colors);
-        self.composite(&colors, &centred, dt)
+        let mut passed: Vec<f32> = centred.iter().map(|&c| self.step_depth(c, dt)).collect();
+        let_through(&mut passed);
+        composite(&colors, &passed)
     }
 
-    /// A chord's samples of `colors` and centred noise `centred`,
-    /// composited front to back: the glow and the optical depth.
-    fn composite(&self, colors: &[Vec3], centred: &[f32], dt: f32) -> (Vec3, f32) {
-        let (mut glow, mut tau) = (Vec3::ZERO, 0.0f32);
-        // Once the gas in front hides all but 2^-14 of what lies behind,
-        // the rest of the chord only adds its depth, glowing in the last
-        // color seen: exact for a gas of one color.
-        let (mut hidden_from, mut last) = (None, Vec3::ZERO);
-        for (&color, &centred) in colors.iter().zip(centred) {
-            let sigma = (self.bias + self.contrast * centred).max(0.0) * self.density;
-            let step = sigma * dt;
-            if hidden_from.is_none() {
-                let absorbed = (-tau).exp() * (1.0 - (-step).exp());
-                last = color;
-                glow += last * absorbed;
-                if tau + step > HIDDEN_DEPTH {
-                    hidden_from = Some(tau + step);
-                }
-            }
-            tau += step;
-        }
-        if let Some(from) = hidden_from {
-            glow += last * ((-from).exp() - (-tau).exp());
-        }
-        (glow, tau)
-    }
-
-    /// The banded gas's look for its glow and optical depth.
-    fn apply_banded(&self, s: &mut Surface, glow: Vec3, tau: f32) {
+    /// The banded gas's look for its glow and the share of light its
+    /// chord lets through.
+    fn apply_banded(&self, s: &mut Surface, glow: Vec3, passed: f32) {
         s.color = Vec3::ZERO;
         if self.see_through {
-            let absorbed = 1.0 - (-tau).exp();
+            let absorbed = 1.0 - passed;
             s.opacity = absorbed;
             // The glow's average color over the gas that is there.
             s.emission = if absorbed > 1e-6 { glow * (self.intensity / absorbed) } else { Vec3::ZERO };
@@ -409,23 +404,47 @@ impl Prepared {
     }
 }
 
+/// A chord's samples of `colors`, each letting through the share
+/// `passed` of the light behind it, composited front to back: each glows
+/// by the light it absorbs, dimmed by all the gas in front of it. Returns
+/// the glow and the share the whole chord lets through.
+fn composite(colors: &[Vec3], passed: &[f32]) -> (Vec3, f32) {
+    let (mut glow, mut through) = (Vec3::ZERO, 1.0f32);
+    for (&color, &passed) in colors.iter().zip(passed) {
+        glow += color * (through * (1.0 - passed));
+        through *= passed;
+    }
+    (glow, through)
+}
+
+crate::simd::multiversion! {
+    /// Each sample's optical depth in `depths` replaced by the share of
+    /// light it lets through, e^(−depth): one vectorized pass for all the
+    /// chords of a batch.
+    fn let_through<>(depths: &mut [f32]) {
+        for d in depths {
+            *d = crate::fastmath::exp(-*d);
+        }
+    }
+}
+
 impl Shader for Prepared {
     fn shade(&self, ctx: &ShadingContext, s: &mut Surface) {
         if let Some(bands) = &self.bands {
-            let (glow, tau) = match self.march(ctx) {
-                Some((points, dt)) => {
+            let mut points = Vec::new();
+            let (glow, passed) = match self.march_into(ctx, &mut points) {
+                Some(dt) => {
                     let values: Vec<f32> = points.iter().map(|&p| self.noise.value3(p, ctx.footprint)).collect();
                     self.banded(bands, &points, &values, dt, ctx.footprint)
                 }
-                None => (Vec3::ZERO, 0.0),
+                None => (Vec3::ZERO, 1.0),
             };
-            self.apply_banded(s, glow, tau);
+            self.apply_banded(s, glow, passed);
             return;
         }
-        let tau = match self.march(ctx) {
-            Some((points, dt)) => {
-                self.depth_from(points.iter().map(|&p| self.noise.value3(p, ctx.footprint)), dt, ctx.footprint)
-            }
+        let mut points = Vec::new();
+        let tau = match self.march_into(ctx, &mut points) {
+            Some(dt) => self.depth_from(points.iter().map(|&p| self.noise.value3(p, ctx.footprint)), dt, ctx.footprint),
             None => 0.0,
         };
         self.apply(s, tau);
@@ -436,42 +455,39 @@ impl Shader for Prepared {
         let (mut points, mut footprints, mut spans) = (Vec::new(), Vec::new(), Vec::with_capacity(ctxs.len()));
         for ctx in ctxs {
             let start = points.len();
-            let dt = match self.march(ctx) {
-                Some((march, dt)) => {
-                    points.extend(march);
-                    dt
-                }
-                None => 0.0,
-            };
+            let dt = self.march_into(ctx, &mut points).unwrap_or(0.0);
             footprints.resize(points.len(), ctx.footprint);
             spans.push((start, points.len(), dt));
         }
         let values = batch::fractal3_at(&self.noise, &points, &footprints, false);
-        let (centred, colors) = match &self.bands {
-            Some(bands) => {
-                let centred: Vec<f32> = values
-                    .iter()
-                    .zip(&footprints)
-                    .map(|(n, &footprint)| self.table.centered_at(&self.noise, n.value, footprint))
-                    .collect();
-                let mut colors = vec![Vec3::ZERO; points.len()];
-                bands.colors(&points, &centred, &mut colors);
-                (centred, colors)
+        let Some(bands) = &self.bands else {
+            for ((s, (start, end, dt)), ctx) in surfaces.iter_mut().zip(spans).zip(ctxs) {
+                let tau = if end > start {
+                    self.depth_from(values[start..end].iter().map(|n| n.value), dt, ctx.footprint)
+                } else {
+                    0.0
+                };
+                self.apply(s, tau);
             }
-            None => (Vec::new(), Vec::new()),
+            return;
         };
-        for ((s, (start, end, dt)), ctx) in surfaces.iter_mut().zip(spans).zip(ctxs) {
-            if self.bands.is_some() {
-                let (glow, tau) = self.composite(&colors[start..end], &centred[start..end], dt);
-                self.apply_banded(s, glow, tau);
-                continue;
+        // Centred with one mean per pixel (its samples share a footprint),
+        // as `banded` centres one chord.
+        let (mut centred, mut passed) = (Vec::with_capacity(points.len()), Vec::with_capacity(points.len()));
+        for (&(start, end, dt), ctx) in spans.iter().zip(ctxs) {
+            let mean = self.table.mean_at_footprint(&self.noise, ctx.footprint);
+            for n in &values[start..end] {
+                let c = n.value - mean;
+                centred.push(c);
+                passed.push(self.step_depth(c, dt));
             }
-            let tau = if end > start {
-                self.depth_from(values[start..end].iter().map(|n| n.value), dt, ctx.footprint)
-            } else {
-                0.0
-            };
-            self.apply(s, tau);
+        }
+        let_through(&mut passed);
+        let mut colors = vec![Vec3::ZERO; points.len()];
+        bands.colors(&points, &centred, &mut colors);
+        for (s, (start, end, _)) in surfaces.iter_mut().zip(spans) {
+            let (glow, through) = composite(&colors[start..end], &passed[start..end]);
+            self.apply_banded(s, glow, through);
         }
     }
 }
