@@ -190,8 +190,13 @@ fn sphere_trace(origin: Vec3, dir: Vec3, bound: f32, sdf: impl Fn(Vec3) -> f32) 
     if disc < 0.0 {
         return None;
     }
-    let mut t = (-b - disc.sqrt()).max(0.0);
-    let t_max = -b + disc.sqrt();
+    march(origin, dir, (-b - disc.sqrt()).max(0.0), -b + disc.sqrt(), sdf)
+}
+
+/// Sphere tracing proper: steps along the ray by the distance `sdf` gives,
+/// from `t` to at most `t_max`; the distance where the field falls below
+/// 10⁻⁵, or None.
+fn march(origin: Vec3, dir: Vec3, mut t: f32, t_max: f32, sdf: impl Fn(Vec3) -> f32) -> Option<f32> {
     for _ in 0..128 {
         let d = sdf(origin + dir * t);
         if d < 1e-5 {
@@ -237,13 +242,38 @@ fn box_sdf(q: Vec3) -> f32 {
     d.max(Vec3::ZERO).length() + d.max_element().min(0.0) - BOX_ROUND
 }
 
-/// Sphere tracing of the rounded box's distance field. Normals are exact
+/// The distance along the ray (origin `o`, unit direction `d`, in box
+/// coordinates) to where it first meets the rounded box. The ray enters
+/// the box's bounding cube, whose faces hold the rounded box's flat ones,
+/// where the slab test says; a point there within the flat part is the
+/// hit itself. Only rays entering by an edge or a corner's rounding are
+/// sphere traced, from that point on: a few steps instead of the dozens
+/// a flat face met at a glancing angle takes from afar.
+fn box_trace(o: Vec3, d: Vec3) -> Option<f32> {
+    let extent = Vec3::splat(BOX_HALF + BOX_ROUND);
+    // Division by a zero component gives ±∞: that slab never bounds the
+    // ray (and `min_element`/`max_element` drop the NaN of 0 · ∞).
+    let (near, far) = ((-extent - o) / d, (extent - o) / d);
+    let enter = near.min(far).max_element().max(0.0);
+    let exit = near.max(far).min_element();
+    if enter.is_nan() || exit.is_nan() || enter > exit {
+        return None;
+    }
+    let p = o + d * enter;
+    let beyond_flat = (p.abs() - Vec3::splat(BOX_HALF)).to_array().iter().filter(|&&c| c > 0.0).count();
+    if enter > 0.0 && beyond_flat == 1 {
+        return Some(enter);
+    }
+    march(o, d, enter, exit, box_sdf)
+}
+
+/// The rounded box, met by [`box_trace`]. Normals are exact
 /// (the direction from the inner box to the point), curvature is 0 on the
 /// faces, 1/(2r) on the edges and 1/r at the corners, and uv is the
 /// dominant face's square.
 fn rounded_box(origin: Vec3, dir: Vec3) -> Option<Hit> {
     let (o, d) = (box_turn(origin, -BOX_TURN), box_turn(dir, -BOX_TURN));
-    let t = sphere_trace(o, d, (BOX_HALF + BOX_ROUND) * 3f32.sqrt() + 0.01, box_sdf)?;
+    let t = box_trace(o, d)?;
     let q = o + d * t;
     let outside = (q.abs() - Vec3::splat(BOX_HALF)).max(Vec3::ZERO);
     let n = (outside * q.signum()).normalize_or(Vec3::Z);
@@ -305,24 +335,49 @@ mod tests {
         assert!(intersect(Geometry::Sphere, o, d).is_none(), "corners miss the sphere");
     }
 
+    /// The preview camera's rays toward the box through a (2n + 1)²
+    /// grid of view coordinates `spacing` apart.
+    fn box_view_rays(n: i32, spacing: f32) -> impl Iterator<Item = (Vec3, Vec3)> {
+        let cam = Camera::framing(Geometry::Box);
+        (-n..=n).flat_map(move |i| (-n..=n).map(move |j| cam.ray(i as f32 * spacing, j as f32 * spacing)))
+    }
+
+    #[test]
+    fn the_box_is_met_where_tracing_its_distance_field_from_afar_meets_it() {
+        // Rays over the whole view and past its silhouette, through faces,
+        // rounded edges and corners: entering by the bounding cube finds
+        // the hits (and misses) a trace from the bounding sphere does.
+        let (mut hits, mut rounded) = (0, 0);
+        for (o, d) in box_view_rays(40, 1.0 / 36.0) {
+            let (turned_o, turned_d) = (box_turn(o, -BOX_TURN), box_turn(d, -BOX_TURN));
+            let reference = sphere_trace(turned_o, turned_d, (BOX_HALF + BOX_ROUND) * 3f32.sqrt() + 0.01, box_sdf);
+            match (reference, intersect(Geometry::Box, o, d)) {
+                (Some(t), Some(h)) => {
+                    assert!((t - h.distance).abs() < 1e-3, "ray {d}: {t} vs {}", h.distance);
+                    hits += 1;
+                    rounded += usize::from(h.curvature > 0.0);
+                }
+                (None, None) => {}
+                (t, h) => panic!("ray {d}: traced {t:?}, found {:?}", h.map(|h| h.distance)),
+            }
+        }
+        assert!(hits > 1000 && rounded > 50, "{hits} hits, {rounded} on rounded edges or corners");
+    }
+
     #[test]
     fn the_box_normal_is_its_distance_gradient_and_its_faces_are_flat() {
-        let cam = Camera::framing(Geometry::Box);
         let (mut hits, mut flat) = (0, 0);
-        for i in -6..=6 {
-            for j in -6..=6 {
-                let (o, d) = cam.ray(i as f32 * 0.15, j as f32 * 0.15);
-                let Some(h) = intersect(Geometry::Box, o, d) else { continue };
-                hits += 1;
-                let q = box_turn(h.p, -BOX_TURN);
-                assert!(box_sdf(q).abs() < 1e-4, "on the surface");
-                let e = 1e-3;
-                let diff = |axis: Vec3| box_sdf(q + axis * e) - box_sdf(q - axis * e);
-                let gradient = Vec3::new(diff(Vec3::X), diff(Vec3::Y), diff(Vec3::Z)).normalize();
-                assert!((box_turn(gradient, BOX_TURN) - h.n).length() < 1e-2, "{} vs {}", gradient, h.n);
-                assert!(h.n.dot(d) < 0.0 && (0.0..=1.0).contains(&h.uv.x) && (0.0..=1.0).contains(&h.uv.y));
-                flat += usize::from(h.curvature == 0.0);
-            }
+        for (o, d) in box_view_rays(6, 0.15) {
+            let Some(h) = intersect(Geometry::Box, o, d) else { continue };
+            hits += 1;
+            let q = box_turn(h.p, -BOX_TURN);
+            assert!(box_sdf(q).abs() < 1e-4, "on the surface");
+            let e = 1e-3;
+            let diff = |axis: Vec3| box_sdf(q + axis * e) - box_sdf(q - axis * e);
+            let gradient = Vec3::new(diff(Vec3::X), diff(Vec3::Y), diff(Vec3::Z)).normalize();
+            assert!((box_turn(gradient, BOX_TURN) - h.n).length() < 1e-2, "{} vs {}", gradient, h.n);
+            assert!(h.n.dot(d) < 0.0 && (0.0..=1.0).contains(&h.uv.x) && (0.0..=1.0).contains(&h.uv.y));
+            flat += usize::from(h.curvature == 0.0);
         }
         assert!(hits > 60 && flat > hits / 2, "{hits} hits, {flat} on flat faces");
     }
