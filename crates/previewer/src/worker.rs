@@ -7,6 +7,7 @@
 //! kept surfaces, in milliseconds, without evaluating the material, and
 //! antialiased after that unless the light moves again.
 
+use std::cell::Cell;
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::Duration;
@@ -176,6 +177,12 @@ impl RenderWorker {
                     max_passes: (job.mode == Mode::Playing).then_some(1),
                 };
                 let cancel = Some((&shared, job.generation));
+                // The last still render's surfaces once they describe another
+                // material: freed as soon as this render's first pass is on
+                // its way (freeing 64 MB took 2–6 ms, which a drag waited
+                // for), not after the render (where it delayed the first
+                // relight).
+                let retired: Cell<Option<Kept>> = Cell::new(None);
                 let mut previous = Duration::ZERO;
                 let mut largest = 0;
                 let mut send = |report: &PassReport, image: &texcore::render::Image| {
@@ -206,6 +213,7 @@ impl RenderWorker {
                     if let Some(ctx) = &repaint {
                         ctx.request_repaint();
                     }
+                    drop(retired.take());
                 };
                 // A noise configuration never measured before: show a coarse
                 // pass from quick provisional tables at once, then measure
@@ -252,10 +260,7 @@ impl RenderWorker {
                     job.material.prepare()
                 };
                 let keep = job.mode == Mode::Still;
-                // The old surfaces describe another material: freed now,
-                // not after the render, where freeing 64 MB delayed the
-                // first relight.
-                kept = None;
+                retired.set(kept.take());
                 if let Ok((_, Some(shaded))) = render_keeping(&prepared, &job.scene, &settings, cancel, &mut send, keep)
                 {
                     kept = Some(Kept { material: effective, scene: unlit, size: job.size, shaded, prepared });
