@@ -164,7 +164,11 @@ impl PrimaryRays {
 /// that finds them vectorizes.
 #[derive(Clone, Copy, Default)]
 struct SphereLanes {
-    hits: [bool; LANES],
+    /// 1 where the ray hits, 0 where it misses: a word per lane, since a
+    /// `bool` store kept LLVM from vectorizing the loop that finds them
+    /// (which, scalar, made a sphere preview's refinement a quarter
+    /// slower).
+    hits: [u32; LANES],
     dir: [[f32; LANES]; 3],
     p: [[f32; LANES]; 3],
     n: [[f32; LANES]; 3],
@@ -204,7 +208,7 @@ crate::simd::multiversion! {
             for k in 0..LANES {
                 let (origin, dir) = rays.through(x[k], y[k]);
                 let (hits, h) = sphere_hit(origin, dir);
-                lanes.hits[k] = hits;
+                lanes.hits[k] = u32::from(hits);
                 for a in 0..3 {
                     (lanes.dir[a][k], lanes.p[a][k], lanes.n[a][k]) = (dir[a], h.p[a], h.n[a]);
                 }
@@ -312,7 +316,7 @@ impl<'a> Frame<'a> {
             sphere_lanes(self.rays(), &px, &py, &mut lanes);
             for (c, chunk) in lanes.iter().enumerate() {
                 for k in 0..LANES.min(px.len() - c * LANES) {
-                    if chunk.hits[k] {
+                    if chunk.hits[k] != 0 {
                         found.ctxs.push(self.shape_context(&chunk.hit(k, self.camera.eye)));
                         found.which.push(c * LANES + k);
                     }
