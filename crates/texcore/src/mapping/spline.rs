@@ -92,6 +92,14 @@ impl<const N: usize> Spline<N> {
     /// The spline's value at `x` (zeros when it has no knots).
     #[must_use]
     pub fn eval(&self, x: f32) -> [f32; N] {
+        self.eval_with(x, |i| self.tangent(i))
+    }
+
+    /// [`Spline::eval`] with the knots' tangents given by `tangent` (the
+    /// cubic interpolations ask for the two around `x`), so a spline
+    /// evaluated many times can compute them once.
+    #[inline]
+    fn eval_with(&self, x: f32, tangent: impl Fn(usize) -> [f32; N]) -> [f32; N] {
         let k = &self.knots;
         match k.len() {
             0 => return [0.0; N],
@@ -114,7 +122,7 @@ impl<const N: usize> Spline<N> {
             Interpolation::Constant => a.value,
             Interpolation::Linear => std::array::from_fn(|c| a.value[c] + t * (b.value[c] - a.value[c])),
             Interpolation::MonotoneCubic | Interpolation::CatmullRom => {
-                let (ma, mb) = (self.tangent(i), self.tangent(i + 1));
+                let (ma, mb) = (tangent(i), tangent(i + 1));
                 let (t2, t3) = (t * t, t * t * t);
                 let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
                 let h10 = t3 - 2.0 * t2 + t;
@@ -130,6 +138,15 @@ impl<const N: usize> Spline<N> {
         let (a, b) = (&self.knots[i], &self.knots[i + 1]);
         let span = b.position - a.position;
         std::array::from_fn(|c| if span > 0.0 { (b.value[c] - a.value[c]) / span } else { 0.0 })
+    }
+
+    /// Every knot's [`Spline::tangent`] (none without two knots, where
+    /// evaluation never asks).
+    fn tangents(&self) -> Vec<[f32; N]> {
+        if self.knots.len() < 2 {
+            return Vec::new();
+        }
+        (0..self.knots.len()).map(|i| self.tangent(i)).collect()
     }
 
     /// Tangent (dvalue/dposition) at knot `i` for the cubic interpolations.
@@ -193,7 +210,7 @@ impl ColorSpline {
                 k.value = linear_to_oklab(Vec3::from_array(k.value)).to_array();
             }
         }
-        PreparedColorSpline { spline, space: self.space }
+        PreparedColorSpline { tangents: spline.tangents(), spline, space: self.space }
     }
 }
 
@@ -201,6 +218,9 @@ impl ColorSpline {
 #[derive(Clone, Debug, PartialEq)]
 pub struct PreparedColorSpline {
     spline: Spline<3>,
+    /// The knots' tangents in the blending space, computed once: per
+    /// evaluation they cost more than the cubic itself.
+    tangents: Vec<[f32; 3]>,
     space: ColorSpace,
 }
 
@@ -208,7 +228,7 @@ impl PreparedColorSpline {
     /// The linear RGB color at `x`.
     #[must_use]
     pub fn eval(&self, x: f32) -> Vec3 {
-        let v = Vec3::from_array(self.spline.eval(x));
+        let v = Vec3::from_array(self.spline.eval_with(x, |i| self.tangents[i]));
         match self.space {
             ColorSpace::LinearRgb => v,
             // Blends in Oklab can leave the RGB gamut slightly; no negative light.
@@ -257,6 +277,26 @@ mod tests {
             for k in s.knots() {
                 let v = s.eval(k.position);
                 assert!((v[0] - k.value[0]).abs() < 1e-5 && (v[1] - k.value[1]).abs() < 1e-5, "{interpolation:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn tangents_computed_once_give_the_same_bits() {
+        let mut rng = SplitMix64::new(3);
+        for n in 0..6 {
+            for interpolation in [Interpolation::MonotoneCubic, Interpolation::CatmullRom, Interpolation::Linear] {
+                let s = random_spline(&mut rng, n, interpolation, false);
+                let tangents = s.tangents();
+                for i in 0..200 {
+                    let x = i as f32 / 50.0 - 1.5;
+                    let once = s.eval_with(x, |k| tangents[k]);
+                    assert_eq!(
+                        once.map(f32::to_bits),
+                        s.eval(x).map(f32::to_bits),
+                        "{n} knots, {interpolation:?}, {x}"
+                    );
+                }
             }
         }
     }
