@@ -144,7 +144,8 @@ impl FieldShader for Prepared {
         let value = self.table.mean_preserving_at(&self.noise, n.value, ctx.footprint);
         let phase = tau * self.frequency * ctx.p.dot(self.grain) + self.turbulence * tau * value;
         let phase_grad = self.grain * (tau * self.frequency) + n.grad * (self.turbulence * tau);
-        let field = Sample3 { value: phase.sin(), grad: phase_grad * phase.cos() };
+        let (sin, cos) = crate::uv::sin_cos(phase);
+        let field = Sample3 { value: sin, grad: phase_grad * cos };
         // |sin| runs from 0 in a vein to 1 between veins; the spline sets
         // how wide and dark the veins look.
         s.color = self.colors.eval(field.value.abs());
