@@ -101,10 +101,15 @@ impl PatinaApp {
                 }
             }
         };
-        let doc = match (file, restored.material, &restored.session) {
+        let mut session = restored.session;
+        let doc = match (file, restored.material, &session) {
             (Some(p), _, _) => match texcore::load_preset(&p) {
                 Ok(parsed) => {
                     messages.extend(parsed.notes);
+                    // A preset opened by name shows on the shape it asks for.
+                    if let (Some(s), Some(shape)) = (session.as_mut(), parsed.material.preview) {
+                        s.geometry = shape.name().to_string();
+                    }
                     Document { material: parsed.material, file: Some(p), shipped: false, selected: 0 }
                 }
                 Err(e) => {
@@ -117,7 +122,7 @@ impl PatinaApp {
             }
             (None, _, _) => default_doc(&mut messages),
         };
-        Self::with_document(doc, paths, ctx, messages, restored.session)
+        Self::with_document(doc, paths, ctx, messages, session)
     }
 
     fn with_document(

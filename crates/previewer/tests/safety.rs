@@ -249,22 +249,43 @@ fn a_broken_session_is_reported_kept_and_never_crashes_the_start() {
     assert!(h.state().editor().doc().selected_layer().is_some(), "the selection exists");
 }
 
+/// Saves the session of an editor whose preview scene `change` set up.
+fn save_session_with(world: &World, change: impl FnOnce(&mut texcore::render::Scene)) {
+    let mut h = world.app(None);
+    h.run_steps(2);
+    change(h.state_mut().scene_mut());
+    h.state().session().save(world.paths.data.as_deref().unwrap()).unwrap();
+}
+
 #[test]
 fn the_preview_s_view_and_channel_come_back_with_the_session() {
     use texcore::MapChannel;
     use texcore::render::{Channel, MapView, View};
     let world = World::new();
-    let data = world.paths.data.clone().unwrap();
-    let mut h = world.app(None);
-    h.run_steps(2);
-    let scene = h.state_mut().scene_mut();
-    scene.view = View::Map(MapView { tiled: true, ..MapView::default() });
-    scene.channel = Channel::Map(MapChannel::Normal);
-    h.state().session().save(&data).unwrap();
+    save_session_with(&world, |scene| {
+        scene.view = View::Map(MapView { tiled: true, ..MapView::default() });
+        scene.channel = Channel::Map(MapChannel::Normal);
+    });
     let mut again = world.app(None);
     let scene = again.state_mut().scene_mut();
     assert!(matches!(scene.view, View::Map(m) if m.tiled), "{:?}", scene.view);
     assert_eq!(scene.channel, Channel::Map(MapChannel::Normal));
+}
+
+#[test]
+fn a_preset_opened_by_name_shows_on_its_own_shape_not_the_session_s() {
+    use texcore::render::Geometry;
+    let world = World::new();
+    save_session_with(&world, |scene| scene.geometry = Geometry::Torus);
+    // Granite asks for no shape: the session's stays.
+    let granite = world.paths.shipped.join("granite.toml");
+    assert_eq!(world.app(Some(granite)).state_mut().scene_mut().geometry, Geometry::Torus);
+    // A preset that names its shape opens on it.
+    let boxed = world.user_preset("boxed");
+    std::fs::create_dir_all(boxed.parent().unwrap()).unwrap();
+    let text = std::fs::read_to_string(world.paths.shipped.join("marble.toml")).unwrap();
+    std::fs::write(&boxed, text.replacen("[[layers]]", "preview = \"box\"\n\n[[layers]]", 1)).unwrap();
+    assert_eq!(world.app(Some(boxed)).state_mut().scene_mut().geometry, Geometry::Box);
 }
 
 #[test]
