@@ -357,10 +357,8 @@ impl Prepared {
     /// Optical depth from the noise values along a chord: ∫ density ds by
     /// the midpoint rule, summed in march order.
     fn depth_from(&self, values: impl Iterator<Item = f32>, dt: f32, footprint: f32) -> f32 {
-        values
-            .map(|v| (self.bias + self.contrast * self.table.centered_at(&self.noise, v, footprint)).max(0.0) * dt)
-            .sum::<f32>()
-            * self.density
+        let mean = self.table.mean_at_footprint(&self.noise, footprint);
+        values.map(|v| self.step_depth(v - mean, dt)).sum()
     }
 
     /// The banded gas along a chord: its samples `points` with noise
