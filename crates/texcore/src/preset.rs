@@ -448,43 +448,51 @@ pub fn value_from_toml(spec: &ParamSpec, v: &toml::Value) -> Result<ParamValue, 
         ParamKind::File => {
             v.as_str().map(|s| ParamValue::File(s.to_string())).ok_or_else(|| wrong(id, "takes a file path"))
         }
-        ParamKind::ColorSpline => {
-            let t = v.as_table().ok_or_else(|| wrong(id, "takes a table { interpolation, space, knots }"))?;
-            for key in t.keys() {
-                if !["interpolation", "space", "knots"].contains(&key.as_str()) {
-                    return Err(ValueError::UnknownField {
-                        param: id.to_string(),
-                        field: key.clone(),
-                        expected: "valid: interpolation, space, knots".into(),
-                    });
-                }
-            }
-            let pick = |field: &str, names: &[&str]| -> Result<Option<usize>, ValueError> {
-                t.get(field)
-                    .map(|x| {
-                        x.as_str().and_then(|s| names.iter().position(|n| *n == s)).ok_or_else(|| {
-                            wrong(&format!("{id}.{field}"), format!("must be one of: {}", names.join(", ")))
-                        })
-                    })
-                    .transpose()
-            };
-            let interp = pick("interpolation", &INTERPOLATIONS.map(|e| e.0))?;
-            let space = pick("space", &SPACES.map(|e| e.0))?;
-            let knots_v = t
-                .get("knots")
-                .and_then(|k| k.as_array())
-                .ok_or_else(|| wrong(&format!("{id}.knots"), "must be an array of [position, r, g, b]"))?;
-            let mut knots = Vec::with_capacity(knots_v.len());
-            for k in knots_v {
-                let [position, r, g, b] = numbers::<4>(k, &format!("{id}.knots entry"))?;
-                knots.push(Knot { position, value: [r, g, b] });
-            }
-            Ok(ParamValue::Spline(ColorSpline {
-                spline: Spline::new(knots, interp.map_or(Interpolation::MonotoneCubic, |i| INTERPOLATIONS[i].1)),
-                space: space.map_or(ColorSpace::Oklab, |i| SPACES[i].1),
-            }))
+        ParamKind::ColorSpline => spline_from_toml(id, v).map(ParamValue::Spline),
+    }
+}
+
+/// Reads a color spline written as a preset writes it:
+/// `{ interpolation, space, knots = [[position, r, g, b], ...] }`, with
+/// monotone cubic and Oklab when the first two are left out.
+///
+/// # Errors
+/// What is wrong, naming `id` (the parameter) and the field.
+pub(crate) fn spline_from_toml(id: &str, v: &toml::Value) -> Result<ColorSpline, ValueError> {
+    let t = v.as_table().ok_or_else(|| wrong(id, "takes a table { interpolation, space, knots }"))?;
+    for key in t.keys() {
+        if !["interpolation", "space", "knots"].contains(&key.as_str()) {
+            return Err(ValueError::UnknownField {
+                param: id.to_string(),
+                field: key.clone(),
+                expected: "valid: interpolation, space, knots".into(),
+            });
         }
     }
+    let pick = |field: &str, names: &[&str]| -> Result<Option<usize>, ValueError> {
+        t.get(field)
+            .map(|x| {
+                x.as_str()
+                    .and_then(|s| names.iter().position(|n| *n == s))
+                    .ok_or_else(|| wrong(&format!("{id}.{field}"), format!("must be one of: {}", names.join(", "))))
+            })
+            .transpose()
+    };
+    let interp = pick("interpolation", &INTERPOLATIONS.map(|e| e.0))?;
+    let space = pick("space", &SPACES.map(|e| e.0))?;
+    let knots_v = t
+        .get("knots")
+        .and_then(|k| k.as_array())
+        .ok_or_else(|| wrong(&format!("{id}.knots"), "must be an array of [position, r, g, b]"))?;
+    let mut knots = Vec::with_capacity(knots_v.len());
+    for k in knots_v {
+        let [position, r, g, b] = numbers::<4>(k, &format!("{id}.knots entry"))?;
+        knots.push(Knot { position, value: [r, g, b] });
+    }
+    Ok(ColorSpline {
+        spline: Spline::new(knots, interp.map_or(Interpolation::MonotoneCubic, |i| INTERPOLATIONS[i].1)),
+        space: space.map_or(ColorSpace::Oklab, |i| SPACES[i].1),
+    })
 }
 
 /// A float as TOML writes it: the shortest decimal that reads back as the

@@ -13,13 +13,14 @@ use glam::Vec3;
 
 use super::batch::FieldShader;
 use super::common::{fractal, noise_specs};
+use super::palettes::palette;
 use super::{Shader, Texture, texture_info};
 use crate::bump::FieldRidge;
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
 use crate::handle::{Float, Rgb, Spline};
-use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
+use crate::mapping::PreparedColorSpline;
 use crate::noise::Sample3;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
@@ -56,19 +57,7 @@ impl Canyons {
             STRATA_COLORS.spec(
                 "Strata colors",
                 "Rock layers up the canyon walls, from the floor (0) to the rim (1)",
-                ColorSpline::new(
-                    &[
-                        (0.0, Vec3::new(0.058, 0.013, 0.004)),
-                        (0.2, Vec3::new(0.59, 0.31, 0.14)),
-                        (0.35, Vec3::new(0.31, 0.042, 0.009)),
-                        (0.5, Vec3::new(0.69, 0.41, 0.19)),
-                        (0.65, Vec3::new(0.38, 0.078, 0.017)),
-                        (0.8, Vec3::new(0.76, 0.52, 0.29)),
-                        (1.0, Vec3::new(0.55, 0.17, 0.05)),
-                    ],
-                    Interpolation::MonotoneCubic,
-                    ColorSpace::Oklab,
-                ),
+                palette("canyons", STRATA_COLORS),
             ),
             DEPTH
                 .spec("Depth", "Bump depth of the canyons; negative raises ridges", 0.04, (-0.2, 0.2))

@@ -17,12 +17,13 @@
 use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
+use super::palettes::palette;
 use super::{Shader, Texture, batch, texture_info};
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
 use crate::handle::{Flag, Float, Int, Rgb, Spline};
-use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
+use crate::mapping::PreparedColorSpline;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -78,17 +79,7 @@ impl GasSphere {
                 .spec(
                     "Band colors",
                     "Color across each pair of bands: light zones at 0, dark belts at 1",
-                    ColorSpline::new(
-                        &[
-                            (0.0, Vec3::new(0.88, 0.80, 0.64)),
-                            (0.3, Vec3::new(0.82, 0.70, 0.50)),
-                            (0.55, Vec3::new(0.62, 0.40, 0.22)),
-                            (0.8, Vec3::new(0.36, 0.18, 0.08)),
-                            (1.0, Vec3::new(0.26, 0.12, 0.06)),
-                        ],
-                        Interpolation::MonotoneCubic,
-                        ColorSpace::Oklab,
-                    ),
+                    palette("gas_sphere", BAND_COLORS),
                 )
                 .only_when_number(BANDS, true),
             STORMS.spec("Storms", "Oval vortices that swirl the bands", 0, (0, 4)).limited(0.0, 8.0),
@@ -493,6 +484,7 @@ impl Shader for Prepared {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mapping::{ColorSpace, ColorSpline, Interpolation};
     use crate::param::ParamValue;
 
     #[test]

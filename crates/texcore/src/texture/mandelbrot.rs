@@ -4,9 +4,10 @@
 
 use glam::Vec3;
 
+use super::palettes::palette;
 use super::{Shader, Texture, texture_info};
 use crate::handle::{Float, Int, Rgb, Spline};
-use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
+use crate::mapping::PreparedColorSpline;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 use crate::simd::multiversion;
@@ -41,21 +42,7 @@ impl Mandelbrot {
                     .spec("Iterations", "Iterations before a point counts as inside", 200, (16, 2000))
                     .limited(1.0, 100_000.0),
                 CYCLE.spec("Color cycle", "Iterations per trip through the color spline", 32.0, (2.0, 256.0)),
-                COLORS.spec(
-                    "Colors",
-                    "Color by smooth iteration count (cycled)",
-                    ColorSpline::new(
-                        &[
-                            (0.0, Vec3::new(0.0, 0.01, 0.08)),
-                            (0.3, Vec3::new(0.05, 0.3, 0.7)),
-                            (0.6, Vec3::new(1.0, 0.9, 0.6)),
-                            (0.8, Vec3::new(0.9, 0.4, 0.0)),
-                            (1.0, Vec3::new(0.0, 0.01, 0.08)),
-                        ],
-                        Interpolation::CatmullRom,
-                        ColorSpace::Oklab,
-                    ),
-                ),
+                COLORS.spec("Colors", "Color by smooth iteration count (cycled)", palette("mandelbrot", COLORS)),
                 INSIDE_COLOR.spec("Inside color", "Color of points in the set", Vec3::ZERO),
             ],
         }

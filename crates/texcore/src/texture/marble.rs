@@ -13,6 +13,7 @@ use glam::Vec3;
 
 use super::batch::FieldShader;
 use super::common::{fractal, noise_specs};
+use super::palettes::palette;
 use super::{Shader, Texture, texture_info};
 use crate::bump::FieldRidge;
 use crate::choice::choice;
@@ -20,7 +21,7 @@ use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
 use crate::handle::{Choose, Float, Spline};
-use crate::mapping::{ColorSpace, ColorSpline, Interpolation, PreparedColorSpline};
+use crate::mapping::PreparedColorSpline;
 use crate::noise::Sample3;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
@@ -75,15 +76,7 @@ impl Marble {
             COLORS.spec(
                 "Stone colors",
                 "Color by |sine|: 0 at a vein's heart, 1 midway between veins",
-                ColorSpline::new(
-                    &[
-                        (0.0, Vec3::new(0.12, 0.1, 0.1)),
-                        (0.25, Vec3::new(0.55, 0.5, 0.46)),
-                        (1.0, Vec3::new(0.92, 0.9, 0.86)),
-                    ],
-                    Interpolation::MonotoneCubic,
-                    ColorSpace::Oklab,
-                ),
+                palette("marble", COLORS),
             ),
             BUMP.spec(
                 "Vein bump height",

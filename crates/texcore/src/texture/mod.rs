@@ -20,6 +20,7 @@ mod led_display;
 mod mandelbrot;
 mod marble;
 mod noise_color;
+mod palettes;
 mod radar;
 mod solid_fade;
 mod tiles;

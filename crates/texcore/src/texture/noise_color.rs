@@ -7,13 +7,14 @@ use glam::Vec3;
 
 use super::batch::FieldShader;
 use super::common::{fractal, noise_specs};
+use super::palettes::palette;
 use super::{Shader, Texture, texture_info};
 use crate::choice::choice;
 use crate::equalize::Space;
 use crate::filtered::{Filtered, FilteredEqualizer};
 use crate::fractal::PreparedFractal;
 use crate::handle::{Choose, Float, Levels, Rgb, Spline};
-use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Prefiltered, PreparedColorSpline, Ramp, Transition};
+use crate::mapping::{Prefiltered, PreparedColorSpline, Ramp, Transition};
 use crate::noise::Sample3;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
@@ -66,15 +67,7 @@ impl NoiseColor {
                 .spec(
                     "Colors (spline)",
                     "Color by percentile of the surface (spline mapping)",
-                    ColorSpline::new(
-                        &[
-                            (0.0, Vec3::new(0.05, 0.05, 0.06)),
-                            (0.5, Vec3::new(0.35, 0.3, 0.28)),
-                            (1.0, Vec3::new(0.9, 0.88, 0.85)),
-                        ],
-                        Interpolation::MonotoneCubic,
-                        ColorSpace::Oklab,
-                    ),
+                    palette("noise_color", COLORS),
                 )
                 .only_when(MAPPING, &[MappingChoice::Spline]),
             BLEND.spec("Blend", "How much the result covers the incoming color", 1.0, (0.0, 1.0)).limited(0.0, 1.0),

@@ -6,12 +6,13 @@
 use glam::Vec3;
 
 use super::common::{fractal, noise_specs};
+use super::palettes::palette;
 use super::{Shader, Texture, batch, texture_info};
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
 use crate::fractal::PreparedFractal;
 use crate::handle::{Float, Spline};
-use crate::mapping::{ColorSpace, ColorSpline, Interpolation, Prefiltered, PreparedColorSpline};
+use crate::mapping::{Prefiltered, PreparedColorSpline};
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
 
@@ -38,20 +39,7 @@ impl TimeNoise {
                 1.0,
                 (0.2, 5.0),
             ),
-            COLORS.spec(
-                "Colors",
-                "Color from the noise's low to high values",
-                ColorSpline::new(
-                    &[
-                        (0.0, Vec3::new(0.05, 0.0, 0.0)),
-                        (0.45, Vec3::new(0.6, 0.05, 0.0)),
-                        (0.7, Vec3::new(1.0, 0.45, 0.02)),
-                        (1.0, Vec3::new(1.0, 0.95, 0.5)),
-                    ],
-                    Interpolation::MonotoneCubic,
-                    ColorSpace::Oklab,
-                ),
-            ),
+            COLORS.spec("Colors", "Color from the noise's low to high values", palette("time_noise", COLORS)),
             GLOW.spec("Glow", "Emission strength of the color (lava glows, clouds do not)", 0.0, (0.0, 4.0)),
             BUMP.spec("Bump height", "Bump from the noise; 0 off", 0.0, (-0.1, 0.1)).with_unit("world units"),
         ]);
