@@ -118,6 +118,16 @@ pub struct Args {
     pub list_params: Option<String>,
 }
 
+/// `s` read as a number that `valid` accepts, or the error `message` gives
+/// (which names the option and says what it takes).
+fn number_where<T: std::str::FromStr>(
+    s: &str,
+    valid: impl FnOnce(&T) -> bool,
+    message: impl FnOnce() -> String,
+) -> Result<T, String> {
+    s.trim().parse::<T>().ok().filter(valid).ok_or_else(message)
+}
+
 fn parse_size(s: &str) -> Result<(usize, usize), String> {
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("size {s:?} must be WIDTHxHEIGHT, e.g. 2048x1024"))?;
     let parse = |v: &str| v.trim().parse::<usize>().ok().filter(|n| (1..=65_535).contains(n));
@@ -140,35 +150,27 @@ fn parse_frames(s: &str) -> Result<(i64, i64), String> {
 }
 
 fn parse_samples(s: &str) -> Result<u32, String> {
-    s.trim()
-        .parse::<u32>()
-        .ok()
-        .filter(|n| (1..=16).contains(n))
-        .ok_or_else(|| format!("samples {s:?}: a whole number from 1 to 16 (N×N samples per texel)"))
+    number_where(
+        s,
+        |n| (1..=16).contains(n),
+        || format!("samples {s:?}: a whole number from 1 to 16 (N×N samples per texel)"),
+    )
 }
 
 fn parse_margin(s: &str) -> Result<usize, String> {
-    s.trim()
-        .parse::<usize>()
-        .ok()
-        .filter(|n| *n <= 65_535)
-        .ok_or_else(|| format!("margin {s:?}: a whole number of texels from 0 to 65535"))
+    number_where(s, |n| *n <= 65_535, || format!("margin {s:?}: a whole number of texels from 0 to 65535"))
 }
 
 fn parse_fps(s: &str) -> Result<f32, String> {
-    s.trim()
-        .parse::<f32>()
-        .ok()
-        .filter(|f| f.is_finite() && *f > 0.0)
-        .ok_or_else(|| format!("fps {s:?}: a positive number of frames per second"))
+    number_where(
+        s,
+        |f: &f32| f.is_finite() && *f > 0.0,
+        || format!("fps {s:?}: a positive number of frames per second"),
+    )
 }
 
 fn parse_time(s: &str) -> Result<f32, String> {
-    s.trim()
-        .parse::<f32>()
-        .ok()
-        .filter(|t| t.is_finite())
-        .ok_or_else(|| format!("time {s:?}: a finite number of seconds"))
+    number_where(s, |t: &f32| t.is_finite(), || format!("time {s:?}: a finite number of seconds"))
 }
 
 /// The maps one bake writes, in the order given (`all`: every channel).
@@ -229,19 +231,15 @@ fn parse_tile(s: &str) -> Result<(usize, usize), String> {
 }
 
 fn parse_tiles(s: &str) -> Result<usize, String> {
-    s.trim()
-        .parse::<usize>()
-        .ok()
-        .filter(|n| (1..=4096).contains(n))
-        .ok_or_else(|| format!("tiles {s:?}: a whole number of bands from 1 to 4096"))
+    number_where(s, |n| (1..=4096).contains(n), || format!("tiles {s:?}: a whole number of bands from 1 to 4096"))
 }
 
 fn parse_variants(s: &str) -> Result<usize, String> {
-    s.trim()
-        .parse::<usize>()
-        .ok()
-        .filter(|n| (1..=crate::variants::MAX_VARIANTS).contains(n))
-        .ok_or_else(|| format!("variants {s:?}: a whole number from 1 to {}", crate::variants::MAX_VARIANTS))
+    number_where(
+        s,
+        |n| (1..=crate::variants::MAX_VARIANTS).contains(n),
+        || format!("variants {s:?}: a whole number from 1 to {}", crate::variants::MAX_VARIANTS),
+    )
 }
 
 /// One piece of a farm's plan: a variant, a frame (None without --frames)

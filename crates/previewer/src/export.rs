@@ -17,6 +17,7 @@ use texcore::Material;
 
 use crate::background::{Job, JobContext};
 use crate::file_browser::PathField;
+use crate::pick_one::pick_one;
 
 /// What the user set up.
 pub struct ExportSettings {
@@ -283,26 +284,10 @@ impl ExportWindow {
         let s = &mut self.settings;
         egui::Grid::new("export-grid").num_columns(2).show(ui, |ui| {
             let l = ui.label("Mapping");
-            ComboBox::from_id_salt("export-mapping")
-                .selected_text(s.mapping.name())
-                .show_ui(ui, |ui| {
-                    for m in MappingKind::ALL {
-                        ui.selectable_value(&mut s.mapping, m, m.name());
-                    }
-                })
-                .response
-                .labelled_by(l.id);
+            pick_one(ui, "export-mapping", &l, &mut s.mapping, MappingKind::ALL, MappingKind::name);
             ui.end_row();
             let l = ui.label("Channel");
-            ComboBox::from_id_salt("export-channel")
-                .selected_text(s.channel.name())
-                .show_ui(ui, |ui| {
-                    for c in Channel::ALL {
-                        ui.selectable_value(&mut s.channel, c, c.name());
-                    }
-                })
-                .response
-                .labelled_by(l.id);
+            pick_one(ui, "export-channel", &l, &mut s.channel, Channel::ALL, Channel::name);
             ui.end_row();
             let l = ui.label("Size");
             ui.horizontal(|ui| {

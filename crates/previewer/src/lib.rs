@@ -23,6 +23,7 @@ mod layers;
 pub mod library;
 pub mod menu;
 mod params;
+mod pick_one;
 mod plots;
 mod polish;
 mod preview;

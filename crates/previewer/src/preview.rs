@@ -7,6 +7,7 @@ use eframe::egui::{self, Color32, Slider, TextureHandle, TextureOptions, Ui};
 use texcore::render::{Camera, Channel, Geometry, MapView, PassReport, Scene, View, map_aspect};
 use texcore::{BumpMethod, Material};
 
+use crate::pick_one::pick_one;
 use crate::worker::{Mode, RenderWorker};
 
 /// Preview image side in pixels before the panel is measured.
@@ -245,15 +246,7 @@ fn view_controls(ui: &mut Ui, scene: &mut Scene) {
         }
     }
     let label = ui.label("channel");
-    egui::ComboBox::from_id_salt("preview-channel")
-        .selected_text(scene.channel.name())
-        .show_ui(ui, |ui| {
-            for c in Channel::ALL {
-                ui.selectable_value(&mut scene.channel, c, c.name());
-            }
-        })
-        .response
-        .labelled_by(label.id)
+    pick_one(ui, "preview-channel", &label, &mut scene.channel, Channel::ALL, Channel::name)
         .on_hover_text("What the preview shows: the lit surface or one of the maps the bake writes");
 }
 

@@ -298,14 +298,19 @@ mod tests {
         assert!((srgb_to_linear(0.5) - 0.214_041).abs() < 1e-5);
     }
 
-    #[test]
-    fn oklab_round_trip_and_reference_values() {
-        let mut rng = crate::hash::SplitMix64::new(3);
+    /// `back(there(c))` is `c` within `tolerance` for 1000 random colors.
+    fn assert_round_trips(seed: u64, there: fn(Vec3) -> Vec3, back: fn(Vec3) -> Vec3, tolerance: f32) {
+        let mut rng = crate::hash::SplitMix64::new(seed);
         for _ in 0..1000 {
             let c = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
-            let back = oklab_to_linear(linear_to_oklab(c));
-            assert!((back - c).abs().max_element() < 1e-4, "{c} -> {back}");
+            let returned = back(there(c));
+            assert!((returned - c).abs().max_element() < tolerance, "{c} -> {returned}");
         }
+    }
+
+    #[test]
+    fn oklab_round_trip_and_reference_values() {
+        assert_round_trips(3, linear_to_oklab, oklab_to_linear, 1e-4);
         // White is L = 1, a = b = 0; Ottosson's reference for pure red.
         let white = linear_to_oklab(Vec3::ONE);
         assert!((white - Vec3::X).abs().max_element() < 1e-3, "{white}");
@@ -315,12 +320,7 @@ mod tests {
 
     #[test]
     fn hsv_round_trip() {
-        let mut rng = crate::hash::SplitMix64::new(4);
-        for _ in 0..1000 {
-            let c = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
-            let back = hsv_to_rgb(rgb_to_hsv(c));
-            assert!((back - c).abs().max_element() < 1e-5, "{c} -> {back}");
-        }
+        assert_round_trips(4, rgb_to_hsv, hsv_to_rgb, 1e-5);
         assert!((rgb_to_hsv(Vec3::new(0.0, 1.0, 0.0)).x - 1.0 / 3.0).abs() < 1e-6);
     }
 }

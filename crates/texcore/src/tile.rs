@@ -88,28 +88,14 @@ impl Sources {
         self.items[self.len] = item;
         self.len += 1;
     }
+}
 
-    /// The pairs.
-    pub fn iter(&self) -> impl Iterator<Item = &(Vec2, f32)> {
-        self.items[..self.len].iter()
-    }
+/// The pairs as a slice: their count, iteration and lookup are the slice's.
+impl std::ops::Deref for Sources {
+    type Target = [(Vec2, f32)];
 
-    /// How many.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.len
-    }
-
-    /// Never: every position has a source.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-
-    /// Whether `item` is one of the pairs.
-    #[must_use]
-    pub fn contains(&self, item: &(Vec2, f32)) -> bool {
-        self.iter().any(|i| i == item)
+    fn deref(&self) -> &Self::Target {
+        &self.items[..self.len]
     }
 }
 

@@ -329,31 +329,9 @@ fn sum_chunk<K: Kernel, const D: usize, const G: bool, const C: usize, const B: 
             let ng: [&[f32; B]; D] = ng.map(|c| &c[b]);
             // One loop per kind, so the lane loop has no match.
             match f.kind {
-                FractalKind::Fbm => {
-                    for l in 0..B {
-                        let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
-                        let mut g = [0.0; D];
-                        if G {
-                            g = lane_of(&acc_g, l);
-                        }
-                        fbm_step::<D, G>(w, nv[l], lane_of(&ng, l), &mut acc[l], &mut g);
-                        if G {
-                            set_lane(&mut acc_g, l, g);
-                        }
-                    }
-                }
+                FractalKind::Fbm => sum_lanes::<B, D, G>(&o, fp, nv, &ng, acc, &mut acc_g, fbm_step::<D, G>),
                 FractalKind::Turbulence => {
-                    for l in 0..B {
-                        let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
-                        let mut g = [0.0; D];
-                        if G {
-                            g = lane_of(&acc_g, l);
-                        }
-                        turbulence_step::<D, G>(w, nv[l], lane_of(&ng, l), &mut acc[l], &mut g);
-                        if G {
-                            set_lane(&mut acc_g, l, g);
-                        }
-                    }
+                    sum_lanes::<B, D, G>(&o, fp, nv, &ng, acc, &mut acc_g, turbulence_step::<D, G>);
                 }
                 FractalKind::Ridged { offset, gain } => {
                     for l in 0..B {
@@ -377,6 +355,32 @@ fn sum_chunk<K: Kernel, const D: usize, const G: bool, const C: usize, const B: 
     if G {
         for a in 0..D {
             grad[a][..m].copy_from_slice(&acc_g_store[a][..m]);
+        }
+    }
+}
+
+/// Sums octave `o` into a block's lanes through `step` (fBm's or
+/// turbulence's), with the fade of each lane's footprint `fp`; the
+/// accumulated gradient is read and written only when `G`.
+#[inline(always)]
+fn sum_lanes<const B: usize, const D: usize, const G: bool>(
+    o: &Octave,
+    fp: &[f32; B],
+    nv: &[f32; B],
+    ng: &[&[f32; B]; D],
+    acc: &mut [f32; B],
+    acc_g: &mut [&mut [f32; B]; D],
+    step: impl Fn(f32, f32, [f32; D], &mut f32, &mut [f32; D]),
+) {
+    for l in 0..B {
+        let w = o.weight * fade_per_inverse(o.wavelength, fp[l]);
+        let mut g = [0.0; D];
+        if G {
+            g = lane_of(acc_g, l);
+        }
+        step(w, nv[l], lane_of(ng, l), &mut acc[l], &mut g);
+        if G {
+            set_lane(acc_g, l, g);
         }
     }
 }

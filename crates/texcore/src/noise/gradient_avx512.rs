@@ -389,18 +389,8 @@ mod tests {
         if !is_x86_feature_detected!("avx512f") {
             return;
         }
-        let mut rng = crate::hash::SplitMix64::new(17);
         let n = 16 * 64 + 5;
-        // Ordinary points, points on lattice planes and far, huge and
-        // non-finite coordinates.
-        let mut p: [Vec<f32>; 3] = std::array::from_fn(|_| (0..n).map(|_| rng.range(-40.0, 40.0)).collect());
-        let specials = [0.0, -0.0, 1.0, -3.0, 1.0e9, -1.0e12, f32::INFINITY, f32::NEG_INFINITY, f32::NAN, 0.5];
-        for (i, &s) in specials.iter().enumerate() {
-            p[i % 3][i * 7] = s;
-            p[0][200 + i] = (i as f32).floor();
-            p[1][200 + i] = -(i as f32);
-            p[2][200 + i] = 2.0;
-        }
+        let p = crate::noise::hard_points(17, n, 40.0);
         for seed in [0, 1, -7, 0x5bd1_e995] {
             let mut out = vec![0.0; n];
             // SAFETY: checked above.

@@ -552,5 +552,25 @@ pub(crate) fn batch_at<R>(level: crate::simd::SimdLevel, job: impl FnOnce() -> R
     crate::simd::with_forced_level(level, job)
 }
 
+/// Points every batch kernel must agree with its per-point kernel on: `n`
+/// (at least 410) random points within ±`range`, with lattice points,
+/// lattice planes, cell and simplex borders, far, huge and non-finite
+/// coordinates written over some of them.
+#[cfg(test)]
+pub(crate) fn hard_points(seed: u64, n: usize, range: f32) -> [Vec<f32>; 3] {
+    let mut rng = crate::hash::SplitMix64::new(seed);
+    let mut p: [Vec<f32>; 3] = std::array::from_fn(|_| (0..n).map(|_| rng.range(-range, range)).collect());
+    let specials = [0.0, -0.0, 1.0, -3.0, 0.5, 1.0e9, -1.0e12, f32::INFINITY, f32::NEG_INFINITY, f32::NAN];
+    for (i, &s) in specials.iter().enumerate() {
+        let x = i as f32;
+        p[i % 3][i * 7] = s;
+        (p[0][100 + i], p[1][100 + i], p[2][100 + i]) = (0.5 * x, 0.5, -x);
+        (p[0][200 + i], p[1][200 + i], p[2][200 + i]) = (x, -x, 2.0);
+        (p[0][300 + i], p[1][300 + i], p[2][300 + i]) = (x, x, -x);
+        (p[0][400 + i], p[1][400 + i], p[2][400 + i]) = (0.25 * x, 0.25 * x, 0.25 * x);
+    }
+    p
+}
+
 #[cfg(test)]
 mod tests;

@@ -116,16 +116,8 @@ mod tests {
         if !is_x86_feature_detected!("avx512f") {
             return;
         }
-        let mut rng = crate::hash::SplitMix64::new(23);
         let n = 16 * 64 + 3;
-        let mut p: [Vec<f32>; 3] = std::array::from_fn(|_| (0..n).map(|_| rng.range(-40.0, 40.0)).collect());
-        // Points on lattice and simplex boundaries, far, huge and non-finite.
-        let specials = [0.0, -0.0, 1.0, -3.0, 1.0e9, -1.0e12, f32::INFINITY, f32::NEG_INFINITY, f32::NAN, 0.5];
-        for (i, &s) in specials.iter().enumerate() {
-            p[i % 3][i * 7] = s;
-            (p[0][300 + i], p[1][300 + i], p[2][300 + i]) = (i as f32, i as f32, -(i as f32));
-            (p[0][400 + i], p[1][400 + i], p[2][400 + i]) = (0.25 * i as f32, 0.25 * i as f32, 0.25 * i as f32);
-        }
+        let p = crate::noise::hard_points(23, n, 40.0);
         let same = |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
         for seed in [0, 1, -7, 0x5bd1_e995] {
             let mut v = vec![0.0; n];

@@ -291,15 +291,8 @@ fn cellular_f1_is_the_nearest_site_and_ids_are_stable() {
 
 #[test]
 fn cellular_batches_equal_the_per_point_search_with_its_border() {
-    let mut rng = SplitMix64::new(31);
-    let n = 16 * 20 + 7;
-    let mut p: [Vec<f32>; 3] = std::array::from_fn(|_| (0..n).map(|_| rng.range(-30.0, 30.0)).collect());
-    // Lattice points, cell borders and non-finite coordinates.
-    let specials = [0.0, -0.0, 1.0, -3.0, 0.5, 1.0e9, f32::INFINITY, f32::NEG_INFINITY, f32::NAN];
-    for (i, &s) in specials.iter().enumerate() {
-        p[i % 3][i * 5] = s;
-        (p[0][200 + i], p[1][200 + i], p[2][200 + i]) = (i as f32 * 0.5, 0.5, -(i as f32));
-    }
+    let n = 16 * 26 + 7;
+    let p = hard_points(31, n, 30.0);
     for metric in [Metric::Euclidean, Metric::Manhattan, Metric::Chebyshev] {
         for jitter in [0.0, 0.9, 1.0] {
             let cfg = CellularConfig { metric, jitter, ..CellularConfig::default() };

@@ -12,7 +12,7 @@
 use glam::Vec3;
 
 use super::batch::FieldShader;
-use super::common::{fractal, noise_specs};
+use super::common::{equalized_fractal, noise_specs};
 use super::palettes::palette;
 use super::{Shader, Texture, texture_info};
 use crate::bump::FieldRidge;
@@ -85,10 +85,10 @@ impl Texture for Canyons {
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
         let floor = params.read(s, FLOOR_WIDTH).max(0.0);
-        let f = fractal(params, s);
+        let (noise, table) = equalized_fractal(params, s, Space::Three);
         Box::new(Prepared {
-            noise: f.prepare(),
-            table: FilteredEqualizer::new(&f, Space::Three),
+            noise,
+            table,
             level: params.read(s, LEVEL),
             ridge: FieldRidge {
                 low: floor,

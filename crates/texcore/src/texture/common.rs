@@ -5,7 +5,9 @@ use glam::Vec3;
 
 use crate::bump::RidgeProfile;
 use crate::choice::{Choice, choice};
-use crate::fractal::{DEFAULT_SIZE_RATIO, Fractal, FractalKind, MAX_OCTAVES};
+use crate::equalize::Space;
+use crate::filtered::FilteredEqualizer;
+use crate::fractal::{DEFAULT_SIZE_RATIO, Fractal, FractalKind, MAX_OCTAVES, PreparedFractal};
 use crate::handle::{Choose, Flag, Float, Int};
 use crate::noise::{Basis, CellularConfig, WaveTable};
 use crate::param::{ChoiceSets, ParamSet, ParamSpec};
@@ -123,6 +125,17 @@ pub(crate) fn fractal(params: &ParamSet, specs: &[ParamSpec]) -> Fractal {
         seed: params.read(specs, SEED) as u32,
         rotate: params.read(specs, ROTATE),
     }
+}
+
+/// The [`noise_specs`] fractal ready to shade, with its filtered
+/// equalization table in `space` (the percentiles its colors follow).
+pub(crate) fn equalized_fractal(
+    params: &ParamSet,
+    specs: &[ParamSpec],
+    space: Space,
+) -> (PreparedFractal, FilteredEqualizer) {
+    let f = fractal(params, specs);
+    (f.prepare(), FilteredEqualizer::new(&f, space))
 }
 
 choice! {

@@ -16,7 +16,7 @@
 
 use glam::Vec3;
 
-use super::common::{fractal, noise_specs};
+use super::common::{equalized_fractal, noise_specs};
 use super::palettes::palette;
 use super::{Shader, Texture, batch, texture_info};
 use crate::equalize::Space;
@@ -278,10 +278,10 @@ impl Texture for GasSphere {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
-        let f = fractal(params, s);
+        let (noise, table) = equalized_fractal(params, s, Space::Three);
         Box::new(Prepared {
-            noise: f.prepare(),
-            table: FilteredEqualizer::new(&f, Space::Three),
+            noise,
+            table,
             radius: params.read(s, RADIUS).abs().max(1e-4),
             density: params.read(s, DENSITY).max(0.0),
             contrast: params.read(s, CONTRAST),
@@ -486,14 +486,12 @@ mod tests {
     use super::*;
     use crate::mapping::{ColorSpace, ColorSpline, Interpolation};
     use crate::param::ParamValue;
+    use crate::texture::tests::params_with;
 
     #[test]
     fn emission_grows_with_chord_length_for_a_constant_density() {
         let t = GasSphere::new();
-        let mut p = ParamSet::defaults(&t.specs);
-        p.set("contrast", ParamValue::Float(0.0));
-        p.set("bias", ParamValue::Float(1.0));
-        p.set("density", ParamValue::Float(0.5));
+        let p = params_with(&t.specs, "contrast = 0, bias = 1, density = 0.5");
         let shader = t.prepare(&p);
         // Rays along -Y at increasing distance from the centre: shorter chords.
         let mut last = f32::INFINITY;
@@ -586,12 +584,7 @@ mod tests {
     #[test]
     fn bands_change_with_latitude_and_storms_tint_their_eye() {
         let t = GasSphere::new();
-        let mut p = ParamSet::defaults(&t.specs);
-        p.set("contrast", ParamValue::Float(0.0));
-        p.set("bias", ParamValue::Float(2.0));
-        p.set("density", ParamValue::Float(8.0));
-        p.set("band_warp", ParamValue::Float(0.0));
-        p.set("bands", ParamValue::Float(6.0));
+        let mut p = params_with(&t.specs, "contrast = 0, bias = 2, density = 8, band_warp = 0, bands = 6");
         let shader = t.prepare(&p);
         let glow = |dir: Vec3| {
             let ctx = toward_centre(dir.normalize());

@@ -214,6 +214,7 @@ impl Shader for Prepared {
 mod tests {
     use super::*;
     use crate::param::ParamValue;
+    use crate::texture::tests::params_with;
 
     /// Shades the centre of segment `k` of the rightmost digit.
     fn lit(shader: &dyn Shader, digits: usize, k: usize, time: f32) -> bool {
@@ -286,10 +287,7 @@ mod tests {
     #[test]
     fn countdown_counts_down_and_stops_at_zero() {
         let t = LedDisplay::new();
-        let mut p = ParamSet::defaults(&t.specs);
-        p.set("value", ParamValue::Float(9.0));
-        p.set("digits", ParamValue::Int(1));
-        p.set("countdown", ParamValue::Float(1.0));
+        let p = params_with(&t.specs, "value = 9, digits = 1, countdown = 1");
         let shader = t.prepare(&p);
         // Each number stays for its whole second (floor of the elapsed
         // count, not rounding: rounding showed 8 after half a second).

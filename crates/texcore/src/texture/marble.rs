@@ -12,7 +12,7 @@
 use glam::Vec3;
 
 use super::batch::FieldShader;
-use super::common::{fractal, noise_specs};
+use super::common::{equalized_fractal, noise_specs};
 use super::palettes::palette;
 use super::{Shader, Texture, texture_info};
 use crate::bump::FieldRidge;
@@ -107,10 +107,10 @@ impl Texture for Marble {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
-        let f = fractal(params, s);
+        let (noise, table) = equalized_fractal(params, s, Space::Three);
         Box::new(Prepared {
-            noise: f.prepare(),
-            table: FilteredEqualizer::new(&f, Space::Three),
+            noise,
+            table,
             frequency: params.read(s, VEIN_FREQUENCY),
             grain: params.read(s, GRAIN).axis(),
             turbulence: params.read(s, TURBULENCE),

@@ -6,7 +6,7 @@
 use glam::Vec3;
 
 use super::batch::FieldShader;
-use super::common::{fractal, noise_specs};
+use super::common::{equalized_fractal, noise_specs};
 use super::palettes::palette;
 use super::{Shader, Texture, texture_info};
 use crate::choice::choice;
@@ -116,7 +116,7 @@ impl Texture for NoiseColor {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
-        let f = fractal(params, s);
+        let (noise, table) = equalized_fractal(params, s, Space::Three);
         let mapping = match self.transition(params) {
             None => {
                 let spline = params.read(s, COLORS).prepare();
@@ -128,15 +128,8 @@ impl Texture for NoiseColor {
                 Mapping::Levels { transition, color: params.read(s, COLOR), strength }
             }
         };
-        let table = FilteredEqualizer::new(&f, Space::Three);
         table.full(); // measured now, not in the first pass
-        Box::new(Prepared {
-            noise: f.prepare(),
-            table,
-            mapping,
-            blend: params.read(s, BLEND),
-            bump: params.read(s, BUMP),
-        })
+        Box::new(Prepared { noise, table, mapping, blend: params.read(s, BLEND), bump: params.read(s, BUMP) })
     }
 }
 

@@ -161,13 +161,12 @@ impl Shader for Prepared {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::param::ParamValue;
+    use crate::texture::tests::params_with;
 
     #[test]
     fn blips_brighten_when_swept_and_fade_after() {
         let t = Radar::new();
-        let mut p = ParamSet::defaults(&t.specs);
-        p.set("blips", ParamValue::Int(1));
+        let p = params_with(&t.specs, "blips = 1");
         let shader = t.prepare(&p);
         let mut rng = SplitMix64::new(p.read(&t.specs, SEED) as u64);
         let (r, a) = (rng.range(0.15, 0.92), rng.range(0.0, std::f32::consts::TAU));

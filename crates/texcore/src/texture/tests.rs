@@ -4,8 +4,21 @@ use glam::Vec3;
 
 use super::registry;
 use crate::hash::SplitMix64;
-use crate::param::{Gate, ParamKind, ParamSet};
+use crate::param::{Gate, ParamKind, ParamSet, ParamSpec};
+use crate::preset::value_from_toml;
 use crate::shading::{ShadingContext, Surface};
+
+/// The defaults of `specs` with `settings` over them, written as a preset
+/// writes them: `"bands = 6, band_warp = 0"`.
+pub(super) fn params_with(specs: &[ParamSpec], settings: &str) -> ParamSet {
+    let table: toml::Table = format!("s = {{ {settings} }}").parse().unwrap_or_else(|e| panic!("{settings}: {e}"));
+    let mut params = ParamSet::defaults(specs);
+    for (id, value) in table["s"].as_table().unwrap() {
+        let spec = specs.iter().find(|s| s.id == id).unwrap_or_else(|| panic!("no parameter {id}"));
+        params.set(spec.id, value_from_toml(spec, value).unwrap());
+    }
+    params
+}
 
 fn random_context(rng: &mut SplitMix64) -> ShadingContext {
     let n = loop {

@@ -5,7 +5,7 @@
 
 use glam::Vec3;
 
-use super::common::{fractal, noise_specs};
+use super::common::{equalized_fractal, noise_specs};
 use super::palettes::palette;
 use super::{Shader, Texture, batch, texture_info};
 use crate::equalize::Space;
@@ -64,14 +64,13 @@ impl Texture for TimeNoise {
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
         let s = &self.specs;
-        let f = fractal(params, s);
-        let table = FilteredEqualizer::new(&f, Space::Four);
+        let (noise, table) = equalized_fractal(params, s, Space::Four);
         table.full(); // measured now, not in the first pass
         let colors = params.read(s, COLORS).prepare();
         let contrast = params.read(s, CONTRAST).max(1e-3);
         let mapped = Prefiltered::new(|p| colors.eval(contrast_curve(p, contrast)));
         Box::new(Prepared {
-            noise: f.prepare(),
+            noise,
             table,
             speed: params.read(s, SPEED),
             contrast,

@@ -9,7 +9,7 @@
 
 use glam::Vec3;
 
-use super::common::{fractal, noise_specs};
+use super::common::{equalized_fractal, noise_specs};
 use super::{Shader, Texture, batch, texture_info};
 use crate::equalize::Space;
 use crate::filtered::FilteredEqualizer;
@@ -49,12 +49,8 @@ impl Texture for Weathering {
     texture_info!("weathering", "Weathering", "Scales the incoming color by 1 + αF for a fractal noise F", with fractal);
 
     fn prepare(&self, params: &ParamSet) -> Box<dyn Shader> {
-        let f = fractal(params, &self.specs);
-        Box::new(Prepared {
-            noise: f.prepare(),
-            table: FilteredEqualizer::new(&f, Space::Three),
-            alpha: params.read(&self.specs, ALPHA),
-        })
+        let (noise, table) = equalized_fractal(params, &self.specs, Space::Three);
+        Box::new(Prepared { noise, table, alpha: params.read(&self.specs, ALPHA) })
     }
 }
 
@@ -85,13 +81,13 @@ impl Shader for Prepared {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::param::ParamValue;
+    use crate::texture::common::fractal;
+    use crate::texture::tests::params_with;
 
     #[test]
     fn scales_the_color_by_one_plus_alpha_f() {
         let w = Weathering::new();
-        let mut params = ParamSet::defaults(&w.specs);
-        params.set("alpha", ParamValue::Float(0.3));
+        let params = params_with(&w.specs, "alpha = 0.3");
         let shader = w.prepare(&params);
         let noise = fractal(&params, &w.specs).prepare();
         let mut rng = crate::hash::SplitMix64::new(1);
