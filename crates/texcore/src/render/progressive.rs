@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use super::contrast::needs_more_samples;
 use super::image::Image;
-use super::light::{ColorLanes, LANES, Light, Pixels, RaysAndSurfaces, SurfaceLanes, get, put};
+use super::light::{ColorLanes, LANES, Light, Pixels, RaysAndSurfaces, SurfaceLanes, get};
 use super::scene::{Camera, Geometry, Hit, intersect, sphere_hit};
 use super::view::{Channel, View, into_view, map_point};
 use crate::bump::BumpMethod;
@@ -524,10 +524,12 @@ crate::simd::multiversion! {
             if let Some(next) = chunks.get(c + 1) {
                 prefetch(next);
             }
-            let mut backgrounds: ColorLanes = [[0.0; LANES]; 3];
-            for k in 0..LANES {
-                put(&mut backgrounds, k, BACKGROUNDS[usize::from(chunk.squares >> k & 1)]);
-            }
+            // A select per channel between the two squares' values: indexing
+            // BACKGROUNDS by each lane's bit built the lanes one by one.
+            let backgrounds: ColorLanes = std::array::from_fn(|c| {
+                let (even, odd) = (BACKGROUNDS[0][c], BACKGROUNDS[1][c]);
+                std::array::from_fn(|k| if chunk.squares >> k & 1 == 0 { even } else { odd })
+            });
             let shown = chunk.surfaces.lit(light, &backgrounds);
             band.store(&chunk.index, &shown);
         }
