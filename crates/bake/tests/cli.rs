@@ -1,15 +1,9 @@
 //! The real `bake` binary, end to end.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn bake(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bake")).args(args).output().expect("bake runs")
-}
-
-fn preset(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets").join(name).display().to_string()
-}
+mod common;
+use common::{bake, bake_preset, preset};
 
 /// A generated test mesh written as OBJ into `dir`: "cube" (six UV
 /// islands), "torus" or "blob" (a lumpy sphere with a UV seam).
@@ -53,7 +47,7 @@ fn lists_textures_and_params() {
 fn equirectangular_bakes_are_seamless_and_pinch_to_the_poles() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("m.png");
-    let run = bake(&[&preset("marble.toml"), "-o", out.to_str().unwrap(), "--size", "256x128"]);
+    let run = bake_preset("marble.toml", &out, "256x128", &[]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let img = rgb(&out);
     let diff = |a: &image::Rgb<u8>, b: &image::Rgb<u8>| {
@@ -117,11 +111,7 @@ fn the_same_command_gives_the_same_bytes() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a.png"), dir.path().join("b.png"));
     for p in [&a, &b] {
-        assert!(
-            bake(&[&preset("lava.toml"), "-o", p.to_str().unwrap(), "--size", "96x48", "--time", "2.5"])
-                .status
-                .success()
-        );
+        assert!(bake_preset("lava.toml", p, "96x48", &["--time", "2.5"]).status.success());
     }
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
 }
@@ -161,19 +151,12 @@ fn a_mesh_bake_covers_its_islands_plus_the_margin() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("cube.png");
     let cube = mesh(dir.path(), "cube");
-    let r = bake(&[
-        &preset("sky-20-percent-clouds.toml"),
-        "-o",
-        out.to_str().unwrap(),
-        "--size",
+    let r = bake_preset(
+        "sky-20-percent-clouds.toml",
+        &out,
         "128x128",
-        "--mapping",
-        "mesh",
-        "--mesh",
-        &cube,
-        "--margin",
-        "3",
-    ]);
+        &["--mapping", "mesh", "--mesh", &cube, "--margin", "3"],
+    );
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let img = rgb(&out);
     let mesh = bake::mesh::UvMesh::load(Path::new(&cube)).unwrap();
@@ -248,19 +231,7 @@ fn every_error_exits_2_with_one_line_and_writes_nothing() {
 fn frames_write_numbered_files() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("led.png");
-    let r = bake(&[
-        &preset("led-countdown.toml"),
-        "-o",
-        out.to_str().unwrap(),
-        "--size",
-        "64x32",
-        "--mapping",
-        "plane",
-        "--frames",
-        "1..3",
-        "--fps",
-        "2",
-    ]);
+    let r = bake_preset("led-countdown.toml", &out, "64x32", &["--mapping", "plane", "--frames", "1..3", "--fps", "2"]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let names: Vec<String> =
         files_in(dir.path()).iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
@@ -277,23 +248,11 @@ fn exr_bakes_stream_in_bands_and_stitch_exactly() {
     let read = |p: &Path| image::open(p).unwrap().to_rgba32f().into_raw();
     // 150 rows: three 64-row bands in one file, two tiles of 75.
     let whole = dir.path().join("whole.exr");
-    assert!(bake(&[&preset("ocean.toml"), "-o", whole.to_str().unwrap(), "--size", "32x150"]).status.success());
+    assert!(bake_preset("ocean.toml", &whole, "32x150", &[]).status.success());
     let mut stitched = Vec::new();
     for i in 1..=2 {
         let tile = dir.path().join(format!("t{i}.exr"));
-        assert!(
-            bake(&[
-                &preset("ocean.toml"),
-                "-o",
-                tile.to_str().unwrap(),
-                "--size",
-                "32x150",
-                "--tile",
-                &format!("{i}/2")
-            ])
-            .status
-            .success()
-        );
+        assert!(bake_preset("ocean.toml", &tile, "32x150", &["--tile", &format!("{i}/2")]).status.success());
         stitched.extend(read(&tile));
     }
     let whole = read(&whole);

@@ -3,20 +3,11 @@
 //! written.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn bake(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bake")).args(args).output().expect("bake runs")
-}
-
-fn preset(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets").join(name).display().to_string()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+mod common;
+use common::{bake, bake_preset, preset, stderr};
 
 fn files_in(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> =
@@ -81,19 +72,12 @@ fn degenerate_triangles_are_skipped_with_a_count() {
     let mesh = dir.path().join("torus.obj");
     std::fs::write(&mesh, obj).unwrap();
     let out = dir.path().join("t.png");
-    let r = bake(&[
-        &preset("marble.toml"),
-        "-o",
-        out.to_str().unwrap(),
-        "--size",
+    let r = bake_preset(
+        "marble.toml",
+        &out,
         "64x32",
-        "--mapping",
-        "mesh",
-        "--mesh",
-        mesh.to_str().unwrap(),
-        "--channel",
-        "normal",
-    ]);
+        &["--mapping", "mesh", "--mesh", mesh.to_str().unwrap(), "--channel", "normal"],
+    );
     assert!(r.status.success(), "{}", stderr(&r));
     assert!(stderr(&r).contains("left out 2 triangles without area"), "{}", stderr(&r));
     assert!(out.exists());
@@ -119,17 +103,7 @@ fn triangles_spanning_the_whole_uv_square_keep_memory_bounded() {
     let mesh = bake::mesh::UvMesh::load(&path).unwrap();
     assert!(mesh.grid_entries() <= 16 * triangles, "{} grid entries for {triangles} triangles", mesh.grid_entries());
     let out = dir.path().join("huge.png");
-    let r = bake(&[
-        &preset("marble.toml"),
-        "-o",
-        out.to_str().unwrap(),
-        "--size",
-        "64x64",
-        "--mapping",
-        "mesh",
-        "--mesh",
-        path.to_str().unwrap(),
-    ]);
+    let r = bake_preset("marble.toml", &out, "64x64", &["--mapping", "mesh", "--mesh", path.to_str().unwrap()]);
     assert!(r.status.success(), "{}", stderr(&r));
 }
 
@@ -224,7 +198,7 @@ fn written_maps_get_the_usual_file_mode() {
     let usual = std::fs::metadata(&plain).unwrap().permissions().mode() & 0o777;
     for name in ["m.png", "m.exr"] {
         let out = dir.path().join(name);
-        let r = bake(&[&preset("marble.toml"), "-o", out.to_str().unwrap(), "--size", "16x8"]);
+        let r = bake_preset("marble.toml", &out, "16x8", &[]);
         assert!(r.status.success(), "{}", stderr(&r));
         let mode = std::fs::metadata(&out).unwrap().permissions().mode() & 0o777;
         assert_eq!(mode, usual, "{name}: {mode:o} vs {usual:o}");
@@ -270,17 +244,7 @@ fn a_failed_frame_says_which_frames_are_complete() {
     // Frame 3's name is taken by a folder: its rename fails, as a full
     // disk would fail its write.
     std::fs::create_dir(dir.path().join("led.0003.png")).unwrap();
-    let r = bake(&[
-        &preset("led-countdown.toml"),
-        "-o",
-        out.to_str().unwrap(),
-        "--size",
-        "32x16",
-        "--mapping",
-        "plane",
-        "--frames",
-        "1..5",
-    ]);
+    let r = bake_preset("led-countdown.toml", &out, "32x16", &["--mapping", "plane", "--frames", "1..5"]);
     assert_eq!(r.status.code(), Some(2));
     let err = stderr(&r);
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");

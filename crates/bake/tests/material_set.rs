@@ -2,15 +2,10 @@
 //! equal to the maps baked one at a time.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn bake(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bake")).args(args).output().expect("bake runs")
-}
-
-fn preset(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets").join(name).display().to_string()
-}
+mod common;
+use common::{bake, preset};
 
 fn ok(args: &[&str]) -> Output {
     let r = bake(args);
