@@ -494,20 +494,23 @@ impl RelitBand for Srgba8Band<'_> {
     fn store(&mut self, index: &[u32; LANES], shown: &ColorLanes) {
         let [r, g, b] = shown;
         let codes = [srgb8_codes(r, self.tables), srgb8_codes(g, self.tables), srgb8_codes(b, self.tables)];
-        let encoded = |k: usize| [codes[0][k] as u8, codes[1][k] as u8, codes[2][k] as u8, 255];
+        // Each pixel's four bytes packed in one word, lane by lane in
+        // vector registers (codes are below 256), rather than byte by byte.
+        let packed: [u32; LANES] =
+            std::array::from_fn(|k| codes[0][k] | codes[1][k] << 8 | codes[2][k] << 16 | 0xff00_0000);
         // Most chunks are one whole row of a tile: sixteen neighbours,
         // written together rather than one lane at a time.
         if let Some(row) =
             contiguous(index).and_then(|at| self.pixels.get_mut(at - self.start..at - self.start + LANES))
         {
-            for (k, px) in row.iter_mut().enumerate() {
-                *px = encoded(k);
+            for (px, word) in row.iter_mut().zip(packed) {
+                *px = word.to_le_bytes();
             }
             return;
         }
-        for (k, &i) in index.iter().enumerate() {
+        for (&i, word) in index.iter().zip(packed) {
             if i != KeptLanes::UNUSED {
-                self.pixels[i as usize - self.start] = encoded(k);
+                self.pixels[i as usize - self.start] = word.to_le_bytes();
             }
         }
     }

@@ -1,7 +1,9 @@
 //! The texture library: stateless texture kinds that declare their
 //! parameters as data and prepare a shader from a parameter set.
 //!
-//! Each texture lives in its own file; [`registry`] lists them all.
+//! Each texture lives in its own file; [`registry`] lists them all. Their
+//! default color splines are data, in `palettes.toml`, written as presets
+//! write them.
 
 mod basketball;
 mod batch;
