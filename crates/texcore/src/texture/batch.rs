@@ -42,15 +42,16 @@ fn points_of(ctxs: &[ShadingContext]) -> ([Vec<f32>; 3], Vec<f32>) {
     ([axis(0), axis(1), axis(2)], ctxs.iter().map(|c| c.footprint).collect())
 }
 
-/// The fractal at arbitrary points with their footprints.
-pub(crate) fn fractal3_at(
-    noise: &PreparedFractal,
-    points: &[Vec3],
-    footprints: &[f32],
-    gradients: bool,
-) -> Vec<Sample3> {
-    let axis = |k: usize| points.iter().map(|p| p[k]).collect::<Vec<f32>>();
-    fractal3_soa(noise, [axis(0), axis(1), axis(2)], footprints, gradients)
+/// The fractal's values alone at arbitrary points with their footprints
+/// (no per-sample structs: the gas sphere's chords sum values only).
+pub(crate) fn fractal3_values_at(noise: &PreparedFractal, points: &[Vec3], footprints: &[f32]) -> Vec<f32> {
+    // Collected from exact-size iterators: written once, never zeroed first.
+    let x: Vec<f32> = points.iter().map(|p| p.x).collect();
+    let y: Vec<f32> = points.iter().map(|p| p.y).collect();
+    let z: Vec<f32> = points.iter().map(|p| p.z).collect();
+    let mut values = vec![0.0; points.len()];
+    noise.values3_batch([&x, &y, &z], Footprint::PerPoint(footprints), &mut values);
+    values
 }
 
 /// The fractal at points given as coordinate arrays.

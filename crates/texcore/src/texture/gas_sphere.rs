@@ -448,11 +448,11 @@ impl Shader for Prepared {
             footprints.resize(points.len(), ctx.footprint);
             spans.push((start, points.len(), dt));
         }
-        let values = batch::fractal3_at(&self.noise, &points, &footprints, false);
+        let values = batch::fractal3_values_at(&self.noise, &points, &footprints);
         let Some(bands) = &self.bands else {
             for ((s, (start, end, dt)), ctx) in surfaces.iter_mut().zip(spans).zip(ctxs) {
                 let tau = if end > start {
-                    self.depth_from(values[start..end].iter().map(|n| n.value), dt, ctx.footprint)
+                    self.depth_from(values[start..end].iter().copied(), dt, ctx.footprint)
                 } else {
                     0.0
                 };
@@ -466,7 +466,7 @@ impl Shader for Prepared {
         for (&(start, end, dt), ctx) in spans.iter().zip(ctxs) {
             let mean = self.table.mean_at_footprint(&self.noise, ctx.footprint);
             for n in &values[start..end] {
-                let c = n.value - mean;
+                let c = n - mean;
                 centred.push(c);
                 passed.push(self.step_depth(c, dt));
             }
