@@ -12,15 +12,23 @@ use texcore::render::{Light, RenderSettings, Scene, render_keeping};
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     let (mut preset, mut size, mut times) = (None, 1024usize, 60usize);
+    const USAGE: &str = "usage: relight PRESET.toml [--size N] [--times N] (N a whole number from 1)";
     while let Some(a) = args.next() {
+        let mut count = || args.next().and_then(|s| s.parse::<usize>().ok()).filter(|&n| n >= 1);
         match a.as_str() {
-            "--size" => size = args.next().and_then(|s| s.parse().ok()).unwrap_or(size),
-            "--times" => times = args.next().and_then(|s| s.parse().ok()).unwrap_or(times).max(1),
+            "--size" | "--times" => match count() {
+                Some(n) if a == "--size" => size = n,
+                Some(n) => times = n,
+                None => {
+                    eprintln!("{a}: {USAGE}");
+                    return ExitCode::from(2);
+                }
+            },
             _ => preset = Some(a),
         }
     }
     let Some(preset) = preset else {
-        eprintln!("usage: relight PRESET.toml [--size N] [--times N]");
+        eprintln!("{USAGE}");
         return ExitCode::from(2);
     };
     let parsed = match texcore::load_preset(std::path::Path::new(&preset)) {
@@ -38,7 +46,7 @@ fn main() -> ExitCode {
         eprintln!("{preset}: the render kept no surfaces to relight");
         return ExitCode::from(1);
     };
-    let mut screen = vec![[0u8; 4]; size * size];
+    let mut screen = vec![[0u8; 4]; shaded.width * shaded.height];
     let (mut best, mut total) = (f64::INFINITY, 0.0);
     for i in 0..times {
         let angle = i as f32 * 0.1;
