@@ -26,18 +26,28 @@ static LEVEL: AtomicU8 = AtomicU8::new(0);
 
 /// The level batch loops run at: the best the processor supports, lowered by
 /// the environment variable `PATINA_SIMD` (`scalar`, `avx2` or `avx512`).
+///
+/// Inlined, so a hot loop that asks (the relight, once per chunk) reads
+/// one byte instead of calling out, which would spill its vector
+/// registers around the call.
+#[inline]
 #[must_use]
 pub fn simd_level() -> SimdLevel {
     match LEVEL.load(Ordering::Relaxed) {
         1 => SimdLevel::Scalar,
         2 => SimdLevel::Avx2,
         3 => SimdLevel::Avx512,
-        _ => {
-            let level = detect().min(requested());
-            LEVEL.store(level as u8, Ordering::Relaxed);
-            level
-        }
+        _ => first_simd_level(),
     }
+}
+
+/// [`simd_level`]'s first call: detects the level and remembers it.
+#[cold]
+#[inline(never)]
+fn first_simd_level() -> SimdLevel {
+    let level = detect().min(requested());
+    LEVEL.store(level as u8, Ordering::Relaxed);
+    level
 }
 
 fn requested() -> SimdLevel {
