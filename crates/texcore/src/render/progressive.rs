@@ -519,12 +519,12 @@ impl RelitBand for Srgba8Band<'_> {
 crate::simd::multiversion! {
     /// Lights the kept chunks of one band of rows into `band`, the pixels
     /// no chunk covers left as they are.
-    fn relight_band<B: RelitBand>(light: &Light, chunks: &[KeptLanes], band: &mut B) {
-        for (c, chunk) in chunks.iter().enumerate() {
+    fn relight_band<B: RelitBand>(light: &Light, chunks: &[&KeptLanes], band: &mut B) {
+        for (c, &chunk) in chunks.iter().enumerate() {
             // The kept chunks are read once per relight, straight from
             // memory: ask for the next one while this one is lit (the
             // hardware's prefetcher stops at page boundaries).
-            if let Some(next) = chunks.get(c + 1) {
+            if let Some(&next) = chunks.get(c + 1) {
                 prefetch(next);
             }
             // A select per channel between the two squares' values: indexing
@@ -568,10 +568,10 @@ pub struct Shaded {
     pub scene: Scene,
     /// The view's right, up and toward-the-viewer directions.
     pub basis: [Vec3; 3],
-    /// The covered pixels in the batches the passes shaded them in (a
-    /// batch is one tile's pixels), each pixel once; the others show the
-    /// background. Kept as they came: putting a 1024² render's surfaces
-    /// in row order cost more than lighting them.
+    /// The covered pixels tile by tile (a batch is one tile's pixels, in
+    /// the order the passes shaded them), each pixel once; the others
+    /// show the background. Kept as they came: putting a 1024² render's
+    /// surfaces in row order cost more than lighting them.
     batches: Vec<Vec<KeptLanes>>,
     /// For each band of [`TILE`] rows, the batches in it, so bands are
     /// relit in parallel, each in place.
@@ -653,9 +653,10 @@ impl Shaded {
                     out.background(start + r * w + x, run, background_square(x, b * TILE + r));
                 }
             }
-            for &batch in batches {
-                relight_band(light, &self.batches[batch], &mut out);
-            }
+            // One list of the band's chunks, so the kernel is entered once
+            // a band and asks for the next chunk across batch boundaries.
+            let chunks: Vec<&KeptLanes> = batches.iter().flat_map(|&batch| &self.batches[batch]).collect();
+            relight_band(light, &chunks, &mut out);
         });
     }
 }
@@ -730,33 +731,33 @@ pub fn render_keeping(
     let stale = || cancel.is_some_and(|(g, mine)| g.current() != mine);
     let first_step = settings.first_step.max(1).next_power_of_two().min(w.max(h).next_power_of_two());
     let all_tiles = tiles(w, h);
-    let shade_tiles = |stride: usize, pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync), keep: bool| {
-        shade_tiles(&frame, &all_tiles, &stale, stride, pick, keep)
-    };
+    let shade_tiles =
+        |stride: usize,
+         pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync),
+         kept: Option<&mut [Vec<KeptLanes>]>| { shade_tiles(&frame, &all_tiles, &stale, stride, pick, kept) };
     let mut samples = vec![Vec3::ZERO; w * h];
-    // Kept surfaces stay in the batches they were shaded in: a full-size
-    // array of them made up front cost more than a 1024² first pass, and
-    // one list grown as they come copied them again and again.
-    let mut kept: Vec<Vec<KeptLanes>> = Vec::new();
     // Kept lanes index pixels by u32, and hold what the light needs, so
     // only a lit view keeps them (a channel view does not change with the
     // light).
     let keep = keep && scene.channel == Channel::Lit && u32::try_from(w * h).is_ok_and(|n| n < KeptLanes::UNUSED);
+    // Kept surfaces stay with their tile, every pass's in one list per
+    // tile, so a relight reads them nearly in memory order. A full-size
+    // array made up front cost more than a 1024² first pass; one list
+    // grown as they come copied them again and again; a list per tile
+    // and pass scattered them in small pieces the relight waited for.
+    let mut kept: Vec<Vec<KeptLanes>> = if keep { vec![Vec::new(); all_tiles.len()] } else { Vec::new() };
     let mut display = Image::new(w, h);
     let mut step = first_step;
     let mut pass = 0;
     loop {
         let first = pass == 0;
-        let results =
-            shade_tiles(step, &|x, y| new_at(x, y, step, first).then_some((x as f32 + 0.5, y as f32 + 0.5)), keep)?;
+        let pick = |x, y| new_at(x, y, step, first).then_some((x as f32 + 0.5, y as f32 + 0.5));
+        let results = shade_tiles(step, &pick, keep.then_some(&mut kept[..]))?;
         let mut new_samples = 0;
-        for (colors, shaded) in results {
+        for colors in results {
             new_samples += colors.len();
             for (i, c) in colors {
                 samples[i] = c;
-            }
-            if !shaded.is_empty() {
-                kept.push(shaded);
             }
         }
         fill(&mut display, &samples, step);
@@ -778,43 +779,40 @@ pub fn render_keeping(
     Ok((display, shaded))
 }
 
-/// One tile's shaded samples, as (pixel index, color), and its kept
-/// surfaces.
-type ShadedTile = (Vec<(usize, Vec3)>, Vec<KeptLanes>);
-
 /// Shades, tile by tile in parallel, the pixels `pick` places a sample in
 /// (and where in the pixel), among those on a grid of `stride` (a power of
-/// two: a pass at step S looks at multiples of S only), keeping their
-/// surfaces when `keep` is set; stops between tiles once `stale`.
+/// two: a pass at step S looks at multiples of S only): each tile's
+/// samples as (pixel index, color). Appends their surfaces to the tile's
+/// list in `kept` when given (one list per tile); stops between tiles
+/// once `stale`.
 fn shade_tiles(
     frame: &Frame,
     tiles: &[(usize, usize)],
     stale: &(dyn Fn() -> bool + Sync),
     stride: usize,
     pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync),
-    keep: bool,
-) -> Result<Vec<ShadedTile>, Cancelled> {
+    kept: Option<&mut [Vec<KeptLanes>]>,
+) -> Result<Vec<Vec<(usize, Vec3)>>, Cancelled> {
     let (w, h) = (frame.width, frame.height);
-    tiles
-        .par_iter()
-        .map(|&(x0, y0)| {
-            if stale() {
-                return Err(Cancelled);
-            }
-            let mut todo = Vec::new();
-            let up = |v: usize| (v + stride - 1) & !(stride - 1);
-            for y in (up(y0)..(y0 + TILE).min(h)).step_by(stride) {
-                for x in (up(x0)..(x0 + TILE).min(w)).step_by(stride) {
-                    if let Some((px, py)) = pick(x, y) {
-                        todo.push((y * w + x, x, y, px, py));
-                    }
+    let shade = |&(x0, y0): &(usize, usize), kept: Option<&mut Vec<KeptLanes>>| {
+        if stale() {
+            return Err(Cancelled);
+        }
+        let mut todo = Vec::new();
+        let up = |v: usize| (v + stride - 1) & !(stride - 1);
+        for y in (up(y0)..(y0 + TILE).min(h)).step_by(stride) {
+            for x in (up(x0)..(x0 + TILE).min(w)).step_by(stride) {
+                if let Some((px, py)) = pick(x, y) {
+                    todo.push((y * w + x, x, y, px, py));
                 }
             }
-            let mut kept = Vec::new();
-            let colors = frame.shade_samples_keeping(&todo, keep.then_some(&mut kept));
-            Ok((colors, kept))
-        })
-        .collect()
+        }
+        Ok(frame.shade_samples_keeping(&todo, kept))
+    };
+    match kept {
+        Some(kept) => tiles.par_iter().zip(kept).map(|(tile, kept)| shade(tile, Some(kept))).collect(),
+        None => tiles.par_iter().map(|tile| shade(tile, None)).collect(),
+    }
 }
 
 /// The antialiasing passes over the pixel-level image `samples`: after
@@ -849,9 +847,9 @@ fn antialias_passes(
                 let (jx, jy) = crate::hash::pixel_jitter(x, y, k);
                 needs[y * w + x].then_some((x as f32 + jx, y as f32 + jy))
             },
-            false,
+            None,
         )?;
-        for (colors, _) in results {
+        for colors in results {
             for (i, c) in colors {
                 sums[i] += c;
             }
