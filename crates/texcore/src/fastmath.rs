@@ -1,4 +1,4 @@
-//! Branch-free `exp`, `ln` and `atan2` for batch loops.
+//! Branch-free `exp`, `ln`, `exp2`, `log2`, `pow` and `atan2` for batch loops.
 //!
 //! The standard library's `exp`, `ln` and `powf` call libm one value at a
 //! time, which stops LLVM from vectorizing a loop around them. These are
@@ -17,9 +17,7 @@ pub fn exp(x: f32) -> f32 {
     const C1: f32 = 0.693_359_4;
     const C2: f32 = -2.121_944_4e-4;
     // f32::max drops NaN (whose result is chosen below), so `n` is a
-    // whole number in [−126, 127]: the unchecked conversion is sound and
-    // one vector instruction, where `as i32` saturates and LLVM converts
-    // lane by lane.
+    // whole number in [−126, 127].
     #[allow(clippy::manual_clamp)] // clamp would pass NaN through
     let clamped = x.max(-87.3).min(88.0);
     let n = (clamped * LOG2E + 0.5).floor();
@@ -31,18 +29,31 @@ pub fn exp(x: f32) -> f32 {
     p = p * r + 1.666_666_5e-1;
     p = p * r + 0.5; // Cephes' 5.0000001e-1, which is 0.5 in f32
     let e_r = p * r * r + r + 1.0;
-    // SAFETY: `n` is finite and within i32's range (see above).
+    exponential_edges(x, (-87.3, 88.0), times_power_of_two(e_r, n))
+}
+
+/// `value` · 2^n, for a whole number `n` in [−126, 127].
+#[inline(always)]
+fn times_power_of_two(value: f32, n: f32) -> f32 {
+    // SAFETY: the callers' `n` is finite and within i32's range: the
+    // unchecked conversion is sound and one vector instruction, where
+    // `as i32` saturates and LLVM converts lane by lane.
     let whole: i32 = unsafe { n.to_int_unchecked() };
-    let scale = f32::from_bits(((whole + 127) as u32) << 23);
-    let y = e_r * scale;
-    if x > 88.0 {
+    value * f32::from_bits(((whole + 127) as u32) << 23)
+}
+
+/// What an exponential gives at `x`: 0 below `range`, +∞ above it, NaN
+/// for NaN, and `inside` within it.
+#[inline(always)]
+fn exponential_edges(x: f32, range: (f32, f32), inside: f32) -> f32 {
+    if x > range.1 {
         f32::INFINITY
-    } else if x < -87.3 {
+    } else if x < range.0 {
         0.0
     } else if x.is_nan() {
         x
     } else {
-        y
+        inside
     }
 }
 
@@ -86,11 +97,81 @@ pub fn ln(x: f32) -> f32 {
     }
 }
 
-/// x^y for x ≥ 0, as e^(y ln x): 0^y is 0 for y > 0.
+/// 2^x within two units in the last place, for x in [−126, 127]: 0
+/// below (where f32 goes subnormal), +∞ above, NaN for NaN. Cheaper than
+/// [`exp`]: the exponent needs no splitting by ln 2, and its polynomial
+/// is one degree shorter.
+#[inline(always)]
+#[must_use]
+pub fn exp2(x: f32) -> f32 {
+    // f32::max drops NaN (whose result is chosen below), so `n` is a
+    // whole number in [−126, 127] (see exp).
+    #[allow(clippy::manual_clamp)] // clamp would pass NaN through
+    let clamped = x.max(-126.0).min(127.0);
+    let n = (clamped + 0.5).floor();
+    // In [−½, ½], exactly: n is the whole number nearest `clamped`.
+    let f = clamped - n;
+    // 2^f = 1 + f·P(f), P fitted to the relative error on [−½, ½]
+    // (1.9e-7 at most, in f32 arithmetic).
+    let mut p = 1.326_472_7e-3;
+    p = p * f + 9.671_513e-3;
+    p = p * f + 5.550_733_6e-2;
+    p = p * f + 2.402_224_2e-1;
+    // Fitted, a little below ln 2 (the derivative of 2^f at 0), as the
+    // fit trades the error at 0 against the ends.
+    #[allow(clippy::approx_constant)]
+    let c1 = 6.931_47e-1;
+    p = p * f + c1;
+    let two_f = f * p + 1.0;
+    exponential_edges(x, (-126.0, 127.0), times_power_of_two(two_f, n))
+}
+
+/// log₂ x for x > 0 (normal numbers), within a few units in the last
+/// place and as accurate relative to itself near x = 1: −∞ at 0, NaN
+/// below 0 or for NaN. Cheaper than [`ln`]: one division buys a series
+/// of four terms instead of a polynomial of nine.
+#[inline(always)]
+#[must_use]
+pub fn log2(x: f32) -> f32 {
+    use std::f32::consts::{LN_2, SQRT_2};
+    // Below the smallest normal the exponent field would lie; those are
+    // treated as 0.
+    let positive = x.max(f32::MIN_POSITIVE);
+    let bits = positive.to_bits();
+    // x = m · 2^e with m in [1, 2), then in [√½, √2) so t below is small.
+    let e = ((bits >> 23) & 0xff) as i32 - 127;
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let high = m > SQRT_2;
+    let (e, m) = if high { (e + 1, m * 0.5) } else { (e, m) };
+    // log₂ m = (2 / ln 2) atanh t, t = (m − 1)/(m + 1) in ±0.1716, and
+    // atanh t = t (1 + t²/3 + t⁴/5 + t⁶/7 + …): the terms left out are
+    // below 1e-7 of the sum.
+    let t = (m - 1.0) / (m + 1.0);
+    let u = t * t;
+    let series = ((u * (1.0 / 7.0) + 0.2) * u + 1.0 / 3.0) * u + 1.0;
+    let result = e as f32 + t * series * (2.0 / LN_2);
+    if x < f32::MIN_POSITIVE {
+        if x >= 0.0 { f32::NEG_INFINITY } else { f32::NAN }
+    } else if x == f32::INFINITY || x.is_nan() {
+        x
+    } else {
+        result
+    }
+}
+
+/// x^y for x ≥ 0, as 2^(y log₂ x): 0^y is 0 for y > 0. Its relative
+/// error grows with |y log₂ x| (about 2e-7 of it, plus 2e-7): ample for
+/// a highlight, whose exponent reaches 2048.
+///
+/// ```
+/// use texcore::fastmath::{exp2, log2, pow};
+/// assert_eq!((exp2(3.0), log2(8.0)), (8.0, 3.0));
+/// assert!((pow(0.9, 30.0) / 0.9f32.powi(30) - 1.0).abs() < 1e-5);
+/// ```
 #[inline(always)]
 #[must_use]
 pub fn pow(x: f32, y: f32) -> f32 {
-    exp(y * ln(x))
+    exp2(y * log2(x))
 }
 
 /// The angle of (x, y) from the +x axis, in [−π, π], as `f32::atan2`
@@ -177,6 +258,49 @@ mod tests {
     }
 
     #[test]
+    fn exp2_and_log2_match_their_definitions() {
+        let mut worst = (0.0f64, 0.0f64);
+        for i in 0..=400_000 {
+            let x = -126.0 + 253.0 * i as f32 / 400_000.0;
+            let exact = 2f64.powf(f64::from(x));
+            worst.0 = worst.0.max((f64::from(exp2(x)) / exact - 1.0).abs());
+            let y = 2f32.powf(-126.0 + 253.0 * i as f32 / 400_000.0) * (1.0 + i as f32 % 7.0 / 7.0);
+            let exact = f64::from(y).log2();
+            if exact != 0.0 {
+                worst.1 = worst.1.max((f64::from(log2(y)) / exact - 1.0).abs());
+            }
+        }
+        // Near 1, where the highlight's power lives, log₂ stays accurate
+        // relative to itself.
+        for i in 1..20_000 {
+            let y = 1.0 + (i as f32 - 10_000.0) * 1e-6;
+            let exact = f64::from(y).log2();
+            if exact != 0.0 {
+                worst.1 = worst.1.max((f64::from(log2(y)) / exact - 1.0).abs());
+            }
+        }
+        assert!(worst.0 < 2.5e-7 && worst.1 < 3e-7, "worst relative errors: exp2 {}, log2 {}", worst.0, worst.1);
+    }
+
+    #[test]
+    fn pow_is_accurate_over_the_highlights_range() {
+        // x in (0, 1], the exponents of every roughness: the error bound
+        // the doc states, where the result is a number f32 can hold.
+        for i in 1..=2_000 {
+            let x = i as f32 / 2_000.0;
+            for y in [1.0f32, 2.5, 30.0, 200.0, 2048.0] {
+                let exact = f64::from(x).powf(f64::from(y));
+                if exact < 1e-37 {
+                    continue;
+                }
+                let error = (f64::from(pow(x, y)) / exact - 1.0).abs();
+                let bound = 2e-7 * (1.0 + (f64::from(y) * f64::from(x).log2()).abs()) + 2e-7;
+                assert!(error < bound, "{x}^{y}: {} vs {exact} ({error} > {bound})", pow(x, y));
+            }
+        }
+    }
+
+    #[test]
     fn edges_are_those_of_the_standard_library() {
         assert_eq!(exp(0.0), 1.0);
         assert_eq!(exp(-200.0), 0.0);
@@ -187,6 +311,15 @@ mod tests {
         assert_eq!(ln(0.0), f32::NEG_INFINITY);
         assert!(ln(-1.0).is_nan() && ln(f32::NAN).is_nan());
         assert_eq!(ln(f32::INFINITY), f32::INFINITY);
+        assert_eq!(exp2(0.0), 1.0);
+        assert_eq!(exp2(-127.0), 0.0);
+        assert_eq!(exp2(f32::NEG_INFINITY), 0.0);
+        assert_eq!(exp2(128.0), f32::INFINITY);
+        assert!(exp2(f32::NAN).is_nan());
+        assert_eq!(log2(1.0), 0.0);
+        assert_eq!(log2(0.0), f32::NEG_INFINITY);
+        assert!(log2(-1.0).is_nan() && log2(f32::NAN).is_nan());
+        assert_eq!(log2(f32::INFINITY), f32::INFINITY);
         assert_eq!(pow(0.0, 3.0), 0.0);
         assert_eq!(pow(1.0, 2048.0), 1.0);
         for (x, y) in [(0.5f32, 30.0f32), (0.99, 2048.0), (0.9, 6.33), (0.3, 1.0)] {

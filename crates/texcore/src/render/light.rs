@@ -271,7 +271,9 @@ pub fn tone_map(c: Vec3) -> Vec3 {
     let c = c.max(Vec3::ZERO);
     let peak = c.max_element();
     let width = 1.0 - TONE_KNEE;
-    let shown = TONE_KNEE + width * (1.0 - fastmath::exp(-(peak - TONE_KNEE) / width));
+    // e^(−t) as 2^(−t log₂ e), the division by the width folded into
+    // the constant.
+    let shown = TONE_KNEE + width * (1.0 - fastmath::exp2((TONE_KNEE - peak) * (std::f32::consts::LOG2_E / width)));
     // The brightest channel exactly on the curve (a product rounds), the
     // others scaled with it.
     let rolled = Vec3::select(c.cmpeq(Vec3::splat(peak)), Vec3::splat(shown), c * (shown / peak));
