@@ -26,6 +26,7 @@ use crate::handle::{Flag, Float, Int, Rgb, Spline};
 use crate::mapping::PreparedColorSpline;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
+use crate::simd::gather::gather16;
 
 // The parameters, each id written once: a handle declares the spec and
 // reads the value back.
@@ -115,7 +116,7 @@ struct Bands {
     count: f32,
     warp: f32,
     /// [`Bands::pair_table`].
-    pairs: Box<BandTable<Vec3>>,
+    pairs: Box<ColorTable>,
     /// [`Bands::uneven_table`].
     uneven: Box<BandTable<f32>>,
     storms: Vec<Storm>,
@@ -176,14 +177,20 @@ const BAND_TABLE: usize = 512;
 /// vectorizes.
 type BandTable<T> = [T; BAND_TABLE + 1];
 
+/// A band table of colors, one table per channel: lookups in it are
+/// vector gathers of single floats (LLVM left a loop reading a table of
+/// `Vec3`s scalar).
+type ColorTable = [BandTable<f32>; 3];
+
 impl Bands {
     /// The colors of a band pair, tabulated over its phase u in [0, 1]:
     /// the spline at ½ − ½ cos 2πu, light zones at u = 0 and dark belts at
     /// u = ½ (a spline and a cosine per sample cost more than the noise).
-    fn pair_table(colors: &PreparedColorSpline) -> Box<BandTable<Vec3>> {
-        Box::new(std::array::from_fn(|i| {
+    fn pair_table(colors: &PreparedColorSpline) -> Box<ColorTable> {
+        let table: BandTable<Vec3> = std::array::from_fn(|i| {
             colors.eval(0.5 - 0.5 * (std::f32::consts::TAU * i as f32 / BAND_TABLE as f32).cos())
-        }))
+        });
+        Box::new(std::array::from_fn(|c| table.map(|color| color[c])))
     }
 
     /// How much the bands' widths vary with latitude (0 to 1), tabulated:
@@ -235,38 +242,70 @@ crate::simd::multiversion! {
                     eye[k] = if inside { eye[k].max(w) } else { eye[k] };
                 }
             }
-            for (k, (color, &f)) in colors.iter_mut().zip(noise).enumerate() {
-                // Latitude as the height on the axis, from 0 at the south
-                // pole to 1 at the north; a band pair runs 0 → 1 → 0 along
-                // the spline.
-                let latitude = (0.5 + 0.5 * z[k]).clamp(0.0, 1.0);
-                let uneven = lerp_table(&bands.uneven, latitude);
-                let phase = bands.count * (latitude + uneven / bands.count.max(1.0)) + bands.warp * f;
+            // Loops of exactly LANES lanes, the table lookups gathers
+            // between them: a loop reading the tables ran scalar, all of it.
+            let mut f = [0.0f32; LANES];
+            f[..noise.len()].copy_from_slice(noise);
+            // Latitude as the height on the axis, from 0 at the south pole
+            // to 1 at the north; a band pair runs 0 → 1 → 0 along the
+            // spline.
+            let mut latitude = [0.0f32; LANES];
+            for k in 0..LANES {
+                latitude[k] = (0.5 + 0.5 * z[k]).clamp(0.0, 1.0);
+            }
+            let uneven = lerp_lanes(&bands.uneven, &latitude);
+            let mut u = [0.0f32; LANES];
+            for k in 0..LANES {
+                let phase = bands.count * (latitude[k] + uneven[k] / bands.count.max(1.0)) + bands.warp * f[k];
                 let half = 0.5 * phase;
-                let band = lerp_table(&bands.pairs, half - half.floor());
-                *color = band.lerp(bands.storm_color, eye[k].min(1.0));
+                u[k] = half - half.floor();
+            }
+            // Called one by one: an array's `map` kept the lookups in a
+            // closure compiled apart from this kernel, without its
+            // instruction set.
+            let band = [lerp_lanes(&bands.pairs[0], &u), lerp_lanes(&bands.pairs[1], &u), lerp_lanes(&bands.pairs[2], &u)];
+            let mut shown = [[0.0f32; LANES]; 3];
+            for k in 0..LANES {
+                let color = Vec3::new(band[0][k], band[1][k], band[2][k]).lerp(bands.storm_color, eye[k].min(1.0));
+                (shown[0][k], shown[1][k], shown[2][k]) = (color.x, color.y, color.z);
+            }
+            for (k, color) in colors.iter_mut().enumerate() {
+                *color = Vec3::new(shown[0][k], shown[1][k], shown[2][k]);
             }
         }
     }
 }
 
-/// `table` read at `u` in [0, 1] by linear interpolation (NaN reads the
-/// first entry).
+/// `table` read at each of sixteen `u` in [0, 1] by linear interpolation
+/// (NaN reads the first entry), its two reads vector gathers.
 #[inline(always)]
-fn lerp_table<T: Copy + std::ops::Add<Output = T> + std::ops::Sub<Output = T> + std::ops::Mul<f32, Output = T>>(
-    table: &BandTable<T>,
-    u: f32,
-) -> T {
+fn lerp_lanes(table: &BandTable<f32>, u: &[f32; LANES]) -> [f32; LANES] {
+    let (mut i, mut t) = ([0u32; LANES], [0.0f32; LANES]);
+    for k in 0..LANES {
+        (i[k], t[k]) = table_position(u[k]);
+    }
+    let (below, above) = (gather16(table, &i), gather16(&table[1..], &i));
+    let mut out = [0.0f32; LANES];
+    for k in 0..LANES {
+        out[k] = below[k] + (above[k] - below[k]) * t[k];
+    }
+    out
+}
+
+/// Where `u` in [0, 1] falls in a band table: the entry below it (at most
+/// the last but one) and the fraction of the way to the next. In 32-bit
+/// words, so sixteen lanes of it are one vector.
+#[inline(always)]
+fn table_position(u: f32) -> (u32, f32) {
     const LAST: f32 = BAND_TABLE as f32;
     // max and min drop NaN, so x is a number in [0, LAST].
     #[allow(clippy::manual_clamp)] // clamp would pass NaN through
     let x = (u * LAST).max(0.0).min(LAST);
     // SAFETY: x is finite and within [0, BAND_TABLE]. Unlike `as`, which
     // saturates and keeps the loop scalar, this converts a whole vector.
-    let whole: i32 = unsafe { x.to_int_unchecked() };
-    let i = (whole as usize).min(BAND_TABLE - 1);
-    let t = x - i as f32;
-    table[i] + (table[i + 1] - table[i]) * t
+    let whole: u32 = unsafe { x.to_int_unchecked() };
+    let i = whole.min(BAND_TABLE as u32 - 1);
+    (i, x - i as f32)
 }
 
 impl Texture for GasSphere {
@@ -301,7 +340,7 @@ impl Texture for GasSphere {
                     pairs: if count > 0.0 {
                         Bands::pair_table(&params.read(s, BAND_COLORS).prepare())
                     } else {
-                        Box::new([params.read(s, GAS_COLOR); BAND_TABLE + 1])
+                        Box::new(params.read(s, GAS_COLOR).to_array().map(|c| [c; BAND_TABLE + 1]))
                     },
                     uneven: Bands::uneven_table(),
                     storms: (0..storms).map(|k| Storm::nth(k, size)).collect(),
@@ -488,6 +527,19 @@ mod tests {
     use crate::param::ParamValue;
     use crate::texture::tests::params_with;
 
+    /// One lookup at a time: what each lane of [`lerp_lanes`] gives.
+    fn lerp_table(table: &BandTable<f32>, u: f32) -> f32 {
+        let (i, t) = table_position(u);
+        let i = i as usize;
+        table[i] + (table[i + 1] - table[i]) * t
+    }
+
+    /// A color table read at `u` in [0, 1], channel by channel as
+    /// [`lerp_table`] reads one.
+    fn lerp_color(table: &ColorTable, u: f32) -> Vec3 {
+        Vec3::new(lerp_table(&table[0], u), lerp_table(&table[1], u), lerp_table(&table[2], u))
+    }
+
     #[test]
     fn emission_grows_with_chord_length_for_a_constant_density() {
         let t = GasSphere::new();
@@ -636,6 +688,41 @@ mod tests {
     }
 
     #[test]
+    fn sixteen_lane_lookups_equal_one_at_a_time_at_every_level() {
+        let table = Bands::uneven_table();
+        let u: [f32; LANES] = std::array::from_fn(|k| k as f32 / 13.0 - 0.1);
+        let u = [
+            u,
+            [
+                f32::NAN,
+                -0.0,
+                1.0,
+                1.0 + 1e-7,
+                0.999_999,
+                f32::INFINITY,
+                0.5,
+                0.25,
+                0.0,
+                1e-9,
+                2.0,
+                0.3,
+                0.7,
+                0.9,
+                0.1,
+                0.6,
+            ],
+        ];
+        for level in crate::simd::available_levels() {
+            crate::simd::with_forced_level(level, || {
+                for u in &u {
+                    let one_at_a_time = u.map(|u| lerp_table(&table, u).to_bits());
+                    assert_eq!(lerp_lanes(&table, u).map(f32::to_bits), one_at_a_time, "{level:?} {u:?}");
+                }
+            });
+        }
+    }
+
+    #[test]
     fn the_band_tables_follow_the_spline_and_the_sine() {
         let t = GasSphere::new();
         let p = ParamSet::defaults(&t.specs);
@@ -644,12 +731,16 @@ mod tests {
         for i in 0..=1000 {
             let u = i as f32 / 1000.0;
             let exact = spline.eval(0.5 - 0.5 * (std::f32::consts::TAU * u).cos());
-            assert!((lerp_table(&pairs, u) - exact).abs().max_element() < 2e-4, "u {u}");
+            assert!((lerp_color(&pairs, u) - exact).abs().max_element() < 2e-4, "u {u}");
             let wave = 0.18 * (std::f32::consts::TAU * 1.7 * u).sin();
             assert!((lerp_table(&uneven, u) - wave).abs() < 1e-4, "u {u}");
         }
         // At the knots, exactly.
         assert_eq!(lerp_table(&uneven, 0.0), uneven[0]);
-        assert_eq!(lerp_table(&pairs, 1.0), pairs[BAND_TABLE]);
+        assert_eq!(
+            lerp_color(&pairs, 1.0),
+            Vec3::new(pairs[0][BAND_TABLE], pairs[1][BAND_TABLE], pairs[2][BAND_TABLE])
+        );
+        assert_eq!(lerp_color(&pairs, 0.0), spline.eval(0.0));
     }
 }
