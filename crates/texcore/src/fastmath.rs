@@ -97,8 +97,8 @@ pub fn ln(x: f32) -> f32 {
     }
 }
 
-/// 2^x within two units in the last place, for x in [−126, 127]: 0
-/// below (where f32 goes subnormal), +∞ above, NaN for NaN. Cheaper than
+/// 2^x within 2.5·10⁻⁷ of itself, for x in [−126, 127]: 0 below (where
+/// f32 goes subnormal), +∞ above, NaN for NaN. Cheaper than
 /// [`exp`]: the exponent needs no splitting by ln 2, and its polynomial
 /// is one degree shorter.
 #[inline(always)]
@@ -126,9 +126,8 @@ pub fn exp2(x: f32) -> f32 {
     exponential_edges(x, (-126.0, 127.0), times_power_of_two(two_f, n))
 }
 
-/// log₂ x for x > 0 (normal numbers), within a few units in the last
-/// place and as accurate relative to itself near x = 1: −∞ at 0, NaN
-/// below 0 or for NaN. Cheaper than [`ln`]: one division buys a series
+/// log₂ x for x > 0 (normal numbers), within 3·10⁻⁷ of itself, near
+/// x = 1 too: −∞ at 0, NaN below 0 or for NaN. Cheaper than [`ln`]: one division buys a series
 /// of four terms instead of a polynomial of nine.
 #[inline(always)]
 #[must_use]
