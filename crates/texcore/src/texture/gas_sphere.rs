@@ -480,7 +480,11 @@ impl Shader for Prepared {
 
     fn shade_batch(&self, ctxs: &[ShadingContext], surfaces: &mut [Surface]) {
         // Every sample of every chord in one vectorized batch.
-        let (mut points, mut footprints, mut spans) = (Vec::new(), Vec::new(), Vec::with_capacity(ctxs.len()));
+        // Sized for every chord at once: grown by doubling, the lists were
+        // copied again and again.
+        let most = ctxs.len() * self.steps as usize;
+        let (mut points, mut footprints) = (Vec::with_capacity(most), Vec::with_capacity(most));
+        let mut spans = Vec::with_capacity(ctxs.len());
         for ctx in ctxs {
             let start = points.len();
             let dt = self.march_into(ctx, &mut points).unwrap_or(0.0);
