@@ -299,26 +299,24 @@ mod tests {
         }
     }
 
+    /// One of the functions under test.
+    type Unary = fn(f32) -> f32;
+
     #[test]
     fn edges_are_those_of_the_standard_library() {
-        assert_eq!(exp(0.0), 1.0);
-        assert_eq!(exp(-200.0), 0.0);
-        assert_eq!(exp(f32::NEG_INFINITY), 0.0);
-        assert_eq!(exp(100.0), f32::INFINITY);
-        assert!(exp(f32::NAN).is_nan());
-        assert_eq!(ln(1.0), 0.0);
-        assert_eq!(ln(0.0), f32::NEG_INFINITY);
-        assert!(ln(-1.0).is_nan() && ln(f32::NAN).is_nan());
-        assert_eq!(ln(f32::INFINITY), f32::INFINITY);
-        assert_eq!(exp2(0.0), 1.0);
-        assert_eq!(exp2(-127.0), 0.0);
-        assert_eq!(exp2(f32::NEG_INFINITY), 0.0);
-        assert_eq!(exp2(128.0), f32::INFINITY);
-        assert!(exp2(f32::NAN).is_nan());
-        assert_eq!(log2(1.0), 0.0);
-        assert_eq!(log2(0.0), f32::NEG_INFINITY);
-        assert!(log2(-1.0).is_nan() && log2(f32::NAN).is_nan());
-        assert_eq!(log2(f32::INFINITY), f32::INFINITY);
+        // Each exponential with a point below its range and one above.
+        let exponentials: [(&str, Unary, f32, f32); 2] = [("exp", exp, -200.0, 100.0), ("exp2", exp2, -127.0, 128.0)];
+        for (name, f, below, above) in exponentials {
+            assert_eq!(f(0.0), 1.0, "{name}");
+            assert_eq!((f(below), f(f32::NEG_INFINITY)), (0.0, 0.0), "{name}");
+            assert_eq!(f(above), f32::INFINITY, "{name}");
+            assert!(f(f32::NAN).is_nan(), "{name}");
+        }
+        let logarithms: [(&str, Unary); 2] = [("ln", ln), ("log2", log2)];
+        for (name, f) in logarithms {
+            assert_eq!((f(1.0), f(0.0), f(f32::INFINITY)), (0.0, f32::NEG_INFINITY, f32::INFINITY), "{name}");
+            assert!(f(-1.0).is_nan() && f(f32::NAN).is_nan(), "{name}");
+        }
         assert_eq!(pow(0.0, 3.0), 0.0);
         assert_eq!(pow(1.0, 2048.0), 1.0);
         for (x, y) in [(0.5f32, 30.0f32), (0.99, 2048.0), (0.9, 6.33), (0.3, 1.0)] {
