@@ -24,7 +24,12 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             },
-            _ => preset = Some(a),
+            // One preset, and no option this example does not know.
+            _ if preset.is_none() && !a.starts_with("--") => preset = Some(a),
+            _ => {
+                eprintln!("{a}: {USAGE}");
+                return ExitCode::from(2);
+            }
         }
     }
     let Some(preset) = preset else {
