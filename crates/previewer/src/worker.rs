@@ -154,8 +154,6 @@ impl RenderWorker {
             // once the screen has uploaded it (a fresh 1024² buffer is 4 MB
             // of memory touched for the first time, a few ms of the relight).
             let mut relit: Option<Arc<ColorImage>> = None;
-            // The relit image in linear color, which antialiasing starts from.
-            let mut relit_linear = texcore::render::Image::new(0, 0);
             while let Ok(mut job) = job_rx.recv() {
                 // Only the newest request matters.
                 while let Ok(newer) = job_rx.try_recv() {
@@ -246,9 +244,8 @@ impl RenderWorker {
                     // was relit), the relit image is antialiased as a render
                     // would have been; the next light move cancels it.
                     if !last && job.generation == shared.current() {
-                        shaded.relight_into(&job.scene.light, &mut relit_linear);
                         let start = std::time::Instant::now();
-                        let _ = antialias(prepared, &job.scene, &settings, &relit_linear, start, cancel, &mut send);
+                        let _ = antialias(prepared, &job.scene, &settings, shaded, start, cancel, &mut send);
                     }
                     continue;
                 }

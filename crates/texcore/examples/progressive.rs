@@ -1,7 +1,9 @@
 //! Renders a preset progressively and prints each pass: step, new samples,
 //! time since the start.
 //!
-//! cargo run --release -p texcore --example progressive -- presets/marble.toml [--size 512] [--png out.png]
+//! cargo run --release -p texcore --example progressive -- presets/marble.toml [--size 512] [--antialias 2] [--png out.png]
+//!
+//! `--antialias N` adds the N antialiasing passes the previewer ends with.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -10,16 +12,17 @@ use texcore::render::{RenderSettings, Scene, render};
 
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
-    let (mut preset, mut size, mut png) = (None, 512usize, None);
+    let (mut preset, mut size, mut antialias, mut png) = (None, 512usize, 0usize, None);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--size" => size = args.next().and_then(|s| s.parse().ok()).unwrap_or(512),
+            "--antialias" => antialias = args.next().and_then(|s| s.parse().ok()).unwrap_or(0),
             "--png" => png = args.next().map(PathBuf::from),
             _ => preset = Some(PathBuf::from(a)),
         }
     }
     let Some(preset) = preset else {
-        eprintln!("usage: progressive PRESET.toml [--size N] [--png OUT.png]");
+        eprintln!("usage: progressive PRESET.toml [--size N] [--antialias N] [--png OUT.png]");
         return ExitCode::from(2);
     };
     let parsed = match texcore::load_preset(&preset) {
@@ -30,7 +33,8 @@ fn main() -> ExitCode {
         }
     };
     let scene = Scene { geometry: parsed.material.preview.unwrap_or_default(), ..Scene::default() };
-    let settings = RenderSettings { width: size, height: size, ..RenderSettings::default() };
+    let settings =
+        RenderSettings { width: size, height: size, antialias_passes: antialias, ..RenderSettings::default() };
     // What the previewer does after a change to the noise: a first pass from
     // provisional tables while the real ones are measured.
     // The previewer's worker threads are running already: start the pool

@@ -32,12 +32,7 @@ pub const VISIBLE_STEP: f32 = 4.0 / 255.0;
 #[must_use]
 pub fn needs_more_samples(pixels: &[Vec3], width: usize, height: usize) -> Vec<bool> {
     assert_eq!(pixels.len(), width * height, "pixels for a {width} × {height} image");
-    let perceived: Vec<Vec3> = pixels.par_iter().map(|c| c.max(Vec3::ZERO).to_array().map(f32::sqrt).into()).collect();
-    let differs = |a: Vec3, b: Vec3| {
-        let d = (a - b).abs().max_element();
-        // NaN compares false: treat it as different.
-        d > VISIBLE_STEP || d.is_nan()
-    };
+    let perceived: Vec<Vec3> = pixels.par_iter().map(|&c| sqrt_units(c)).collect();
     let mut needs = vec![false; pixels.len()];
     needs.par_chunks_mut(width.max(1)).enumerate().for_each(|(y, row)| {
         for (x, need) in row.iter_mut().enumerate() {
@@ -59,6 +54,33 @@ pub fn needs_more_samples(pixels: &[Vec3], width: usize, height: usize) -> Vec<b
         }
     });
     needs
+}
+
+/// Whether the linear colors `a` and `b` differ by more than
+/// [`VISIBLE_STEP`] on some channel, in the square-root units
+/// [`needs_more_samples`] compares (non-finite values always do).
+///
+/// ```
+/// use texcore::glam::Vec3;
+/// use texcore::render::visibly_differ;
+/// assert!(!visibly_differ(Vec3::splat(0.25), Vec3::splat(0.2505)));
+/// assert!(visibly_differ(Vec3::splat(0.25), Vec3::new(0.25, 0.3, 0.25)));
+/// ```
+#[must_use]
+pub fn visibly_differ(a: Vec3, b: Vec3) -> bool {
+    differs(sqrt_units(a), sqrt_units(b))
+}
+
+/// A linear color in square-root units: roughly perceptual, cheap.
+fn sqrt_units(c: Vec3) -> Vec3 {
+    c.max(Vec3::ZERO).to_array().map(f32::sqrt).into()
+}
+
+/// Whether two colors in square-root units differ by a visible step.
+fn differs(a: Vec3, b: Vec3) -> bool {
+    let d = (a - b).abs().max_element();
+    // NaN compares false: treat it as different.
+    d > VISIBLE_STEP || d.is_nan()
 }
 
 #[cfg(test)]

@@ -6,7 +6,8 @@
 //! step, so every pixel is evaluated exactly once and the final image is
 //! bit-identical to a one-pass render. Between passes each pixel shows its
 //! nearest computed sample. Optional antialiasing passes then add one
-//! jittered subsample per pixel each. A render can keep the shaded surface
+//! jittered subsample each to the pixels beside a visible step, until a
+//! pixel's samples agree (but on the silhouette). A render can keep the shaded surface
 //! of every pixel ([`Shaded`]), so a new light is applied without
 //! evaluating the material again. Lighting ([`Light`]) is a key light, a
 //! sky-and-ground environment and roughness-sized highlights, tone mapped
@@ -20,7 +21,7 @@ mod progressive;
 mod scene;
 mod view;
 
-pub use contrast::{VISIBLE_STEP, needs_more_samples};
+pub use contrast::{VISIBLE_STEP, needs_more_samples, visibly_differ};
 pub use image::Image;
 pub use light::{
     LANES, Light, Pixels, RaysAndSurfaces, TONE_KNEE, blinn_phong_exponent, fresnel, reflectance, tone_map,

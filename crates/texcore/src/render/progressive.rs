@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
-use super::contrast::needs_more_samples;
+use super::contrast::{needs_more_samples, visibly_differ};
 use super::image::Image;
 use super::light::{ColorLanes, LANES, Light, Pixels, RaysAndSurfaces, SurfaceLanes, get};
 use super::scene::{Camera, Geometry, Hit, intersect, sphere_hit};
@@ -335,9 +335,10 @@ impl<'a> Frame<'a> {
     }
 
     /// Shades a batch of samples: (pixel index, x, y, point in pixel
-    /// coordinates). The material sees all hits at once, so textures can
-    /// vectorize across them.
-    fn shade_samples(&self, samples: &[(usize, usize, usize, f32, f32)]) -> Vec<(usize, Vec3)> {
+    /// coordinates), each shown as (pixel index, color, whether it shows
+    /// the shape rather than the background). The material sees all hits
+    /// at once, so textures can vectorize across them.
+    fn shade_samples(&self, samples: &[(usize, usize, usize, f32, f32)]) -> Vec<Shown> {
         self.shade_samples_keeping(samples, None)
     }
 
@@ -349,8 +350,8 @@ impl<'a> Frame<'a> {
         &self,
         samples: &[(usize, usize, usize, f32, f32)],
         mut kept: Option<&mut Vec<KeptLanes>>,
-    ) -> Vec<(usize, Vec3)> {
-        let mut out: Vec<(usize, Vec3)> = samples.iter().map(|&(i, x, y, _, _)| (i, background(x, y))).collect();
+    ) -> Vec<Shown> {
+        let mut out: Vec<Shown> = samples.iter().map(|&(i, x, y, _, _)| (i, background(x, y), false)).collect();
         let Contexts { ctxs, frames, which } = self.contexts(samples.iter().map(|&(_, _, _, px, py)| (px, py)));
         let mut surfaces = Vec::new();
         if self.scene.geometry == Geometry::Tile {
@@ -367,7 +368,7 @@ impl<'a> Frame<'a> {
         let mut shown: Vec<Vec3> = which.iter().map(|&k| out[k].1).collect();
         show_batch(self.scene, self.basis, &RaysAndSurfaces { rays: &rays, surfaces: &surfaces }, &mut shown);
         for (j, &k) in which.iter().enumerate() {
-            out[k].1 = shown[j];
+            (out[k].1, out[k].2) = (shown[j], true);
             if let Some(kept) = kept.as_deref_mut() {
                 let (_, x, y, _, _) = samples[k];
                 KeptLanes::append(kept, out[k].0, background_square(x, y), rays[j], &surfaces[j]);
@@ -376,6 +377,10 @@ impl<'a> Frame<'a> {
         out
     }
 }
+
+/// A shaded sample: its pixel's index, its color, and whether it shows
+/// the shape (false: the background).
+type Shown = (usize, Vec3, bool);
 
 /// What `pixels` show over the backgrounds in `out` (replaced): the lit
 /// surfaces, lit as a batch, or the scene's channel.
@@ -597,6 +602,18 @@ impl Shaded {
         self.batches.iter().flatten().map(KeptLanes::len).sum()
     }
 
+    /// For each pixel, row-major, whether its centre shows the shape.
+    #[must_use]
+    pub fn coverage(&self) -> Vec<bool> {
+        let mut covered = vec![false; self.width * self.height];
+        for chunk in self.batches.iter().flatten() {
+            for &i in chunk.index.iter().filter(|&&i| i != KeptLanes::UNUSED) {
+                covered[i as usize] = true;
+            }
+        }
+        covered
+    }
+
     /// The image under `light`: equal, bit for bit, to rendering the
     /// material with that light at pixel level (no antialiasing).
     #[must_use]
@@ -736,6 +753,9 @@ pub fn render_keeping(
          pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync),
          kept: Option<&mut [Vec<KeptLanes>]>| { shade_tiles(&frame, &all_tiles, &stale, stride, pick, kept) };
     let mut samples = vec![Vec3::ZERO; w * h];
+    // Which pixels' centres show the shape: where that changes, the
+    // antialiasing passes find the silhouette.
+    let mut covered = if settings.antialias_passes > 0 { vec![false; w * h] } else { Vec::new() };
     // Kept lanes index pixels by u32, and hold what the light needs, so
     // only a lit view keeps them (a channel view does not change with the
     // light).
@@ -756,8 +776,11 @@ pub fn render_keeping(
         let mut new_samples = 0;
         for colors in results {
             new_samples += colors.len();
-            for (i, c) in colors {
+            for (i, c, hit) in colors {
                 samples[i] = c;
+                if let Some(covered) = covered.get_mut(i) {
+                    *covered = hit;
+                }
             }
         }
         fill(&mut display, &samples, step);
@@ -774,7 +797,18 @@ pub fn render_keeping(
         step /= 2;
         pass += 1;
     }
-    antialias_passes(&frame, &all_tiles, &stale, settings.antialias_passes, &samples, &mut display, pass, start, sink)?;
+    let pixel_level = PixelLevel { samples: &samples, covered: &covered };
+    antialias_passes(
+        &frame,
+        &all_tiles,
+        &stale,
+        settings.antialias_passes,
+        pixel_level,
+        &mut display,
+        pass,
+        start,
+        sink,
+    )?;
     let shaded = keep.then(|| Shaded::new(w, h, kept, *scene, frame.basis));
     Ok((display, shaded))
 }
@@ -792,7 +826,7 @@ fn shade_tiles(
     stride: usize,
     pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync),
     kept: Option<&mut [Vec<KeptLanes>]>,
-) -> Result<Vec<Vec<(usize, Vec3)>>, Cancelled> {
+) -> Result<Vec<Vec<Shown>>, Cancelled> {
     let (w, h) = (frame.width, frame.height);
     let shade = |&(x0, y0): &(usize, usize), kept: Option<&mut Vec<KeptLanes>>| {
         if stale() {
@@ -815,28 +849,62 @@ fn shade_tiles(
     }
 }
 
+/// A finished pixel-level image: each pixel's one sample, and whether it
+/// shows the shape (empty when no antialiasing pass needs to know).
+#[derive(Clone, Copy)]
+struct PixelLevel<'a> {
+    samples: &'a [Vec3],
+    covered: &'a [bool],
+}
+
+/// For each pixel of a `width`-wide image that `needs` marks, whether the
+/// silhouette may cross it: its centre and one of its eight neighbours'
+/// disagree on whether they show the shape (`covered`). False for every
+/// other pixel.
+fn on_silhouette(covered: &[bool], needs: &[bool], width: usize) -> Vec<bool> {
+    let w = width.max(1);
+    let h = covered.len() / w;
+    let mut crossed = vec![false; needs.len()];
+    crossed.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+        for (x, crossed) in row.iter_mut().enumerate().filter(|&(x, _)| needs[y * w + x]) {
+            let here = covered[y * w + x];
+            let rows = y.saturating_sub(1)..=(y + 1).min(h - 1);
+            let columns = x.saturating_sub(1)..=(x + 1).min(w - 1);
+            *crossed = rows.flat_map(|ny| columns.clone().map(move |nx| ny * w + nx)).any(|n| covered[n] != here);
+        }
+    });
+    crossed
+}
+
 /// The antialiasing passes over the pixel-level image `samples`: after
-/// pass k, `display` is the running mean of each pixel's sample and k
-/// jittered ones, sent to `sink` as pass `after + k`. Only the pixels
-/// [`needs_more_samples`] marks are sampled again; the others keep their
-/// one sample, which differs from every neighbour's by less than a visible
-/// step.
+/// pass k, `display` is the running mean of each pixel's samples, sent to
+/// `sink` as pass `after + k`. Only the pixels [`needs_more_samples`]
+/// marks are sampled again; the others keep their one sample, which
+/// differs from every neighbour's by less than a visible step. A marked
+/// pixel whose jittered sample agrees with its mean so far within a
+/// visible step has converged (Mitchell's adaptive sampling: a pixel
+/// beside an edge, not on it) and is not sampled again, unless the
+/// silhouette crosses it.
 #[allow(clippy::too_many_arguments)] // one caller's state, passed through
 fn antialias_passes(
     frame: &Frame,
     tiles: &[(usize, usize)],
     stale: &(dyn Fn() -> bool + Sync),
     passes: usize,
-    samples: &[Vec3],
+    PixelLevel { samples, covered }: PixelLevel,
     display: &mut Image,
     after: usize,
     start: Instant,
     sink: &mut dyn FnMut(&PassReport, &Image),
 ) -> Result<(), Cancelled> {
     let (w, h) = (frame.width, frame.height);
-    let needs = if passes > 0 { needs_more_samples(samples, w, h) } else { Vec::new() };
-    let marked = needs.iter().filter(|&&n| n).count();
+    let mut needs = if passes > 0 { needs_more_samples(samples, w, h) } else { Vec::new() };
+    let mut marked = needs.iter().filter(|&&n| n).count();
+    // Two samples that agree on the background say nothing of how much of
+    // the pixel the shape covers: the silhouette's pixels never converge.
+    let crossed = if passes > 1 { on_silhouette(covered, &needs, w) } else { Vec::new() };
     let mut sums = samples.to_vec();
+    let mut converged = Vec::new();
     for k in 1..=passes {
         let results = shade_tiles(
             frame,
@@ -849,8 +917,12 @@ fn antialias_passes(
             },
             None,
         )?;
+        converged.clear();
         for colors in results {
-            for (i, c) in colors {
+            for (i, c, _) in colors {
+                if k < passes && !crossed[i] && !visibly_differ(c, sums[i] / k as f32) {
+                    converged.push(i);
+                }
                 sums[i] += c;
             }
         }
@@ -863,15 +935,19 @@ fn antialias_passes(
         let report =
             PassReport { pass: after + k, step: 1, new_samples: marked, elapsed: start.elapsed(), last: k == passes };
         sink(&report, display);
+        for &i in &converged {
+            needs[i] = false;
+        }
+        marked -= converged.len();
     }
     Ok(())
 }
 
-/// The antialiasing passes of [`render`] over `pixels`, the pixel-level
-/// image of `material` in `scene` (a [`Shaded::relight_into`] under the
-/// scene's light, say): passes 1 to `settings.antialias_passes`, timed from
-/// `start`, the last one equal, bit for bit, to what [`render`] ends
-/// with. A relit preview is antialiased this way once the light stops.
+/// The antialiasing passes of [`render`] over `shaded`, the kept surfaces
+/// of `material`'s pixel-level render, relit under `scene`'s light: passes
+/// 1 to `settings.antialias_passes`, timed from `start`, the last one
+/// equal, bit for bit, to what [`render`] ends with. A relit preview is
+/// antialiased this way once the light stops.
 ///
 /// # Errors
 /// [`Cancelled`] when the generation went stale.
@@ -879,16 +955,19 @@ pub fn antialias(
     material: &PreparedMaterial,
     scene: &Scene,
     settings: &RenderSettings,
-    pixels: &Image,
+    shaded: &Shaded,
     start: Instant,
     cancel: Option<(&Generation, u64)>,
     sink: &mut dyn FnMut(&PassReport, &Image),
 ) -> Result<Image, Cancelled> {
+    let pixels = shaded.relight(&scene.light);
+    let covered = shaded.coverage();
     let frame = Frame::new(material, scene, pixels.width.max(1), pixels.height.max(1));
     let stale = || cancel.is_some_and(|(g, mine)| g.current() != mine);
     let mut display = pixels.clone();
     let tiles = tiles(frame.width, frame.height);
-    antialias_passes(&frame, &tiles, &stale, settings.antialias_passes, &pixels.pixels, &mut display, 0, start, sink)?;
+    let pixel_level = PixelLevel { samples: &pixels.pixels, covered: &covered };
+    antialias_passes(&frame, &tiles, &stale, settings.antialias_passes, pixel_level, &mut display, 0, start, sink)?;
     Ok(display)
 }
 
@@ -901,7 +980,7 @@ pub fn render_once(material: &PreparedMaterial, scene: &Scene, width: usize, hei
     let mut image = Image::new(w, h);
     image.pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
         let todo: Vec<_> = (0..w).map(|x| (x, x, y, x as f32 + 0.5, y as f32 + 0.5)).collect();
-        for (x, c) in frame.shade_samples(&todo) {
+        for (x, c, _) in frame.shade_samples(&todo) {
             row[x] = c;
         }
     });

@@ -131,6 +131,50 @@ fn cancellation_abandons_a_slow_render_within_one_tile() {
     });
 }
 
+/// Paints every point one color.
+struct Flat;
+
+impl Shader for Flat {
+    fn shade(&self, _: &ShadingContext, s: &mut Surface) {
+        s.color = Vec3::new(0.8, 0.3, 0.1);
+    }
+}
+
+#[test]
+fn antialiasing_stops_where_samples_agree_but_not_on_the_silhouette() {
+    // A sphere of one color, unlit: its rim and the checkerboard's squares
+    // are the only visible steps, and off the rim a pixel's samples agree.
+    let m = PreparedMaterial::from_shaders(vec![(Box::new(Flat), 1.0)]);
+    let (w, h) = (64, 64);
+    let scene = Scene { channel: Channel::Map(MapChannel::Color), ..Scene::default() };
+    let settings = RenderSettings { width: w, height: h, first_step: 8, antialias_passes: 3, max_passes: None };
+    let mut reports = vec![];
+    render(&m, &scene, &settings, None, &mut |r, _| reports.push(*r)).unwrap();
+    let plain = render_once(&m, &scene, w, h);
+    let needs = needs_more_samples(&plain.pixels, w, h);
+    let frame = Frame::new(&m, &scene, w, h);
+    let covered: Vec<bool> =
+        (0..w * h).map(|i| frame.context((i % w) as f32 + 0.5, (i / w) as f32 + 0.5).is_some()).collect();
+    let crossed = on_silhouette(&covered, &needs, w);
+    // The pixels on the silhouette form a ring, a pixel or two wide, about
+    // the disc's circumference.
+    let disc = covered.iter().filter(|&&c| c).count();
+    let circumference = 2.0 * (std::f32::consts::PI * disc as f32).sqrt();
+    let rim = crossed.iter().filter(|&&s| s).count();
+    assert!(
+        (circumference..3.0 * circumference).contains(&(rim as f32)),
+        "{rim} rim pixels, circumference {circumference}"
+    );
+    assert!(crossed.iter().zip(&needs).all(|(&s, &n)| !s || n), "only marked pixels are looked at");
+    // The first antialiasing pass samples every marked pixel; after it only
+    // the rim's are sampled again, however their samples fell.
+    let resampled: Vec<usize> =
+        reports.iter().filter(|r| r.step == 1 && r.pass > 0).skip(1).map(|r| r.new_samples).collect();
+    let marked = needs.iter().filter(|&&n| n).count();
+    assert_eq!(resampled, [marked, rim, rim]);
+    assert!(rim < marked, "the squares' edges converge: {rim} of {marked}");
+}
+
 #[test]
 fn antialiasing_passes_add_jittered_samples() {
     let mut material = crate::material::Material::default();
@@ -150,7 +194,10 @@ fn antialiasing_passes_add_jittered_samples() {
     let needs = crate::render::needs_more_samples(&plain.pixels, 48, 48);
     let marked = needs.iter().filter(|&&n| n).count();
     assert!(marked > 0 && marked < 48 * 48, "{marked} pixels marked");
-    assert!(reports.iter().filter(|r| r.pass > 0 && r.step == 1).skip(1).all(|r| r.new_samples == marked));
+    let resampled: Vec<usize> =
+        reports.iter().filter(|r| r.pass > 0 && r.step == 1).skip(1).map(|r| r.new_samples).collect();
+    assert_eq!(resampled[0], marked, "the first antialiasing pass samples every marked pixel");
+    assert!(resampled.windows(2).all(|w| w[1] <= w[0]), "a converged pixel is not sampled again: {resampled:?}");
     for (i, need) in needs.iter().enumerate() {
         if !need {
             assert_eq!(aa.pixels[i], plain.pixels[i], "pixel {i} is unmarked");
@@ -200,6 +247,9 @@ fn relighting_kept_surfaces_equals_rendering_with_the_new_light() {
     let frame = Frame::new(&material, &scene, 64, 48);
     let hits = (0..64 * 48).filter(|i| frame.context((i % 64) as f32 + 0.5, (i / 64) as f32 + 0.5).is_some()).count();
     assert_eq!(shaded.covered(), hits, "every covered pixel kept once");
+    let centres: Vec<bool> =
+        (0..64 * 48).map(|i| frame.context((i % 64) as f32 + 0.5, (i / 64) as f32 + 0.5).is_some()).collect();
+    assert_eq!(shaded.coverage(), centres);
     let bits = |i: &Image| i.pixels.iter().flat_map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>();
     assert_eq!(bits(&shaded.relight(&scene.light)), bits(&image), "the same light gives the same image");
     let moved = Scene { light: Light { direction: Vec3::new(0.6, 0.3, 0.75).normalize(), ..scene.light }, ..scene };
@@ -238,7 +288,8 @@ fn relighting_kept_surfaces_equals_rendering_with_the_new_light() {
     let mut reports = Vec::new();
     let relit = shaded.relight(&moved.light);
     let smooth =
-        antialias(&material, &moved, &antialiased, &relit, Instant::now(), None, &mut |r, _| reports.push(*r)).unwrap();
+        antialias(&material, &moved, &antialiased, &shaded, Instant::now(), None, &mut |r, _| reports.push(*r))
+            .unwrap();
     assert_eq!(bits(&smooth), bits(&full), "a relit image antialiased is the render");
     assert_eq!(reports.iter().map(|r| (r.pass, r.last)).collect::<Vec<_>>(), [(1, false), (2, true)]);
     assert_ne!(bits(&smooth), bits(&relit), "antialiasing changes the rim");
