@@ -559,10 +559,11 @@ pub(crate) fn same_file(output: &Path, input: &Path) -> bool {
     }
 }
 
-/// The channels of `wanted` that are constant over a small probe bake, and
-/// the channels that are not: a bake of only constant maps has missed the
-/// preset's look.
-fn constant_channels(material: &texcore::PreparedMaterial, spec: &BakeSpec, wanted: &[Channel]) -> Vec<Channel> {
+/// When every channel of `wanted` is constant over a small probe bake, the
+/// channels that are not (empty otherwise): a bake of only constant maps
+/// has missed the preset's look.
+#[must_use]
+pub fn constant_channels(material: &texcore::PreparedMaterial, spec: &BakeSpec, wanted: &[Channel]) -> Vec<Channel> {
     let probe = BakeSpec { width: 32, height: 16, samples: 1, ..spec.clone() };
     let maps = probe.rows_of(material, &Channel::ALL, 0..16);
     let varies = |texels: &[crate::Texel]| {

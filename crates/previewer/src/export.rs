@@ -63,8 +63,10 @@ impl ExportSettings {
 /// Where a finished or failed export ended.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
-    /// The map was written here.
-    Written(PathBuf),
+    /// The map was written here; when it is constant for the preset, the
+    /// channels that carry the preset's look (the gas giant's color map is
+    /// flat: its look is in emission).
+    Written(PathBuf, Vec<Channel>),
     /// The user stopped it; nothing was written.
     Cancelled,
     /// It failed; nothing was written.
@@ -134,7 +136,7 @@ impl BakeProgress for JobProgress<'_> {
 /// Bakes `material` as `settings` say, into `path` (nothing is written on
 /// failure or cancellation).
 fn run_export(material: &Material, s: &ExportJob, cx: &JobContext<()>) -> Outcome {
-    let result = (|| -> anyhow::Result<()> {
+    let result = (|| -> anyhow::Result<Vec<Channel>> {
         let format = Format::of(&s.path)?;
         let mapping = match s.mapping.analytic() {
             Some(m) => m,
@@ -155,10 +157,11 @@ fn run_export(material: &Material, s: &ExportJob, cx: &JobContext<()>) -> Outcom
         let out = Output { path: &s.path, format, bits: s.bits, margin: s.margin };
         let progress = JobProgress { cx, done: AtomicUsize::new(0), total: s.size.1 };
         let prepared = bake::prepare_for(material, &spec.mapping, s.time).0;
-        bake::bake_to_file(&prepared, &spec, 0..s.size.1, &out, &progress)
+        bake::bake_to_file(&prepared, &spec, 0..s.size.1, &out, &progress)?;
+        Ok(bake::cli::constant_channels(&prepared, &spec, &[s.channel]))
     })();
     match result {
-        Ok(()) => Outcome::Written(s.path.clone()),
+        Ok(look) => Outcome::Written(s.path.clone(), look),
         Err(e) if e.downcast_ref::<bake::Cancelled>().is_some() => Outcome::Cancelled,
         Err(e) => Outcome::Failed(format!("{e:#}")),
     }
@@ -377,7 +380,7 @@ impl ExportWindow {
 /// The result line, with a button to open the folder of a written map.
 pub fn outcome_ui(ui: &mut Ui, outcome: &Outcome) {
     match outcome {
-        Outcome::Written(path) => {
+        Outcome::Written(path, look) => {
             ui.horizontal(|ui| {
                 ui.label(format!("Exported {}", path.display()));
                 if let Some(dir) = path.parent()
@@ -386,6 +389,9 @@ pub fn outcome_ui(ui: &mut Ui, outcome: &Outcome) {
                     open_folder(dir);
                 }
             });
+            if let Some(note) = elsewhere(look) {
+                ui.colored_label(egui::Color32::from_rgb(230, 180, 80), note);
+            }
         }
         Outcome::Cancelled => {
             ui.label("Export cancelled; nothing was written.");
@@ -394,6 +400,15 @@ pub fn outcome_ui(ui: &mut Ui, outcome: &Outcome) {
             ui.colored_label(egui::Color32::from_rgb(230, 120, 80), format!("Export failed, nothing was written: {e}"));
         }
     }
+}
+
+/// What an artist should know of an exported map that came out constant:
+/// which channels carry the preset's look instead (None when it is not
+/// constant).
+#[must_use]
+pub fn elsewhere(look: &[Channel]) -> Option<String> {
+    let names: Vec<&str> = look.iter().map(|c| c.name()).collect();
+    (!names.is_empty()).then(|| format!("This map is flat for this preset: its look is in {}.", names.join(", ")))
 }
 
 /// Shows `dir` in the desktop's file manager (without waiting for it).

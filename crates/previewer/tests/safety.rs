@@ -467,6 +467,7 @@ fn export_is_a_window_with_every_setting_progress_and_a_result() {
     step_until(&mut h, "the export", |h| h.state_mut().export_window().outcome().is_some());
     assert!(out.is_file(), "written");
     assert!(h.state().messages().iter().any(|m| m.contains("exported")), "{:?}", h.state().messages());
+    assert!(!h.state().messages().iter().any(|m| m.contains("flat")), "marble's normal map is not flat");
     assert!(h.query_by_role_and_label(Role::Button, "Open folder").is_some());
     // Again: the existing file is not replaced without asking.
     let before = std::fs::read(&out).unwrap();
@@ -477,6 +478,26 @@ fn export_is_a_window_with_every_setting_progress_and_a_result() {
     h.get_by_role_and_label(Role::Button, "Keep it").click();
     h.run_steps(2);
     assert_eq!(std::fs::read(&out).unwrap(), before);
+}
+
+#[test]
+fn an_export_that_misses_the_look_says_where_it_is() {
+    // The gas giant is all emission: its color map is one flat color.
+    let world = World::new();
+    let out_dir = tempfile::tempdir().unwrap();
+    let out = out_dir.path().join("gas_color.png");
+    let mut h = world.app(Some(previewer::shipped_presets_dir().join("gas-giant.toml")));
+    h.run_steps(2);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::E);
+    h.run_steps(2);
+    h.state_mut().export_window().settings.channel = bake::Channel::Color;
+    start_export(&mut h, &out, (32, 16), 1);
+    step_until(&mut h, "the export", |h| h.state_mut().export_window().outcome().is_some());
+    assert!(out.is_file(), "written all the same");
+    let said = h.state().messages().iter().find(|m| m.contains("exported")).cloned().unwrap_or_default();
+    assert!(said.contains("flat") && said.contains("emission"), "{said}");
+    h.run_steps(2);
+    assert!(h.query_all_by_label_contains("its look is in emission").next().is_some(), "shown beside the result");
 }
 
 #[test]

@@ -4,7 +4,7 @@
 use eframe::egui::{self, Color32, Ui, ViewportCommand};
 
 use crate::dialogs::{SaveAsChoice, UnsavedChoice, unsaved_changes_ui};
-use crate::export::{Outcome, outcome_ui};
+use crate::export::{Outcome, elsewhere, outcome_ui};
 use crate::gallery::Action;
 use crate::layers;
 use crate::menu::{MenuState, menu_bar, pressed_shortcut};
@@ -111,7 +111,10 @@ impl PatinaApp {
     fn dialogs(&mut self, ctx: &egui::Context) {
         if let Some(outcome) = self.export.ui(ctx, self.editor.material()) {
             self.messages.push(match &outcome {
-                Outcome::Written(p) => format!("exported {}", p.display()),
+                Outcome::Written(p, look) => match elsewhere(look) {
+                    Some(note) => format!("exported {} ({note})", p.display()),
+                    None => format!("exported {}", p.display()),
+                },
                 Outcome::Cancelled => "export cancelled; nothing was written".into(),
                 Outcome::Failed(e) => format!("export failed, nothing was written: {e}"),
             });
@@ -176,7 +179,7 @@ impl PatinaApp {
             if let Some(p) = &self.editor.doc().file {
                 ui.label(p.display().to_string());
             }
-            if let Some(outcome @ Outcome::Written(_)) = self.export.outcome() {
+            if let Some(outcome @ Outcome::Written(..)) = self.export.outcome() {
                 outcome_ui(ui, outcome);
             }
         });
