@@ -13,16 +13,28 @@ use texcore::render::{RenderSettings, Scene, render};
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     let (mut preset, mut size, mut antialias, mut png) = (None, 512usize, 0usize, None);
+    const USAGE: &str = "usage: progressive PRESET.toml [--size N] [--antialias N] [--png OUT.png] \
+                         (size a whole number from 1, antialiasing passes from 0)";
     while let Some(a) = args.next() {
-        match a.as_str() {
-            "--size" => size = args.next().and_then(|s| s.parse().ok()).unwrap_or(512),
-            "--antialias" => antialias = args.next().and_then(|s| s.parse().ok()).unwrap_or(0),
-            "--png" => png = args.next().map(PathBuf::from),
-            _ => preset = Some(PathBuf::from(a)),
+        let mut number = |least: usize| args.next().and_then(|s| s.parse::<usize>().ok()).filter(|&n| n >= least);
+        let understood = match a.as_str() {
+            "--size" => number(1).map(|n| size = n),
+            "--antialias" => number(0).map(|n| antialias = n),
+            "--png" => args.next().map(|p| png = Some(PathBuf::from(p))),
+            // One preset, and no option this example does not know.
+            _ if preset.is_none() && !a.starts_with("--") => {
+                preset = Some(PathBuf::from(&a));
+                Some(())
+            }
+            _ => None,
+        };
+        if understood.is_none() {
+            eprintln!("{a}: {USAGE}");
+            return ExitCode::from(2);
         }
     }
     let Some(preset) = preset else {
-        eprintln!("usage: progressive PRESET.toml [--size N] [--antialias N] [--png OUT.png]");
+        eprintln!("{USAGE}");
         return ExitCode::from(2);
     };
     let parsed = match texcore::load_preset(&preset) {

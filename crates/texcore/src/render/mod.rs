@@ -7,9 +7,9 @@
 //! bit-identical to a one-pass render. Between passes each pixel shows its
 //! nearest computed sample. Optional antialiasing passes then add one
 //! jittered subsample each to the pixels beside a visible step, until a
-//! pixel's samples agree (but on the silhouette). A render can keep the shaded surface
-//! of every pixel ([`Shaded`]), so a new light is applied without
-//! evaluating the material again. Lighting ([`Light`]) is a key light, a
+//! pixel's samples agree (but on the silhouette). A render can keep the
+//! shaded surface of every pixel ([`Shaded`]), so a new light is applied
+//! without evaluating the material again. Lighting ([`Light`]) is a key light, a
 //! sky-and-ground environment and roughness-sized highlights, tone mapped
 //! so bright emission rolls off. Besides the lit shape, the preview shows
 //! any shaded channel, and the map view shows the map the bake writes.
