@@ -224,9 +224,10 @@ impl Octave {
     fn back<const D: usize>(&self, g: [f32; D]) -> [f32; D] {
         let m = &self.m;
         let mut out = [0.0; D];
-        out[0] = m[0][0] * g[0] + m[1][0] * g[1] + m[2][0] * g[2];
-        out[1] = m[0][1] * g[0] + m[1][1] * g[1] + m[2][1] * g[2];
-        out[2] = m[0][2] * g[0] + m[1][2] * g[1] + m[2][2] * g[2];
+        // Fused, as the AVX-512 fBm kernel fuses them (see `fbm_step`).
+        for a in 0..3 {
+            out[a] = m[2][a].mul_add(g[2], m[1][a].mul_add(g[1], m[0][a] * g[0]));
+        }
         if D == 4 {
             out[3] = g[3] * self.inv_wavelength;
         }
@@ -409,8 +410,15 @@ fn set_lane<const D: usize, const B: usize>(blocks: &mut [&mut [f32; B]; D], l: 
 fn fbm_step<const D: usize, const G: bool>(w: f32, n: f32, ng: [f32; D], acc: &mut f32, acc_g: &mut [f32; D]) {
     *acc += w * n;
     if G {
+        // The gradient's sums (here and in `Octave::back`) are fused
+        // multiply-adds on every path, so every level keeps the same bits.
+        // Measured with the fastnoise2-workload example: 8-octave fBm with
+        // gradients 27.9 → 25.7 ns per point with AVX-512, unchanged with
+        // AVX2, but 126 → 251 ns on the scalar level, which calls `fmaf`.
+        // The value's sum stays unfused: values are the same bits with or
+        // without gradients.
         for a in 0..D {
-            acc_g[a] += w * ng[a];
+            acc_g[a] = w.mul_add(ng[a], acc_g[a]);
         }
     }
 }

@@ -12,7 +12,8 @@
 //! blends repeat the portable arithmetic operation for operation, so they
 //! round identically too; the only other fused operations sum the corner
 //! gradients by their weights, products by 0 or ±1 again (see
-//! `Cell3::blend`).
+//! `Cell3::blend`). The fBm kernel's gradient sums are fused too, on every
+//! path (see `fractal::fbm_step`).
 
 use std::arch::x86_64::{
     __m512, __m512i, _MM_FROUND_NO_EXC, _MM_FROUND_TO_NEG_INF, _mm512_add_epi32, _mm512_add_ps, _mm512_and_si512,
@@ -200,13 +201,14 @@ pub(crate) unsafe fn fbm3<const G: bool>(
             };
             acc = _mm512_add_ps(acc, _mm512_mul_ps(w, noise.value));
             if G {
-                // World gradient: the lattice gradient through the transpose.
+                // World gradient: the lattice gradient through the transpose,
+                // fused as the portable `Octave::back` and `fbm_step` are.
                 let g = noise.grad;
                 for (a, acc) in acc_g.iter_mut().enumerate() {
                     let [r0, r1, r2] = [o.m[0][a], o.m[1][a], o.m[2][a]].map(|v| _mm512_set1_ps(v));
-                    let back = _mm512_add_ps(_mm512_mul_ps(r0, g[0]), _mm512_mul_ps(r1, g[1]));
-                    let back = _mm512_add_ps(back, _mm512_mul_ps(r2, g[2]));
-                    *acc = _mm512_add_ps(*acc, _mm512_mul_ps(w, back));
+                    let back = _mm512_fmadd_ps(r1, g[1], _mm512_mul_ps(r0, g[0]));
+                    let back = _mm512_fmadd_ps(r2, g[2], back);
+                    *acc = _mm512_fmadd_ps(w, back, *acc);
                 }
             }
         }

@@ -80,7 +80,9 @@ impl Cell3 {
     /// fastest), plus each fade's slope times the differences along its
     /// axis, blended over the other two. Gradient noise's corner gradients
     /// are 0 or ±1, so there every weighted gradient is exact and the
-    /// kernel may fuse its multiply-adds.
+    /// kernel may fuse its multiply-adds. The slopes' terms stay unfused:
+    /// fused on every path they spilled AVX2's sixteen registers and made
+    /// its gradients 15% slower.
     #[inline(always)]
     pub(crate) fn blend<const G: bool>(
         &self,
