@@ -1,10 +1,14 @@
 //! Where an image needs more samples than one per pixel: adaptive
 //! supersampling (Whitted's, Mitchell's) spends the antialiasing passes
-//! only on pixels that differ visibly from a neighbour: silhouettes,
-//! joints, sharp veins. Textures already filter themselves by the pixel's
-//! footprint (the fractals fade octaves finer than a pixel), so elsewhere
-//! extra samples would average values that are nearly equal, at two thirds
-//! of a full render's cost.
+//! only on pixels that stand visibly off the line through their
+//! neighbours: silhouettes, joints, sharp veins, speckle. Textures already
+//! filter themselves by the pixel's footprint (the fractals fade octaves
+//! finer than a pixel), so elsewhere extra samples would average values
+//! that are nearly equal, at two thirds of a full render's cost. A smooth
+//! gradient, however steep (a gas giant's bands, a lit sphere's falloff),
+//! is linear across a pixel, and there the average over the pixel is the
+//! centre's value: the first test, a visible step to any neighbour, spent
+//! two thirds of the gas giant's samples there for nothing.
 
 use glam::Vec3;
 use rayon::prelude::*;
@@ -16,8 +20,9 @@ use rayon::prelude::*;
 pub const VISIBLE_STEP: f32 = 4.0 / 255.0;
 
 /// For each pixel of the `width` × `height` image `pixels` (row-major),
-/// whether it or one of its four neighbours differs from it by more than
-/// [`VISIBLE_STEP`] on some channel (non-finite values always do).
+/// whether it differs by more than [`VISIBLE_STEP`], on some channel, from
+/// the mean of its two neighbours along a row or a column (from its one
+/// neighbour at the image's border). Non-finite values always do.
 ///
 /// ```
 /// use texcore::glam::Vec3;
@@ -35,22 +40,14 @@ pub fn needs_more_samples(pixels: &[Vec3], width: usize, height: usize) -> Vec<b
     let perceived: Vec<Vec3> = pixels.par_iter().map(|&c| sqrt_units(c)).collect();
     let mut needs = vec![false; pixels.len()];
     needs.par_chunks_mut(width.max(1)).enumerate().for_each(|(y, row)| {
+        let at = |x: usize, y: usize| perceived[y * width + x];
         for (x, need) in row.iter_mut().enumerate() {
-            let here = perceived[y * width + x];
-            let mut near = [None; 4];
-            if x > 0 {
-                near[0] = Some(perceived[y * width + x - 1]);
-            }
-            if x + 1 < width {
-                near[1] = Some(perceived[y * width + x + 1]);
-            }
-            if y > 0 {
-                near[2] = Some(perceived[(y - 1) * width + x]);
-            }
-            if y + 1 < height {
-                near[3] = Some(perceived[(y + 1) * width + x]);
-            }
-            *need = near.into_iter().flatten().any(|n| differs(here, n)) || !here.is_finite();
+            let here = at(x, y);
+            let left = (x > 0).then(|| at(x - 1, y));
+            let right = (x + 1 < width).then(|| at(x + 1, y));
+            let up = (y > 0).then(|| at(x, y - 1));
+            let down = (y + 1 < height).then(|| at(x, y + 1));
+            *need = bends(here, left, right) || bends(here, up, down) || !here.is_finite();
         }
     });
     needs
@@ -74,6 +71,18 @@ pub fn visibly_differ(a: Vec3, b: Vec3) -> bool {
 /// A linear color in square-root units: roughly perceptual, cheap.
 fn sqrt_units(c: Vec3) -> Vec3 {
     c.max(Vec3::ZERO).to_array().map(f32::sqrt).into()
+}
+
+/// Whether `here` stands visibly off the line through its two neighbours
+/// along one axis (or, at the image's border, off its one neighbour).
+/// Where the image is locally linear, a pixel's average over its area is
+/// its centre's value, so more samples would change nothing.
+fn bends(here: Vec3, before: Option<Vec3>, after: Option<Vec3>) -> bool {
+    match (before, after) {
+        (Some(a), Some(b)) => differs(here, (a + b) * 0.5),
+        (Some(n), None) | (None, Some(n)) => differs(here, n),
+        (None, None) => false,
+    }
 }
 
 /// Whether two colors in square-root units differ by a visible step.
@@ -105,5 +114,20 @@ mod tests {
         assert_eq!(needs_more_samples(&colored, 3, 3), [false, true, false, true, true, true, false, true, false]);
         colored[4] = Vec3::splat(f32::NAN);
         assert_eq!(needs_more_samples(&colored, 3, 3), [false, true, false, true, true, true, false, true, false]);
+    }
+
+    #[test]
+    fn a_steep_but_straight_gradient_needs_no_more_samples_but_its_bend_does() {
+        // Steps of three visible steps a pixel, in the square-root units the
+        // test compares, up to x = 5, then flat: only the bend and the
+        // image's borders (one neighbour) are marked.
+        let (w, h) = (9, 2);
+        let level = |x: usize| 0.1 + 3.0 * VISIBLE_STEP * x.min(5) as f32;
+        let pixels: Vec<Vec3> = (0..w * h).map(|i| Vec3::splat(level(i % w).powi(2))).collect();
+        let needs = needs_more_samples(&pixels, w, h);
+        for y in 0..h {
+            let row: Vec<bool> = needs[y * w..(y + 1) * w].to_vec();
+            assert_eq!(row, [true, false, false, false, false, true, false, false, false], "row {y}");
+        }
     }
 }
