@@ -6,7 +6,7 @@
 //! its antialiasing), and playback frames per second.
 //!
 //! ```sh
-//! cargo run --release -p previewer --example live_preview [PRESET ...]
+//! cargo run --release -p previewer --example live_preview [PRESET-NAME | PRESET.toml ...]
 //! ```
 
 use std::time::{Duration, Instant};
@@ -50,29 +50,47 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn main() {
+fn main() -> std::process::ExitCode {
     let names: Vec<String> = std::env::args().skip(1).collect();
     let names = if names.is_empty() {
         ["marble", "granite", "gas-giant", "brick-wall", "led-countdown"].map(String::from).to_vec()
     } else {
         names
     };
+    // A shipped preset's name, or a preset file's path; every one read
+    // before the first is timed, so a bad name costs no wait.
+    let mut presets = Vec::new();
+    for name in &names {
+        let path = if name.ends_with(".toml") {
+            std::path::PathBuf::from(name)
+        } else {
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../presets/{name}.toml"))
+        };
+        match texcore::load_preset(&path) {
+            Ok(parsed) => presets.push((
+                path.file_stem().map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned()),
+                parsed.material,
+            )),
+            Err(e) => {
+                eprintln!("{e}\nusage: live_preview [PRESET-NAME | PRESET.toml ...]");
+                return std::process::ExitCode::from(2);
+            }
+        }
+    }
     let worker = RenderWorker::spawn(None);
     println!("| preset | size | first pass (ms) | full refinement (ms) | relight (ms) | playback (fps, step) |");
     println!("|---|---|---|---|---|---|");
-    for name in &names {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../presets/{name}.toml"));
-        let material = texcore::load_preset(&path).unwrap_or_else(|e| panic!("{e}")).material;
+    for (name, material) in &presets {
         let scene = Scene { geometry: material.preview.unwrap_or(Geometry::Sphere), ..Scene::default() };
         for size in [512, 1024] {
             // Warm up: tables measured, the cost per sample known.
             for factor in [1.0, 1.01] {
-                let g = worker.request(&nudged(&material, factor), scene, size, Mode::Still);
+                let g = worker.request(&nudged(material, factor), scene, size, Mode::Still);
                 passes(&worker, g, Instant::now());
             }
             let (mut firsts, mut fulls, mut relights) = (Vec::new(), Vec::new(), Vec::new());
             for round in 0..5 {
-                let m = nudged(&material, if round % 2 == 0 { 1.02 } else { 1.0 });
+                let m = nudged(material, if round % 2 == 0 { 1.02 } else { 1.0 });
                 let start = Instant::now();
                 let g = worker.request(&m, scene, size, Mode::Still);
                 let (first, full, _) = passes(&worker, g, start);
@@ -95,7 +113,7 @@ fn main() {
             let (start, mut frames, mut step) = (Instant::now(), 0u32, 0);
             while start.elapsed() < Duration::from_secs(2) {
                 let time = start.elapsed().as_secs_f32();
-                let g = worker.request(&material, Scene { time, ..scene }, size, Mode::Playing);
+                let g = worker.request(material, Scene { time, ..scene }, size, Mode::Playing);
                 let (_, _, report) = passes(&worker, g, Instant::now());
                 step = report.step;
                 frames += 1;
@@ -109,4 +127,5 @@ fn main() {
             );
         }
     }
+    std::process::ExitCode::SUCCESS
 }
