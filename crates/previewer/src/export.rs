@@ -88,6 +88,12 @@ pub struct ExportWindow {
     /// The settings.
     pub settings: ExportSettings,
     state: State,
+    /// The material name the suggested output file follows.
+    named: String,
+    /// The output the window last suggested: while the field still holds
+    /// it, the suggestion follows the channel and the material, so an
+    /// emission map is not written over the color map by default.
+    suggested: Option<String>,
 }
 
 /// The user's home folder (or the current one).
@@ -99,6 +105,18 @@ fn home() -> PathBuf {
 #[must_use]
 pub fn default_export_dir() -> PathBuf {
     directories::UserDirs::new().and_then(|d| d.picture_dir().map(Path::to_path_buf)).unwrap_or_else(home)
+}
+
+/// The file an export suggests for material `name`'s `channel` map: the
+/// color map under the material's name, any other after it as the bake
+/// names a material set's maps (`{name}_{channel}`, so `gas-giant.png` and
+/// `gas-giant_emission.png`).
+#[must_use]
+pub fn suggested_file(name: &str, channel: Channel, ext: &str) -> String {
+    match channel {
+        Channel::Color => format!("{}.{ext}", file_stem_for(name)),
+        other => format!("{}_{}.{ext}", file_stem_for(name), other.name()),
+    }
 }
 
 /// A file name for `name`: letters, digits and dashes.
@@ -185,22 +203,48 @@ impl ExportWindow {
     /// A closed window whose output defaults to `output`.
     #[must_use]
     pub fn new(output: &Path) -> Self {
-        Self { open: false, settings: ExportSettings::new(output), state: State::Editing }
+        Self {
+            open: false,
+            settings: ExportSettings::new(output),
+            state: State::Editing,
+            named: String::new(),
+            suggested: None,
+        }
     }
 
     /// Opens the window, suggesting a file named after `name` in the same
     /// folder as before, at animation time `time`.
     pub fn open_for(&mut self, name: &str, time: f32) {
         if !self.is_running() {
-            let s = &mut self.settings;
-            let old = s.output.path();
-            let dir = old.parent().map_or_else(default_export_dir, Path::to_path_buf);
-            let ext = old.extension().and_then(|e| e.to_str()).unwrap_or("png").to_string();
-            s.output.text = dir.join(format!("{}.{ext}", file_stem_for(name))).display().to_string();
-            s.time = time;
+            self.named = name.to_string();
+            self.suggest();
+            self.settings.time = time;
             self.state = State::Editing;
         }
         self.open = true;
+    }
+
+    /// Puts the file for the current name and channel in the output field,
+    /// in the folder and with the extension it had.
+    fn suggest(&mut self) {
+        let s = &mut self.settings;
+        let old = s.output.path();
+        let dir = old.parent().map_or_else(default_export_dir, Path::to_path_buf);
+        let ext = old.extension().and_then(|e| e.to_str()).unwrap_or("png").to_string();
+        s.output.text = dir.join(suggested_file(&self.named, s.channel, &ext)).display().to_string();
+        self.suggested = Some(s.output.text.clone());
+    }
+
+    /// Keeps an untouched suggestion in step with the material's `name`
+    /// (a preset loaded while the window is open) and the chosen channel.
+    fn follow(&mut self, name: &str) {
+        if self.is_running() || self.suggested.as_deref() != Some(self.settings.output.text.as_str()) {
+            return;
+        }
+        if !name.trim().is_empty() {
+            self.named = name.to_string();
+        }
+        self.suggest();
     }
 
     /// Whether a bake is running.
@@ -265,6 +309,7 @@ impl ExportWindow {
         if !self.open {
             return ended;
         }
+        self.follow(&material.name);
         let mut open = self.open;
         let mut start = false;
         egui::Window::new("Export map").open(&mut open).collapsible(false).resizable(false).show(ctx, |ui| {

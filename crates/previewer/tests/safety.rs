@@ -516,3 +516,33 @@ fn a_cancelled_export_writes_nothing() {
     assert_eq!(h.state_mut().export_window().outcome(), Some(&previewer::export::Outcome::Cancelled));
     assert_eq!(std::fs::read_dir(out_dir.path()).unwrap().count(), 0, "no file, no temporary file");
 }
+
+#[test]
+fn the_suggested_export_file_follows_the_channel_and_the_preset_until_one_is_typed() {
+    let world = World::new();
+    let mut h = world.app(Some(world.paths.shipped.join("marble.toml")));
+    h.run_steps(2);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::E);
+    h.run_steps(2);
+    let output = |h: &mut Harness<'_, PatinaApp>| h.state_mut().export_window().settings.output.path();
+    let file = |h: &mut Harness<'_, PatinaApp>| output(h).file_name().unwrap().to_string_lossy().into_owned();
+    assert_eq!(file(&mut h), "white-marble.png");
+    let folder = output(&mut h).parent().unwrap().to_path_buf();
+    // Another channel: its own file beside the color map, named as the
+    // bake names a material set's maps.
+    choose(&mut h, "Channel", "emission");
+    h.run_steps(2);
+    assert_eq!(file(&mut h), "white-marble_emission.png");
+    assert_eq!(output(&mut h).parent().unwrap(), folder);
+    // Another preset, loaded with the window open.
+    h.state_mut().open(&world.paths.shipped.join("granite.toml"));
+    h.run_steps(2);
+    assert_eq!(file(&mut h), "granite_emission.png");
+    // A file the user typed stays, whatever they choose next.
+    let typed = folder.join("mine.png");
+    h.get_by_role_and_label(Role::TextInput, "Output file").set_text_value_accesskit(typed.to_str().unwrap());
+    h.run_steps(2);
+    choose(&mut h, "Channel", "normal");
+    h.run_steps(2);
+    assert_eq!(output(&mut h), typed);
+}
