@@ -7,8 +7,8 @@
 //! that are nearly equal, at two thirds of a full render's cost. A smooth
 //! gradient, however steep (a gas giant's bands, a lit sphere's falloff),
 //! is linear across a pixel, and there the average over the pixel is the
-//! centre's value: the first test, a visible step to any neighbour, spent
-//! two thirds of the gas giant's samples there for nothing.
+//! centre's value: a test for a visible step to any neighbour would spend
+//! nearly two thirds of the gas giant's antialiasing samples there.
 
 use glam::Vec3;
 use rayon::prelude::*;
