@@ -38,7 +38,7 @@ pub struct Args {
     /// File names of a material set's maps: {name} is the output's file
     /// stem, {channel} the map, {ext} the output's extension (exr for height
     /// maps, which need float precision), beside the output.
-    #[arg(long, default_value = "{name}_{channel}.{ext}")]
+    #[arg(long, default_value = DEFAULT_NAMES)]
     pub names: String,
     /// Antialiasing: N×N stratified jittered samples per texel, N from 1 to 16.
     #[arg(long, default_value_t = 1, value_parser = parse_samples, allow_hyphen_values = true)]
@@ -497,6 +497,10 @@ pub fn frame_path(output: &Path, f: i64) -> PathBuf {
     let ext = output.extension().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
     output.with_file_name(format!("{stem}.{f:04}.{ext}"))
 }
+
+/// How a material set's maps are named unless `--names` says otherwise
+/// (the previewer's Export map suggests its files the same way).
+pub const DEFAULT_NAMES: &str = "{name}_{channel}.{ext}";
 
 /// The file of `channel`'s map in a material set written to `output`,
 /// from the `--names` pattern.

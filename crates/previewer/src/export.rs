@@ -108,14 +108,17 @@ pub fn default_export_dir() -> PathBuf {
 }
 
 /// The file an export suggests for material `name`'s `channel` map: the
-/// color map under the material's name, any other after it as the bake
-/// names a material set's maps (`{name}_{channel}`, so `gas-giant.png` and
+/// color map under the material's name, any other as the bake names a
+/// material set's maps ([`bake::cli::DEFAULT_NAMES`]: `gas-giant.png`, then
 /// `gas-giant_emission.png`).
 #[must_use]
 pub fn suggested_file(name: &str, channel: Channel, ext: &str) -> String {
+    let stem = file_stem_for(name);
     match channel {
-        Channel::Color => format!("{}.{ext}", file_stem_for(name)),
-        other => format!("{}_{}.{ext}", file_stem_for(name), other.name()),
+        Channel::Color => format!("{stem}.{ext}"),
+        other => {
+            bake::cli::DEFAULT_NAMES.replace("{name}", &stem).replace("{channel}", other.name()).replace("{ext}", ext)
+        }
     }
 }
 
