@@ -88,8 +88,17 @@ impl Light {
     #[inline(always)]
     #[must_use]
     pub fn lit(&self, ray_dir: Vec3, surface: &Surface, bg: Vec3) -> Vec3 {
+        tone_map(self.composite(ray_dir, surface, bg))
+    }
+
+    /// The light reaching the eye from `surface` along `ray_dir` over the
+    /// background `bg`, before the tone map: its [`Light::radiance`]
+    /// composited by opacity.
+    #[inline(always)]
+    #[must_use]
+    pub fn composite(&self, ray_dir: Vec3, surface: &Surface, bg: Vec3) -> Vec3 {
         let alpha = surface.opacity.clamp(0.0, 1.0);
-        tone_map(bg * (1.0 - alpha) + self.radiance(ray_dir, surface) * alpha)
+        bg * (1.0 - alpha) + self.radiance(ray_dir, surface) * alpha
     }
 
     /// [`Light::lit`] of many pixels at once: `out[i]` holds the
@@ -178,9 +187,28 @@ impl SurfaceLanes {
                 roughness: self.roughnesses[k],
                 specular: self.speculars[k],
             };
-            put(&mut shown, k, light.lit(get(&self.rays, k), &surface, get(backgrounds, k)));
+            put(&mut shown, k, light.composite(get(&self.rays, k), &surface, get(backgrounds, k)));
         }
+        tone_map_lanes(&mut shown);
         shown
+    }
+}
+
+/// [`tone_map`] of every lane of `colors`, in place. Most chunks of a
+/// preview lie below the tone map's knee in every lane, where the curve
+/// only clamps negatives: those skip it (the same bits; a chunk with one
+/// bright lane takes the curve in every lane).
+#[inline(always)]
+fn tone_map_lanes(colors: &mut ColorLanes) {
+    // Whether a lane's brightest channel, as tone_map finds it (negatives
+    // and NaN count as 0), passes the knee or is infinite.
+    let bright = (0..LANES).fold(0u32, |any, k| {
+        let peak = get(colors, k).max(Vec3::ZERO).max_element();
+        any | u32::from(peak > TONE_KNEE)
+    });
+    for k in 0..LANES {
+        let c = get(colors, k);
+        put(colors, k, if bright == 0 { c.max(Vec3::ZERO) } else { tone_map(c) });
     }
 }
 
@@ -400,8 +428,11 @@ mod tests {
         let (mut rays, mut surfaces, mut backgrounds) = (Vec::new(), Vec::new(), Vec::new());
         for i in 0..1000 {
             let mut s = surface(unit(&mut rng));
-            s.color = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 1.5;
-            s.emission = Vec3::splat(rng.next_f32() * if i % 7 == 0 { 9.0 } else { 0.1 });
+            // The first half dim (whole chunks below the tone map's knee),
+            // the second bright (chunks that roll off).
+            let (scale, glow) = if i < 500 { (0.4, 0.02) } else { (1.5, if i % 7 == 0 { 9.0 } else { 0.1 }) };
+            s.color = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * scale;
+            s.emission = Vec3::splat(rng.next_f32() * glow);
             (s.opacity, s.roughness, s.specular) = (rng.next_f32() * 1.2, rng.next_f32(), rng.next_f32());
             if i % 97 == 0 {
                 s.color.x = f32::NAN;
@@ -413,6 +444,10 @@ mod tests {
         let light = Light::default();
         let one_by_one: Vec<Vec3> =
             rays.iter().zip(&surfaces).zip(&backgrounds).map(|((r, s), bg)| light.lit(*r, s, *bg)).collect();
+        // Both kinds of chunk, as the tone map sees them: none of whose
+        // pixels passes the knee, and some.
+        let dim = one_by_one.chunks(LANES).filter(|c| c.iter().all(|p| p.max_element() <= TONE_KNEE)).count();
+        assert!(dim > 5 && dim < 50, "{dim} dim chunks of 63");
         for level in crate::simd::available_levels() {
             for len in [1000, 999, 17, 1] {
                 let mut out = backgrounds[..len].to_vec();
