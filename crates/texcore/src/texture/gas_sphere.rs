@@ -26,7 +26,7 @@ use crate::handle::{Flag, Float, Int, Rgb, Spline};
 use crate::mapping::PreparedColorSpline;
 use crate::param::{ParamSet, ParamSpec};
 use crate::shading::{ShadingContext, Surface};
-use crate::simd::gather::gather16;
+use crate::simd::gather::gather16_pairs;
 
 // The parameters, each id written once: a handle declares the spec and
 // reads the value back.
@@ -115,10 +115,10 @@ struct Prepared {
 struct Bands {
     count: f32,
     warp: f32,
-    /// [`Bands::pair_table`].
-    pairs: Box<ColorTable>,
-    /// [`Bands::uneven_table`].
-    uneven: Box<BandTable<f32>>,
+    /// [`Bands::pair_table`], channel by channel, as intervals.
+    pairs: Box<[Intervals; 3]>,
+    /// [`Bands::uneven_table`], as intervals.
+    uneven: Box<Intervals>,
     storms: Vec<Storm>,
     storm_color: Vec3,
 }
@@ -181,6 +181,15 @@ type BandTable<T> = [T; BAND_TABLE + 1];
 /// vector gathers of single floats (LLVM left a loop reading a table of
 /// `Vec3`s scalar).
 type ColorTable = [BandTable<f32>; 3];
+
+/// A band table as its intervals: entry i holds entries i and i + 1, so
+/// one lookup (a gather of pairs) reads both ends of an interpolation.
+type Intervals = [[f32; 2]; BAND_TABLE];
+
+/// The intervals of `table`.
+fn intervals(table: &BandTable<f32>) -> Box<Intervals> {
+    Box::new(std::array::from_fn(|i| [table[i], table[i + 1]]))
+}
 
 impl Bands {
     /// The colors of a band pair, tabulated over its phase u in [0, 1]:
@@ -276,15 +285,16 @@ crate::simd::multiversion! {
     }
 }
 
-/// `table` read at each of sixteen `u` in [0, 1] by linear interpolation
-/// (NaN reads the first entry), its two reads vector gathers.
+/// The table of `intervals` read at each of sixteen `u` in [0, 1] by
+/// linear interpolation (NaN reads the first entry), both ends of each
+/// interval in one gather of pairs.
 #[inline(always)]
-fn lerp_lanes(table: &BandTable<f32>, u: &[f32; LANES]) -> [f32; LANES] {
+fn lerp_lanes(intervals: &Intervals, u: &[f32; LANES]) -> [f32; LANES] {
     let (mut i, mut t) = ([0u32; LANES], [0.0f32; LANES]);
     for k in 0..LANES {
         (i[k], t[k]) = table_position(u[k]);
     }
-    let (below, above) = (gather16(table, &i), gather16(&table[1..], &i));
+    let (below, above) = gather16_pairs(intervals, &i);
     let mut out = [0.0f32; LANES];
     for k in 0..LANES {
         out[k] = below[k] + (above[k] - below[k]) * t[k];
@@ -337,12 +347,15 @@ impl Texture for GasSphere {
                     count,
                     warp: params.read(s, BAND_WARP),
                     // Storms without bands swirl the one gas color.
-                    pairs: if count > 0.0 {
-                        Bands::pair_table(&params.read(s, BAND_COLORS).prepare())
-                    } else {
-                        Box::new(params.read(s, GAS_COLOR).to_array().map(|c| [c; BAND_TABLE + 1]))
+                    pairs: {
+                        let table = if count > 0.0 {
+                            Bands::pair_table(&params.read(s, BAND_COLORS).prepare())
+                        } else {
+                            Box::new(params.read(s, GAS_COLOR).to_array().map(|c| [c; BAND_TABLE + 1]))
+                        };
+                        Box::new([0, 1, 2].map(|c| *intervals(&table[c])))
                     },
-                    uneven: Bands::uneven_table(),
+                    uneven: intervals(&Bands::uneven_table()),
                     storms: (0..storms).map(|k| Storm::nth(k, size)).collect(),
                     storm_color: params.read(s, STORM_COLOR),
                 })
@@ -720,7 +733,7 @@ mod tests {
             crate::simd::with_forced_level(level, || {
                 for u in &u {
                     let one_at_a_time = u.map(|u| lerp_table(&table, u).to_bits());
-                    assert_eq!(lerp_lanes(&table, u).map(f32::to_bits), one_at_a_time, "{level:?} {u:?}");
+                    assert_eq!(lerp_lanes(&intervals(&table), u).map(f32::to_bits), one_at_a_time, "{level:?} {u:?}");
                 }
             });
         }
