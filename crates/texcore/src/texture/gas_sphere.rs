@@ -518,13 +518,15 @@ impl Shader for Prepared {
         };
         // Centred with one mean per pixel (its samples share a footprint),
         // as `banded` centres one chord.
-        let (mut centred, mut passed) = (Vec::with_capacity(points.len()), Vec::with_capacity(points.len()));
+        // Written in place, chord by chord: pushing them, the lists'
+        // lengths went through memory at every sample.
+        let (mut centred, mut passed) = (vec![0.0; points.len()], vec![0.0; points.len()]);
         for (&(start, end, dt), ctx) in spans.iter().zip(ctxs) {
             let mean = self.table.mean_at_footprint(&self.noise, ctx.footprint);
-            for n in &values[start..end] {
-                let c = n - mean;
-                centred.push(c);
-                passed.push(self.step_depth(c, dt));
+            let chord = centred[start..end].iter_mut().zip(&mut passed[start..end]).zip(&values[start..end]);
+            for ((c, p), n) in chord {
+                *c = n - mean;
+                *p = self.step_depth(*c, dt);
             }
         }
         let_through(&mut passed);
