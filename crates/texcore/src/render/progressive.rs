@@ -911,9 +911,12 @@ fn antialias_passes(
             tiles,
             stale,
             1,
+            // The jitter hashed only for the pixels sampled again.
             &|x, y| {
-                let (jx, jy) = crate::hash::pixel_jitter(x, y, k);
-                needs[y * w + x].then_some((x as f32 + jx, y as f32 + jy))
+                needs[y * w + x].then(|| {
+                    let (jx, jy) = crate::hash::pixel_jitter(x, y, k);
+                    (x as f32 + jx, y as f32 + jy)
+                })
             },
             None,
         )?;
