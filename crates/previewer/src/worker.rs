@@ -173,6 +173,8 @@ impl RenderWorker {
                     first_step: first_step_for(ns_per_sample, job.size, job.size, budget),
                     antialias_passes: if job.mode == Mode::Still { ANTIALIAS_PASSES } else { 0 },
                     max_passes: (job.mode == Mode::Playing).then_some(1),
+                    // A coarse pass is sent as its samples alone (below).
+                    fill_coarse_passes: false,
                 };
                 let cancel = Some((&shared, job.generation));
                 // The last still render's surfaces once they describe another

@@ -61,11 +61,26 @@ pub struct RenderSettings {
     pub antialias_passes: usize,
     /// Stop after this many passes (None: refine to the end).
     pub max_passes: Option<usize>,
+    /// Whether the image of a coarse pass (step above 1) fills every pixel
+    /// from its nearest sample, so it shows as blocks (true), or holds
+    /// only the samples computed so far, at the multiples of the pass's
+    /// step, the pixels between them left black (false). A caller that
+    /// reads only the samples (the previewer shows a coarse pass as its
+    /// samples, scaled up on screen) spares writing the whole image every
+    /// pass: at 1024² that is 12 MB a pass.
+    pub fill_coarse_passes: bool,
 }
 
 impl Default for RenderSettings {
     fn default() -> Self {
-        Self { width: 512, height: 512, first_step: 32, antialias_passes: 0, max_passes: None }
+        Self {
+            width: 512,
+            height: 512,
+            first_step: 32,
+            antialias_passes: 0,
+            max_passes: None,
+            fill_coarse_passes: true,
+        }
     }
 }
 
@@ -752,7 +767,8 @@ pub fn render_keeping(
         |stride: usize,
          pick: &(dyn Fn(usize, usize) -> Option<(f32, f32)> + Sync),
          kept: Option<&mut [Vec<KeptLanes>]>| { shade_tiles(&frame, &all_tiles, &stale, stride, pick, kept) };
-    let mut samples = vec![Vec3::ZERO; w * h];
+    // Each computed sample at its pixel; at pixel level, the image.
+    let mut samples = Image::new(w, h);
     // Which pixels' centres show the shape: where that changes, the
     // antialiasing passes find the silhouette.
     let mut covered = if settings.antialias_passes > 0 { vec![false; w * h] } else { Vec::new() };
@@ -766,7 +782,8 @@ pub fn render_keeping(
     // grown as they come copied them again and again; a list per tile
     // and pass scattered them in small pieces the relight waited for.
     let mut kept: Vec<Vec<KeptLanes>> = if keep { vec![Vec::new(); all_tiles.len()] } else { Vec::new() };
-    let mut display = Image::new(w, h);
+    // A coarse pass's image filled from its samples, made on first use.
+    let mut filled: Option<Image> = None;
     let mut step = first_step;
     let mut pass = 0;
     loop {
@@ -777,19 +794,27 @@ pub fn render_keeping(
         for colors in results {
             new_samples += colors.len();
             for (i, c, hit) in colors {
-                samples[i] = c;
+                samples.pixels[i] = c;
                 if let Some(covered) = covered.get_mut(i) {
                     *covered = hit;
                 }
             }
         }
-        fill(&mut display, &samples, step);
         let stop_here = settings.max_passes.is_some_and(|m| pass + 1 >= m);
         let last = (step == 1 && settings.antialias_passes == 0) || stop_here;
-        sink(&PassReport { pass, step, new_samples, elapsed: start.elapsed(), last }, &display);
+        let report = PassReport { pass, step, new_samples, elapsed: start.elapsed(), last };
+        // At pixel level every pixel is its own sample.
+        let fills = step > 1 && settings.fill_coarse_passes;
+        if fills {
+            let display = filled.get_or_insert_with(|| Image::new(w, h));
+            fill(display, &samples.pixels, step);
+            sink(&report, display);
+        } else {
+            sink(&report, &samples);
+        }
         if stop_here {
             let shaded = (keep && step == 1).then(|| Shaded::new(w, h, std::mem::take(&mut kept), *scene, frame.basis));
-            return Ok((display, shaded));
+            return Ok((if fills { filled.unwrap_or(samples) } else { samples }, shaded));
         }
         if step == 1 {
             break;
@@ -797,7 +822,12 @@ pub fn render_keeping(
         step /= 2;
         pass += 1;
     }
-    let pixel_level = PixelLevel { samples: &samples, covered: &covered };
+    let shaded = |kept| keep.then(|| Shaded::new(w, h, kept, *scene, frame.basis));
+    if settings.antialias_passes == 0 {
+        return Ok((samples, shaded(kept)));
+    }
+    let mut display = samples.clone();
+    let pixel_level = PixelLevel { samples: &samples.pixels, covered: &covered };
     antialias_passes(
         &frame,
         &all_tiles,
@@ -809,8 +839,7 @@ pub fn render_keeping(
         start,
         sink,
     )?;
-    let shaded = keep.then(|| Shaded::new(w, h, kept, *scene, frame.basis));
-    Ok((display, shaded))
+    Ok((display, shaded(kept)))
 }
 
 /// Shades, tile by tile in parallel, the pixels `pick` places a sample in

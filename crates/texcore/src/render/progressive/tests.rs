@@ -39,7 +39,14 @@ fn every_pixel_is_evaluated_exactly_once() {
     for (w, h) in [(64, 64), (100, 37), (1, 1), (33, 70)] {
         let square = w == h;
         let (m, calls) = counting(Duration::ZERO);
-        let settings = RenderSettings { width: w, height: h, first_step: 16, antialias_passes: 0, max_passes: None };
+        let settings = RenderSettings {
+            width: w,
+            height: h,
+            first_step: 16,
+            antialias_passes: 0,
+            max_passes: None,
+            fill_coarse_passes: true,
+        };
         let mut total = 0;
         let mut steps = vec![];
         render(&m, &plane(), &settings, None, &mut |r, _| {
@@ -69,7 +76,14 @@ fn the_final_image_equals_a_one_pass_render() {
     let m = material.prepare();
     for geometry in Geometry::ALL {
         let scene = Scene { geometry, ..Scene::default() };
-        let settings = RenderSettings { width: 96, height: 80, first_step: 32, antialias_passes: 0, max_passes: None };
+        let settings = RenderSettings {
+            width: 96,
+            height: 80,
+            first_step: 32,
+            antialias_passes: 0,
+            max_passes: None,
+            fill_coarse_passes: true,
+        };
         let progressive = render(&m, &scene, &settings, None, &mut |_, _| {}).unwrap();
         let once = render_once(&m, &scene, 96, 80);
         let same = progressive
@@ -85,7 +99,14 @@ fn the_final_image_equals_a_one_pass_render() {
 #[test]
 fn coarse_passes_show_the_nearest_sample() {
     let (m, _) = counting(Duration::ZERO);
-    let settings = RenderSettings { width: 64, height: 64, first_step: 16, antialias_passes: 0, max_passes: None };
+    let settings = RenderSettings {
+        width: 64,
+        height: 64,
+        first_step: 16,
+        antialias_passes: 0,
+        max_passes: None,
+        fill_coarse_passes: true,
+    };
     let mut first: Option<Image> = None;
     render(&m, &plane(), &settings, None, &mut |r, img| {
         if r.pass == 0 {
@@ -110,7 +131,14 @@ fn cancellation_abandons_a_slow_render_within_one_tile() {
     let (m, calls) = counting(Duration::from_micros(20));
     let generation = Generation::new();
     let mine = generation.current();
-    let settings = RenderSettings { width: 256, height: 256, first_step: 8, antialias_passes: 0, max_passes: None };
+    let settings = RenderSettings {
+        width: 256,
+        height: 256,
+        first_step: 8,
+        antialias_passes: 0,
+        max_passes: None,
+        fill_coarse_passes: true,
+    };
     std::thread::scope(|s| {
         let g = generation.clone();
         let worker = s.spawn(move || render(&m, &plane(), &settings, Some((&g, mine)), &mut |_, _| {}).is_err());
@@ -147,7 +175,14 @@ fn antialiasing_stops_where_samples_agree_but_not_on_the_silhouette() {
     let m = PreparedMaterial::from_shaders(vec![(Box::new(Flat), 1.0)]);
     let (w, h) = (64, 64);
     let scene = Scene { channel: Channel::Map(MapChannel::Color), ..Scene::default() };
-    let settings = RenderSettings { width: w, height: h, first_step: 8, antialias_passes: 3, max_passes: None };
+    let settings = RenderSettings {
+        width: w,
+        height: h,
+        first_step: 8,
+        antialias_passes: 3,
+        max_passes: None,
+        fill_coarse_passes: true,
+    };
     let mut reports = vec![];
     render(&m, &scene, &settings, None, &mut |r, _| reports.push(*r)).unwrap();
     let plain = render_once(&m, &scene, w, h);
@@ -180,7 +215,14 @@ fn antialiasing_passes_add_jittered_samples() {
     let mut material = crate::material::Material::default();
     material.layers.push(crate::material::Layer::new("checker_tiles").unwrap());
     let m = material.prepare();
-    let settings = RenderSettings { width: 48, height: 48, first_step: 8, antialias_passes: 3, max_passes: None };
+    let settings = RenderSettings {
+        width: 48,
+        height: 48,
+        first_step: 8,
+        antialias_passes: 3,
+        max_passes: None,
+        fill_coarse_passes: true,
+    };
     let mut reports = vec![];
     let aa = render(&m, &Scene::default(), &settings, None, &mut |r, _| reports.push(*r)).unwrap();
     let plain = render_once(&m, &Scene::default(), 48, 48);
@@ -226,7 +268,14 @@ fn thumbnails_render_in_parallel() {
 #[test]
 fn max_passes_stops_early() {
     let (m, calls) = counting(Duration::ZERO);
-    let settings = RenderSettings { width: 64, height: 64, first_step: 16, antialias_passes: 0, max_passes: Some(1) };
+    let settings = RenderSettings {
+        width: 64,
+        height: 64,
+        first_step: 16,
+        antialias_passes: 0,
+        max_passes: Some(1),
+        fill_coarse_passes: true,
+    };
     let mut reports = vec![];
     render(&m, &plane(), &settings, None, &mut |r, _| reports.push(*r)).unwrap();
     assert_eq!(reports.len(), 1);
@@ -346,4 +395,38 @@ fn a_batch_of_rays_hits_the_sphere_as_each_ray_does_at_every_simd_level() {
         let batched: Vec<(usize, Vec<u32>)> = found.which.iter().zip(&found.ctxs).map(|(&k, c)| (k, bits(c))).collect();
         assert!(batched == one_by_one, "{level:?}");
     }
+}
+
+#[test]
+fn a_render_that_does_not_fill_coarse_passes_sends_the_same_samples() {
+    let mut m = crate::material::Material::default();
+    m.layers.push(crate::material::Layer::new("marble").unwrap());
+    let material = m.prepare();
+    let filled =
+        RenderSettings { width: 72, height: 40, first_step: 8, antialias_passes: 2, ..RenderSettings::default() };
+    let bare = RenderSettings { fill_coarse_passes: false, ..filled };
+    let passes = |settings: &RenderSettings| {
+        let mut seen = Vec::new();
+        let image =
+            render(&material, &Scene::default(), settings, None, &mut |r, i| seen.push((*r, i.clone()))).unwrap();
+        (seen, image)
+    };
+    let ((with_blocks, image), (samples_only, same)) = (passes(&filled), passes(&bare));
+    assert_eq!(same, image, "the finished image does not depend on it");
+    assert_eq!(with_blocks.len(), samples_only.len());
+    for ((report, blocks), (same_report, samples)) in with_blocks.iter().zip(&samples_only) {
+        assert_eq!(report.new_samples, same_report.new_samples);
+        let step = report.step;
+        for (i, (b, s)) in blocks.pixels.iter().zip(&samples.pixels).enumerate() {
+            let (x, y) = (i % 72, i / 72);
+            if x % step == 0 && y % step == 0 {
+                assert_eq!(b, s, "pass {} pixel ({x}, {y}): a sample", report.pass);
+            } else {
+                // Between the samples: a block of the filled image, black in
+                // the other.
+                assert_eq!(*s, Vec3::ZERO, "pass {} pixel ({x}, {y})", report.pass);
+            }
+        }
+    }
+    assert!(with_blocks.iter().any(|(r, _)| r.step > 1), "coarse passes were compared");
 }
