@@ -2,7 +2,9 @@
 //! loop's table reads into vector gathers on its own (a loop reading a
 //! table stays scalar, all of it), so kernels that read tables ask here:
 //! one gather instruction with AVX-512, two with AVX2, sixteen loads
-//! otherwise, the same values on every level.
+//! otherwise, the same values on every level. A table read by linear
+//! interpolation is kept as pairs (both ends of each interval), fetched
+//! with half as many gathered elements.
 
 use super::{SimdLevel, current_level};
 

@@ -177,9 +177,8 @@ const BAND_TABLE: usize = 512;
 /// vectorizes.
 type BandTable<T> = [T; BAND_TABLE + 1];
 
-/// A band table of colors, one table per channel: lookups in it are
-/// vector gathers of single floats (LLVM left a loop reading a table of
-/// `Vec3`s scalar).
+/// A band table of colors, one table per channel, each read as its
+/// [`Intervals`] (LLVM left a loop reading a table of `Vec3`s scalar).
 type ColorTable = [BandTable<f32>; 3];
 
 /// A band table as its intervals: entry i holds entries i and i + 1, so
@@ -353,7 +352,7 @@ impl Texture for GasSphere {
                         } else {
                             Box::new(params.read(s, GAS_COLOR).to_array().map(|c| [c; BAND_TABLE + 1]))
                         };
-                        Box::new([0, 1, 2].map(|c| *intervals(&table[c])))
+                        Box::new(std::array::from_fn(|c| *intervals(&table[c])))
                     },
                     uneven: intervals(&Bands::uneven_table()),
                     storms: (0..storms).map(|k| Storm::nth(k, size)).collect(),
