@@ -10,6 +10,7 @@
 //! The UI is a plain struct, [`PatinaApp`], drawn by [`PatinaApp::ui`], so
 //! tests drive it with egui_kittest without a window.
 
+mod allocator;
 mod app;
 mod background;
 pub mod dialogs;

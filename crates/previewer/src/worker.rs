@@ -114,32 +114,13 @@ pub struct RenderWorker {
     generation: Generation,
 }
 
-/// Asks the allocator to keep the memory of freed frame buffers for the
-/// next render instead of returning it to the system. Every render
-/// allocates its full-size buffers again (12 MB each at 1024², more for the
-/// kept surfaces); memory the system hands out afresh is zeroed a page at a
-/// time on first touch, which cost a 1024² first pass about 10 ms here.
-/// glibc returns freed memory above its (adaptive) thresholds at once;
-/// fixed thresholds keep it, at the cost of holding the largest render's
-/// memory while the previewer runs.
-fn keep_freed_frame_buffers() {
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    // SAFETY: mallopt only sets two of the allocator's thresholds (32 MB is
-    // the largest mmap threshold it accepts; a refused value changes
-    // nothing).
-    unsafe {
-        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
-        libc::mallopt(libc::M_TRIM_THRESHOLD, i32::MAX);
-    }
-}
-
 impl RenderWorker {
     /// Starts the worker; `repaint` is asked to repaint after every pass.
     /// Freed frame buffers stay with the process for the next render (see
-    /// `keep_freed_frame_buffers`).
+    /// the allocator module).
     #[must_use]
     pub fn spawn(repaint: Option<eframe::egui::Context>) -> Self {
-        keep_freed_frame_buffers();
+        crate::allocator::keep_freed_memory();
         let (job_tx, job_rx) = channel::<Job>();
         let (pass_tx, pass_rx) = channel();
         let generation = Generation::new();
