@@ -7,6 +7,8 @@
 //! last octave in by its fractional part, and the normalization counts it
 //! with that weight, so F changes continuously with n.
 
+use std::cell::Cell;
+
 use glam::{Vec3, Vec4};
 
 use crate::noise::lattice::Dual;
@@ -268,34 +270,45 @@ fn sum_chunk<K: Kernel, const D: usize, const G: bool, const C: usize, const B: 
     const { assert!(C.is_multiple_of(B)) };
     let m = value.len().min(C);
     let padded = m.next_multiple_of(B);
+    // The chunk's buffers: this thread's, kept from its last chunk, so only
+    // what is read before it is written gets a value here (a nested sum, if
+    // a basis ever made one, finds none and makes its own).
+    let mut buffers = CHUNK_BUFFERS.with(Cell::take);
+    buffers.resize((5 * D + 4) * C, 0.0);
+    let (axes, singles) = buffers.split_at_mut(5 * D * C);
+    let [mut p_store, mut acc_g_store, mut weight_g_store, mut q_store, mut ng_store] =
+        split_runs::<5>(axes, D * C).map(|run| split_runs::<D>(run, C));
+    let [inverse_footprints, acc_store, weight_store, n_store] = split_runs::<4>(singles, C);
     // Padding lanes sit at the origin with an infinite footprint (inverse
     // 0): they keep no octave, so they never hold the octave loop open.
-    let mut p_store = [[0.0f32; C]; D];
     for (store, c) in p_store.iter_mut().zip(chunk.p) {
         store[..m].copy_from_slice(&c[..m]);
+        store[m..padded].fill(0.0);
     }
-    let mut inverse_footprints = [0.0f32; C];
     for (l, slot) in inverse_footprints[..m].iter_mut().enumerate() {
         *slot = inverse_footprint(chunk.footprint(l));
     }
+    inverse_footprints[m..padded].fill(0.0);
     let fp = inverse_footprints[..padded].as_chunks::<B>().0;
     // The finest detail any point of the chunk keeps.
     let largest_inverse = inverse_footprints[..m].iter().copied().fold(0.0, f32::max);
     let p = p_store.each_ref().map(|c| c[..padded].as_chunks::<B>().0);
-    let mut acc_store = [0.0f32; C];
-    let mut acc_g_store = [[0.0f32; C]; D];
-    // Ridged: the weight the previous octave passes to the next, and its gradient.
-    let mut weight_store = [1.0f32; C];
-    let mut weight_g_store = [[0.0f32; C]; D];
+    // The sums start at 0 and, ridged, the weight the previous octave
+    // passes to the next at 1 (the gradients' only when they are summed).
+    acc_store[..padded].fill(0.0);
+    weight_store[..padded].fill(1.0);
+    if G {
+        for store in acc_g_store.iter_mut().chain(&mut weight_g_store) {
+            store[..padded].fill(0.0);
+        }
+    }
     let acc = acc_store[..padded].as_chunks_mut::<B>().0;
     let mut acc_g = acc_g_store.each_mut().map(|c| c[..padded].as_chunks_mut::<B>().0);
     let weight = weight_store[..padded].as_chunks_mut::<B>().0;
     let mut weight_g = weight_g_store.each_mut().map(|c| c[..padded].as_chunks_mut::<B>().0);
     // Per octave, three simple loops rather than one fused one: LLVM
-    // vectorizes each fully (the fused loop defeated its cost model).
-    let mut q_store = [[0.0f32; C]; D];
-    let mut n_store = [0.0f32; C];
-    let mut ng_store = [[0.0f32; C]; D];
+    // vectorizes each fully (the fused loop defeated its cost model). The
+    // octave's points, noise and gradients are written before they are read.
     for &o in &f.octaves {
         // `o` is a local copy: stores to the buffers cannot alias it, so its
         // fields stay in registers across the lane loops.
@@ -358,6 +371,22 @@ fn sum_chunk<K: Kernel, const D: usize, const G: bool, const C: usize, const B: 
             grad[a][..m].copy_from_slice(&acc_g_store[a][..m]);
         }
     }
+    CHUNK_BUFFERS.with(|kept| kept.set(buffers));
+}
+
+thread_local! {
+    /// Each thread's buffers for [`sum_chunk`], kept between chunks.
+    /// Zeroing fresh arrays for a whole chunk (38 KB in 3D) at every batch
+    /// took 4% of a granite render in the profile, though a tile of a
+    /// coarse pass holds only a few points.
+    static CHUNK_BUFFERS: Cell<Vec<f32>> = const { Cell::new(Vec::new()) };
+}
+
+/// `buffer` cut into `N` consecutive runs of `len` (empty past its end).
+#[inline(always)]
+fn split_runs<const N: usize>(buffer: &mut [f32], len: usize) -> [&mut [f32]; N] {
+    let mut runs = buffer.chunks_exact_mut(len);
+    std::array::from_fn(|_| runs.next().unwrap_or_default())
 }
 
 /// Sums octave `o` into a block's lanes through `step` (fBm's or

@@ -137,6 +137,50 @@ fn batches_equal_per_point_results_at_every_level() {
 }
 
 #[test]
+fn a_batch_reads_nothing_its_kept_buffers_held_before() {
+    // The thread's chunk buffers are kept between batches: poisoned with
+    // NaN, every batch (short, ragged, with and without gradients, every
+    // kind, 3D and 4D) must still equal the per-point results.
+    let mut rng = SplitMix64::new(9);
+    for n in [1, 7, 16, 37] {
+        let pts: Vec<Vec4> = (0..n).map(|_| random_point(&mut rng).extend(rng.range(-3.0, 3.0))).collect();
+        let fps: Vec<f32> = (0..n).map(|_| rng.range(0.0, 0.1)).collect();
+        let axis = |k: usize| pts.iter().map(|p| p[k]).collect::<Vec<f32>>();
+        let (x, y, z, w) = (axis(0), axis(1), axis(2), axis(3));
+        for basis in [Basis::Value, Basis::Cellular(Default::default())] {
+            for kind in kinds() {
+                let f = config(basis.clone(), kind).prepare();
+                let poison = || CHUNK_BUFFERS.with(|kept| kept.set(vec![f32::NAN; 30 * CHUNK]));
+                let mut v = vec![0.0; n];
+                let mut g = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+                let [gx, gy, gz, gw] = &mut g;
+                poison();
+                f.values3_batch([&x, &y, &z], Footprint::PerPoint(&fps), &mut v);
+                for i in 0..n {
+                    assert_eq!(v[i].to_bits(), f.value3(pts[i].truncate(), fps[i]).to_bits(), "{basis:?} {kind:?} {n}");
+                }
+                poison();
+                f.samples3_batch([&x, &y, &z], Footprint::PerPoint(&fps), &mut v, [gx, gy, gz]);
+                for i in 0..n {
+                    let s = f.sample3(pts[i].truncate(), fps[i]);
+                    assert_eq!((v[i], Vec3::new(gx[i], gy[i], gz[i])), (s.value, s.grad), "{basis:?} {kind:?} {n}");
+                }
+                poison();
+                f.samples4_batch([&x, &y, &z, &w], Footprint::PerPoint(&fps), &mut v, [gx, gy, gz, gw]);
+                for i in 0..n {
+                    let s = f.sample4(pts[i], fps[i]);
+                    assert_eq!(
+                        (v[i], Vec4::new(gx[i], gy[i], gz[i], gw[i])),
+                        (s.value, s.grad),
+                        "{basis:?} {kind:?} {n}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
 fn footprint_drops_fine_octaves_smoothly() {
     let f = Fractal { octaves: 10.0, ..Fractal::default() }.prepare();
     assert_eq!(f.octaves_at(0.0), 10);
