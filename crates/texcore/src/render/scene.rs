@@ -236,35 +236,96 @@ fn box_turn(p: Vec3, angle: f32) -> Vec3 {
     Vec3::new(c * p.x - s * p.y, s * p.x + c * p.y, p.z)
 }
 
-/// Exact distance to the rounded box, in box coordinates.
+/// Exact distance to the rounded box, in box coordinates: what the tests
+/// hold [`box_trace`] to.
+#[cfg(test)]
 fn box_sdf(q: Vec3) -> f32 {
     let d = q.abs() - Vec3::splat(BOX_HALF);
     d.max(Vec3::ZERO).length() + d.max_element().min(0.0) - BOX_ROUND
 }
 
-/// The distance along the ray (origin `o`, unit direction `d`, in box
-/// coordinates) to where it first meets the rounded box. The ray enters
-/// the box's bounding cube, whose faces hold the rounded box's flat ones,
-/// where the slab test says; a point there within the flat part is the
-/// hit itself. Only rays entering by an edge or a corner's rounding are
-/// sphere traced, from that point on: a few steps instead of the dozens
-/// a flat face met at a glancing angle takes from afar.
+/// The distance along the ray (origin `o` outside the box, unit direction
+/// `d`, in box coordinates) to where it first meets the rounded box, in
+/// closed form. The rounded box is the union of convex pieces: three
+/// crossed slabs (each pair of flat faces pushed out by the radius), twelve
+/// edge cylinders and eight corner spheres; the ray meets it where it
+/// first enters any of them. Most rays enter the bounding cube through a
+/// flat face, which is the hit itself; the others are tried against every
+/// piece. (Sphere tracing them gave up after 128 steps on rays grazing
+/// the rounded silhouette, and so missed some that pass inside it.)
 fn box_trace(o: Vec3, d: Vec3) -> Option<f32> {
+    let h = Vec3::splat(BOX_HALF);
     let extent = Vec3::splat(BOX_HALF + BOX_ROUND);
-    // Division by a zero component gives ±∞: that slab never bounds the
-    // ray (and `min_element`/`max_element` drop the NaN of 0 · ∞).
-    let (near, far) = ((-extent - o) / d, (extent - o) / d);
-    let enter = near.min(far).max_element().max(0.0);
-    let exit = near.max(far).min_element();
-    if enter.is_nan() || exit.is_nan() || enter > exit {
-        return None;
-    }
+    let enter = slab_entry(o, d, extent)?;
     let p = o + d * enter;
-    let beyond_flat = (p.abs() - Vec3::splat(BOX_HALF)).to_array().iter().filter(|&&c| c > 0.0).count();
+    let beyond_flat = (p.abs() - h).to_array().iter().filter(|&&c| c > 0.0).count();
     if enter > 0.0 && beyond_flat == 1 {
         return Some(enter);
     }
-    march(o, d, enter, exit, box_sdf)
+    let mut first: Option<f32> = None;
+    let mut meet = |t: Option<f32>| {
+        if let Some(t) = t {
+            first = Some(first.map_or(t, |f| f.min(t)));
+        }
+    };
+    for axis in 0..3 {
+        // The slabs crossed along `axis`: the flat faces across it, pushed out.
+        let mut crossed = h;
+        crossed[axis] += BOX_ROUND;
+        meet(slab_entry(o, d, crossed));
+        // The four edges along `axis`.
+        for corner in 0..4 {
+            let mut centre = h;
+            centre[axis] = 0.0;
+            centre[(axis + 1) % 3] *= if corner & 1 == 0 { 1.0 } else { -1.0 };
+            centre[(axis + 2) % 3] *= if corner & 2 == 0 { 1.0 } else { -1.0 };
+            meet(cylinder_entry(o, d, centre, axis));
+        }
+    }
+    for corner in 0..8 {
+        let sign = |bit: usize| if corner & bit == 0 { 1.0 } else { -1.0 };
+        meet(sphere_entry(o - h * Vec3::new(sign(1), sign(2), sign(4)), d, BOX_ROUND));
+    }
+    first
+}
+
+/// Where the ray (origin `o`, direction `d`) enters the box from −`half`
+/// to `half`: 0 when it starts inside, None when it misses it.
+fn slab_entry(o: Vec3, d: Vec3, half: Vec3) -> Option<f32> {
+    // Division by a zero component gives ±∞: that slab never bounds the
+    // ray (and `min_element`/`max_element` drop the NaN of 0 · ∞).
+    let (near, far) = ((-half - o) / d, (half - o) / d);
+    let enter = near.min(far).max_element().max(0.0);
+    let exit = near.max(far).min_element();
+    (!enter.is_nan() && !exit.is_nan() && enter <= exit).then_some(enter)
+}
+
+/// Where the ray (origin `o` relative to the sphere's centre, unit
+/// direction `d`) enters the sphere of `radius`, if ahead of it.
+fn sphere_entry(o: Vec3, d: Vec3, radius: f32) -> Option<f32> {
+    let b = o.dot(d);
+    let disc = b * b - (o.length_squared() - radius * radius);
+    let t = -b - disc.max(0.0).sqrt();
+    (disc >= 0.0 && t >= 0.0).then_some(t)
+}
+
+/// Where the ray (origin `o`, unit direction `d`) enters the side of the
+/// box's edge cylinder along `axis` through `centre` (its middle), of the
+/// edges' radius and the flat faces' length, if ahead of it. Rays through
+/// its ends meet a corner sphere first.
+fn cylinder_entry(o: Vec3, d: Vec3, centre: Vec3, axis: usize) -> Option<f32> {
+    let (mut across_o, mut across_d) = (o - centre, d);
+    across_o[axis] = 0.0;
+    across_d[axis] = 0.0;
+    let a = across_d.length_squared();
+    if a < 1e-12 {
+        return None; // along the axis: it can only enter by an end
+    }
+    let b = across_o.dot(across_d);
+    let disc = b * b - a * (across_o.length_squared() - BOX_ROUND * BOX_ROUND);
+    let t = (-b - disc.max(0.0).sqrt()) / a;
+    let along = o[axis] + d[axis] * t;
+    (disc >= 0.0 && t >= 0.0 && along.abs() <= BOX_HALF).then_some(t)
 }
 
 /// The rounded box, met by [`box_trace`]. Normals are exact
@@ -362,6 +423,36 @@ mod tests {
             }
         }
         assert!(hits > 1000 && rounded > 50, "{hits} hits, {rounded} on rounded edges or corners");
+    }
+
+    #[test]
+    fn box_trace_finds_the_first_point_of_the_distance_field_on_rays_from_every_side() {
+        // Rays from all around toward points near the box, many grazing
+        // its edges and corners: a hit is on the surface with nothing of
+        // the box before it along the ray; a miss never enters the box.
+        let mut rng = crate::hash::SplitMix64::new(17);
+        let (mut hits, mut misses) = (0, 0);
+        for _ in 0..4000 {
+            let from = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+            let o = from.normalize_or(Vec3::X) * 3.0;
+            let target = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+            let d = (target - o).normalize();
+            let along = |t: f32| box_sdf(o + d * t);
+            match box_trace(o, d) {
+                Some(t) => {
+                    assert!(along(t).abs() < 2e-5, "ray {o} {d}: {} off the surface at {t}", along(t));
+                    let before = (0..2000).map(|k| along(t * k as f32 / 2000.0)).fold(f32::MAX, f32::min);
+                    assert!(before > -1e-6, "ray {o} {d}: the box is met before {t}");
+                    hits += 1;
+                }
+                None => {
+                    let least = (0..6000).map(|k| along(6.0 * k as f32 / 6000.0)).fold(f32::MAX, f32::min);
+                    assert!(least > 0.0, "ray {o} {d}: missed, though it passes {least} inside");
+                    misses += 1;
+                }
+            }
+        }
+        assert!(hits > 1000 && misses > 500, "{hits} hits, {misses} misses");
     }
 
     #[test]
