@@ -193,16 +193,41 @@ fn sphere_trace(origin: Vec3, dir: Vec3, bound: f32, sdf: impl Fn(Vec3) -> f32) 
     march(origin, dir, (-b - disc.sqrt()).max(0.0), -b + disc.sqrt(), sdf)
 }
 
-/// Sphere tracing proper: steps along the ray by the distance `sdf` gives,
-/// from `t` to at most `t_max`; the distance where the field falls below
-/// 10⁻⁵, or None.
+/// The least step [`march`] takes: a ray grazing the surface passes it in
+/// a few steps. Stepping by the distance alone took hundreds there, gave
+/// up after 128, and missed the surface behind (rays through the torus's
+/// hole that graze the near side of its ring). A crossing shorter than
+/// this can be stepped over: a dip under the surface of less than 10⁻⁶.
+const MIN_STEP: f32 = 1e-3;
+
+/// Sphere tracing proper: steps along the ray by the distance `sdf` gives
+/// (at least [`MIN_STEP`]), from `t` to at most `t_max`; the distance where
+/// the field falls below 10⁻⁵, or where a step passed into the surface,
+/// the crossing found by bisection; None once past `t_max`.
 fn march(origin: Vec3, dir: Vec3, mut t: f32, t_max: f32, sdf: impl Fn(Vec3) -> f32) -> Option<f32> {
-    for _ in 0..128 {
-        let d = sdf(origin + dir * t);
-        if d < 1e-5 {
+    let at = |t: f32| sdf(origin + dir * t);
+    let mut outside = t;
+    // Enough least steps for any bounding sphere here (diameter ≤ 4).
+    for _ in 0..4096 {
+        let d = at(t);
+        if d.abs() < 1e-5 {
             return Some(t);
         }
-        t += d;
+        if d < 0.0 {
+            // Between `outside` (in front of the surface) and `t` (behind).
+            let (mut front, mut behind) = (outside, t);
+            for _ in 0..32 {
+                let mid = 0.5 * (front + behind);
+                let d = at(mid);
+                if d.abs() < 1e-5 {
+                    return Some(mid);
+                }
+                if d > 0.0 { front = mid } else { behind = mid }
+            }
+            return Some(front);
+        }
+        outside = t;
+        t += d.max(MIN_STEP);
         if t > t_max {
             return None;
         }
@@ -425,34 +450,57 @@ mod tests {
         assert!(hits > 1000 && rounded > 50, "{hits} hits, {rounded} on rounded edges or corners");
     }
 
-    #[test]
-    fn box_trace_finds_the_first_point_of_the_distance_field_on_rays_from_every_side() {
-        // Rays from all around toward points near the box, many grazing
-        // its edges and corners: a hit is on the surface with nothing of
-        // the box before it along the ray; a miss never enters the box.
+    /// Traces `rays` rays from all around (3 from the origin) toward points
+    /// of the box within `reach` of it, and holds `trace` to the distance
+    /// field `sdf` it meets: a hit is on the surface with nothing of the
+    /// shape before it along the ray, a miss never enters the shape.
+    /// Returns the hits and the misses.
+    fn assert_first_hits(
+        trace: impl Fn(Vec3, Vec3) -> Option<f32>,
+        sdf: impl Fn(Vec3) -> f32,
+        reach: Vec3,
+        rays: usize,
+    ) -> (usize, usize) {
         let mut rng = crate::hash::SplitMix64::new(17);
         let (mut hits, mut misses) = (0, 0);
-        for _ in 0..4000 {
+        for _ in 0..rays {
             let from = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
             let o = from.normalize_or(Vec3::X) * 3.0;
-            let target = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+            let target =
+                Vec3::new(rng.range(-reach.x, reach.x), rng.range(-reach.y, reach.y), rng.range(-reach.z, reach.z));
             let d = (target - o).normalize();
-            let along = |t: f32| box_sdf(o + d * t);
-            match box_trace(o, d) {
+            let along = |t: f32| sdf(o + d * t);
+            match trace(o, d) {
                 Some(t) => {
                     assert!(along(t).abs() < 2e-5, "ray {o} {d}: {} off the surface at {t}", along(t));
                     let before = (0..2000).map(|k| along(t * k as f32 / 2000.0)).fold(f32::MAX, f32::min);
-                    assert!(before > -1e-6, "ray {o} {d}: the box is met before {t}");
+                    assert!(before > -1e-6, "ray {o} {d}: the shape is met before {t}");
                     hits += 1;
                 }
                 None => {
                     let least = (0..6000).map(|k| along(6.0 * k as f32 / 6000.0)).fold(f32::MAX, f32::min);
-                    assert!(least > 0.0, "ray {o} {d}: missed, though it passes {least} inside");
+                    assert!(least > -1e-5, "ray {o} {d}: missed, though it passes {least} inside");
                     misses += 1;
                 }
             }
         }
+        (hits, misses)
+    }
+
+    #[test]
+    fn box_trace_finds_the_first_point_of_the_distance_field_on_rays_from_every_side() {
+        // Many rays graze the box's rounded edges and corners.
+        let (hits, misses) = assert_first_hits(box_trace, box_sdf, Vec3::ONE, 4000);
         assert!(hits > 1000 && misses > 500, "{hits} hits, {misses} misses");
+    }
+
+    #[test]
+    fn the_torus_is_met_at_the_first_point_of_its_distance_field_through_its_hole_too() {
+        // Many rays graze the ring's near side on their way through the
+        // hole to its far side.
+        let trace = |o, d| intersect(Geometry::Torus, o, d).map(|h| h.distance);
+        let (hits, misses) = assert_first_hits(trace, torus_sdf, Vec3::new(1.1, 1.1, 0.4), 6000);
+        assert!(hits > 2000 && misses > 1000, "{hits} hits, {misses} misses");
     }
 
     #[test]
