@@ -274,8 +274,13 @@ fn sum_chunk<K: Kernel, const D: usize, const G: bool, const C: usize, const B: 
     // what is read before it is written gets a value here (a nested sum, if
     // a basis ever made one, finds none and makes its own).
     let mut buffers = CHUNK_BUFFERS.with(Cell::take);
-    buffers.resize((5 * D + 4) * C, 0.0);
-    let (axes, singles) = buffers.split_at_mut(5 * D * C);
+    // Grown, never shrunk: a render that mixes 3D and 4D sums would
+    // otherwise zero the difference at every switch.
+    let needed = (5 * D + 4) * C;
+    if buffers.len() < needed {
+        buffers.resize(needed, 0.0);
+    }
+    let (axes, singles) = buffers[..needed].split_at_mut(5 * D * C);
     let [mut p_store, mut acc_g_store, mut weight_g_store, mut q_store, mut ng_store] =
         split_runs::<5>(axes, D * C).map(|run| split_runs::<D>(run, C));
     let [inverse_footprints, acc_store, weight_store, n_store] = split_runs::<4>(singles, C);

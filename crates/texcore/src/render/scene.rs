@@ -450,11 +450,11 @@ mod tests {
         assert!(hits > 1000 && rounded > 50, "{hits} hits, {rounded} on rounded edges or corners");
     }
 
-    /// Traces `rays` rays from all around (3 from the origin) toward points
-    /// of the box within `reach` of it, and holds `trace` to the distance
-    /// field `sdf` it meets: a hit is on the surface with nothing of the
-    /// shape before it along the ray, a miss never enters the shape.
-    /// Returns the hits and the misses.
+    /// Traces `rays` rays from all around (3 units from the origin) toward
+    /// points within `reach` of the origin on each axis, and holds `trace`
+    /// to the distance field `sdf` it meets: a hit is on the surface with
+    /// nothing of the shape before it along the ray, a miss never enters
+    /// the shape. Returns the hits and the misses.
     fn assert_first_hits(
         trace: impl Fn(Vec3, Vec3) -> Option<f32>,
         sdf: impl Fn(Vec3) -> f32,
