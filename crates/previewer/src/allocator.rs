@@ -47,9 +47,15 @@ mod tests {
 
     #[test]
     fn the_option_set_is_mimallocs_purge_delay() {
-        // mimalloc's default delay is 1000 ms (10 before version 3); after
-        // the call, never. Another option at this place would not start
-        // at either.
+        // The place was read from the headers of mimalloc 2 and 3; another
+        // major version must be checked again before this passes.
+        // SAFETY: reads a constant.
+        let version = unsafe { libmimalloc_sys::mi_version() };
+        // 30302 for 3.3.2; older releases said 219 for 2.1.9.
+        let major = if version >= 10_000 { version / 10_000 } else { version / 100 };
+        assert!((2..=3).contains(&major), "mimalloc {version}: check PURGE_DELAY's place");
+        // The default delay is 1000 ms in version 3, 10 in version 2, or
+        // already never if a worker started in this test process first.
         let before = purge_delay();
         assert!(before == 1000 || before == 10 || before == -1, "purge delay {before}");
         keep_freed_memory();
