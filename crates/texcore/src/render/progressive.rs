@@ -540,12 +540,16 @@ crate::simd::multiversion! {
     /// Lights the kept chunks of one band of rows into `band`, the pixels
     /// no chunk covers left as they are.
     fn relight_band<B: RelitBand>(light: &Light, chunks: &[&KeptLanes], band: &mut B) {
+        // The kept chunks are read once per relight, straight from memory:
+        // ask for the chunk PREFETCH_AHEAD on while this one is lit (the
+        // hardware's prefetcher stops at page boundaries, and the batches
+        // are separate allocations), the first ones before the loop.
+        for &first in chunks.iter().take(PREFETCH_AHEAD) {
+            prefetch(first);
+        }
         for (c, &chunk) in chunks.iter().enumerate() {
-            // The kept chunks are read once per relight, straight from
-            // memory: ask for the next one while this one is lit (the
-            // hardware's prefetcher stops at page boundaries).
-            if let Some(&next) = chunks.get(c + 1) {
-                prefetch(next);
+            if let Some(&ahead) = chunks.get(c + PREFETCH_AHEAD) {
+                prefetch(ahead);
             }
             // A select per channel between the two squares' values: indexing
             // BACKGROUNDS by each lane's bit built the lanes one by one.
@@ -559,6 +563,12 @@ crate::simd::multiversion! {
     }
 }
 
+/// How many chunks ahead of the one being lit the relight asks for
+/// (about 9 KB). One chunk ahead left the lighting waiting on memory: a
+/// chunk is lit in less time than memory takes to answer. From 6 to 10
+/// ahead, a 1024² relight took a fifth less time.
+const PREFETCH_AHEAD: usize = 8;
+
 /// Asks the processor to bring `value`'s cache lines in, without waiting.
 #[inline(always)]
 fn prefetch<T>(value: &T) {
@@ -566,10 +576,13 @@ fn prefetch<T>(value: &T) {
     {
         use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
         let start = std::ptr::from_ref(value).cast::<i8>();
-        for line in (0..size_of::<T>()).step_by(64) {
+        // Every line the value touches, from the one its first byte is in
+        // (a value need not start on a line).
+        let offset = start.addr() % 64;
+        for line in (0..offset + size_of::<T>()).step_by(64) {
             // SAFETY: SSE is part of x86_64, and a prefetch never faults,
             // whatever the address.
-            unsafe { _mm_prefetch::<_MM_HINT_T0>(start.wrapping_add(line)) };
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(start.wrapping_sub(offset).wrapping_add(line)) };
         }
     }
 }
