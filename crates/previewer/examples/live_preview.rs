@@ -9,46 +9,14 @@
 //! cargo run --release -p previewer --example live_preview [PRESET-NAME | PRESET.toml ...]
 //! ```
 
+mod support;
+
 use std::time::{Duration, Instant};
 
 use previewer::{Mode, RenderWorker};
-use texcore::render::{Geometry, Light, PassReport, Scene};
-use texcore::{Material, ParamValue};
-
-/// Waits for the passes of `generation`: the time the first arrived and the
-/// time the last arrived, from `start`, and the first pass's report.
-fn passes(worker: &RenderWorker, generation: u64, start: Instant) -> (Duration, Duration, PassReport) {
-    let mut first = None;
-    loop {
-        if let Some(pass) = worker.latest().filter(|p| p.generation == generation) {
-            let at = start.elapsed();
-            let (first_at, first_report) = *first.get_or_insert((at, pass.report));
-            if pass.report.last {
-                return (first_at, at, first_report);
-            }
-        }
-        std::thread::sleep(Duration::from_micros(200));
-    }
-}
-
-/// The material with its first layer's first float parameter scaled by
-/// `factor`: what a small slider drag does.
-fn nudged(material: &Material, factor: f32) -> Material {
-    let mut m = material.clone();
-    if let Some(layer) = m.layers.first_mut()
-        && let Some(texture) = texcore::find_texture(&layer.texture)
-        && let Some(spec) = texture.params().iter().find(|s| matches!(s.default, ParamValue::Float(_)))
-    {
-        let v = layer.params.float(texture.params(), spec.id);
-        layer.params.set(spec.id, ParamValue::Float(v * factor));
-    }
-    m
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
+use support::{Passes, median, nudged, passes};
+use texcore::glam::Vec3;
+use texcore::render::{Geometry, Light, Scene};
 
 fn main() -> std::process::ExitCode {
     let names: Vec<String> = std::env::args().skip(1).collect();
@@ -93,19 +61,16 @@ fn main() -> std::process::ExitCode {
                 let m = nudged(material, if round % 2 == 0 { 1.02 } else { 1.0 });
                 let start = Instant::now();
                 let g = worker.request(&m, scene, size, Mode::Still);
-                let (first, full, _) = passes(&worker, g, start);
+                let Passes { first, last: full, .. } = passes(&worker, g, start);
                 firsts.push(first.as_secs_f64() * 1e3);
                 fulls.push(full.as_secs_f64() * 1e3);
                 // The light moves: the finished surfaces are relit.
-                let moved = Light {
-                    direction: texcore::glam::Vec3::new(0.3 * round as f32, -0.8, 0.5).normalize(),
-                    ..scene.light
-                };
+                let moved = Light { direction: Vec3::new(0.3 * round as f32, -0.8, 0.5).normalize(), ..scene.light };
                 let start = Instant::now();
                 let g = worker.request(&m, Scene { light: moved, ..scene }, size, Mode::Still);
                 // The relit image is the first pass; antialiasing follows.
-                let (relit, _, report) = passes(&worker, g, start);
-                assert_eq!(report.new_samples, 0, "relit, not rendered again");
+                let Passes { first: relit, first_report, .. } = passes(&worker, g, start);
+                assert_eq!(first_report.new_samples, 0, "relit, not rendered again");
                 relights.push(relit.as_secs_f64() * 1e3);
             }
             // Playback: one request per frame at the clock's time, as the
@@ -114,8 +79,7 @@ fn main() -> std::process::ExitCode {
             while start.elapsed() < Duration::from_secs(2) {
                 let time = start.elapsed().as_secs_f32();
                 let g = worker.request(material, Scene { time, ..scene }, size, Mode::Playing);
-                let (_, _, report) = passes(&worker, g, Instant::now());
-                step = report.step;
+                step = passes(&worker, g, Instant::now()).first_report.step;
                 frames += 1;
             }
             let fps = f64::from(frames) / start.elapsed().as_secs_f64();

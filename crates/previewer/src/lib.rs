@@ -36,7 +36,7 @@ mod worker;
 pub use app::PatinaApp;
 pub use explore::{mutate, randomize};
 pub use gallery::Gallery;
-pub use worker::{Mode, RenderWorker, RenderedPass};
+pub use worker::{FIRST_PASS_BUDGET, Mode, RenderWorker, RenderedPass, first_step_for};
 
 use std::path::PathBuf;
 

@@ -25,6 +25,10 @@ pub struct RenderedPass {
     pub generation: u64,
     /// Its report (step, samples, time).
     pub report: PassReport,
+    /// The cost of a sample the worker has measured so far (ns), from the
+    /// largest pass of the newest render: what the next render's first
+    /// pass is chosen by ([`first_step_for`]). None before any render.
+    pub ns_per_sample: Option<f64>,
     /// The image so far, sRGB. Shared: a relit image's buffer goes back
     /// to the worker for the next relight once the screen has taken it.
     pub image: Arc<ColorImage>,
@@ -164,6 +168,8 @@ impl RenderWorker {
                 // for), not after the render (where it delayed the first
                 // relight).
                 let retired: Cell<Option<Kept>> = Cell::new(None);
+                // What a relight reports (it measures no samples).
+                let measured = ns_per_sample;
                 let mut previous = Duration::ZERO;
                 let mut largest = 0;
                 let mut send = |report: &PassReport, image: &texcore::render::Image| {
@@ -190,7 +196,12 @@ impl RenderWorker {
                     // Opaque colors, straight into the texture's pixels.
                     let pixels = image.map_srgb8(|[r, g, b]| Color32::from_rgb(r, g, b));
                     let image = Arc::new(ColorImage::new([image.width, image.height], pixels));
-                    let _ = pass_tx.send(RenderedPass { generation: job.generation, report: *report, image });
+                    let _ = pass_tx.send(RenderedPass {
+                        generation: job.generation,
+                        report: *report,
+                        ns_per_sample,
+                        image,
+                    });
                     if let Some(ctx) = &repaint {
                         ctx.request_repaint();
                     }
@@ -218,7 +229,13 @@ impl RenderWorker {
                     let last = settings.antialias_passes == 0;
                     let report = PassReport { pass: 0, step: 1, new_samples: 0, elapsed: start.elapsed(), last };
                     if let Some(image) = &relit {
-                        let _ = pass_tx.send(RenderedPass { generation: job.generation, report, image: image.clone() });
+                        let pass = RenderedPass {
+                            generation: job.generation,
+                            report,
+                            ns_per_sample: measured,
+                            image: image.clone(),
+                        };
+                        let _ = pass_tx.send(pass);
                     }
                     if let Some(ctx) = &repaint {
                         ctx.request_repaint();
@@ -313,5 +330,29 @@ mod tests {
         // Before any measurement, or with a broken one.
         assert_eq!(first_step_for(None, 1024, 1024, budget), 16);
         assert_eq!(first_step_for(Some(f64::NAN), 1024, 1024, budget), 16);
+    }
+
+    #[test]
+    fn each_pass_reports_the_cost_that_sets_the_next_first_pass() {
+        let wait = |worker: &RenderWorker, generation: u64| {
+            let mut passes = Vec::new();
+            while passes.last().is_none_or(|p: &RenderedPass| !p.report.last) {
+                passes.extend(worker.passes.try_iter().filter(|p| p.generation == generation));
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            passes
+        };
+        let mut material = Material::default();
+        material.layers.push(texcore::Layer::new("marble").expect("marble"));
+        let worker = RenderWorker::spawn(None);
+        let first = wait(&worker, worker.request(&material, Scene::default(), 512, Mode::Still));
+        let ns = first.last().and_then(|p| p.ns_per_sample).expect("a render measures its cost");
+        assert!(ns.is_finite() && ns > 0.0, "{ns}");
+        // Another time: rendered again, not relit.
+        let later = Scene { time: 1.0, ..Scene::default() };
+        let next = wait(&worker, worker.request(&material, later, 512, Mode::Still));
+        assert!(next[0].report.new_samples > 0, "rendered");
+        let step = first_step_for(Some(ns), 512, 512, FIRST_PASS_BUDGET);
+        assert_eq!(next[0].report.step, step, "the first pass chosen by the cost reported");
     }
 }
