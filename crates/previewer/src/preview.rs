@@ -67,13 +67,40 @@ impl Preview {
 
     /// Starts a render when the image would differ from the one requested:
     /// a full refinement when still, one frame-sized pass while playing.
+    ///
+    /// While playing, a frame that only moves time waits for the frame being
+    /// rendered to arrive: asked for at once, it would cancel that one, and
+    /// frames that take longer than the screen's refresh would never reach
+    /// the screen. It is asked for as soon as the last frame is shown, at the
+    /// clock's time then.
     pub fn request_if_changed(&mut self, material: &Material) {
         let mode = if self.playing { Mode::Playing } else { Mode::Still };
         let wanted = (material.effective(), self.scene, self.size, mode);
-        if self.requested.as_ref() != Some(&wanted) {
-            self.worker.request(material, self.scene, self.size, mode);
-            self.requested = Some(wanted);
+        let Some(requested) = &self.requested else {
+            return self.request(material, wanted);
+        };
+        if *requested == wanted {
+            return;
         }
+        let only_time_moved = {
+            let (m, scene, size, was) = requested;
+            *was == mode && *m == wanted.0 && *size == wanted.2 && Scene { time: wanted.1.time, ..*scene } == wanted.1
+        };
+        if mode == Mode::Playing && only_time_moved && self.frame_pending() {
+            return;
+        }
+        self.request(material, wanted);
+    }
+
+    fn request(&mut self, material: &Material, wanted: (Material, Scene, usize, Mode)) {
+        self.worker.request(material, wanted.1, wanted.2, wanted.3);
+        self.requested = Some(wanted);
+    }
+
+    /// Whether the last pass of the render last asked for has not been
+    /// shown yet.
+    fn frame_pending(&self) -> bool {
+        self.shown_generation != self.worker.generation() || !self.last_pass.is_some_and(|r| r.last)
     }
 
     /// The side in pixels the preview renders at: the panel's size in
@@ -298,5 +325,47 @@ mod tests {
         p.tick(30.0);
         p.tick(31.0);
         assert_eq!(p.scene.time, 6.5, "resumes where it paused");
+    }
+
+    #[test]
+    fn a_playing_frame_is_not_cancelled_by_the_next_one() {
+        let ctx = egui::Context::default();
+        let mut p = Preview::new(Geometry::Sphere, None);
+        p.size = 64;
+        let mut material = Material::default();
+        material.layers.push(texcore::Layer::new("marble").expect("marble"));
+        // Waits until the render last asked for is on screen.
+        let show = |p: &mut Preview| {
+            while p.frame_pending() {
+                p.receive_passes(&ctx);
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+        };
+        p.request_if_changed(&material);
+        show(&mut p);
+        p.playing = true;
+        p.tick(0.0);
+        p.request_if_changed(&material);
+        let playing = p.generation();
+        assert!(p.frame_pending());
+        // The screen refreshes before the frame arrives: time moved, but
+        // the frame being rendered is not replaced.
+        p.tick(0.01);
+        p.request_if_changed(&material);
+        assert_eq!(p.generation(), playing, "the frame in flight is kept");
+        show(&mut p);
+        assert_eq!(p.shown().0, playing, "and reaches the screen");
+        // Once it is shown, the next frame is asked for at the clock's time.
+        p.tick(0.5);
+        p.request_if_changed(&material);
+        assert_eq!(p.generation(), playing + 1);
+        assert_eq!(p.requested.as_ref().map(|r| r.1.time), Some(0.5));
+        // A change other than time is asked for at once, frame in flight or not.
+        p.scene.light.key = 0.5;
+        p.request_if_changed(&material);
+        assert_eq!(p.generation(), playing + 2, "the light moved");
+        p.playing = false;
+        p.request_if_changed(&material);
+        assert_eq!(p.generation(), playing + 3, "paused: a full refinement");
     }
 }
