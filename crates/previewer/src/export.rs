@@ -14,6 +14,7 @@ use bake::{BakeProgress, Output};
 use bake::{BakeSpec, Channel, Mapping, MappingKind};
 use eframe::egui::{self, Button, ComboBox, DragValue, Ui};
 use texcore::Material;
+use texcore::render::{Geometry, map_aspect};
 
 use crate::background::{Job, JobContext};
 use crate::file_browser::PathField;
@@ -94,6 +95,24 @@ pub struct ExportWindow {
     /// it, the suggestion follows the channel and the material, so an
     /// emission map is not written over the color map by default.
     suggested: Option<String>,
+    /// The mapping and size the window last suggested (at first the
+    /// bake's defaults): while they are untouched, they follow the
+    /// preview's shape.
+    suggested_mapping: (MappingKind, (usize, usize)),
+}
+
+/// The bake mapping that writes the map of the preview `shape` (the box's
+/// map is the plane's, see [`texcore::render::map_point`]); None for the
+/// torus, which the bake has no mapping for.
+#[must_use]
+pub fn mapping_for(shape: Geometry) -> Option<MappingKind> {
+    match shape {
+        Geometry::Sphere => Some(MappingKind::Sphere),
+        Geometry::Cylinder => Some(MappingKind::Cylinder),
+        Geometry::Plane | Geometry::Box => Some(MappingKind::Plane),
+        Geometry::Tile => Some(MappingKind::Tile),
+        Geometry::Torus => None,
+    }
 }
 
 /// The user's home folder (or the current one).
@@ -206,9 +225,11 @@ impl ExportWindow {
     /// A closed window whose output defaults to `output`.
     #[must_use]
     pub fn new(output: &Path) -> Self {
+        let settings = ExportSettings::new(output);
         Self {
             open: false,
-            settings: ExportSettings::new(output),
+            suggested_mapping: (settings.mapping, settings.size),
+            settings,
             state: State::Editing,
             named: String::new(),
             suggested: None,
@@ -216,15 +237,30 @@ impl ExportWindow {
     }
 
     /// Opens the window, suggesting a file named after `name` in the same
-    /// folder as before, at animation time `time`.
-    pub fn open_for(&mut self, name: &str, time: f32) {
+    /// folder as before, at animation time `time`, and the mapping of the
+    /// preview's `shape` with a map of its proportions (unless the mapping
+    /// or the size was set by hand here).
+    pub fn open_for(&mut self, name: &str, time: f32, shape: Geometry) {
         if !self.is_running() {
             self.named = name.to_string();
             self.suggest();
             self.settings.time = time;
             self.state = State::Editing;
+            self.suggest_mapping(shape);
         }
         self.open = true;
+    }
+
+    /// The mapping of `shape` and a map of its proportions, as wide as the
+    /// one set, when what is set is the window's own suggestion.
+    fn suggest_mapping(&mut self, shape: Geometry) {
+        let s = &mut self.settings;
+        if let (true, Some(mapping)) = (self.suggested_mapping == (s.mapping, s.size), mapping_for(shape)) {
+            let width = s.size.0;
+            let height = ((width as f32 / map_aspect(shape)).round() as usize).max(1);
+            (s.mapping, s.size) = (mapping, (width, height));
+            self.suggested_mapping = (s.mapping, s.size);
+        }
     }
 
     /// Puts the file for the current name and channel in the output field,
@@ -474,4 +510,35 @@ pub fn open_folder(dir: &Path) {
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_export_suggests_the_previews_mapping_until_one_is_set_by_hand() {
+        let mut window = ExportWindow::new(Path::new("/maps/patina-map.png"));
+        let set = |w: &ExportWindow| (w.settings.mapping, w.settings.size);
+        assert_eq!(set(&window), (MappingKind::Sphere, (2048, 1024)), "the bake's defaults");
+        // The box and the plane show the plane's map: square.
+        window.open_for("bricks", 0.0, Geometry::Box);
+        assert_eq!(set(&window), (MappingKind::Plane, (2048, 2048)));
+        window.open_for("bricks", 0.0, Geometry::Cylinder);
+        assert_eq!(set(&window), (MappingKind::Cylinder, (2048, 1024)));
+        window.open_for("bricks", 0.0, Geometry::Tile);
+        assert_eq!(set(&window), (MappingKind::Tile, (2048, 2048)));
+        // The bake has no torus mapping: what was suggested stays.
+        window.open_for("ring", 0.0, Geometry::Torus);
+        assert_eq!(set(&window), (MappingKind::Tile, (2048, 2048)));
+        // A size typed in is the user's: the mapping and size stay put.
+        window.settings.size = (512, 512);
+        window.open_for("ball", 0.0, Geometry::Sphere);
+        assert_eq!(set(&window), (MappingKind::Tile, (512, 512)));
+        // As does a mapping picked by hand.
+        let mut window = ExportWindow::new(Path::new("/maps/patina-map.png"));
+        window.settings.mapping = MappingKind::Mesh;
+        window.open_for("hull", 0.0, Geometry::Plane);
+        assert_eq!(set(&window), (MappingKind::Mesh, (2048, 1024)));
+    }
 }

@@ -23,7 +23,10 @@ impl PatinaApp {
             Command::New => self.ask_then(Pending::New),
             Command::Save => self.save(None),
             Command::SaveAs => self.save_as = Some((SaveAsDialog::new(self.editor.doc()), None)),
-            Command::Export => self.export.open_for(&self.editor.doc().name(), self.preview.scene.time),
+            Command::Export => {
+                let scene = self.preview.scene;
+                self.export.open_for(&self.editor.doc().name(), scene.time, scene.geometry);
+            }
             Command::Quit => self.ask_then(Pending::Quit),
             Command::Undo => self.editor.undo(),
             Command::Redo => self.editor.redo(),
