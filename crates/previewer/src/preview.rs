@@ -176,7 +176,7 @@ impl Preview {
         }
     }
 
-    /// The preview panel: shape buttons, the view and channel, the image
+    /// The preview panel: shape buttons and the view, the channel, the image
     /// (drag to move the light; in the map view drag pans, the wheel zooms
     /// and Shift+drag moves the light) and the animation controls.
     pub fn ui(&mut self, ui: &mut Ui) {
@@ -187,12 +187,9 @@ impl Preview {
             }
             ui.separator();
             view_controls(ui, scene);
-            ui.separator();
-            let mut naive = scene.bump == BumpMethod::Unprojected;
-            ui.checkbox(&mut naive, "unprojected bump")
-                .on_hover_text("Compare with the naive bump mapping that adds the gradient to the normal");
-            scene.bump = if naive { BumpMethod::Unprojected } else { BumpMethod::SurfaceGradient };
         });
+        // A row of its own: the map view's controls would push it apart.
+        ui.horizontal_wrapped(|ui| surface_controls(ui, scene));
         let side = ui.available_width().min(ui.available_height() - 40.0).max(64.0);
         // Render at the panel's physical pixels, so the image is shown
         // one to one: sharp, with no stretched blocks or stair-stepped rim.
@@ -272,9 +269,19 @@ fn view_controls(ui: &mut Ui, scene: &mut Scene) {
             *view = MapView { tiled: view.tiled, ..MapView::default() };
         }
     }
+}
+
+/// What the preview shows of the surface: the lit surface or one channel,
+/// and how bumps tilt its normals.
+fn surface_controls(ui: &mut Ui, scene: &mut Scene) {
     let label = ui.label("channel");
     pick_one(ui, "preview-channel", &label, &mut scene.channel, Channel::ALL, Channel::name)
         .on_hover_text("What the preview shows: the lit surface or one of the maps the bake writes");
+    ui.separator();
+    let mut naive = scene.bump == BumpMethod::Unprojected;
+    ui.checkbox(&mut naive, "unprojected bump")
+        .on_hover_text("Compare with the naive bump mapping that adds the gradient to the normal");
+    scene.bump = if naive { BumpMethod::Unprojected } else { BumpMethod::SurfaceGradient };
 }
 
 /// The map view's pan (drag) and zoom (wheel, about the pointer).
