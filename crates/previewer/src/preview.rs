@@ -343,7 +343,9 @@ mod tests {
         material.layers.push(texcore::Layer::new("marble").expect("marble"));
         // Waits until the render last asked for is on screen.
         let show = |p: &mut Preview| {
+            let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
             while p.frame_pending() {
+                assert!(std::time::Instant::now() < deadline, "the frame never arrived");
                 p.receive_passes(&ctx);
                 std::thread::sleep(std::time::Duration::from_millis(1));
             }

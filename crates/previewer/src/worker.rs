@@ -335,8 +335,9 @@ mod tests {
     #[test]
     fn each_pass_reports_the_cost_that_sets_the_next_first_pass() {
         let wait = |worker: &RenderWorker, generation: u64| {
-            let mut passes = Vec::new();
+            let (mut passes, deadline) = (Vec::new(), std::time::Instant::now() + Duration::from_secs(60));
             while passes.last().is_none_or(|p: &RenderedPass| !p.report.last) {
+                assert!(std::time::Instant::now() < deadline, "the render never finished");
                 passes.extend(worker.passes.try_iter().filter(|p| p.generation == generation));
                 std::thread::sleep(Duration::from_millis(1));
             }
