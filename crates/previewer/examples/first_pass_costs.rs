@@ -2,10 +2,13 @@
 //! preset at 512² (its preferred shape, still, antialiased), as a TOML
 //! table: the figures the previewer's first-pass test holds to the
 //! first pass's budget. Each figure is the median of five changes after
-//! two to warm up, as the worker measured them.
+//! two to warm up, as the worker measured them. Prints the table and,
+//! once every preset is measured, writes it over
+//! `crates/previewer/tests/first-pass-costs.toml` (atomically: a failed
+//! run leaves the old figures).
 //!
 //! ```sh
-//! cargo run --release -p previewer --example first_pass_costs > crates/previewer/tests/first-pass-costs.toml
+//! cargo run --release -p previewer --example first_pass_costs
 //! ```
 
 mod support;
@@ -20,17 +23,14 @@ use texcore::render::{Geometry, Scene};
 const SIZE: usize = 512;
 
 fn main() -> std::process::ExitCode {
-    let dir = previewer::shipped_presets_dir();
-    let mut paths: Vec<_> = match std::fs::read_dir(&dir) {
-        Ok(entries) => {
-            entries.flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect()
-        }
-        Err(e) => {
-            eprintln!("{}: {e}", dir.display());
-            return std::process::ExitCode::from(2);
-        }
-    };
-    paths.sort();
+    // The shipped presets as the library finds them, by file name.
+    let scan = previewer::library::scan(&[(previewer::shipped_presets_dir(), false)]);
+    if let Some(problem) = scan.problems.first() {
+        eprintln!("{problem}");
+        return std::process::ExitCode::from(2);
+    }
+    let mut entries = scan.entries;
+    entries.sort_by(|a, b| a.path.cmp(&b.path));
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|info| {
@@ -39,25 +39,23 @@ fn main() -> std::process::ExitCode {
         })
         .unwrap_or_else(|| "an unknown processor".into());
     let threads = std::thread::available_parallelism().map_or(1, usize::from);
-    println!("# The cost of a sample (ns) the render worker measured for each shipped preset");
-    println!("# at {SIZE}², on {cpu} ({threads} threads), and the first step it sets:");
-    println!(
-        "#   cargo run --release -p previewer --example first_pass_costs > crates/previewer/tests/first-pass-costs.toml"
+    let mut table = format!(
+        "# The cost of a sample (ns) the render worker measured for each shipped preset\n\
+         # at {SIZE}², on {cpu} ({threads} threads), and the first step it sets:\n\
+         #   cargo run --release -p previewer --example first_pass_costs\n\
+         [ns_per_sample]\n"
     );
-    println!("[ns_per_sample]");
+    print!("{table}");
     let worker = RenderWorker::spawn(None);
-    for path in &paths {
-        let material = match texcore::load_preset(path) {
-            Ok(parsed) => parsed.material,
-            Err(e) => {
-                eprintln!("{e}");
-                return std::process::ExitCode::from(1);
-            }
+    for entry in &entries {
+        let Some(material) = &entry.material else {
+            eprintln!("{}: {}", entry.path.display(), entry.error.as_deref().unwrap_or("does not load"));
+            return std::process::ExitCode::from(1);
         };
         let scene = Scene { geometry: material.preview.unwrap_or(Geometry::Sphere), ..Scene::default() };
         let mut costs = Vec::new();
         for round in 0..7 {
-            let m = nudged(&material, if round % 2 == 0 { 1.02 } else { 1.0 });
+            let m = nudged(material, if round % 2 == 0 { 1.02 } else { 1.0 });
             let g = worker.request(&m, scene, SIZE, Mode::Still);
             let measured = passes(&worker, g, Instant::now()).ns_per_sample;
             // The first two warm up: tables measured, caches filled.
@@ -67,14 +65,22 @@ fn main() -> std::process::ExitCode {
                 costs.push(ns);
             }
         }
-        let name = path.file_stem().map(|s| s.to_string_lossy()).unwrap_or_default();
+        let name = entry.path.file_stem().map(|s| s.to_string_lossy()).unwrap_or_default();
         if costs.is_empty() {
             eprintln!("{name}: the worker measured no cost");
             return std::process::ExitCode::from(1);
         }
         let ns = median(costs);
         let step = first_step_for(Some(ns), SIZE, SIZE, FIRST_PASS_BUDGET);
-        println!("{:<24} = {ns:>6.1} # step {step}", format!("\"{name}\""));
+        let line = format!("{:<24} = {ns:>6.1} # step {step}\n", format!("\"{name}\""));
+        print!("{line}");
+        table.push_str(&line);
     }
+    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/first-pass-costs.toml");
+    if let Err(e) = texcore::file::write_atomically(&out, table.as_bytes()) {
+        eprintln!("{e}");
+        return std::process::ExitCode::from(1);
+    }
+    eprintln!("wrote {}", out.display());
     std::process::ExitCode::SUCCESS
 }

@@ -11,13 +11,10 @@ use previewer::{FIRST_PASS_BUDGET, first_step_for};
 fn every_shipped_presets_first_pass_at_512_is_step_4_or_finer_by_its_measured_cost() {
     let file: toml::Table = toml::from_str(include_str!("first-pass-costs.toml")).expect("the costs parse");
     let costs = file.get("ns_per_sample").and_then(toml::Value::as_table).expect("an [ns_per_sample] table");
-    let shipped: BTreeSet<String> = std::fs::read_dir(previewer::shipped_presets_dir())
-        .expect("the shipped presets")
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
-        .collect();
+    let scan = previewer::library::scan(&[(previewer::shipped_presets_dir(), false)]);
+    assert!(scan.problems.is_empty(), "{:?}", scan.problems);
+    let shipped: BTreeSet<String> =
+        scan.entries.iter().filter_map(|e| e.path.file_stem()).map(|s| s.to_string_lossy().into_owned()).collect();
     let measured: BTreeSet<String> = costs.keys().cloned().collect();
     assert_eq!(
         measured, shipped,
